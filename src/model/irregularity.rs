@@ -1,0 +1,326 @@
+//! Wheel and rail defects, Tables 1–2, and sampled profiles.
+//!
+//! A defect contributes a *depth* `w_d` (m, positive = the running surface is
+//! lower, so the compression `δ = w_w − w_r − w_d` is reduced) to the wheel it
+//! concerns, as a function of the wheel's position on the rail `x` (m) and the
+//! distance it has rolled since t = 0 (m). Impulse defects (Table 2) instead
+//! impose a closing velocity (m/s) on a wheel at the instant it reaches a rail
+//! position. New excitations (random roughness, measured profiles) implement
+//! [`Defect`] and plug into the same solver.
+
+use std::f64::consts::PI;
+use std::fmt::Debug;
+
+/// One source of wheel–rail excitation.
+pub trait Defect: Debug + Send + Sync {
+    /// Depth (m) seen by wheel `wheel` (0-based) at rail position `x` (m)
+    /// having rolled `rolled` (m) since t = 0.
+    fn depth(&self, wheel: usize, x: f64, rolled: f64) -> f64;
+    /// An impact velocity (Table 2): rail position (m) and closing velocity
+    /// (m/s) imposed on every wheel that reaches it.
+    fn impulse(&self) -> Option<Impulse> {
+        None
+    }
+    /// Extent along the rail (m) that the defect occupies, for validation.
+    fn rail_extent(&self) -> Option<(f64, f64)>;
+    /// Short name for outputs.
+    fn name(&self) -> String;
+}
+
+/// Impact velocity applied at a rail position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impulse {
+    pub position: f64,
+    /// Downward (closing) velocity added to the wheel (m/s).
+    pub velocity: f64,
+}
+
+/// `a (1 − cos(2π u / L_d)) / 2` for `0 ≤ u ≤ L_d`, else 0 (Table 1).
+pub fn cosine_dip(u: f64, length: f64, depth: f64) -> f64 {
+    if (0.0..=length).contains(&u) {
+        0.5 * depth * (1.0 - (2.0 * PI * u / length).cos())
+    } else {
+        0.0
+    }
+}
+
+/// Table 1, rail-surface indentation: one cosine dip of `depth` and `length`
+/// starting at rail position `start`; every wheel meets it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailIndentation {
+    pub start: f64,
+    pub length: f64,
+    pub depth: f64,
+}
+
+impl Defect for RailIndentation {
+    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+        cosine_dip(x - self.start, self.length, self.depth)
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((self.start, self.start + self.length))
+    }
+    fn name(&self) -> String {
+        "rail_indentation".into()
+    }
+}
+
+/// Table 1, out-of-round or (rounded) flat wheel: a cosine dip of `depth` over
+/// an arc `length`, on one wheel, repeating every revolution (`circumference`
+/// = 2πr). `first_contact` is the rail position where the dip starts on the
+/// revolution in progress at t = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelFlat {
+    pub wheel: usize,
+    pub first_contact: f64,
+    pub length: f64,
+    pub depth: f64,
+    pub circumference: f64,
+}
+
+impl Defect for WheelFlat {
+    fn depth(&self, wheel: usize, x: f64, _rolled: f64) -> f64 {
+        if wheel != self.wheel {
+            return 0.0;
+        }
+        let u = (x - self.first_contact).rem_euclid(self.circumference);
+        cosine_dip(u, self.length, self.depth)
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((self.first_contact, self.first_contact + self.length))
+    }
+    fn name(&self) -> String {
+        format!("wheel_flat_w{}", self.wheel + 1)
+    }
+}
+
+/// A dipped joint as geometry: the surface falls at slope `angle_in` over
+/// `ramp_length`, then rises at `angle_out` back to level, the joint at
+/// `position` (depth `angle_in × ramp_length`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DippedJoint {
+    pub position: f64,
+    pub angle_in: f64,
+    pub angle_out: f64,
+    pub ramp_length: f64,
+}
+
+impl DippedJoint {
+    fn depth_max(&self) -> f64 {
+        self.angle_in * self.ramp_length
+    }
+    fn out_length(&self) -> f64 {
+        self.depth_max() / self.angle_out
+    }
+}
+
+impl Defect for DippedJoint {
+    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+        let u = x - self.position;
+        if u < -self.ramp_length || u > self.out_length() {
+            0.0
+        } else if u <= 0.0 {
+            self.angle_in * (u + self.ramp_length)
+        } else {
+            self.depth_max() - self.angle_out * u
+        }
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((
+            self.position - self.ramp_length,
+            self.position + self.out_length(),
+        ))
+    }
+    fn name(&self) -> String {
+        "dipped_joint".into()
+    }
+}
+
+/// A raised weld as geometry: a cosine bump of `height` over `length`
+/// starting at `start` (negative depth).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeldRaise {
+    pub start: f64,
+    pub length: f64,
+    pub height: f64,
+}
+
+impl Defect for WeldRaise {
+    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+        -cosine_dip(x - self.start, self.length, self.height)
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((self.start, self.start + self.length))
+    }
+    fn name(&self) -> String {
+        "weld_raise".into()
+    }
+}
+
+/// Table 2 impulse sources: a closing velocity at a rail position.
+/// Dipped joint: `V0 = (α1 + α2) V`; raised weld of height H: `V0 = V sqrt(2H/r)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImpactVelocity {
+    pub kind: &'static str,
+    pub position: f64,
+    pub velocity: f64,
+}
+
+impl ImpactVelocity {
+    /// Dipped joint of total angle α1 + α2 (rad) at speed V (m/s).
+    pub fn dipped_joint(position: f64, total_angle: f64, speed: f64) -> Self {
+        ImpactVelocity {
+            kind: "dipped_joint_impulse",
+            position,
+            velocity: total_angle * speed,
+        }
+    }
+    /// Raised weld of height H (m), wheel radius r (m), speed V (m/s).
+    pub fn welded_joint(position: f64, height: f64, wheel_radius: f64, speed: f64) -> Self {
+        ImpactVelocity {
+            kind: "welded_joint_impulse",
+            position,
+            velocity: speed * (2.0 * height / wheel_radius).sqrt(),
+        }
+    }
+}
+
+impl Defect for ImpactVelocity {
+    fn depth(&self, _wheel: usize, _x: f64, _rolled: f64) -> f64 {
+        0.0
+    }
+    fn impulse(&self) -> Option<Impulse> {
+        Some(Impulse {
+            position: self.position,
+            velocity: self.velocity,
+        })
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((self.position, self.position))
+    }
+    fn name(&self) -> String {
+        self.kind.into()
+    }
+}
+
+/// A rail profile sampled at uniform spacing (m), linearly interpolated,
+/// zero outside; the hook for random roughness and measured profiles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledProfile {
+    pub start: f64,
+    pub spacing: f64,
+    pub depth: Vec<f64>,
+}
+
+impl Defect for SampledProfile {
+    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+        let u = (x - self.start) / self.spacing;
+        if u < 0.0 || self.depth.len() < 2 {
+            return 0.0;
+        }
+        let i = u.floor() as usize;
+        if i + 1 >= self.depth.len() {
+            return 0.0;
+        }
+        let f = u - i as f64;
+        self.depth[i] * (1.0 - f) + self.depth[i + 1] * f
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        Some((
+            self.start,
+            self.start + self.spacing * (self.depth.len().max(1) - 1) as f64,
+        ))
+    }
+    fn name(&self) -> String {
+        "sampled_profile".into()
+    }
+}
+
+/// All defects of a scenario; depths add up.
+#[derive(Debug, Default)]
+pub struct Excitation {
+    pub defects: Vec<Box<dyn Defect>>,
+}
+
+impl Excitation {
+    pub fn none() -> Self {
+        Excitation {
+            defects: Vec::new(),
+        }
+    }
+    pub fn depth(&self, wheel: usize, x: f64, rolled: f64) -> f64 {
+        self.defects.iter().map(|d| d.depth(wheel, x, rolled)).sum()
+    }
+    /// Rate of change of depth along x (1), by central difference over 0.1 mm.
+    pub fn slope(&self, wheel: usize, x: f64, rolled: f64) -> f64 {
+        let h = 1e-4;
+        (self.depth(wheel, x + h, rolled + h) - self.depth(wheel, x - h, rolled - h)) / (2.0 * h)
+    }
+    pub fn impulses(&self) -> Vec<Impulse> {
+        self.defects.iter().filter_map(|d| d.impulse()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indentation_shape() {
+        let d = RailIndentation {
+            start: 10.0,
+            length: 0.15,
+            depth: 2.15e-3,
+        };
+        assert_eq!(d.depth(0, 9.99, 0.0), 0.0);
+        assert!((d.depth(3, 10.075, 0.0) - 2.15e-3).abs() < 1e-15);
+        assert!(d.depth(0, 10.15, 0.0).abs() < 1e-18);
+    }
+
+    #[test]
+    fn flat_repeats_every_revolution_on_its_wheel_only() {
+        let c = 2.0 * PI * 0.475;
+        let f = WheelFlat {
+            wheel: 3,
+            first_contact: 5.0,
+            length: 0.04,
+            depth: 0.35e-3,
+            circumference: c,
+        };
+        assert!((f.depth(3, 5.02, 0.0) - 0.35e-3).abs() < 1e-15);
+        assert!((f.depth(3, 5.02 + 2.0 * c, 0.0) - 0.35e-3).abs() < 1e-12);
+        assert_eq!(f.depth(2, 5.02, 0.0), 0.0);
+        assert_eq!(f.depth(3, 5.1, 0.0), 0.0);
+    }
+
+    #[test]
+    fn dipped_joint_geometry_and_impulses() {
+        let j = DippedJoint {
+            position: 20.0,
+            angle_in: 0.01,
+            angle_out: 0.01,
+            ramp_length: 0.5,
+        };
+        assert!((j.depth(0, 20.0, 0.0) - 0.005).abs() < 1e-15);
+        assert!((j.depth(0, 19.75, 0.0) - 0.0025).abs() < 1e-15);
+        assert!((j.depth(0, 20.25, 0.0) - 0.0025).abs() < 1e-15);
+        assert_eq!(j.depth(0, 20.6, 0.0), 0.0);
+        let v = 48.7 / 3.6;
+        assert!((ImpactVelocity::dipped_joint(1.0, 0.02, v).velocity - 0.02 * v).abs() < 1e-15);
+        let w = ImpactVelocity::welded_joint(1.0, 0.5e-3, 0.5, 30.0);
+        assert!((w.velocity - 30.0 * (2e-3f64).sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sampled_profile_interpolates() {
+        let p = SampledProfile {
+            start: 1.0,
+            spacing: 0.5,
+            depth: vec![0.0, 1.0, 3.0],
+        };
+        assert_eq!(p.depth(0, 1.25, 0.0), 0.5);
+        assert_eq!(p.depth(0, 1.75, 0.0), 2.0);
+        assert_eq!(p.depth(0, 0.5, 0.0), 0.0);
+        assert_eq!(p.depth(0, 2.5, 0.0), 0.0);
+    }
+}

@@ -1,0 +1,7 @@
+//! The physical model: sub-systems and their assembly (no files, no CLI).
+pub mod contact;
+pub mod foundation;
+pub mod irregularity;
+pub mod rail;
+pub mod system;
+pub mod wagon;

@@ -1,0 +1,235 @@
+//! Timoshenko rail by modal superposition, Eqs. (1)–(4).
+//!
+//! The rail is a simply supported Timoshenko beam of length `L` (deflection and
+//! bending moment vanish at both ends). Deflection and cross-section rotation
+//! are expanded as (Eq. 2)
+//!
+//! ```text
+//! w(x,t) = Σ_h sin(k_h x) W_h(t),   φ(x,t) = Σ_h cos(k_h x) U_h(t),   k_h = hπ/L
+//! ```
+//!
+//! Galerkin projection of Eq. (1) (first line times `sin(k_h x)`, second times
+//! `cos(k_h x)`, both integrated over `0..L`, with `∫ sin² = ∫ cos² = L/2`) gives
+//! for each mode the pair of ODEs that the OCR'd Eq. (3) lost the factors of:
+//!
+//! ```text
+//! m_W Ẅ_h + (L/2) κGA (k_h² W_h − k_h U_h)            = Σ_j P_j sin(k_h x_j) − Σ_i F_i sin(k_h x_i)
+//! m_U Ü_h + (L/2) [κGA (U_h − k_h W_h) + EI k_h² U_h] = 0
+//! ```
+//!
+//! with modal masses `m_W = ρA L/2` (kg) and `m_U = ρI L/2` (kg·m²). The
+//! coordinates `W_h` (m) and `U_h` (rad) keep their physical meaning (amplitudes
+//! of the mode shapes), so the mode shapes are not unit-normalised; the mass
+//! matrix is diagonal. Downward deflection is positive.
+
+use std::f64::consts::PI;
+
+/// Section and material of the rail (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailSection {
+    /// Mass per unit length ρA (kg/m).
+    pub mass_per_length: f64,
+    /// Cross-section area A (m²).
+    pub area: f64,
+    /// Young's modulus E (Pa).
+    pub youngs_modulus: f64,
+    /// Shear modulus G (Pa).
+    pub shear_modulus: f64,
+    /// Second moment of area I (m⁴).
+    pub second_moment: f64,
+    /// Timoshenko shear coefficient κ (-).
+    pub shear_coefficient: f64,
+}
+
+impl RailSection {
+    /// Rotary inertia per unit length ρI = (ρA) I / A (kg·m).
+    pub fn rotary_inertia_per_length(&self) -> f64 {
+        self.mass_per_length * self.second_moment / self.area
+    }
+    /// Bending stiffness EI (N·m²).
+    pub fn bending_stiffness(&self) -> f64 {
+        self.youngs_modulus * self.second_moment
+    }
+    /// Shear stiffness κGA (N).
+    pub fn shear_stiffness(&self) -> f64 {
+        self.shear_coefficient * self.shear_modulus * self.area
+    }
+}
+
+/// The modal rail: `n_modes` sine/cosine mode pairs on a simply supported span.
+#[derive(Debug, Clone)]
+pub struct ModalRail {
+    pub section: RailSection,
+    /// Span length L (m).
+    pub length: f64,
+    /// Wavenumbers k_h = hπ/L (1/m), h = 1..=n_modes.
+    pub wavenumber: Vec<f64>,
+    /// Modal mass of the deflection coordinates, ρA L/2 (kg).
+    pub mass_w: f64,
+    /// Modal mass of the rotation coordinates, ρI L/2 (kg·m²).
+    pub mass_u: f64,
+}
+
+/// Per-mode 2×2 stiffness block `[[k_ww, k_wu], [k_wu, k_uu]]` of (W_h, U_h).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeStiffness {
+    pub k_ww: f64,
+    pub k_wu: f64,
+    pub k_uu: f64,
+}
+
+impl ModalRail {
+    pub fn new(section: RailSection, length: f64, n_modes: usize) -> Self {
+        let wavenumber = (1..=n_modes).map(|h| h as f64 * PI / length).collect();
+        ModalRail {
+            section,
+            length,
+            wavenumber,
+            mass_w: section.mass_per_length * length / 2.0,
+            mass_u: section.rotary_inertia_per_length() * length / 2.0,
+        }
+    }
+
+    pub fn n_modes(&self) -> usize {
+        self.wavenumber.len()
+    }
+
+    /// Stiffness block of mode h (0-based), from the Galerkin form of Eq. (3):
+    /// `k_ww = (L/2) κGA k²`, `k_wu = −(L/2) κGA k`, `k_uu = (L/2)(κGA + EI k²)`.
+    pub fn mode_stiffness(&self, h: usize) -> ModeStiffness {
+        let k = self.wavenumber[h];
+        let half = self.length / 2.0;
+        let kga = self.section.shear_stiffness();
+        let ei = self.section.bending_stiffness();
+        ModeStiffness {
+            k_ww: half * kga * k * k,
+            k_wu: -half * kga * k,
+            k_uu: half * (kga + ei * k * k),
+        }
+    }
+
+    /// Deflection mode shapes `sin(k_h x)` for all h, written into `out`.
+    /// Uses the Chebyshev recurrence `sin((h+1)θ) = 2cosθ sin(hθ) − sin((h−1)θ)`
+    /// (one `sin_cos` per call instead of one per mode); accurate to ~1e-13 for
+    /// a few thousand modes.
+    pub fn deflection_shapes(&self, x: f64, out: &mut [f64]) {
+        let theta = PI * x / self.length;
+        let (s1, c1) = theta.sin_cos();
+        let two_c = 2.0 * c1;
+        let (mut prev, mut cur) = (0.0, s1);
+        for o in out.iter_mut() {
+            *o = cur;
+            let next = two_c * cur - prev;
+            prev = cur;
+            cur = next;
+        }
+    }
+
+    /// Slopes of the deflection shapes, `k_h cos(k_h x)` (1/m), into `out`.
+    pub fn deflection_slopes(&self, x: f64, out: &mut [f64]) {
+        let theta = PI * x / self.length;
+        let c1 = theta.cos();
+        let two_c = 2.0 * c1;
+        let (mut prev, mut cur) = (1.0, c1);
+        for (o, k) in out.iter_mut().zip(&self.wavenumber) {
+            *o = k * cur;
+            let next = two_c * cur - prev;
+            prev = cur;
+            cur = next;
+        }
+    }
+
+    /// Rotation mode shapes `cos(k_h x)` into `out`.
+    pub fn rotation_shapes(&self, x: f64, out: &mut [f64]) {
+        let theta = PI * x / self.length;
+        let c1 = theta.cos();
+        let two_c = 2.0 * c1;
+        let (mut prev, mut cur) = (1.0, c1);
+        for o in out.iter_mut() {
+            *o = cur;
+            let next = two_c * cur - prev;
+            prev = cur;
+            cur = next;
+        }
+    }
+
+    /// Modal loads of a uniform distributed load q (N/m, downward) over the span:
+    /// `∫ q sin(k_h x) dx = q (1 − cos hπ)/k_h` (zero for even h).
+    pub fn uniform_load(&self, q: f64) -> Vec<f64> {
+        self.wavenumber
+            .iter()
+            .enumerate()
+            .map(|(i, k)| {
+                let h = i + 1;
+                if h % 2 == 1 {
+                    2.0 * q / k
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// Undamped natural frequencies (rad/s) of mode h of the free rail on its
+    /// end supports: the two roots of `det(K_h − ω² M_h) = 0`, lowest first.
+    pub fn free_mode_frequencies(&self, h: usize) -> (f64, f64) {
+        let s = self.mode_stiffness(h);
+        let (a, b) = (s.k_ww / self.mass_w, s.k_uu / self.mass_u);
+        let c = s.k_wu * s.k_wu / (self.mass_w * self.mass_u);
+        let mean = 0.5 * (a + b);
+        let disc = (0.25 * (a - b) * (a - b) + c).sqrt();
+        ((mean - disc).sqrt(), (mean + disc).sqrt())
+    }
+
+    /// Frequency (Hz) of the bending branch at the highest mode kept: the
+    /// shortest wavelength the modal rail represents is `2L/N_c`.
+    pub fn highest_bending_frequency_hz(&self) -> f64 {
+        self.free_mode_frequencies(self.n_modes() - 1).0 / (2.0 * PI)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn uic60() -> RailSection {
+        RailSection {
+            mass_per_length: 60.0,
+            area: 7.77e-3,
+            youngs_modulus: 2.07e11,
+            shear_modulus: 8.1e10,
+            second_moment: 2.94e-5,
+            shear_coefficient: 0.34,
+        }
+    }
+
+    #[test]
+    fn recurrence_matches_direct_sines() {
+        let r = ModalRail::new(uic60(), 54.4, 2000);
+        let mut s = vec![0.0; 2000];
+        let mut c = vec![0.0; 2000];
+        let mut d = vec![0.0; 2000];
+        let x = 27.123;
+        r.deflection_shapes(x, &mut s);
+        r.rotation_shapes(x, &mut c);
+        r.deflection_slopes(x, &mut d);
+        for h in 0..2000 {
+            let k = r.wavenumber[h];
+            assert!((s[h] - (k * x).sin()).abs() < 1e-11, "h={h}");
+            assert!((c[h] - (k * x).cos()).abs() < 1e-11, "h={h}");
+            assert!((d[h] - k * (k * x).cos()).abs() < 1e-11 * k, "h={h}");
+        }
+    }
+
+    #[test]
+    fn euler_limit_of_free_mode_frequency() {
+        // Long wavelength: the bending branch tends to the Euler–Bernoulli value
+        // ω = k² sqrt(EI/ρA) with a relative Timoshenko correction O((k r)²).
+        let sec = uic60();
+        let r = ModalRail::new(sec, 100.0, 3);
+        let k = r.wavenumber[0];
+        let euler = k * k * (sec.bending_stiffness() / sec.mass_per_length).sqrt();
+        let (w1, _) = r.free_mode_frequencies(0);
+        assert!((w1 / euler - 1.0).abs() < 1e-5, "{w1} vs {euler}");
+    }
+}

@@ -1,0 +1,345 @@
+//! The vehicle: the 10-DOF wagon of Eqs. (15)–(24), or the single loaded wheel
+//! of the paper's Example 1.
+//!
+//! DOF order (as Eq. 25a): `[w_c, φ_c, w_b1, φ_b1, w_b2, φ_b2, w_w1, w_w2, w_w3, w_w4]`;
+//! bogie 1 and wheelsets 1, 2 are at the rear, wheelset 4 leads. Downward
+//! displacement is positive; a point at longitudinal offset ξ (forward positive)
+//! from a body's centre moves `w − ξ φ` (so positive pitch lowers the rear:
+//! Eq. (21) has `w_b1 + L_w φ_b1` for the rearmost wheelset).
+//!
+//! The matrices are assembled from spring *connection vectors* `g` (the
+//! spring's extension is `gᵀx`, stiffness `k g gᵀ`), which reproduces every
+//! term of Eqs. (15)–(24) by construction; a test checks them term by term.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Wagon parameters as carried by the one-rail model (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WagonParams {
+    /// Body mass carried by this rail (kg).
+    pub body_mass: f64,
+    /// Body pitch inertia carried by this rail (kg·m²).
+    pub body_pitch_inertia: f64,
+    /// Mass of one bogie side frame carried by this rail (kg).
+    pub bogie_mass: f64,
+    /// Pitch inertia of one bogie carried by this rail (kg·m²).
+    pub bogie_pitch_inertia: f64,
+    /// Unsprung mass of one wheel (kg).
+    pub wheel_mass: f64,
+    /// Secondary suspension per bogie side: K_sc (N/m), C_sc (N·s/m).
+    pub secondary_stiffness: f64,
+    pub secondary_damping: f64,
+    /// Primary suspension per wheel: K_pr (N/m), C_pr (N·s/m).
+    pub primary_stiffness: f64,
+    pub primary_damping: f64,
+    /// Half the distance between bogie centres, L_c (m).
+    pub half_bogie_distance: f64,
+    /// Half the wheelbase, L_w (m).
+    pub half_wheelbase: f64,
+}
+
+/// A spring-damper of the vehicle, between DOF combinations.
+#[derive(Debug, Clone)]
+pub struct Suspension {
+    pub name: &'static str,
+    /// Connection vector: extension = gᵀx (m).
+    pub g: DVector<f64>,
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+/// The vehicle subsystem, linear (the contact is added by the coupled system).
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    pub dof_names: Vec<&'static str>,
+    /// Diagonal mass matrix (kg or kg·m²).
+    pub mass: Vec<f64>,
+    pub stiffness: DMatrix<f64>,
+    pub damping: DMatrix<f64>,
+    /// Constant applied loads (N, N·m): gravity and, for the single wheel, the
+    /// static load.
+    pub load: DVector<f64>,
+    /// Vehicle DOF of each wheel.
+    pub wheel_dofs: Vec<usize>,
+    /// Longitudinal offset of each wheel from the vehicle reference point (m).
+    pub wheel_offsets: Vec<f64>,
+    /// Suspension elements (for force outputs); empty for the single wheel.
+    pub suspensions: Vec<Suspension>,
+}
+
+impl Vehicle {
+    /// The 10-DOF wagon, Eqs. (15)–(24), under gravity `g` (m/s²).
+    pub fn wagon(p: &WagonParams, g: f64) -> Self {
+        let n = 10;
+        let unit = |i: usize| DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 });
+        let (lc, lw) = (p.half_bogie_distance, p.half_wheelbase);
+        let mut suspensions = Vec::new();
+        // Secondary: bogie i minus the body point above it (rear at +L_c φ_c).
+        for (bogie, sign, name) in [(2usize, 1.0, "secondary_1"), (4, -1.0, "secondary_2")] {
+            let g = unit(bogie) - unit(0) - unit(1) * (sign * lc);
+            suspensions.push(Suspension {
+                name,
+                g,
+                stiffness: p.secondary_stiffness,
+                damping: p.secondary_damping,
+            });
+        }
+        // Primary: wheel minus the bogie point above it.
+        let names = ["primary_1", "primary_2", "primary_3", "primary_4"];
+        for (j, name) in names.iter().enumerate() {
+            let (bogie, sign) = match j {
+                0 => (2usize, 1.0),
+                1 => (2, -1.0),
+                2 => (4, 1.0),
+                _ => (4, -1.0),
+            };
+            let g = unit(6 + j) - unit(bogie) - unit(bogie + 1) * (sign * lw);
+            suspensions.push(Suspension {
+                name,
+                g,
+                stiffness: p.primary_stiffness,
+                damping: p.primary_damping,
+            });
+        }
+        let mut k = DMatrix::zeros(n, n);
+        let mut c = DMatrix::zeros(n, n);
+        for s in &suspensions {
+            let ggt = &s.g * s.g.transpose();
+            k += &ggt * s.stiffness;
+            c += &ggt * s.damping;
+        }
+        let mass = vec![
+            p.body_mass,
+            p.body_pitch_inertia,
+            p.bogie_mass,
+            p.bogie_pitch_inertia,
+            p.bogie_mass,
+            p.bogie_pitch_inertia,
+            p.wheel_mass,
+            p.wheel_mass,
+            p.wheel_mass,
+            p.wheel_mass,
+        ];
+        let load = DVector::from_fn(n, |i, _| {
+            if i % 2 == 0 || i >= 6 {
+                mass[i] * g
+            } else {
+                0.0
+            }
+        });
+        Vehicle {
+            dof_names: vec![
+                "body_bounce",
+                "body_pitch",
+                "bogie1_bounce",
+                "bogie1_pitch",
+                "bogie2_bounce",
+                "bogie2_pitch",
+                "wheel1",
+                "wheel2",
+                "wheel3",
+                "wheel4",
+            ],
+            mass,
+            stiffness: k,
+            damping: c,
+            load,
+            wheel_dofs: vec![6, 7, 8, 9],
+            wheel_offsets: vec![-lc - lw, -lc + lw, lc - lw, lc + lw],
+            suspensions,
+        }
+    }
+
+    /// One wheel of mass `wheel_mass` carrying `static_load` (N) in total: a
+    /// constant force `static_load − wheel_mass g` plus its own weight.
+    pub fn single_wheel(wheel_mass: f64, static_load: f64, _g: f64) -> Self {
+        Vehicle {
+            dof_names: vec!["wheel1"],
+            mass: vec![wheel_mass],
+            stiffness: DMatrix::zeros(1, 1),
+            damping: DMatrix::zeros(1, 1),
+            load: DVector::from_element(1, static_load),
+            wheel_dofs: vec![0],
+            wheel_offsets: vec![0.0],
+            suspensions: Vec::new(),
+        }
+    }
+
+    pub fn n_dofs(&self) -> usize {
+        self.mass.len()
+    }
+
+    pub fn n_wheels(&self) -> usize {
+        self.wheel_dofs.len()
+    }
+
+    /// DOFs that are not wheels (body and bogies).
+    pub fn sprung_dofs(&self) -> Vec<usize> {
+        (0..self.n_dofs())
+            .filter(|d| !self.wheel_dofs.contains(d))
+            .collect()
+    }
+
+    /// Static contact force of each wheel (N). The wagon is statically
+    /// determinate (body on two bogies, each bogie on two wheels), so the
+    /// wheel loads follow from equilibrium alone: with the wheels held at zero,
+    /// the reactions are `P = F_w − K_ws x_s` with `K_ss x_s = F_s`.
+    pub fn static_wheel_loads(&self) -> Vec<f64> {
+        let xs = self.sprung_static(&vec![0.0; self.n_wheels()], true);
+        let x = self.assemble(&xs, &vec![0.0; self.n_wheels()]);
+        let kx = &self.stiffness * &x;
+        self.wheel_dofs
+            .iter()
+            .map(|&d| self.load[d] - kx[d])
+            .collect()
+    }
+
+    /// Displacements (or, with `with_load = false`, velocities) of the sprung
+    /// DOFs for given wheel displacements: `K_ss x_s = F_s − K_sw x_w`.
+    pub fn sprung_static(&self, wheels: &[f64], with_load: bool) -> Vec<f64> {
+        let sprung = self.sprung_dofs();
+        if sprung.is_empty() {
+            return Vec::new();
+        }
+        let n = sprung.len();
+        let kss = DMatrix::from_fn(n, n, |i, j| self.stiffness[(sprung[i], sprung[j])]);
+        let rhs = DVector::from_fn(n, |i, _| {
+            let d = sprung[i];
+            let mut r = if with_load { self.load[d] } else { 0.0 };
+            for (w, &wd) in self.wheel_dofs.iter().enumerate() {
+                r -= self.stiffness[(d, wd)] * wheels[w];
+            }
+            r
+        });
+        let sol = kss
+            .lu()
+            .solve(&rhs)
+            .expect("sprung stiffness is non-singular");
+        sol.iter().copied().collect()
+    }
+
+    /// Full vehicle vector from sprung and wheel parts.
+    pub fn assemble(&self, sprung: &[f64], wheels: &[f64]) -> DVector<f64> {
+        let mut x = DVector::zeros(self.n_dofs());
+        for (i, d) in self.sprung_dofs().into_iter().enumerate() {
+            x[d] = sprung[i];
+        }
+        for (w, &d) in self.wheel_dofs.iter().enumerate() {
+            x[d] = wheels[w];
+        }
+        x
+    }
+
+    /// Force in each suspension element (N, compression positive: the element
+    /// pushes the upper body up), for state `x`, `v`.
+    pub fn suspension_forces(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
+        self.suspensions
+            .iter()
+            .map(|s| {
+                let ext: f64 = s.g.iter().zip(x).map(|(a, b)| a * b).sum();
+                let rate: f64 = s.g.iter().zip(v).map(|(a, b)| a * b).sum();
+                s.stiffness * ext + s.damping * rate
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> WagonParams {
+        WagonParams {
+            body_mass: 29200.0,
+            body_pitch_inertia: 308641.0,
+            bogie_mass: 1800.0,
+            bogie_pitch_inertia: 900.5,
+            wheel_mass: 500.0,
+            secondary_stiffness: 2.555e6,
+            secondary_damping: 30e3,
+            primary_stiffness: 6.5e6,
+            primary_damping: 10e3,
+            half_bogie_distance: 5.18,
+            half_wheelbase: 0.8375,
+        }
+    }
+
+    /// Every stiffness term of Eqs. (15)–(24), written out as printed (with the
+    /// `L_c φ` typo of Eqs. 17/19 read as `L_c φ_c`).
+    #[test]
+    fn stiffness_matches_printed_equations() {
+        let p = params();
+        let v = Vehicle::wagon(&p, 9.81);
+        let (ksc, kpr, lc, lw) = (
+            p.secondary_stiffness,
+            p.primary_stiffness,
+            p.half_bogie_distance,
+            p.half_wheelbase,
+        );
+        let mut e = DMatrix::<f64>::zeros(10, 10);
+        // (15)
+        e[(0, 0)] = 2.0 * ksc;
+        e[(0, 2)] = -ksc;
+        e[(0, 4)] = -ksc;
+        // (16)
+        e[(1, 1)] = 2.0 * ksc * lc * lc;
+        e[(1, 2)] = -ksc * lc;
+        e[(1, 4)] = ksc * lc;
+        // (17)
+        e[(2, 2)] = ksc + 2.0 * kpr;
+        e[(2, 0)] = -ksc;
+        e[(2, 1)] = -ksc * lc;
+        e[(2, 6)] = -kpr;
+        e[(2, 7)] = -kpr;
+        // (18)
+        e[(3, 3)] = 2.0 * kpr * lw * lw;
+        e[(3, 6)] = -kpr * lw;
+        e[(3, 7)] = kpr * lw;
+        // (19)
+        e[(4, 4)] = ksc + 2.0 * kpr;
+        e[(4, 0)] = -ksc;
+        e[(4, 1)] = ksc * lc;
+        e[(4, 8)] = -kpr;
+        e[(4, 9)] = -kpr;
+        // (20)
+        e[(5, 5)] = 2.0 * kpr * lw * lw;
+        e[(5, 8)] = -kpr * lw;
+        e[(5, 9)] = kpr * lw;
+        // (21)-(24)
+        for (j, (b, s)) in [(2usize, 1.0), (2, -1.0), (4, 1.0), (4, -1.0)]
+            .iter()
+            .enumerate()
+        {
+            e[(6 + j, 6 + j)] = kpr;
+            e[(6 + j, *b)] = -kpr;
+            e[(6 + j, b + 1)] = -kpr * lw * s;
+        }
+        for i in 0..10 {
+            for j in 0..10 {
+                assert!(
+                    (v.stiffness[(i, j)] - e[(i, j)]).abs() < 1e-6,
+                    "K[{i},{j}] = {} vs printed {}",
+                    v.stiffness[(i, j)],
+                    e[(i, j)]
+                );
+            }
+        }
+        // Damping has the same pattern with C in place of K.
+        let ratio = p.secondary_damping / p.secondary_stiffness;
+        assert!((v.damping[(0, 0)] - 2.0 * ksc * ratio).abs() < 1e-9);
+    }
+
+    #[test]
+    fn static_wheel_loads_by_hand() {
+        let p = params();
+        let g = 9.81;
+        let v = Vehicle::wagon(&p, g);
+        let loads = v.static_wheel_loads();
+        let hand = (p.body_mass / 4.0 + p.bogie_mass / 2.0 + p.wheel_mass) * g;
+        for l in loads {
+            assert!((l / hand - 1.0).abs() < 1e-12, "{l} vs {hand}");
+        }
+        let single = Vehicle::single_wheel(500.0, 82e3, g);
+        assert!((single.static_wheel_loads()[0] - 82e3).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,479 @@
+//! Newmark-β integration (default: average acceleration, β = 1/4, γ = 1/2)
+//! with the Hertz contact resolved at every step.
+//!
+//! Acceleration form: with predictors `x̃ = x_n + Δt v_n + Δt²(½−β) a_n` and
+//! `ṽ = v_n + Δt(1−γ) a_n`, the new accelerations solve
+//! `A a = F − K x̃ − C ṽ + B p`, `A = M + γΔt C + βΔt² K` (constant, factored
+//! once), then `x = x̃ + βΔt² a`, `v = ṽ + γΔt a`.
+//!
+//! Contact condensation: `a = a₀ + G p` with `a₀ = A⁻¹(F − K x̃ − C ṽ)` and the
+//! columns of `G = A⁻¹ B` (one per wheel, B moving with the wheels). The
+//! compressions are then `δ = c − F p` with the 4×4 flexibility
+//! `F = −βΔt² Bᵀ G`, and `p_j = C_H max(δ_j, 0)^{3/2}` is solved by Newton
+//! on δ to a force tolerance (`contact_tolerance` × largest static wheel
+//! load). Vehicle and track are separate blocks of A; the track block is
+//! solved by [`TrackOperator`] for all `1 + n_wheels` right-hand sides at once.
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
+use nalgebra::{DMatrix, DVector};
+
+use super::track_operator::{Combination, TrackOperator, Workspace};
+use super::{SolverError, State};
+use crate::model::system::{dot, System};
+
+/// Integration parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkParams {
+    /// Time step Δt (s).
+    pub dt: f64,
+    pub beta: f64,
+    pub gamma: f64,
+    /// Contact force tolerance relative to the largest static wheel load.
+    pub contact_tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for NewmarkParams {
+    fn default() -> Self {
+        NewmarkParams {
+            dt: 1e-5,
+            beta: 0.25,
+            gamma: 0.5,
+            contact_tolerance: 1e-9,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// What a recorder sees after each step.
+#[derive(Debug)]
+pub struct StepView<'a> {
+    pub step: usize,
+    pub system: &'a System,
+    pub state: &'a State,
+    /// Position of each wheel (m).
+    pub wheel_position: &'a [f64],
+    /// Rail deflection under each wheel (m).
+    pub rail_under_wheel: &'a [f64],
+    /// Irregularity depth under each wheel (m).
+    pub irregularity: &'a [f64],
+    /// Time step (s).
+    pub dt: f64,
+}
+
+/// Anything that samples the solution: histories, statistics, spectra.
+pub trait Recorder {
+    fn record(&mut self, view: &StepView<'_>);
+}
+
+/// The integrator: factorisations and scratch space for one system and Δt.
+pub struct Newmark<'a> {
+    sys: &'a System,
+    p: NewmarkParams,
+    op: TrackOperator,
+    ws: Workspace,
+    vehicle_inv: DMatrix<f64>,
+    /// `A_v⁻¹ (−e_wheel_j)`, constant.
+    vehicle_g: Vec<DVector<f64>>,
+    rhs: Mat<f64>,
+    pads: Mat<f64>,
+    pad_q: Mat<f64>,
+    shapes: Vec<Vec<f64>>,
+    force_scale: f64,
+    tangent_ref: f64,
+    pending_impulses: Vec<(usize, f64, f64)>,
+}
+
+impl<'a> Newmark<'a> {
+    pub fn new(sys: &'a System, p: NewmarkParams) -> Result<Self, SolverError> {
+        let c = Combination {
+            mass: 1.0,
+            damping: p.gamma * p.dt,
+            stiffness: p.beta * p.dt * p.dt,
+        };
+        let op = TrackOperator::new(&sys.track, c)?;
+        let veh = &sys.vehicle;
+        let nv = veh.n_dofs();
+        let nw = sys.n_wheels();
+        let mut av = &veh.damping * c.damping + &veh.stiffness * c.stiffness;
+        for i in 0..nv {
+            av[(i, i)] += veh.mass[i];
+        }
+        let vehicle_inv = av
+            .try_inverse()
+            .ok_or_else(|| SolverError::Factor("vehicle matrix is singular".into()))?;
+        let vehicle_g = (0..nw)
+            .map(|j| -vehicle_inv.column(veh.wheel_dofs[j]).into_owned())
+            .collect();
+        let nt = sys.track.n_dofs();
+        let ns = sys.track.n_sleepers();
+        let nc = sys.track.n_modes();
+        let loads = veh.static_wheel_loads();
+        let pmax = loads.iter().cloned().fold(0.0, f64::max);
+        let pending = sys
+            .excitation
+            .impulses()
+            .iter()
+            .flat_map(|imp| (0..nw).map(move |j| (j, imp.position, imp.velocity)))
+            .collect();
+        Ok(Newmark {
+            sys,
+            p,
+            ws: op.workspace(1 + nw),
+            op,
+            vehicle_inv,
+            vehicle_g,
+            rhs: Mat::zeros(nt, 1 + nw),
+            pads: Mat::zeros(ns, 2),
+            pad_q: Mat::zeros(ns, 1 + nw),
+            shapes: vec![vec![0.0; nc]; nw],
+            force_scale: pmax.max(1.0),
+            tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
+            pending_impulses: pending,
+        })
+    }
+
+    /// Show the initial state to the recorders (as step 0).
+    pub fn record_initial(&mut self, state: &State, recorders: &mut [&mut dyn Recorder]) {
+        let sys = self.sys;
+        let nv = sys.vehicle.n_dofs();
+        let nc = sys.track.n_modes();
+        let nw = sys.n_wheels();
+        let mut xw = vec![0.0; nw];
+        let mut rail = vec![0.0; nw];
+        let mut depth = vec![0.0; nw];
+        for j in 0..nw {
+            xw[j] = sys.wheel_position(j, state.t);
+            sys.track.rail.deflection_shapes(xw[j], &mut self.shapes[j]);
+            rail[j] = dot(&self.shapes[j], &state.x[nv..nv + nc]);
+            depth[j] = sys.irregularity(j, state.t);
+        }
+        let view = StepView {
+            step: 0,
+            system: sys,
+            state,
+            wheel_position: &xw,
+            rail_under_wheel: &rail,
+            irregularity: &depth,
+            dt: self.p.dt,
+        };
+        for r in recorders.iter_mut() {
+            r.record(&view);
+        }
+    }
+
+    /// Advance `state` by `steps` steps, calling every recorder after each
+    /// step and `progress(done)` every 1000 steps.
+    pub fn run(
+        &mut self,
+        state: &mut State,
+        steps: usize,
+        recorders: &mut [&mut dyn Recorder],
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<(), SolverError> {
+        let nw = self.sys.n_wheels();
+        let mut xw = vec![0.0; nw];
+        let mut rail = vec![0.0; nw];
+        let mut depth = vec![0.0; nw];
+        for step in 1..=steps {
+            self.step(state, &mut xw, &mut rail, &mut depth)?;
+            let view = StepView {
+                step,
+                system: self.sys,
+                state,
+                wheel_position: &xw,
+                rail_under_wheel: &rail,
+                irregularity: &depth,
+                dt: self.p.dt,
+            };
+            for r in recorders.iter_mut() {
+                r.record(&view);
+            }
+            if step % 1000 == 0 || step == steps {
+                progress(step);
+            }
+        }
+        Ok(())
+    }
+
+    /// One step from `state` (time t) to t + Δt.
+    fn step(
+        &mut self,
+        s: &mut State,
+        xw: &mut [f64],
+        rail: &mut [f64],
+        depth: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let sys = self.sys;
+        let veh = &sys.vehicle;
+        let track = &sys.track;
+        let nv = veh.n_dofs();
+        let nc = track.n_modes();
+        let ns = track.n_sleepers();
+        let nw = sys.n_wheels();
+        let (dt, beta, gamma) = (self.p.dt, self.p.beta, self.p.gamma);
+        let t1 = s.t + dt;
+        self.apply_impulses(s, t1);
+
+        // Predictors.
+        let n = s.x.len();
+        let c1 = dt * dt * (0.5 - beta);
+        let c2 = dt * (1.0 - gamma);
+        for i in 0..n {
+            s.x[i] += dt * s.v[i] + c1 * s.a[i];
+            s.v[i] += c2 * s.a[i];
+        }
+        let (xp, vp) = (&s.x, &s.v);
+
+        // Wheel positions and mode shapes at t1.
+        for j in 0..nw {
+            xw[j] = sys.wheel_position(j, t1);
+            if !(0.0..=track.rail.length).contains(&xw[j]) {
+                return Err(SolverError::LeftTrack {
+                    time: t1,
+                    wheel: j + 1,
+                    position: xw[j],
+                    length: track.rail.length,
+                });
+            }
+            track.rail.deflection_shapes(xw[j], &mut self.shapes[j]);
+            depth[j] = sys.excitation.depth(j, xw[j], sys.speed * t1);
+        }
+
+        // Pad compressions of the predictors: Sᵀ [W̃ Ṽ] − [w̃_s ṽ_s].
+        let xt = &xp[nv..];
+        let vt = &vp[nv..];
+        let shapes_s = MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, ns);
+        {
+            let mut wv = Mat::<f64>::zeros(0, 0);
+            std::mem::swap(&mut wv, &mut self.rhs);
+            // Reuse the first two columns of rhs as the [W̃ Ṽ] block.
+            for h in 0..nc {
+                wv[(h, 0)] = xt[h];
+                wv[(h, 1)] = vt[h];
+            }
+            matmul(
+                self.pads.as_mut(),
+                Accum::Replace,
+                shapes_s.transpose(),
+                wv.as_ref().subrows(0, nc).subcols(0, 2),
+                1.0,
+                Par::Seq,
+            );
+            std::mem::swap(&mut wv, &mut self.rhs);
+        }
+        for i in 0..ns {
+            let si = track.sleeper_index(i);
+            let dx = self.pads[(i, 0)] - xt[si];
+            let dv = self.pads[(i, 1)] - vt[si];
+            self.pad_q[(i, 0)] = track.pad_stiffness[i] * dx + track.pad_damping[i] * dv;
+        }
+
+        // Track right-hand sides: column 0 = F − K₀x̃ − C₀ṽ (pads via q),
+        // column 1 + j = unit downward force on the rail at wheel j.
+        let nt = track.n_dofs();
+        {
+            let col0 = self
+                .rhs
+                .as_mut()
+                .col_mut(0)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
+            col0.copy_from_slice(&track.gravity_load);
+            let mut f = vec![0.0; nt];
+            track.internal_force_without_pads(xt, vt, &mut f);
+            for (r, fi) in col0.iter_mut().zip(&f) {
+                *r -= fi;
+            }
+        }
+        for j in 0..nw {
+            let col = self
+                .rhs
+                .as_mut()
+                .col_mut(1 + j)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
+            col.iter_mut().for_each(|v| *v = 0.0);
+            col[..nc].copy_from_slice(&self.shapes[j]);
+        }
+        self.op
+            .solve(self.rhs.as_mut(), Some(self.pad_q.as_ref()), &mut self.ws);
+
+        // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
+        let xv = DVector::from_column_slice(&xp[..nv]);
+        let vv = DVector::from_column_slice(&vp[..nv]);
+        let rv = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
+        let av0 = &self.vehicle_inv * rv;
+
+        // Contact: δ = c − F p.
+        let bdt2 = beta * dt * dt;
+        let a0t = self.rhs.col(0).try_as_col_major().unwrap().as_slice();
+        let mut cvec = [0.0f64; 8];
+        let mut fmat = [[0.0f64; 8]; 8];
+        for j in 0..nw {
+            let wd = veh.wheel_dofs[j];
+            let sh = &self.shapes[j];
+            rail[j] = dot(sh, &xt[..nc]);
+            let pred = xp[wd] - rail[j] - depth[j];
+            cvec[j] = pred + bdt2 * (av0[wd] - dot(sh, &a0t[..nc]));
+            for k in 0..nw {
+                let gk = self.rhs.col(1 + k).try_as_col_major().unwrap().as_slice();
+                fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - dot(sh, &gk[..nc]));
+            }
+        }
+        let p = self.solve_contact(&cvec[..nw], &fmat, nw, t1)?;
+
+        // Assemble a, x, v.
+        for i in 0..nv {
+            let mut a = av0[i];
+            for k in 0..nw {
+                a += p[k] * self.vehicle_g[k][i];
+            }
+            s.a[i] = a;
+        }
+        for i in 0..nt {
+            let mut a = self.rhs[(i, 0)];
+            for (k, pk) in p.iter().enumerate() {
+                a += pk * self.rhs[(i, 1 + k)];
+            }
+            s.a[nv + i] = a;
+        }
+        let c3 = gamma * dt;
+        for i in 0..n {
+            s.x[i] += bdt2 * s.a[i];
+            s.v[i] += c3 * s.a[i];
+        }
+        s.t = t1;
+        for j in 0..nw {
+            rail[j] = dot(&self.shapes[j], &s.x[nv..nv + nc]);
+            s.contact[j] = p[j];
+            let wx = s.x[veh.wheel_dofs[j]];
+            if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
+                return Err(SolverError::Unstable {
+                    time: t1,
+                    quantity: format!("wheel {} displacement (m)", j + 1),
+                    value: wx,
+                });
+            }
+        }
+        if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
+            return Err(SolverError::Unstable {
+                time: t1,
+                quantity: format!("displacement of DOF {i}"),
+                value: s.x[i],
+            });
+        }
+        Ok(())
+    }
+
+    /// Newton on the compressions: `f(δ) = δ − c + F H(δ) = 0`.
+    fn solve_contact(
+        &self,
+        c: &[f64],
+        f: &[[f64; 8]; 8],
+        nw: usize,
+        t: f64,
+    ) -> Result<Vec<f64>, SolverError> {
+        let h = self.sys.hertz;
+        let mut d: Vec<f64> = c.to_vec();
+        let tol = self.p.contact_tolerance * self.force_scale;
+        for it in 0..self.p.max_iterations {
+            let force: Vec<f64> = d.iter().map(|&x| h.force(x)).collect();
+            let tang: Vec<f64> = d.iter().map(|&x| h.tangent(x)).collect();
+            let mut jac = [[0.0f64; 8]; 8];
+            let mut res = [0.0f64; 8];
+            for j in 0..nw {
+                res[j] = d[j] - c[j];
+                for k in 0..nw {
+                    res[j] += f[j][k] * force[k];
+                    jac[j][k] = f[j][k] * tang[k];
+                }
+                jac[j][j] += 1.0;
+            }
+            let step = solve_small(&mut jac, &mut res, nw);
+            let mut worst = 0.0f64;
+            for j in 0..nw {
+                d[j] -= step[j];
+                worst = worst.max(step[j].abs() * tang[j].max(self.tangent_ref));
+            }
+            if worst <= tol {
+                return Ok(d.iter().map(|&x| h.force(x)).collect());
+            }
+            if it + 1 == self.p.max_iterations {
+                let w = (0..nw)
+                    .max_by(|&a, &b| step[a].abs().total_cmp(&step[b].abs()))
+                    .unwrap_or(0);
+                return Err(SolverError::ContactNotConverged {
+                    time: t,
+                    wheel: w + 1,
+                    iterations: it + 1,
+                });
+            }
+        }
+        unreachable!()
+    }
+
+    /// Table 2 impulses: add the closing velocity to a wheel when it reaches
+    /// the impulse position during this step, and make its acceleration
+    /// consistent again.
+    fn apply_impulses(&mut self, s: &mut State, t1: f64) {
+        if self.pending_impulses.is_empty() {
+            return;
+        }
+        let sys = self.sys;
+        let mut fired = false;
+        self.pending_impulses.retain(|&(j, pos, vel)| {
+            let (x0, x1) = (sys.wheel_position(j, s.t), sys.wheel_position(j, t1));
+            if x0 < pos && pos <= x1 {
+                s.v[sys.vehicle.wheel_dofs[j]] += vel;
+                fired = true;
+                false
+            } else {
+                true
+            }
+        });
+        if fired {
+            let veh = &sys.vehicle;
+            let nv = veh.n_dofs();
+            let xv = DVector::from_column_slice(&s.x[..nv]);
+            let vv = DVector::from_column_slice(&s.v[..nv]);
+            let mut f = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
+            for (j, p) in s.contact.iter().enumerate() {
+                f[veh.wheel_dofs[j]] -= p;
+            }
+            for i in 0..nv {
+                s.a[i] = f[i] / veh.mass[i];
+            }
+        }
+    }
+}
+
+/// Gaussian elimination with partial pivoting for the small contact systems.
+fn solve_small(a: &mut [[f64; 8]; 8], b: &mut [f64; 8], n: usize) -> [f64; 8] {
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap();
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..n {
+            let f = a[row][col] / a[col][col];
+            for k in col..n {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = [0.0; 8];
+    for row in (0..n).rev() {
+        let mut s = b[row];
+        for k in row + 1..n {
+            s -= a[row][k] * x[k];
+        }
+        x[row] = s / a[row][row];
+    }
+    x
+}

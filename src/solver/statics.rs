@@ -1,0 +1,132 @@
+//! Static equilibrium of the coupled nonlinear system: the initial state.
+//!
+//! The wagon is statically determinate, so its wheel loads `P_j` follow from
+//! equilibrium alone; the Hertz law then gives the compression
+//! `δ_j = (P_j/C_H)^{2/3}` exactly, and the track is linear:
+//! `K_t x_t = F_g + Σ_j P_j b_j` with `b_j = sin(k_h x_j)` on the rail modes.
+//! The body and bogies follow from the wheel displacements. No iteration is
+//! needed, so the equilibrium is exact to round-off.
+//!
+//! The state moves with the wagon: its velocity is `V ∂x/∂x_0`, obtained from
+//! one more track solve with the load slopes `P_j k_h cos(k_h x_j)`, so a run
+//! started from it has no start-up transient (to the extent the moving state
+//! is quasi-static: inertia of the moving load is what the dynamics adds).
+
+use super::track_operator::{Combination, TrackOperator};
+use super::{SolverError, State};
+use crate::model::system::{dot, System};
+
+/// Static equilibrium of `sys` at t = 0, with the velocities of the moving
+/// quasi-static state and the consistent accelerations.
+pub fn static_equilibrium(sys: &System) -> Result<State, SolverError> {
+    let track = &sys.track;
+    let veh = &sys.vehicle;
+    let nc = track.n_modes();
+    let nv = veh.n_dofs();
+    let nw = sys.n_wheels();
+    let op = TrackOperator::new(track, Combination::STIFFNESS)?;
+    let loads = veh.static_wheel_loads();
+    if let Some((j, p)) = loads.iter().enumerate().find(|(_, p)| **p <= 0.0) {
+        return Err(SolverError::Factor(format!(
+            "wheel {} carries a non-positive static load {p:.1} N",
+            j + 1
+        )));
+    }
+    let mut xt = track.gravity_load.clone();
+    let mut vt = vec![0.0; track.n_dofs()];
+    let mut shapes = vec![vec![0.0; nc]; nw];
+    let mut slopes = vec![0.0; nc];
+    for j in 0..nw {
+        let xj = sys.wheel_position(j, 0.0);
+        track.rail.deflection_shapes(xj, &mut shapes[j]);
+        track.rail.deflection_slopes(xj, &mut slopes);
+        for h in 0..nc {
+            xt[h] += loads[j] * shapes[j][h];
+            vt[h] += sys.speed * loads[j] * slopes[h];
+        }
+    }
+    op.solve_vec(&mut xt);
+    op.solve_vec(&mut vt);
+    // Wheels: rail under the wheel + Hertz compression + defect depth.
+    let mut wheel_x = vec![0.0; nw];
+    let mut wheel_v = vec![0.0; nw];
+    for j in 0..nw {
+        let xj = sys.wheel_position(j, 0.0);
+        track.rail.deflection_slopes(xj, &mut slopes);
+        let depth = sys.excitation.depth(j, xj, 0.0);
+        let rate = sys.speed * sys.excitation.slope(j, xj, 0.0);
+        wheel_x[j] = dot(&shapes[j], &xt[..nc]) + sys.hertz.compression(loads[j]) + depth;
+        wheel_v[j] = sys.speed * dot(&slopes, &xt[..nc]) + dot(&shapes[j], &vt[..nc]) + rate;
+    }
+    let xv = veh.assemble(&veh.sprung_static(&wheel_x, true), &wheel_x);
+    let vv = veh.assemble(&veh.sprung_static(&wheel_v, false), &wheel_v);
+    let mut x = xv.as_slice().to_vec();
+    x.extend_from_slice(&xt);
+    let mut v = vv.as_slice().to_vec();
+    v.extend_from_slice(&vt);
+    let a = accelerations(sys, &x, &v, &loads, &shapes);
+    let _ = nv;
+    Ok(State {
+        t: 0.0,
+        x,
+        v,
+        a,
+        contact: loads,
+    })
+}
+
+/// Accelerations from the equations of motion: `a = M⁻¹ (F − K x − C v + B p)`,
+/// with contact forces `p` acting at wheels whose mode shapes are `shapes`.
+pub fn accelerations(
+    sys: &System,
+    x: &[f64],
+    v: &[f64],
+    contact: &[f64],
+    shapes: &[Vec<f64>],
+) -> Vec<f64> {
+    let veh = &sys.vehicle;
+    let track = &sys.track;
+    let nv = veh.n_dofs();
+    let nc = track.n_modes();
+    let xv = nalgebra::DVector::from_column_slice(&x[..nv]);
+    let vv = nalgebra::DVector::from_column_slice(&v[..nv]);
+    let fv = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
+    let mut a: Vec<f64> = fv.iter().copied().collect();
+    let mut ft = vec![0.0; track.n_dofs()];
+    track.internal_force(&x[nv..], &v[nv..], &mut ft);
+    let mut at: Vec<f64> = track
+        .gravity_load
+        .iter()
+        .zip(&ft)
+        .map(|(g, f)| g - f)
+        .collect();
+    for (j, p) in contact.iter().enumerate() {
+        a[veh.wheel_dofs[j]] -= p;
+        for h in 0..nc {
+            at[h] += p * shapes[j][h];
+        }
+    }
+    a.extend(at);
+    let mt = track.mass_diagonal();
+    for (i, ai) in a.iter_mut().enumerate() {
+        let m = if i < nv { veh.mass[i] } else { mt[i - nv] };
+        *ai /= m;
+    }
+    a
+}
+
+/// Static stiffness of the track alone (N/m) at rail position `x`: a load P
+/// (N) divided by the rail deflection it causes (gravity excluded).
+pub fn track_static_stiffness(sys: &System, x: f64, load: f64) -> Result<f64, SolverError> {
+    let track = &sys.track;
+    let nc = track.n_modes();
+    let op = TrackOperator::new(track, Combination::STIFFNESS)?;
+    let mut shapes = vec![0.0; nc];
+    track.rail.deflection_shapes(x, &mut shapes);
+    let mut r = vec![0.0; track.n_dofs()];
+    for h in 0..nc {
+        r[h] = load * shapes[h];
+    }
+    op.solve_vec(&mut r);
+    Ok(load / dot(&shapes, &r[..nc]))
+}

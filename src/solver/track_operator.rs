@@ -1,0 +1,268 @@
+//! Solves `A x = r − U q` for the track, `A = c_m M + c_c C + c_k K`, without
+//! ever forming A.
+//!
+//! Structure: the rail modes are coupled to each other only through the pads,
+//! and the pads are the only link between rail and bed. Split
+//! `A = A₀ + U P Uᵀ` where `A₀` is the rail's 2×2 blocks per mode plus the
+//! banded bed, `P = diag(c_k k_p,i + c_c c_p,i)` and column i of U maps a pad
+//! force to the track DOFs (`+sin(k_h x_i)` on W_h, `−1` on sleeper i). Then by
+//! Woodbury
+//!
+//! ```text
+//! A⁻¹ (r − U q) = z − A₀⁻¹ U u,   z = A₀⁻¹ r,   u = Cap⁻¹ (Uᵀ z + P⁻¹ q),
+//! Cap = P⁻¹ + Uᵀ A₀⁻¹ U   (N_s × N_s, SPD, factored once)
+//! ```
+//!
+//! Per right-hand side the cost is two products with the fixed `N_c × N_s`
+//! mode-shape matrix, one `N_s × N_s` triangular pair and O(n) band work;
+//! several right-hand sides are done together as matrix products.
+
+use faer::linalg::matmul::matmul;
+use faer::linalg::solvers::{Llt, Solve};
+use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
+
+use super::banded::BandedCholesky;
+use crate::model::system::Track;
+
+/// Coefficients of `A = c_m M + c_c C + c_k K`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Combination {
+    pub mass: f64,
+    pub damping: f64,
+    pub stiffness: f64,
+}
+
+impl Combination {
+    pub const STIFFNESS: Combination = Combination {
+        mass: 0.0,
+        damping: 0.0,
+        stiffness: 1.0,
+    };
+}
+
+/// Factored track operator.
+#[derive(Debug)]
+pub struct TrackOperator {
+    nc: usize,
+    ns: usize,
+    nb: usize,
+    /// Inverse of each rail mode's 2×2 block: `[a, b, d]` for `[[a, b], [b, d]]`.
+    rail_inv: Vec<[f64; 3]>,
+    bed: BandedCholesky,
+    sleeper_dof: Vec<usize>,
+    pad_inv: Vec<f64>,
+    cap: Llt<f64>,
+    shapes: Mat<f64>,
+}
+
+/// Scratch buffers for [`TrackOperator::solve`], sized for `m` columns.
+#[derive(Debug)]
+pub struct Workspace {
+    t: Mat<f64>,
+    yw: Mat<f64>,
+    bed: Vec<f64>,
+}
+
+/// Failure to factor: which part was not positive definite.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FactorError {
+    Rail(usize),
+    Bed(usize),
+    Capacitance,
+    Pad(usize),
+}
+
+impl std::fmt::Display for FactorError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FactorError::Rail(h) => write!(f, "rail mode {} block is not positive definite", h + 1),
+            FactorError::Bed(d) => {
+                write!(f, "track bed matrix is not positive definite at DOF {d}")
+            }
+            FactorError::Capacitance => write!(
+                f,
+                "pad coupling (capacitance) matrix is not positive definite"
+            ),
+            FactorError::Pad(i) => write!(f, "pad {} has zero stiffness and damping", i + 1),
+        }
+    }
+}
+
+impl TrackOperator {
+    pub fn new(track: &Track, c: Combination) -> Result<Self, FactorError> {
+        let nc = track.n_modes();
+        let ns = track.n_sleepers();
+        let nb = track.bed.n_dofs();
+        let rail = &track.rail;
+        let mut rail_inv = Vec::with_capacity(nc);
+        for h in 0..nc {
+            let s = rail.mode_stiffness(h);
+            let a = c.mass * rail.mass_w + c.stiffness * s.k_ww;
+            let b = c.stiffness * s.k_wu;
+            let d = c.mass * rail.mass_u + c.stiffness * s.k_uu;
+            let det = a * d - b * b;
+            if !(a > 0.0 && det > 0.0) {
+                return Err(FactorError::Rail(h));
+            }
+            rail_inv.push([d / det, -b / det, a / det]);
+        }
+        // Banded bed matrix from masses and elements.
+        let p = track.bed.layers;
+        let mut band = vec![0.0; nb * (p + 1)];
+        let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
+        for (k, m) in track.bed.mass.iter().enumerate() {
+            band[idx(k, k)] += c.mass * m;
+        }
+        for e in &track.bed.elements {
+            let v = c.stiffness * e.stiffness + c.damping * e.damping;
+            band[idx(e.a, e.a)] += v;
+            if let Some(b) = e.b {
+                band[idx(b, b)] += v;
+                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
+                band[idx(i, j)] -= v;
+            }
+        }
+        let bed = BandedCholesky::new(nb, p, |i, j| band[idx(i, j)]).map_err(FactorError::Bed)?;
+        let sleeper_dof: Vec<usize> = (0..ns).map(|i| track.bed.sleeper_dof(i)).collect();
+        let mut pad_inv = Vec::with_capacity(ns);
+        for i in 0..ns {
+            let v = c.stiffness * track.pad_stiffness[i] + c.damping * track.pad_damping[i];
+            if v <= 0.0 {
+                return Err(FactorError::Pad(i));
+            }
+            pad_inv.push(1.0 / v);
+        }
+        let shapes = MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, ns).to_owned();
+        // Cap = P⁻¹ + Sᵀ diag(a_h) S + Eᵀ A_bed⁻¹ E.
+        let scaled = Mat::from_fn(nc, ns, |h, i| rail_inv[h][0] * shapes[(h, i)]);
+        let mut cap = Mat::<f64>::zeros(ns, ns);
+        matmul(
+            cap.as_mut(),
+            Accum::Replace,
+            shapes.transpose(),
+            scaled.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let mut col = vec![0.0; nb];
+        for i in 0..ns {
+            col.iter_mut().for_each(|v| *v = 0.0);
+            col[sleeper_dof[i]] = 1.0;
+            bed.solve_in_place(&mut col);
+            for k in 0..ns {
+                cap[(k, i)] += col[sleeper_dof[k]];
+            }
+            cap[(i, i)] += pad_inv[i];
+        }
+        let cap = Llt::new(cap.as_ref(), Side::Lower).map_err(|_| FactorError::Capacitance)?;
+        Ok(TrackOperator {
+            nc,
+            ns,
+            nb,
+            rail_inv,
+            bed,
+            sleeper_dof,
+            pad_inv,
+            cap,
+            shapes,
+        })
+    }
+
+    pub fn workspace(&self, m: usize) -> Workspace {
+        Workspace {
+            t: Mat::zeros(self.ns, m),
+            yw: Mat::zeros(self.nc, m),
+            bed: vec![0.0; self.nb],
+        }
+    }
+
+    /// Overwrite each column of `r` (track-sized) with `A⁻¹ (r − U q)`;
+    /// `q` (N_s × m) are pad forces moved to the right-hand side, if any.
+    pub fn solve(&self, mut r: MatMut<'_, f64>, q: Option<MatRef<'_, f64>>, ws: &mut Workspace) {
+        let (nc, ns) = (self.nc, self.ns);
+        let m = r.ncols();
+        let off = 2 * nc;
+        // z = A₀⁻¹ r
+        for c in 0..m {
+            let col = r
+                .rb_mut()
+                .col_mut(c)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
+            self.apply_rail_inverse(col);
+            self.bed.solve_in_place(&mut col[off..]);
+        }
+        // t = Uᵀ z + P⁻¹ q
+        let mut t = ws.t.as_mut().subcols_mut(0, m);
+        matmul(
+            t.rb_mut(),
+            Accum::Replace,
+            self.shapes.transpose(),
+            r.rb().subrows(0, nc),
+            1.0,
+            Par::Seq,
+        );
+        for c in 0..m {
+            for i in 0..ns {
+                let mut v = t[(i, c)] - r[(off + self.sleeper_dof[i], c)];
+                if let Some(q) = q {
+                    v += self.pad_inv[i] * q[(i, c)];
+                }
+                t[(i, c)] = v;
+            }
+        }
+        // u = Cap⁻¹ t
+        self.cap.solve_in_place(t.rb_mut());
+        // x = z − A₀⁻¹ [S u ; 0 ; −E u]
+        let mut yw = ws.yw.as_mut().subcols_mut(0, m);
+        matmul(
+            yw.rb_mut(),
+            Accum::Replace,
+            self.shapes.as_ref(),
+            t.rb(),
+            1.0,
+            Par::Seq,
+        );
+        for c in 0..m {
+            let col = r
+                .rb_mut()
+                .col_mut(c)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
+            for h in 0..nc {
+                let y = yw[(h, c)];
+                let [a, b, _] = self.rail_inv[h];
+                col[h] -= a * y;
+                col[nc + h] -= b * y;
+            }
+            ws.bed.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..ns {
+                ws.bed[self.sleeper_dof[i]] = -t[(i, c)];
+            }
+            self.bed.solve_in_place(&mut ws.bed);
+            for (x, y) in col[off..].iter_mut().zip(&ws.bed) {
+                *x -= y;
+            }
+        }
+    }
+
+    /// Solve one column given as a slice.
+    pub fn solve_vec(&self, r: &mut [f64]) {
+        let n = r.len();
+        let mut ws = self.workspace(1);
+        self.solve(MatMut::from_column_major_slice_mut(r, n, 1), None, &mut ws);
+    }
+
+    fn apply_rail_inverse(&self, col: &mut [f64]) {
+        let nc = self.nc;
+        for h in 0..nc {
+            let [a, b, d] = self.rail_inv[h];
+            let (w, u) = (col[h], col[nc + h]);
+            col[h] = a * w + b * u;
+            col[nc + h] = b * w + d * u;
+        }
+    }
+}
