@@ -9,6 +9,8 @@
 //! Data flows one way: [`scenario`] → [`model`] → [`solver`] → [`results`] →
 //! [`analysis`] / [`plot`]. The physics never touches files.
 pub mod model;
+pub mod output;
+pub mod plot;
 pub mod results;
 pub mod scenario;
 pub mod simulation;

@@ -1,15 +1,80 @@
+//! `trackdyn` command line. See README.md.
 use std::path::PathBuf;
-fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let sc = trackdyn::scenario::Scenario::load(&PathBuf::from(&args[1]), &args[2..])?;
-    let model = sc.build()?;
-    let out = trackdyn::simulation::simulate(&model, &sc.title, &mut |_| {})?;
-    println!("{}", serde_json::to_string(&out.summary)?);
-    let h = &out.history;
-    let mut w = csv::Writer::from_path("/tmp/hist.csv")?;
-    w.write_record(&h.names)?;
-    for row in h.data.rows() {
-        w.write_record(row.iter().map(|v| format!("{v:e}")))?;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+#[derive(Parser)]
+#[command(
+    name = "trackdyn",
+    version,
+    about = "Vertical wagon–track dynamic interaction (Sun & Dhanasekar 2002)"
+)]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Time-domain run: summary.json, history.csv and figures.
+    Run {
+        scenario: PathBuf,
+        /// Output folder (default out/<scenario-stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a scenario value by its dotted path, e.g. run.speed_kmh=80.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Rebuild figures/ from the paper's four examples in analyses/.
+    Figures {
+        #[arg(long, default_value = "figures")]
+        out: PathBuf,
+        #[arg(long, default_value = "analyses")]
+        analyses: PathBuf,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Time the core on a scenario: time per step, real-time factor, memory.
+    Bench {
+        scenario: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
+    },
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = match args.command {
+        Command::Run {
+            scenario,
+            out,
+            set,
+            quiet,
+        } => cli::run::main(&scenario, out, &set, quiet),
+        Command::Figures {
+            out,
+            analyses,
+            quiet,
+        } => cli::figures::main(&analyses, &out, quiet),
+        Command::Bench {
+            scenario,
+            set,
+            repeats,
+        } => cli::bench::main(&scenario, &set, repeats),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
     }
-    Ok(())
 }

@@ -231,14 +231,15 @@ impl Vehicle {
     }
 
     /// Force in each suspension element (N, compression positive: the element
-    /// pushes the upper body up), for state `x`, `v`.
+    /// pushes the upper body up), for state `x`, `v`. The connection vector
+    /// measures `lower − upper` displacement, which is negative in compression.
     pub fn suspension_forces(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
         self.suspensions
             .iter()
             .map(|s| {
                 let ext: f64 = s.g.iter().zip(x).map(|(a, b)| a * b).sum();
                 let rate: f64 = s.g.iter().zip(v).map(|(a, b)| a * b).sum();
-                s.stiffness * ext + s.damping * rate
+                -(s.stiffness * ext + s.damping * rate)
             })
             .collect()
     }

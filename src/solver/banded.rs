@@ -44,19 +44,27 @@ impl BandedCholesky {
     /// Solve `A x = b` in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let (n, p, w) = (self.n, self.p, self.p + 1);
+        assert_eq!(b.len(), n);
+        let l = &self.l[..n * w];
+        // Forward: L y = b. Row i holds L[i, i-p..=i] at l[i*w .. i*w + w].
         for i in 0..n {
+            let row = &l[i * w..i * w + w];
+            let k0 = i.saturating_sub(p);
             let mut s = b[i];
-            for k in i.saturating_sub(p)..i {
-                s -= self.l[i * w + (k + p - i)] * b[k];
+            let off = k0 + p - i;
+            for (lk, bk) in row[off..p].iter().zip(&b[k0..i]) {
+                s -= lk * bk;
             }
-            b[i] = s / self.l[i * w + p];
+            b[i] = s / row[p];
         }
+        // Backward: Lᵀ x = y.
         for i in (0..n).rev() {
             let mut s = b[i];
-            for k in (i + 1)..n.min(i + p + 1) {
-                s -= self.l[k * w + (i + p - k)] * b[k];
+            let kmax = n.min(i + p + 1);
+            for k in (i + 1)..kmax {
+                s -= l[k * w + (i + p - k)] * b[k];
             }
-            b[i] = s / self.l[i * w + p];
+            b[i] = s / l[i * w + p];
         }
     }
 }

@@ -11,14 +11,27 @@
 //! compressions are then `δ = c − F p` with the 4×4 flexibility
 //! `F = −βΔt² Bᵀ G`, and `p_j = C_H max(δ_j, 0)^{3/2}` is solved by Newton
 //! on δ to a force tolerance (`contact_tolerance` × largest static wheel
-//! load). Vehicle and track are separate blocks of A; the track block is
-//! solved by [`TrackOperator`] for all `1 + n_wheels` right-hand sides at once.
+//! load). Vehicle and track are separate blocks of A.
+//!
+//! Track block, by the Woodbury split of [`TrackOperator`]: a wheel load only
+//! touches the rail modes, so `A₀⁻¹ b_j = D s_j` is diagonal work and
+//! `Uᵀ A₀⁻¹ b_j = Sᵀ D s_j =: y_j`. With `z = A₀⁻¹ r₀`, `u = Cap⁻¹(Uᵀz + P⁻¹q)`:
+//!
+//! ```text
+//! s_jᵀ a₀,W   = s_jᵀ z_W − y_jᵀ u
+//! b_jᵀ A⁻¹ b_k = s_jᵀ D s_k − y_jᵀ Cap⁻¹ y_k
+//! a_t = z + Σ p_k A₀⁻¹ b_k − A₀⁻¹ U (u + Σ p_k Cap⁻¹ y_k)
+//! ```
+//!
+//! so a step costs one `Sᵀ` product with `3 + n_wheels` columns
+//! (`[W̃, Ṽ, z_W, D s_j]`: pad compressions, `Uᵀz`, `y_j`), one `S u` product,
+//! `1 + n_wheels` capacitance solves and two banded bed solves.
 
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Accum, Mat, Par};
 use nalgebra::{DMatrix, DVector};
 
-use super::track_operator::{Combination, TrackOperator, Workspace};
+use super::track_operator::{Combination, TrackOperator};
 use super::{SolverError, State};
 use crate::model::system::{dot, System};
 
@@ -72,13 +85,19 @@ pub struct Newmark<'a> {
     sys: &'a System,
     p: NewmarkParams,
     op: TrackOperator,
-    ws: Workspace,
     vehicle_inv: DMatrix<f64>,
     /// `A_v⁻¹ (−e_wheel_j)`, constant.
     vehicle_g: Vec<DVector<f64>>,
-    rhs: Mat<f64>,
-    pads: Mat<f64>,
-    pad_q: Mat<f64>,
+    /// Track scratch: `z = A₀⁻¹ r₀`, then the accelerations.
+    z: Vec<f64>,
+    force: Vec<f64>,
+    /// `[W̃, Ṽ, z_W, D s_1 .. D s_nw]` (N_c × (3 + n_w)) and its `Sᵀ` product.
+    zcols: Mat<f64>,
+    tcols: Mat<f64>,
+    /// `u` and `Cap⁻¹ y_j`, side by side (N_s × (1 + n_w)).
+    ucols: Mat<f64>,
+    su: Mat<f64>,
+    bed: Vec<f64>,
     shapes: Vec<Vec<f64>>,
     force_scale: f64,
     tangent_ref: f64,
@@ -96,6 +115,9 @@ impl<'a> Newmark<'a> {
         let veh = &sys.vehicle;
         let nv = veh.n_dofs();
         let nw = sys.n_wheels();
+        if nw > 8 {
+            return Err(SolverError::Factor("at most 8 wheels are supported".into()));
+        }
         let mut av = &veh.damping * c.damping + &veh.stiffness * c.stiffness;
         for i in 0..nv {
             av[(i, i)] += veh.mass[i];
@@ -120,13 +142,16 @@ impl<'a> Newmark<'a> {
         Ok(Newmark {
             sys,
             p,
-            ws: op.workspace(1 + nw),
             op,
             vehicle_inv,
             vehicle_g,
-            rhs: Mat::zeros(nt, 1 + nw),
-            pads: Mat::zeros(ns, 2),
-            pad_q: Mat::zeros(ns, 1 + nw),
+            z: vec![0.0; nt],
+            force: vec![0.0; nt],
+            zcols: Mat::zeros(nc, 3 + nw),
+            tcols: Mat::zeros(ns, 3 + nw),
+            ucols: Mat::zeros(ns, 1 + nw),
+            su: Mat::zeros(nc, 1),
+            bed: vec![0.0; sys.track.bed.n_dofs()],
             shapes: vec![vec![0.0; nc]; nw],
             force_scale: pmax.max(1.0),
             tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
@@ -212,6 +237,7 @@ impl<'a> Newmark<'a> {
         let nc = track.n_modes();
         let ns = track.n_sleepers();
         let nw = sys.n_wheels();
+        let off = track.bed_offset();
         let (dt, beta, gamma) = (self.p.dt, self.p.beta, self.p.gamma);
         let t1 = s.t + dt;
         self.apply_impulses(s, t1);
@@ -224,7 +250,8 @@ impl<'a> Newmark<'a> {
             s.x[i] += dt * s.v[i] + c1 * s.a[i];
             s.v[i] += c2 * s.a[i];
         }
-        let (xp, vp) = (&s.x, &s.v);
+        let xt = &s.x[nv..];
+        let vt = &s.v[nv..];
 
         // Wheel positions and mode shapes at t1.
         for j in 0..nw {
@@ -241,92 +268,116 @@ impl<'a> Newmark<'a> {
             depth[j] = sys.excitation.depth(j, xw[j], sys.speed * t1);
         }
 
-        // Pad compressions of the predictors: Sᵀ [W̃ Ṽ] − [w̃_s ṽ_s].
-        let xt = &xp[nv..];
-        let vt = &vp[nv..];
-        let shapes_s = MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, ns);
-        {
-            let mut wv = Mat::<f64>::zeros(0, 0);
-            std::mem::swap(&mut wv, &mut self.rhs);
-            // Reuse the first two columns of rhs as the [W̃ Ṽ] block.
-            for h in 0..nc {
-                wv[(h, 0)] = xt[h];
-                wv[(h, 1)] = vt[h];
-            }
-            matmul(
-                self.pads.as_mut(),
-                Accum::Replace,
-                shapes_s.transpose(),
-                wv.as_ref().subrows(0, nc).subcols(0, 2),
-                1.0,
-                Par::Seq,
-            );
-            std::mem::swap(&mut wv, &mut self.rhs);
+        // r₀ = F − K₀x̃ − C₀ṽ (pads excluded), z = A₀⁻¹ r₀.
+        self.force.iter_mut().for_each(|f| *f = 0.0);
+        track.internal_force_without_pads(xt, vt, &mut self.force);
+        for ((z, g), f) in self.z.iter_mut().zip(&track.gravity_load).zip(&self.force) {
+            *z = g - f;
         }
-        for i in 0..ns {
-            let si = track.sleeper_index(i);
-            let dx = self.pads[(i, 0)] - xt[si];
-            let dv = self.pads[(i, 1)] - vt[si];
-            self.pad_q[(i, 0)] = track.pad_stiffness[i] * dx + track.pad_damping[i] * dv;
-        }
+        self.op.apply_a0_inverse(&mut self.z);
 
-        // Track right-hand sides: column 0 = F − K₀x̃ − C₀ṽ (pads via q),
-        // column 1 + j = unit downward force on the rail at wheel j.
-        let nt = track.n_dofs();
-        {
-            let col0 = self
-                .rhs
-                .as_mut()
-                .col_mut(0)
-                .try_as_col_major_mut()
-                .unwrap()
-                .as_slice_mut();
-            col0.copy_from_slice(&track.gravity_load);
-            let mut f = vec![0.0; nt];
-            track.internal_force_without_pads(xt, vt, &mut f);
-            for (r, fi) in col0.iter_mut().zip(&f) {
-                *r -= fi;
-            }
+        // One Sᵀ product: [W̃, Ṽ, z_W, D s_j].
+        let rinv = self.op.rail_inverse();
+        for h in 0..nc {
+            self.zcols[(h, 0)] = xt[h];
+            self.zcols[(h, 1)] = vt[h];
+            self.zcols[(h, 2)] = self.z[h];
         }
         for j in 0..nw {
             let col = self
-                .rhs
+                .zcols
                 .as_mut()
-                .col_mut(1 + j)
+                .col_mut(3 + j)
                 .try_as_col_major_mut()
                 .unwrap()
                 .as_slice_mut();
-            col.iter_mut().for_each(|v| *v = 0.0);
-            col[..nc].copy_from_slice(&self.shapes[j]);
+            for ((c, sh), r) in col.iter_mut().zip(&self.shapes[j]).zip(rinv) {
+                *c = r[0] * sh;
+            }
         }
-        self.op
-            .solve(self.rhs.as_mut(), Some(self.pad_q.as_ref()), &mut self.ws);
+        matmul(
+            self.tcols.as_mut(),
+            Accum::Replace,
+            self.op.shapes().transpose(),
+            self.zcols.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+
+        // u = Cap⁻¹ (Uᵀz + P⁻¹ q), q = pad forces of the predictors; Cap⁻¹ y_j.
+        let pinv = self.op.pad_inverse();
+        let sdof = self.op.sleeper_dofs();
+        for i in 0..ns {
+            let si = off + sdof[i];
+            let q = track.pad_stiffness[i] * (self.tcols[(i, 0)] - xt[si])
+                + track.pad_damping[i] * (self.tcols[(i, 1)] - vt[si]);
+            self.ucols[(i, 0)] = self.tcols[(i, 2)] - self.z[si] + pinv[i] * q;
+            for j in 0..nw {
+                self.ucols[(i, 1 + j)] = self.tcols[(i, 3 + j)];
+            }
+        }
+        self.op.capacitance_solve(self.ucols.as_mut());
 
         // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
-        let xv = DVector::from_column_slice(&xp[..nv]);
-        let vv = DVector::from_column_slice(&vp[..nv]);
+        let xv = DVector::from_column_slice(&s.x[..nv]);
+        let vv = DVector::from_column_slice(&s.v[..nv]);
         let rv = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
         let av0 = &self.vehicle_inv * rv;
 
         // Contact: δ = c − F p.
         let bdt2 = beta * dt * dt;
-        let a0t = self.rhs.col(0).try_as_col_major().unwrap().as_slice();
         let mut cvec = [0.0f64; 8];
         let mut fmat = [[0.0f64; 8]; 8];
         for j in 0..nw {
             let wd = veh.wheel_dofs[j];
             let sh = &self.shapes[j];
+            let y_j = self.tcols.col(3 + j);
             rail[j] = dot(sh, &xt[..nc]);
-            let pred = xp[wd] - rail[j] - depth[j];
-            cvec[j] = pred + bdt2 * (av0[wd] - dot(sh, &a0t[..nc]));
+            let rail_acc = dot(sh, &self.z[..nc]) - dot_col(y_j, self.ucols.col(0));
+            cvec[j] = xt_wheel(&s.x, wd) - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
             for k in 0..nw {
-                let gk = self.rhs.col(1 + k).try_as_col_major().unwrap().as_slice();
-                fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - dot(sh, &gk[..nc]));
+                let dk = self.zcols.col(3 + k).try_as_col_major().unwrap().as_slice();
+                let flex = dot(sh, dk) - dot_col(y_j, self.ucols.col(1 + k));
+                fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - flex);
             }
         }
         let p = self.solve_contact(&cvec[..nw], &fmat, nw, t1)?;
 
-        // Assemble a, x, v.
+        // Track accelerations: z + Σ p_k D s_k (and its rotation part) − A₀⁻¹ U u'.
+        for i in 0..ns {
+            let mut u = self.ucols[(i, 0)];
+            for (k, pk) in p.iter().enumerate() {
+                u += pk * self.ucols[(i, 1 + k)];
+            }
+            self.ucols[(i, 0)] = u;
+        }
+        matmul(
+            self.su.as_mut(),
+            Accum::Replace,
+            self.op.shapes(),
+            self.ucols.as_ref().subcols(0, 1),
+            1.0,
+            Par::Seq,
+        );
+        for h in 0..nc {
+            let mut load = -self.su[(h, 0)];
+            for (k, pk) in p.iter().enumerate() {
+                load += pk * self.shapes[k][h];
+            }
+            let [a, b, _] = rinv[h];
+            self.z[h] += a * load;
+            self.z[nc + h] += b * load;
+        }
+        self.bed.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..ns {
+            self.bed[sdof[i]] = self.ucols[(i, 0)];
+        }
+        self.op.bed_solve(&mut self.bed);
+        for (z, b) in self.z[off..].iter_mut().zip(&self.bed) {
+            *z += b;
+        }
+
+        // Vehicle accelerations, then x, v.
         for i in 0..nv {
             let mut a = av0[i];
             for k in 0..nw {
@@ -334,13 +385,7 @@ impl<'a> Newmark<'a> {
             }
             s.a[i] = a;
         }
-        for i in 0..nt {
-            let mut a = self.rhs[(i, 0)];
-            for (k, pk) in p.iter().enumerate() {
-                a += pk * self.rhs[(i, 1 + k)];
-            }
-            s.a[nv + i] = a;
-        }
+        s.a[nv..].copy_from_slice(&self.z);
         let c3 = gamma * dt;
         for i in 0..n {
             s.x[i] += bdt2 * s.a[i];
@@ -449,6 +494,17 @@ impl<'a> Newmark<'a> {
             }
         }
     }
+}
+
+fn xt_wheel(x: &[f64], dof: usize) -> f64 {
+    x[dof]
+}
+
+fn dot_col(a: faer::ColRef<'_, f64>, b: faer::ColRef<'_, f64>) -> f64 {
+    dot(
+        a.try_as_col_major().unwrap().as_slice(),
+        b.try_as_col_major().unwrap().as_slice(),
+    )
 }
 
 /// Gaussian elimination with partial pivoting for the small contact systems.

@@ -256,6 +256,36 @@ impl TrackOperator {
         self.solve(MatMut::from_column_major_slice_mut(r, n, 1), None, &mut ws);
     }
 
+    /// Inverse 2×2 rail blocks `[a, b, d]` per mode.
+    pub fn rail_inverse(&self) -> &[[f64; 3]] {
+        &self.rail_inv
+    }
+    /// `1 / (c_k k_p,i + c_c c_p,i)` per pad.
+    pub fn pad_inverse(&self) -> &[f64] {
+        &self.pad_inv
+    }
+    /// Mode shapes at the sleepers, `N_c × N_s`.
+    pub fn shapes(&self) -> MatRef<'_, f64> {
+        self.shapes.as_ref()
+    }
+    /// Bed DOF (within the bed block) of each sleeper.
+    pub fn sleeper_dofs(&self) -> &[usize] {
+        &self.sleeper_dof
+    }
+    /// Solve with the capacitance matrix in place (columns of `rhs`).
+    pub fn capacitance_solve(&self, rhs: MatMut<'_, f64>) {
+        self.cap.solve_in_place(rhs);
+    }
+    /// Solve the bed block `A_bed x = b` in place.
+    pub fn bed_solve(&self, b: &mut [f64]) {
+        self.bed.solve_in_place(b);
+    }
+    /// `z = A₀⁻¹ r` for one track column in place (rail blocks and bed).
+    pub fn apply_a0_inverse(&self, col: &mut [f64]) {
+        self.apply_rail_inverse(col);
+        self.bed.solve_in_place(&mut col[2 * self.nc..]);
+    }
+
     fn apply_rail_inverse(&self, col: &mut [f64]) {
         let nc = self.nc;
         for h in 0..nc {

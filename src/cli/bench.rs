@@ -1,0 +1,59 @@
+//! `trackdyn bench`: time the time-domain core on a scenario.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+
+use trackdyn::scenario::Scenario;
+use trackdyn::solver::newmark::Newmark;
+use trackdyn::solver::statics::static_equilibrium;
+
+/// Peak resident memory of this process (bytes), from /proc (Linux).
+pub fn peak_rss_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+pub fn main(scenario: &Path, set: &[String], repeats: usize) -> Result<()> {
+    let sc = Scenario::load(scenario, set)?;
+    let model = sc.build()?;
+    let sys = &model.system;
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let mut state = static_equilibrium(sys)?;
+        let mut nm = Newmark::new(sys, model.newmark)?;
+        let t0 = Instant::now();
+        nm.run(&mut state, model.steps, &mut [], &mut |_| {})?;
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    let per_step = median / model.steps as f64;
+    println!("scenario        {}", scenario.display());
+    println!(
+        "model           {} DOF, {} rail modes, {} sleepers",
+        sys.n_dofs(),
+        sys.track.n_modes(),
+        sys.track.n_sleepers()
+    );
+    println!(
+        "steps           {} x dt = {:.1e} s ({:.3} s simulated)",
+        model.steps,
+        model.newmark.dt,
+        model.steps as f64 * model.newmark.dt
+    );
+    println!("median of {}    {:.3} s", times.len(), median);
+    println!("time per step   {:.2} us", per_step * 1e6);
+    println!("steps per s     {:.0}", 1.0 / per_step);
+    println!(
+        "real-time factor {:.3} (simulated s per wall s)",
+        model.newmark.dt / per_step
+    );
+    if let Some(b) = peak_rss_bytes() {
+        println!("peak memory     {:.1} MiB", b as f64 / 1048576.0);
+    }
+    Ok(())
+}
