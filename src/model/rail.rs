@@ -68,6 +68,8 @@ pub struct ModalRail {
     pub mass_w: f64,
     /// Modal mass of the rotation coordinates, ρI L/2 (kg·m²).
     pub mass_u: f64,
+    /// Stiffness block of every mode (see [`ModalRail::mode_stiffness`]).
+    pub stiffness: Vec<ModeStiffness>,
 }
 
 /// Per-mode 2×2 stiffness block `[[k_ww, k_wu], [k_wu, k_uu]]` of (W_h, U_h).
@@ -76,17 +78,32 @@ pub struct ModeStiffness {
     pub k_ww: f64,
     pub k_wu: f64,
     pub k_uu: f64,
+    /// `k_ww k_uu − k_wu² = (L/2)² κGA EI k⁴`, evaluated without cancellation.
+    pub det: f64,
 }
 
 impl ModalRail {
     pub fn new(section: RailSection, length: f64, n_modes: usize) -> Self {
-        let wavenumber = (1..=n_modes).map(|h| h as f64 * PI / length).collect();
+        let wavenumber: Vec<f64> = (1..=n_modes).map(|h| h as f64 * PI / length).collect();
+        let half = length / 2.0;
+        let kga = section.shear_stiffness();
+        let ei = section.bending_stiffness();
+        let stiffness = wavenumber
+            .iter()
+            .map(|k| ModeStiffness {
+                k_ww: half * kga * k * k,
+                k_wu: -half * kga * k,
+                k_uu: half * (kga + ei * k * k),
+                det: half * half * kga * ei * k * k * k * k,
+            })
+            .collect();
         ModalRail {
             section,
             length,
             wavenumber,
             mass_w: section.mass_per_length * length / 2.0,
             mass_u: section.rotary_inertia_per_length() * length / 2.0,
+            stiffness,
         }
     }
 
@@ -97,15 +114,7 @@ impl ModalRail {
     /// Stiffness block of mode h (0-based), from the Galerkin form of Eq. (3):
     /// `k_ww = (L/2) κGA k²`, `k_wu = −(L/2) κGA k`, `k_uu = (L/2)(κGA + EI k²)`.
     pub fn mode_stiffness(&self, h: usize) -> ModeStiffness {
-        let k = self.wavenumber[h];
-        let half = self.length / 2.0;
-        let kga = self.section.shear_stiffness();
-        let ei = self.section.bending_stiffness();
-        ModeStiffness {
-            k_ww: half * kga * k * k,
-            k_wu: -half * kga * k,
-            k_uu: half * (kga + ei * k * k),
-        }
+        self.stiffness[h]
     }
 
     /// Deflection mode shapes `sin(k_h x)` for all h, written into `out`.
@@ -178,7 +187,10 @@ impl ModalRail {
         let c = s.k_wu * s.k_wu / (self.mass_w * self.mass_u);
         let mean = 0.5 * (a + b);
         let disc = (0.25 * (a - b) * (a - b) + c).sqrt();
-        ((mean - disc).sqrt(), (mean + disc).sqrt())
+        let high = mean + disc;
+        // Small root from the product of the roots (no cancellation).
+        let low = s.det / (self.mass_w * self.mass_u) / high;
+        (low.sqrt(), high.sqrt())
     }
 
     /// Frequency (Hz) of the bending branch at the highest mode kept: the
@@ -223,13 +235,21 @@ mod tests {
 
     #[test]
     fn euler_limit_of_free_mode_frequency() {
-        // Long wavelength: the bending branch tends to the Euler–Bernoulli value
-        // ω = k² sqrt(EI/ρA) with a relative Timoshenko correction O((k r)²).
+        // Long wavelength: the bending branch is the Euler–Bernoulli value
+        // ω_E = k² sqrt(EI/ρA) with the first Timoshenko correction
+        // ω ≈ ω_E [1 − ½ (k r)² (1 + E/κG)], r² = I/A (rotary inertia + shear).
         let sec = uic60();
         let r = ModalRail::new(sec, 100.0, 3);
-        let k = r.wavenumber[0];
-        let euler = k * k * (sec.bending_stiffness() / sec.mass_per_length).sqrt();
-        let (w1, _) = r.free_mode_frequencies(0);
-        assert!((w1 / euler - 1.0).abs() < 1e-5, "{w1} vs {euler}");
+        for h in 0..3 {
+            let k = r.wavenumber[h];
+            let euler = k * k * (sec.bending_stiffness() / sec.mass_per_length).sqrt();
+            let kr2 = k * k * sec.second_moment / sec.area;
+            let eps = kr2 * (1.0 + sec.youngs_modulus / (sec.shear_coefficient * sec.shear_modulus));
+            let corrected = euler * (1.0 - 0.5 * eps);
+            let (w1, _) = r.free_mode_frequencies(h);
+            // The neglected terms are O(ε²).
+            assert!((w1 / corrected - 1.0).abs() < eps * eps, "h={h}: {w1} vs {corrected}");
+            assert!((w1 / euler - 1.0).abs() > 1e-6, "the correction is resolved");
+        }
     }
 }

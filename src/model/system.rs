@@ -135,20 +135,24 @@ impl Track {
     /// `K₀ x + C₀ v` without the pads: rail mode blocks and bed elements.
     pub fn internal_force_without_pads(&self, xt: &[f64], vt: &[f64], out: &mut [f64]) {
         let nc = self.n_modes();
-        for h in 0..nc {
-            let s = self.rail.mode_stiffness(h);
-            out[h] += s.k_ww * xt[h] + s.k_wu * xt[nc + h];
-            out[nc + h] += s.k_wu * xt[h] + s.k_uu * xt[nc + h];
+        let (w, rest) = xt.split_at(nc);
+        let u = &rest[..nc];
+        let (ow, orest) = out.split_at_mut(nc);
+        let ou = &mut orest[..nc];
+        for ((((s, w), u), ow), ou) in self.rail.stiffness.iter().zip(w).zip(u).zip(ow.iter_mut()).zip(ou.iter_mut()) {
+            *ow += s.k_ww * w + s.k_wu * u;
+            *ou += s.k_wu * w + s.k_uu * u;
         }
         let off = self.bed_offset();
+        let (xb, vb, ob) = (&xt[off..], &vt[off..], &mut out[off..]);
         for e in &self.bed.elements {
-            let (a, b) = (off + e.a, e.b.map(|b| off + b));
-            let ext = xt[a] - b.map_or(0.0, |b| xt[b]);
-            let rate = vt[a] - b.map_or(0.0, |b| vt[b]);
-            let f = e.stiffness * ext + e.damping * rate;
-            out[a] += f;
-            if let Some(b) = b {
-                out[b] -= f;
+            match e.b {
+                Some(b) => {
+                    let f = e.stiffness * (xb[e.a] - xb[b]) + e.damping * (vb[e.a] - vb[b]);
+                    ob[e.a] += f;
+                    ob[b] -= f;
+                }
+                None => ob[e.a] += e.stiffness * xb[e.a] + e.damping * vb[e.a],
             }
         }
     }
@@ -222,7 +226,23 @@ impl System {
     }
 }
 
-/// Dot product.
+/// Dot product with eight independent partial sums (vectorisable and not
+/// bound by the latency of one long addition chain).
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let ca = a.chunks_exact(8);
+    let cb = b.chunks_exact(8);
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[4]) + (acc[1] + acc[5]) + (acc[2] + acc[6]) + (acc[3] + acc[7]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
 }

@@ -8,6 +8,9 @@ pub struct BandedCholesky {
     n: usize,
     p: usize,
     l: Vec<f64>,
+    /// Reciprocals of the diagonal of L (multiplication instead of division
+    /// in the substitution chains).
+    inv_diag: Vec<f64>,
 }
 
 impl BandedCholesky {
@@ -34,7 +37,8 @@ impl BandedCholesky {
                 }
             }
         }
-        Ok(BandedCholesky { n, p, l })
+        let inv_diag = (0..n).map(|i| 1.0 / l[i * w + p]).collect();
+        Ok(BandedCholesky { n, p, l, inv_diag })
     }
 
     pub fn dim(&self) -> usize {
@@ -43,28 +47,71 @@ impl BandedCholesky {
 
     /// Solve `A x = b` in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let (n, p, w) = (self.n, self.p, self.p + 1);
-        assert_eq!(b.len(), n);
-        let l = &self.l[..n * w];
-        // Forward: L y = b. Row i holds L[i, i-p..=i] at l[i*w .. i*w + w].
-        for i in 0..n {
-            let row = &l[i * w..i * w + w];
-            let k0 = i.saturating_sub(p);
-            let mut s = b[i];
-            let off = k0 + p - i;
-            for (lk, bk) in row[off..p].iter().zip(&b[k0..i]) {
-                s -= lk * bk;
-            }
-            b[i] = s / row[p];
+        assert_eq!(b.len(), self.n);
+        match self.p {
+            1 => self.solve_fixed::<1>(b),
+            2 => self.solve_fixed::<2>(b),
+            3 => self.solve_fixed::<3>(b),
+            _ => self.solve_general(b),
         }
-        // Backward: Lᵀ x = y.
+    }
+
+    /// Substitutions for a compile-time half-bandwidth: fixed-length inner
+    /// loops, and the term in the previous unknown subtracted last so the
+    /// others run off the dependency chain.
+    fn solve_fixed<const P: usize>(&self, b: &mut [f64]) {
+        let n = self.n;
+        let w = P + 1;
+        let l = &self.l[..n * w];
+        let inv = &self.inv_diag[..n];
+        let head = n.min(P);
+        self.forward_rows(b, 0, head);
+        for i in head..n {
+            let row = &l[i * w..i * w + w];
+            let mut s = b[i];
+            for k in 0..P - 1 {
+                s -= row[k] * b[i - P + k];
+            }
+            s -= row[P - 1] * b[i - 1];
+            b[i] = s * inv[i];
+        }
         for i in (0..n).rev() {
             let mut s = b[i];
-            let kmax = n.min(i + p + 1);
-            for k in (i + 1)..kmax {
-                s -= l[k * w + (i + p - k)] * b[k];
+            if i + P < n {
+                for k in (2..=P).rev() {
+                    s -= l[(i + k) * w + (P - k)] * b[i + k];
+                }
+                s -= l[(i + 1) * w + (P - 1)] * b[i + 1];
+            } else {
+                for k in (i + 1)..n {
+                    s -= l[k * w + (i + P - k)] * b[k];
+                }
             }
-            b[i] = s / l[i * w + p];
+            b[i] = s * inv[i];
+        }
+    }
+
+    fn forward_rows(&self, b: &mut [f64], from: usize, to: usize) {
+        let (p, w) = (self.p, self.p + 1);
+        for i in from..to {
+            let k0 = i.saturating_sub(p);
+            let mut s = b[i];
+            for k in k0..i {
+                s -= self.l[i * w + (k + p - i)] * b[k];
+            }
+            b[i] = s * self.inv_diag[i];
+        }
+    }
+
+    fn solve_general(&self, b: &mut [f64]) {
+        let (n, p, w) = (self.n, self.p, self.p + 1);
+        self.forward_rows(b, 0, n);
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in (i + 1)..n.min(i + p + 1) {
+                s -= self.l[k * w + (i + p - k)] * b[k];
+            }
+            b[i] = s * self.inv_diag[i];
         }
     }
 }
@@ -95,5 +142,25 @@ mod tests {
             assert!((ax - b[i]).abs() < 1e-13, "row {i}");
         }
         assert_eq!(BandedCholesky::new(2, 1, |_, _| 1.0).err(), Some(1));
+        // Every specialised bandwidth and the general path agree with A x = b.
+        for p in 1..=5 {
+            let a = |i: usize, j: usize| -> f64 {
+                let d = i.abs_diff(j);
+                if d == 0 {
+                    4.0 + p as f64
+                } else if d <= p {
+                    -1.0 / d as f64
+                } else {
+                    0.0
+                }
+            };
+            let f = BandedCholesky::new(n, p, a).unwrap();
+            let mut x = b.clone();
+            f.solve_in_place(&mut x);
+            for i in 0..n {
+                let ax: f64 = (0..n).map(|j| a(i, j) * x[j]).sum();
+                assert!((ax - b[i]).abs() < 1e-12, "p={p} row {i}");
+            }
+        }
     }
 }

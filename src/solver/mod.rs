@@ -1,6 +1,7 @@
 //! Solvers: static equilibrium and Newmark-β time integration.
 pub mod banded;
 pub mod newmark;
+pub mod shapes;
 pub mod statics;
 pub mod track_operator;
 

@@ -27,8 +27,8 @@
 //! (`[W̃, Ṽ, z_W, D s_j]`: pad compressions, `Uᵀz`, `y_j`), one `S u` product,
 //! `1 + n_wheels` capacitance solves and two banded bed solves.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Par};
+use faer::reborrow::Reborrow;
+use faer::Mat;
 use nalgebra::{DMatrix, DVector};
 
 use super::track_operator::{Combination, TrackOperator};
@@ -96,6 +96,8 @@ pub struct Newmark<'a> {
     tcols: Mat<f64>,
     /// `u` and `Cap⁻¹ y_j`, side by side (N_s × (1 + n_w)).
     ucols: Mat<f64>,
+    rhs_u: Mat<f64>,
+    fold: Mat<f64>,
     su: Mat<f64>,
     bed: Vec<f64>,
     shapes: Vec<Vec<f64>>,
@@ -150,6 +152,8 @@ impl<'a> Newmark<'a> {
             zcols: Mat::zeros(nc, 3 + nw),
             tcols: Mat::zeros(ns, 3 + nw),
             ucols: Mat::zeros(ns, 1 + nw),
+            rhs_u: Mat::zeros(ns, 1 + nw),
+            fold: Mat::zeros(ns, 3 + nw),
             su: Mat::zeros(nc, 1),
             bed: vec![0.0; sys.track.bed.n_dofs()],
             shapes: vec![vec![0.0; nc]; nw],
@@ -243,12 +247,11 @@ impl<'a> Newmark<'a> {
         self.apply_impulses(s, t1);
 
         // Predictors.
-        let n = s.x.len();
         let c1 = dt * dt * (0.5 - beta);
         let c2 = dt * (1.0 - gamma);
-        for i in 0..n {
-            s.x[i] += dt * s.v[i] + c1 * s.a[i];
-            s.v[i] += c2 * s.a[i];
+        for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
+            *x += dt * *v + c1 * a;
+            *v += c2 * a;
         }
         let xt = &s.x[nv..];
         let vt = &s.v[nv..];
@@ -295,28 +298,25 @@ impl<'a> Newmark<'a> {
                 *c = r[0] * sh;
             }
         }
-        matmul(
-            self.tcols.as_mut(),
-            Accum::Replace,
-            self.op.shapes().transpose(),
-            self.zcols.as_ref(),
-            1.0,
-            Par::Seq,
-        );
+        self.op.shapes().t_mul(self.zcols.as_ref(), self.tcols.as_mut(), &mut self.fold);
 
         // u = Cap⁻¹ (Uᵀz + P⁻¹ q), q = pad forces of the predictors; Cap⁻¹ y_j.
         let pinv = self.op.pad_inverse();
         let sdof = self.op.sleeper_dofs();
-        for i in 0..ns {
-            let si = off + sdof[i];
-            let q = track.pad_stiffness[i] * (self.tcols[(i, 0)] - xt[si])
-                + track.pad_damping[i] * (self.tcols[(i, 1)] - vt[si]);
-            self.ucols[(i, 0)] = self.tcols[(i, 2)] - self.z[si] + pinv[i] * q;
+        {
+            let t = self.tcols.as_ref();
+            let (td, tv, tz) = (col(t, 0), col(t, 1), col(t, 2));
+            let rhs0 = self.rhs_u.as_mut().col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            for i in 0..ns {
+                let si = off + sdof[i];
+                let q = track.pad_stiffness[i] * (td[i] - xt[si]) + track.pad_damping[i] * (tv[i] - vt[si]);
+                rhs0[i] = tz[i] - self.z[si] + pinv[i] * q;
+            }
             for j in 0..nw {
-                self.ucols[(i, 1 + j)] = self.tcols[(i, 3 + j)];
+                self.rhs_u.as_mut().col_mut(1 + j).copy_from(t.col(3 + j));
             }
         }
-        self.op.capacitance_solve(self.ucols.as_mut());
+        self.op.capacitance_apply(self.rhs_u.as_ref(), self.ucols.as_mut());
 
         // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
         let xv = DVector::from_column_slice(&s.x[..nv]);
@@ -335,42 +335,54 @@ impl<'a> Newmark<'a> {
             rail[j] = dot(sh, &xt[..nc]);
             let rail_acc = dot(sh, &self.z[..nc]) - dot_col(y_j, self.ucols.col(0));
             cvec[j] = xt_wheel(&s.x, wd) - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
-            for k in 0..nw {
+            for k in j..nw {
                 let dk = self.zcols.col(3 + k).try_as_col_major().unwrap().as_slice();
+                // b_jᵀ A⁻¹ b_k (symmetric in j, k).
                 let flex = dot(sh, dk) - dot_col(y_j, self.ucols.col(1 + k));
-                fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - flex);
+                fmat[j][k] = flex;
+                fmat[k][j] = flex;
+            }
+        }
+        for j in 0..nw {
+            let wd = veh.wheel_dofs[j];
+            for k in 0..nw {
+                fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - fmat[j][k]);
             }
         }
         let p = self.solve_contact(&cvec[..nw], &fmat, nw, t1)?;
 
         // Track accelerations: z + Σ p_k D s_k (and its rotation part) − A₀⁻¹ U u'.
-        for i in 0..ns {
-            let mut u = self.ucols[(i, 0)];
+        {
+            let (u0, rest) = self.ucols.as_mut().split_at_col_mut(1);
+            let u0 = u0.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
             for (k, pk) in p.iter().enumerate() {
-                u += pk * self.ucols[(i, 1 + k)];
+                let uk = rest.rb().col(k).try_as_col_major().unwrap().as_slice();
+                for (a, b) in u0.iter_mut().zip(uk) {
+                    *a += pk * b;
+                }
             }
-            self.ucols[(i, 0)] = u;
         }
-        matmul(
-            self.su.as_mut(),
-            Accum::Replace,
-            self.op.shapes(),
-            self.ucols.as_ref().subcols(0, 1),
-            1.0,
-            Par::Seq,
-        );
-        for h in 0..nc {
-            let mut load = -self.su[(h, 0)];
-            for (k, pk) in p.iter().enumerate() {
-                load += pk * self.shapes[k][h];
+        self.op.shapes().mul(self.ucols.as_ref().subcols(0, 1), self.su.as_mut(), &mut self.fold);
+        {
+            let su = self.su.as_mut().col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            for v in su.iter_mut() {
+                *v = -*v;
             }
-            let [a, b, _] = rinv[h];
-            self.z[h] += a * load;
-            self.z[nc + h] += b * load;
+            for (k, pk) in p.iter().enumerate() {
+                for (v, sh) in su.iter_mut().zip(&self.shapes[k]) {
+                    *v += pk * sh;
+                }
+            }
+            let (zw, zrest) = self.z.split_at_mut(nc);
+            for (((zw, zu), r), load) in zw.iter_mut().zip(zrest[..nc].iter_mut()).zip(rinv).zip(su.iter()) {
+                *zw += r[0] * load;
+                *zu += r[1] * load;
+            }
         }
         self.bed.iter_mut().for_each(|v| *v = 0.0);
+        let u0 = col(self.ucols.as_ref(), 0);
         for i in 0..ns {
-            self.bed[sdof[i]] = self.ucols[(i, 0)];
+            self.bed[sdof[i]] = u0[i];
         }
         self.op.bed_solve(&mut self.bed);
         for (z, b) in self.z[off..].iter_mut().zip(&self.bed) {
@@ -387,9 +399,9 @@ impl<'a> Newmark<'a> {
         }
         s.a[nv..].copy_from_slice(&self.z);
         let c3 = gamma * dt;
-        for i in 0..n {
-            s.x[i] += bdt2 * s.a[i];
-            s.v[i] += c3 * s.a[i];
+        for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
+            *x += bdt2 * a;
+            *v += c3 * a;
         }
         s.t = t1;
         for j in 0..nw {
@@ -494,6 +506,10 @@ impl<'a> Newmark<'a> {
             }
         }
     }
+}
+
+fn col(m: faer::MatRef<'_, f64>, c: usize) -> &[f64] {
+    m.col(c).try_as_col_major().unwrap().as_slice()
 }
 
 fn xt_wheel(x: &[f64], dof: usize) -> f64 {

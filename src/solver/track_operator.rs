@@ -23,6 +23,7 @@ use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 use super::banded::BandedCholesky;
+use super::shapes::ShapeMatrix;
 use crate::model::system::Track;
 
 /// Coefficients of `A = c_m M + c_c C + c_k K`.
@@ -53,7 +54,10 @@ pub struct TrackOperator {
     sleeper_dof: Vec<usize>,
     pad_inv: Vec<f64>,
     cap: Llt<f64>,
-    shapes: Mat<f64>,
+    /// Explicit `Cap⁻¹` (small, well conditioned: `Cap ≈ P⁻¹ + …`), for
+    /// matrix–matrix application in the time step.
+    cap_inv: Mat<f64>,
+    shapes: ShapeMatrix,
 }
 
 /// Scratch buffers for [`TrackOperator::solve`], sized for `m` columns.
@@ -61,6 +65,7 @@ pub struct TrackOperator {
 pub struct Workspace {
     t: Mat<f64>,
     yw: Mat<f64>,
+    fold: Mat<f64>,
     bed: Vec<f64>,
 }
 
@@ -101,7 +106,10 @@ impl TrackOperator {
             let a = c.mass * rail.mass_w + c.stiffness * s.k_ww;
             let b = c.stiffness * s.k_wu;
             let d = c.mass * rail.mass_u + c.stiffness * s.k_uu;
-            let det = a * d - b * b;
+            // a d − b², with the stiffness part k_ww k_uu − k_wu² exact.
+            let det = c.mass * c.mass * rail.mass_w * rail.mass_u
+                + c.mass * c.stiffness * (rail.mass_w * s.k_uu + rail.mass_u * s.k_ww)
+                + c.stiffness * c.stiffness * s.det;
             if !(a > 0.0 && det > 0.0) {
                 return Err(FactorError::Rail(h));
             }
@@ -134,7 +142,7 @@ impl TrackOperator {
             pad_inv.push(1.0 / v);
         }
         let shapes = MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, ns).to_owned();
-        // Cap = P⁻¹ + Sᵀ diag(a_h) S + Eᵀ A_bed⁻¹ E.
+        // Cap = P⁻¹ + Sᵀ diag(a_h) S + Eᵀ A_bed⁻¹ E (dense, once).
         let scaled = Mat::from_fn(nc, ns, |h, i| rail_inv[h][0] * shapes[(h, i)]);
         let mut cap = Mat::<f64>::zeros(ns, ns);
         matmul(
@@ -156,23 +164,17 @@ impl TrackOperator {
             cap[(i, i)] += pad_inv[i];
         }
         let cap = Llt::new(cap.as_ref(), Side::Lower).map_err(|_| FactorError::Capacitance)?;
-        Ok(TrackOperator {
-            nc,
-            ns,
-            nb,
-            rail_inv,
-            bed,
-            sleeper_dof,
-            pad_inv,
-            cap,
-            shapes,
-        })
+        let mut cap_inv = Mat::<f64>::identity(ns, ns);
+        cap.solve_in_place(cap_inv.as_mut());
+        let shapes = ShapeMatrix::new(shapes.as_ref(), &track.sleeper_positions, track.rail.length);
+        Ok(TrackOperator { nc, ns, nb, rail_inv, bed, sleeper_dof, pad_inv, cap, cap_inv, shapes })
     }
 
     pub fn workspace(&self, m: usize) -> Workspace {
         Workspace {
             t: Mat::zeros(self.ns, m),
             yw: Mat::zeros(self.nc, m),
+            fold: Mat::zeros(self.ns, m),
             bed: vec![0.0; self.nb],
         }
     }
@@ -196,14 +198,7 @@ impl TrackOperator {
         }
         // t = Uᵀ z + P⁻¹ q
         let mut t = ws.t.as_mut().subcols_mut(0, m);
-        matmul(
-            t.rb_mut(),
-            Accum::Replace,
-            self.shapes.transpose(),
-            r.rb().subrows(0, nc),
-            1.0,
-            Par::Seq,
-        );
+        self.shapes.t_mul(r.rb().subrows(0, nc), t.rb_mut(), &mut ws.fold);
         for c in 0..m {
             for i in 0..ns {
                 let mut v = t[(i, c)] - r[(off + self.sleeper_dof[i], c)];
@@ -217,14 +212,7 @@ impl TrackOperator {
         self.cap.solve_in_place(t.rb_mut());
         // x = z − A₀⁻¹ [S u ; 0 ; −E u]
         let mut yw = ws.yw.as_mut().subcols_mut(0, m);
-        matmul(
-            yw.rb_mut(),
-            Accum::Replace,
-            self.shapes.as_ref(),
-            t.rb(),
-            1.0,
-            Par::Seq,
-        );
+        self.shapes.mul(t.rb(), yw.rb_mut(), &mut ws.fold);
         for c in 0..m {
             let col = r
                 .rb_mut()
@@ -265,8 +253,12 @@ impl TrackOperator {
         &self.pad_inv
     }
     /// Mode shapes at the sleepers, `N_c × N_s`.
-    pub fn shapes(&self) -> MatRef<'_, f64> {
-        self.shapes.as_ref()
+    pub fn shapes(&self) -> &ShapeMatrix {
+        &self.shapes
+    }
+    /// `out = Cap⁻¹ rhs` by the explicit inverse.
+    pub fn capacitance_apply(&self, rhs: MatRef<'_, f64>, out: MatMut<'_, f64>) {
+        matmul(out, Accum::Replace, self.cap_inv.as_ref(), rhs, 1.0, Par::Seq);
     }
     /// Bed DOF (within the bed block) of each sleeper.
     pub fn sleeper_dofs(&self) -> &[usize] {
