@@ -8,6 +8,7 @@
 //!
 //! Data flows one way: [`scenario`] → [`model`] → [`solver`] → [`results`] →
 //! [`analysis`] / [`plot`]. The physics never touches files.
+pub mod analysis;
 pub mod model;
 pub mod output;
 pub mod plot;

@@ -89,7 +89,7 @@ pub struct RunSpec {
     #[serde(default = "d_dt")]
     pub dt_s: f64,
     /// Position of the leading wheel at t = 0 (m). Default: 0.05 s of travel
-    /// before the first defect (or the track centre when there is none).
+    /// before the first defect; without defects the travel is centred.
     pub start_position_m: Option<f64>,
     #[serde(default = "d_g")]
     pub gravity_m_per_s2: f64,
@@ -484,7 +484,9 @@ impl Scenario {
         p.unwrap_or(self.track_length() / 2.0)
     }
 
-    /// Leading-wheel position at t = 0 (m).
+    /// Leading-wheel position at t = 0 (m). Default: 0.05 s of travel before
+    /// the first defect; without defects, the wagon's travel is centred on
+    /// the track.
     pub fn start_position(&self) -> f64 {
         self.run.start_position_m.unwrap_or_else(|| {
             let first = self
@@ -492,12 +494,13 @@ impl Scenario {
                 .iter()
                 .map(|d| self.defect_position(d))
                 .fold(f64::INFINITY, f64::min);
-            let target = if first.is_finite() {
-                first
+            if first.is_finite() {
+                first - 0.05 * self.speed()
             } else {
-                self.track_length() / 2.0
-            };
-            target - 0.05 * self.speed()
+                let offsets = self.wheel_offsets();
+                let span = offsets[offsets.len() - 1] - offsets[0];
+                0.5 * (self.track_length() + span - self.speed() * self.run.duration_s)
+            }
         })
     }
 

@@ -244,12 +244,19 @@ mod tests {
             let k = r.wavenumber[h];
             let euler = k * k * (sec.bending_stiffness() / sec.mass_per_length).sqrt();
             let kr2 = k * k * sec.second_moment / sec.area;
-            let eps = kr2 * (1.0 + sec.youngs_modulus / (sec.shear_coefficient * sec.shear_modulus));
+            let eps =
+                kr2 * (1.0 + sec.youngs_modulus / (sec.shear_coefficient * sec.shear_modulus));
             let corrected = euler * (1.0 - 0.5 * eps);
             let (w1, _) = r.free_mode_frequencies(h);
             // The neglected terms are O(ε²).
-            assert!((w1 / corrected - 1.0).abs() < eps * eps, "h={h}: {w1} vs {corrected}");
-            assert!((w1 / euler - 1.0).abs() > 1e-6, "the correction is resolved");
+            assert!(
+                (w1 / corrected - 1.0).abs() < eps * eps,
+                "h={h}: {w1} vs {corrected}"
+            );
+            assert!(
+                (w1 / euler - 1.0).abs() > 1e-6,
+                "the correction is resolved"
+            );
         }
     }
 }

@@ -139,7 +139,15 @@ impl Track {
         let u = &rest[..nc];
         let (ow, orest) = out.split_at_mut(nc);
         let ou = &mut orest[..nc];
-        for ((((s, w), u), ow), ou) in self.rail.stiffness.iter().zip(w).zip(u).zip(ow.iter_mut()).zip(ou.iter_mut()) {
+        for ((((s, w), u), ow), ou) in self
+            .rail
+            .stiffness
+            .iter()
+            .zip(w)
+            .zip(u)
+            .zip(ow.iter_mut())
+            .zip(ou.iter_mut())
+        {
             *ow += s.k_ww * w + s.k_wu * u;
             *ou += s.k_wu * w + s.k_uu * u;
         }

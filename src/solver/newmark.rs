@@ -298,7 +298,9 @@ impl<'a> Newmark<'a> {
                 *c = r[0] * sh;
             }
         }
-        self.op.shapes().t_mul(self.zcols.as_ref(), self.tcols.as_mut(), &mut self.fold);
+        self.op
+            .shapes()
+            .t_mul(self.zcols.as_ref(), self.tcols.as_mut(), &mut self.fold);
 
         // u = Cap⁻¹ (Uᵀz + P⁻¹ q), q = pad forces of the predictors; Cap⁻¹ y_j.
         let pinv = self.op.pad_inverse();
@@ -306,17 +308,25 @@ impl<'a> Newmark<'a> {
         {
             let t = self.tcols.as_ref();
             let (td, tv, tz) = (col(t, 0), col(t, 1), col(t, 2));
-            let rhs0 = self.rhs_u.as_mut().col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            let rhs0 = self
+                .rhs_u
+                .as_mut()
+                .col_mut(0)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
             for i in 0..ns {
                 let si = off + sdof[i];
-                let q = track.pad_stiffness[i] * (td[i] - xt[si]) + track.pad_damping[i] * (tv[i] - vt[si]);
+                let q = track.pad_stiffness[i] * (td[i] - xt[si])
+                    + track.pad_damping[i] * (tv[i] - vt[si]);
                 rhs0[i] = tz[i] - self.z[si] + pinv[i] * q;
             }
             for j in 0..nw {
                 self.rhs_u.as_mut().col_mut(1 + j).copy_from(t.col(3 + j));
             }
         }
-        self.op.capacitance_apply(self.rhs_u.as_ref(), self.ucols.as_mut());
+        self.op
+            .capacitance_apply(self.rhs_u.as_ref(), self.ucols.as_mut());
 
         // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
         let xv = DVector::from_column_slice(&s.x[..nv]);
@@ -349,6 +359,15 @@ impl<'a> Newmark<'a> {
                 fmat[j][k] = -bdt2 * (self.vehicle_g[k][wd] - fmat[j][k]);
             }
         }
+        for j in 0..nw {
+            if !cvec[j].is_finite() || !fmat[j][..nw].iter().all(|v| v.is_finite()) {
+                return Err(SolverError::Unstable {
+                    time: t1,
+                    quantity: format!("contact compression predictor of wheel {} (m)", j + 1),
+                    value: cvec[j],
+                });
+            }
+        }
         let p = self.solve_contact(&cvec[..nw], &fmat, nw, t1)?;
 
         // Track accelerations: z + Σ p_k D s_k (and its rotation part) − A₀⁻¹ U u'.
@@ -362,9 +381,19 @@ impl<'a> Newmark<'a> {
                 }
             }
         }
-        self.op.shapes().mul(self.ucols.as_ref().subcols(0, 1), self.su.as_mut(), &mut self.fold);
+        self.op.shapes().mul(
+            self.ucols.as_ref().subcols(0, 1),
+            self.su.as_mut(),
+            &mut self.fold,
+        );
         {
-            let su = self.su.as_mut().col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            let su = self
+                .su
+                .as_mut()
+                .col_mut(0)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
             for v in su.iter_mut() {
                 *v = -*v;
             }
@@ -374,7 +403,12 @@ impl<'a> Newmark<'a> {
                 }
             }
             let (zw, zrest) = self.z.split_at_mut(nc);
-            for (((zw, zu), r), load) in zw.iter_mut().zip(zrest[..nc].iter_mut()).zip(rinv).zip(su.iter()) {
+            for (((zw, zu), r), load) in zw
+                .iter_mut()
+                .zip(zrest[..nc].iter_mut())
+                .zip(rinv)
+                .zip(su.iter())
+            {
                 *zw += r[0] * load;
                 *zu += r[1] * load;
             }

@@ -58,7 +58,9 @@ impl ShapeMatrix {
                 sign.push(s);
             }
         }
-        let c = Mat::from_fn(ns, ns, |i, m| ((m + 1) as f64 * std::f64::consts::PI * (i as f64 + 0.5) / ns as f64).sin());
+        let c = Mat::from_fn(ns, ns, |i, m| {
+            ((m + 1) as f64 * std::f64::consts::PI * (i as f64 + 0.5) / ns as f64).sin()
+        });
         ShapeMatrix::Folded { nc, index, sign, c }
     }
 
@@ -73,14 +75,26 @@ impl ShapeMatrix {
             ShapeMatrix::Folded { nc, index, sign, c } => {
                 let m = z.ncols();
                 for col in 0..m {
-                    let dst = scratch.as_mut().col_mut(col).try_as_col_major_mut().unwrap().as_slice_mut();
+                    let dst = scratch
+                        .as_mut()
+                        .col_mut(col)
+                        .try_as_col_major_mut()
+                        .unwrap()
+                        .as_slice_mut();
                     dst.iter_mut().for_each(|v| *v = 0.0);
                     let src = z.col(col).try_as_col_major().unwrap().as_slice();
                     for h in 0..*nc {
                         dst[index[h]] += sign[h] * src[h];
                     }
                 }
-                matmul(out, Accum::Replace, c.as_ref(), scratch.as_ref().subcols(0, m), 1.0, Par::Seq);
+                matmul(
+                    out,
+                    Accum::Replace,
+                    c.as_ref(),
+                    scratch.as_ref().subcols(0, m),
+                    1.0,
+                    Par::Seq,
+                );
             }
         }
     }
@@ -91,10 +105,27 @@ impl ShapeMatrix {
             ShapeMatrix::Dense(s) => matmul(out, Accum::Replace, s.as_ref(), u, 1.0, Par::Seq),
             ShapeMatrix::Folded { nc, index, sign, c } => {
                 let m = u.ncols();
-                matmul(scratch.as_mut().subcols_mut(0, m), Accum::Replace, c.transpose(), u, 1.0, Par::Seq);
+                matmul(
+                    scratch.as_mut().subcols_mut(0, m),
+                    Accum::Replace,
+                    c.transpose(),
+                    u,
+                    1.0,
+                    Par::Seq,
+                );
                 for col in 0..m {
-                    let src = scratch.as_ref().col(col).try_as_col_major().unwrap().as_slice();
-                    let dst = out.rb_mut().col_mut(col).try_as_col_major_mut().unwrap().as_slice_mut();
+                    let src = scratch
+                        .as_ref()
+                        .col(col)
+                        .try_as_col_major()
+                        .unwrap()
+                        .as_slice();
+                    let dst = out
+                        .rb_mut()
+                        .col_mut(col)
+                        .try_as_col_major_mut()
+                        .unwrap()
+                        .as_slice_mut();
                     for h in 0..*nc {
                         dst[h] = sign[h] * src[index[h]];
                     }
@@ -111,7 +142,9 @@ mod tests {
     use super::*;
 
     fn dense(nc: usize, pos: &[f64], l: f64) -> Mat<f64> {
-        Mat::from_fn(nc, pos.len(), |h, i| ((h + 1) as f64 * std::f64::consts::PI * pos[i] / l).sin())
+        Mat::from_fn(nc, pos.len(), |h, i| {
+            ((h + 1) as f64 * std::f64::consts::PI * pos[i] / l).sin()
+        })
     }
 
     #[test]

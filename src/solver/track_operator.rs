@@ -167,7 +167,18 @@ impl TrackOperator {
         let mut cap_inv = Mat::<f64>::identity(ns, ns);
         cap.solve_in_place(cap_inv.as_mut());
         let shapes = ShapeMatrix::new(shapes.as_ref(), &track.sleeper_positions, track.rail.length);
-        Ok(TrackOperator { nc, ns, nb, rail_inv, bed, sleeper_dof, pad_inv, cap, cap_inv, shapes })
+        Ok(TrackOperator {
+            nc,
+            ns,
+            nb,
+            rail_inv,
+            bed,
+            sleeper_dof,
+            pad_inv,
+            cap,
+            cap_inv,
+            shapes,
+        })
     }
 
     pub fn workspace(&self, m: usize) -> Workspace {
@@ -198,7 +209,8 @@ impl TrackOperator {
         }
         // t = Uᵀ z + P⁻¹ q
         let mut t = ws.t.as_mut().subcols_mut(0, m);
-        self.shapes.t_mul(r.rb().subrows(0, nc), t.rb_mut(), &mut ws.fold);
+        self.shapes
+            .t_mul(r.rb().subrows(0, nc), t.rb_mut(), &mut ws.fold);
         for c in 0..m {
             for i in 0..ns {
                 let mut v = t[(i, c)] - r[(off + self.sleeper_dof[i], c)];
@@ -258,7 +270,14 @@ impl TrackOperator {
     }
     /// `out = Cap⁻¹ rhs` by the explicit inverse.
     pub fn capacitance_apply(&self, rhs: MatRef<'_, f64>, out: MatMut<'_, f64>) {
-        matmul(out, Accum::Replace, self.cap_inv.as_ref(), rhs, 1.0, Par::Seq);
+        matmul(
+            out,
+            Accum::Replace,
+            self.cap_inv.as_ref(),
+            rhs,
+            1.0,
+            Par::Seq,
+        );
     }
     /// Bed DOF (within the bed block) of each sleeper.
     pub fn sleeper_dofs(&self) -> &[usize] {

@@ -1,0 +1,3 @@
+//! Analysis of results: spectra and impact forces.
+pub mod impact;
+pub mod spectrum;

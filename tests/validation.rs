@@ -1,0 +1,250 @@
+//! Bad input fails with a message naming the field; unstable runs stop with
+//! the time and the quantity; failed commands write nothing.
+mod common;
+
+use std::process::Command;
+
+use trackdyn::model::irregularity::Defect;
+use trackdyn::scenario::Scenario;
+use trackdyn::simulation::simulate;
+use trackdyn::solver::SolverError;
+
+fn error_of(set: &[&str]) -> String {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    match Scenario::load(&common::analysis("newton-clark-1979"), &set) {
+        Ok(_) => panic!("{set:?} was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_values_name_the_field_the_value_and_the_rule() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "wagon.body_mass_kg=-5",
+            &["wagon.body_mass_kg", "-5", "must be positive"],
+        ),
+        (
+            "track.sleeper_spacing_m=0",
+            &["track.sleeper_spacing_m", "must be positive"],
+        ),
+        ("run.speed_kmh=nan", &["run.speed_kmh", "NaN", "finite"]),
+        (
+            "defect.0.position_m=500",
+            &["defect[0].position_m", "500", "must lie on the track"],
+        ),
+        (
+            "run.duration_s=10",
+            &["run.duration_s", "at most", "track.sleepers"],
+        ),
+        ("track.layers=three", &["track.layers", "three"]),
+        ("output.record_every=0", &["output.record_every"]),
+        (
+            "defect.0.depth_m=-1e-3",
+            &["defect[0].depth_m", "must be positive"],
+        ),
+        ("rail.poisson_ratio=0.7", &["rail.poisson_ratio", "0.7"]),
+        ("run.newmark_gamma=0.4", &["run.newmark_beta"]),
+    ];
+    for (set, needles) in cases {
+        let msg = error_of(&[set]);
+        for n in *needles {
+            assert!(msg.contains(n), "`{set}` gave «{msg}», missing «{n}»");
+        }
+    }
+}
+
+#[test]
+fn unknown_keys_and_malformed_overrides_are_errors() {
+    let msg = error_of(&["run.sped_kmh=80"]);
+    assert!(
+        msg.contains("sped_kmh") && msg.contains("unknown field"),
+        "{msg}"
+    );
+    let msg = error_of(&["wagon.bogie_mass=1"]);
+    assert!(msg.contains("bogie_mass"), "{msg}");
+    let msg = error_of(&["run.speed_kmh"]);
+    assert!(msg.contains("key.path=value"), "{msg}");
+    let text = std::fs::read_to_string(common::analysis("newton-clark-1979")).unwrap();
+    let typo = text.replace("[ballast]", "[ballast]\nyoung_modulus_pa = 1.0");
+    let msg = Scenario::from_toml_str(&typo, &[], "typo.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("young_modulus_pa") && msg.contains("typo.toml"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn overrides_reach_nested_values_and_array_elements() {
+    let sc = common::load(
+        "newton-clark-1979",
+        &[
+            "run.speed_kmh=80",
+            "defect.0.depth_m=1e-3",
+            "track.rail_modes=123",
+        ],
+    );
+    assert_eq!(sc.run.speed_kmh, 80.0);
+    assert_eq!(sc.rail_modes(), 123);
+    match &sc.defects[0] {
+        trackdyn::scenario::DefectSpec::RailIndentation { depth_m, .. } => {
+            assert_eq!(*depth_m, 1e-3)
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A defect that returns NaN past a rail position: a corrupted excitation.
+#[derive(Debug)]
+struct Poisoned(f64);
+impl Defect for Poisoned {
+    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+        if x > self.0 {
+            f64::NAN
+        } else {
+            0.0
+        }
+    }
+    fn rail_extent(&self) -> Option<(f64, f64)> {
+        None
+    }
+    fn name(&self) -> String {
+        "poisoned".into()
+    }
+}
+
+#[test]
+fn non_finite_state_stops_the_run_with_time_and_quantity() {
+    let sc = common::load("newton-clark-1979", &["run.duration_s=0.05", "defect=[]"]);
+    let mut model = sc.build().unwrap();
+    let x_lead = model.system.wheel_position(3, 0.0);
+    model
+        .system
+        .excitation
+        .defects
+        .push(Box::new(Poisoned(x_lead + 0.3)));
+    let err = simulate(&model, "poisoned", &mut |_| {}).unwrap_err();
+    match &err {
+        SolverError::Unstable { time, quantity, .. } => {
+            let expected = 0.3 / model.system.speed;
+            assert!(
+                (time - expected).abs() < 2e-5,
+                "stopped at {time}, expected about {expected}"
+            );
+            assert!(quantity.contains("wheel 4"), "{quantity}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(err.to_string().contains("t = "), "{err}");
+}
+
+#[test]
+fn a_failing_run_writes_no_outputs() {
+    let dir = std::env::temp_dir().join(format!("trackdyn-fail-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // A raised weld of 10 km as an impact velocity: the wheel is thrown off
+    // and the run must stop, not write garbage.
+    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "run",
+            common::analysis("zhai-1996").to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .args([
+            "--set",
+            "defect=[{kind = \"welded_joint\", height_m = 1e4}]",
+            "--set",
+            "run.duration_s=0.1",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "run succeeded: {stderr}");
+    assert!(
+        stderr.contains("t = ") && stderr.contains("no outputs were written"),
+        "{stderr}"
+    );
+    let files: Vec<_> = std::fs::read_dir(&dir)
+        .map(|d| d.collect())
+        .unwrap_or_default();
+    assert!(files.is_empty(), "files written: {files:?}");
+}
+
+#[test]
+fn a_successful_run_writes_every_output() {
+    let dir = std::env::temp_dir().join(format!("trackdyn-ok-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "run",
+            common::analysis("dong-1994").to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .args([
+            "--set",
+            "run.duration_s=0.02",
+            "--set",
+            "output.record_every=10",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    names.sort();
+    for want in [
+        "summary.json",
+        "history.csv",
+        "contact_force.png",
+        "contact_force.svg",
+        "displacement.png",
+        "track_layers.svg",
+    ] {
+        assert!(
+            names.iter().any(|n| n == want),
+            "{want} missing from {names:?}"
+        );
+    }
+    assert!(
+        !names.iter().any(|n| n.contains(".tmp")),
+        "temporaries left: {names:?}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "static_wheel_load_n",
+        "track_static_stiffness_n_per_m",
+        "foundation_series_stiffness_n_per_m",
+        "max_contact_force_n",
+        "min_contact_force_n",
+        "contact_loss_duration_s",
+        "rail_modes",
+        "dof_count",
+        "steps",
+        "dt_s",
+        "wall_time_s",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["steps"], 2000);
+    let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("time_s,contact_force_n_w1,wheel_displacement_m_w1"),
+        "{header}"
+    );
+    assert_eq!(csv.lines().count(), 1 + 201);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,97 @@
+//! The wagon on a rigid track (wheels held): body and bogie frequencies
+//! against closed-form two-degree-of-freedom results; static wheel loads by hand.
+mod common;
+
+use faer::{Mat, Side};
+
+/// Roots λ = ω² of det(K − λ M) = 0 for a 2-DOF system with diagonal M.
+fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
+    let a = m1 * m2;
+    let b = -(k11 * m2 + k22 * m1);
+    let c = k11 * k22 - k12 * k12;
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let hi = (-b + disc) / (2.0 * a);
+    [c / (a * hi), hi]
+}
+
+#[test]
+fn rigid_track_frequencies_match_closed_form() {
+    for name in ["newton-clark-1979", "fermer-nielsen-1995", "zhai-1996"] {
+        let sc = common::load(name, &[]);
+        let w = sc.wagon.clone().unwrap();
+        let model = sc.build().unwrap();
+        let veh = &model.system.vehicle;
+        // Eigenvalues of the sprung DOFs with the wheels fixed, via faer:
+        // M^{-1/2} K M^{-1/2} (M diagonal), symmetric eigensolver.
+        let sprung = veh.sprung_dofs();
+        let n = sprung.len();
+        let a = Mat::from_fn(n, n, |i, j| {
+            veh.stiffness[(sprung[i], sprung[j])]
+                / (veh.mass[sprung[i]] * veh.mass[sprung[j]]).sqrt()
+        });
+        let evd = a.self_adjoint_eigen(Side::Lower).unwrap();
+        let mut got: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
+        got.sort_by(f64::total_cmp);
+
+        let s = w.rail_share;
+        let (mc, jc, mb, jb) = (
+            s * w.body_mass_kg,
+            s * w.body_pitch_inertia_kg_m2,
+            s * w.bogie_mass_kg,
+            s * w.bogie_pitch_inertia_kg_m2,
+        );
+        let (ksc, kpr) = (w.secondary_stiffness_n_per_m, w.primary_stiffness_n_per_m);
+        let (lc, lw) = (w.bogie_centre_distance_m / 2.0, w.wheelset_base_m / 2.0);
+        // Bounce: body with both bogies in phase. Coordinates (w_c, w_b).
+        let bounce = two_dof(mc, 2.0 * mb, 2.0 * ksc, -2.0 * ksc, 2.0 * ksc + 4.0 * kpr);
+        // Pitch: body pitch with the bogies in antiphase (w_b1 = −w_b2 = u).
+        let pitch = two_dof(
+            jc,
+            2.0 * mb,
+            2.0 * ksc * lc * lc,
+            -2.0 * ksc * lc,
+            2.0 * ksc + 4.0 * kpr,
+        );
+        // Bogie pitch on its two primary springs (twice).
+        let bogie_pitch = 2.0 * kpr * lw * lw / jb;
+        let mut expected = vec![
+            bounce[0],
+            bounce[1],
+            pitch[0],
+            pitch[1],
+            bogie_pitch,
+            bogie_pitch,
+        ];
+        expected.sort_by(f64::total_cmp);
+        for (g, e) in got.iter().zip(&expected) {
+            assert!(
+                common::rel(*g, *e) < 1e-9,
+                "{name}: ω² {g} vs closed form {e}"
+            );
+        }
+        let hz: Vec<f64> = expected
+            .iter()
+            .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
+            .collect();
+        eprintln!("{name}: rigid-track frequencies (Hz) {hz:.3?}");
+        // Body bounce of a loaded freight wagon is a few Hz.
+        assert!(hz[0] > 0.5 && hz[0] < 5.0);
+    }
+}
+
+#[test]
+fn static_wheel_loads_by_hand() {
+    // One rail carries half of body, bogies and wheelsets:
+    // P = ½ (M_c/4 + M_b/2 + M_ws) g.
+    for (name, mc, mb) in [
+        ("newton-clark-1979", 58400.0, 3600.0),
+        ("fermer-nielsen-1995", 80600.0, 3600.0),
+        ("zhai-1996", 75300.0, 3823.0),
+    ] {
+        let model = common::load(name, &[]).build().unwrap();
+        let hand = 0.5 * (mc / 4.0 + mb / 2.0 + 1000.0) * 9.81;
+        for p in model.system.vehicle.static_wheel_loads() {
+            assert!(common::rel(p, hand) < 1e-12, "{name}: {p} vs {hand}");
+        }
+    }
+}
