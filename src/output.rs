@@ -77,5 +77,5 @@ pub fn csv_table(names: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Resu
     for r in rows {
         w.write_record(r.iter().map(|v| format!("{v:.9e}")))?;
     }
-    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)
+    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
 }

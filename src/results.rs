@@ -74,7 +74,7 @@ impl HistoryRecorder {
 
 impl Recorder for HistoryRecorder {
     fn record(&mut self, v: &StepView<'_>) {
-        if v.step % self.every != 0 {
+        if !v.step.is_multiple_of(self.every) {
             return;
         }
         let sys = v.system;

@@ -13,7 +13,7 @@ struct EnergyLog {
 
 impl Recorder for EnergyLog {
     fn record(&mut self, v: &StepView<'_>) {
-        if v.step % self.every == 0 {
+        if v.step.is_multiple_of(self.every) {
             let sys = v.system;
             let nv = sys.vehicle.n_dofs();
             let s = v.state;

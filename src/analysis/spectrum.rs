@@ -75,7 +75,11 @@ pub fn welch_psd(signal: &[f64], fs: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>
         count += 1;
         start += step;
     }
-    let last = if nperseg % 2 == 0 { nbins - 1 } else { nbins };
+    let last = if nperseg.is_multiple_of(2) {
+        nbins - 1
+    } else {
+        nbins
+    };
     for (k, p) in psd.iter_mut().enumerate() {
         *p *= scale / count.max(1) as f64;
         if k > 0 && k < last {

@@ -56,13 +56,24 @@ pub fn stage_outputs(out: &RunOutput, dir: &Path, staged: &mut Staged) -> Result
     Ok(())
 }
 
-/// The counterparts of the paper's Figs. 5–8 for one run.
+/// Index range of the samples within [t0, t1].
+fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
+    let a = t.iter().position(|&x| x >= t0).unwrap_or(0);
+    let b = t.iter().rposition(|&x| x <= t1).map_or(t.len(), |i| i + 1);
+    a..b.max(a)
+}
+
+/// The counterparts of the paper's Figs. 5–8 for one run: the contact force
+/// of every wheel over the whole run, and, around the largest impact (when
+/// the peak exceeds 1.1 × static), the contact force, the displacements at
+/// the contact, the track bed and the suspension forces of that wheel.
 pub fn run_charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
     let h = &out.history;
     let s = &out.summary;
     let t: Vec<f64> = h.column("time_s").unwrap();
     let nw = s.static_wheel_load_n.len();
     let p0 = s.static_wheel_load_n[0];
+    let col = |name: &str| h.column(name).unwrap();
     let mut charts = Vec::new();
     let mut cf = Chart::new(
         &format!("{}: contact force", s.title),
@@ -70,55 +81,85 @@ pub fn run_charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
         "Contact force factor P / P_static (-)",
     );
     for j in 1..=nw {
-        let p: Vec<f64> = h
-            .column(&format!("contact_force_n_w{j}"))
-            .unwrap()
+        let p: Vec<f64> = col(&format!("contact_force_n_w{j}"))
             .iter()
             .map(|v| v / s.static_wheel_load_n[j - 1])
             .collect();
         cf = cf.with(&format!("wheel {j}"), &t, &p);
     }
     charts.push(("contact_force", cf));
-    // Displacements at the contact of the wheel with the largest peak.
     let j = (0..nw)
         .max_by(|&a, &b| s.peak_factor[a].total_cmp(&s.peak_factor[b]))
         .unwrap_or(0)
         + 1;
-    let mm =
-        |name: String| -> Vec<f64> { h.column(&name).unwrap().iter().map(|v| v * 1e3).collect() };
+    let impact = s.peak_factor[j - 1] > 1.1;
+    let r = if impact {
+        let tm = s.time_of_max_contact_force_s[j - 1];
+        window(&t, tm - 0.012, tm + 0.038)
+    } else {
+        0..t.len()
+    };
+    let tw = &t[r.clone()];
+    let scaled =
+        |name: &str, f: f64| -> Vec<f64> { col(name)[r.clone()].iter().map(|v| v * f).collect() };
+    let suffix = if impact {
+        format!(" (wheel {j}, around the impact)")
+    } else {
+        format!(" (wheel {j})")
+    };
+    if impact {
+        let cfi = Chart::new(
+            &format!("Contact force factor{suffix}"),
+            "Time (s)",
+            "P / P_static (-)",
+        )
+        .with(
+            &format!("wheel {j}"),
+            tw,
+            &scaled(
+                &format!("contact_force_n_w{j}"),
+                1.0 / s.static_wheel_load_n[j - 1],
+            ),
+        );
+        charts.push(("contact_force_impact", cfi));
+    }
     let disp = Chart::new(
-        &format!("Wheel {j}: displacements at the contact point (downward positive)"),
+        &format!("Displacements at the contact point{suffix}"),
         "Time (s)",
-        "Displacement (mm)",
+        "Displacement, downward (mm)",
     )
-    .with("wheel", &t, &mm(format!("wheel_displacement_m_w{j}")))
+    .with(
+        "wheel",
+        tw,
+        &scaled(&format!("wheel_displacement_m_w{j}"), 1e3),
+    )
     .with(
         "rail under wheel",
-        &t,
-        &mm(format!("rail_displacement_m_w{j}")),
+        tw,
+        &scaled(&format!("rail_displacement_m_w{j}"), 1e3),
     )
     .with(
         "irregularity depth",
-        &t,
-        &mm(format!("irregularity_m_w{j}")),
+        tw,
+        &scaled(&format!("irregularity_m_w{j}"), 1e3),
     );
     charts.push(("displacement", disp));
     let mut layers = Chart::new(
-        "Track bed at the monitored sleeper (downward positive)",
+        "Track bed at the monitored sleeper",
         "Time (s)",
-        "Displacement (mm)",
+        "Displacement, downward (mm)",
     );
     for l in ["sleeper", "ballast", "subballast"] {
-        if let Some(c) = h.column(&format!("{l}_displacement_m")) {
-            layers = layers.with(l, &t, &c.iter().map(|v| v * 1e3).collect::<Vec<_>>());
+        if h.column(&format!("{l}_displacement_m")).is_some() {
+            layers = layers.with(l, tw, &scaled(&format!("{l}_displacement_m"), 1e3));
         }
     }
     charts.push(("track_layers", layers));
     if nw > 1 {
         let mut susp = Chart::new(
-            "Suspension force factors (compression positive)",
+            &format!("Suspension force factors{suffix}"),
             "Time (s)",
-            "Force / P_static (-)",
+            "Force / P_static (-), compression positive",
         );
         for name in [
             "secondary_1",
@@ -128,13 +169,11 @@ pub fn run_charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
             "primary_3",
             "primary_4",
         ] {
-            if let Some(c) = h.column(&format!("{name}_force_n")) {
-                susp = susp.with(
-                    &name.replace('_', " "),
-                    &t,
-                    &c.iter().map(|v| v / p0).collect::<Vec<_>>(),
-                );
-            }
+            susp = susp.with(
+                &name.replace('_', " "),
+                tw,
+                &scaled(&format!("{name}_force_n"), 1.0 / p0),
+            );
         }
         charts.push(("suspension", susp));
     }

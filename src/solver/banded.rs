@@ -11,6 +11,12 @@ pub struct BandedCholesky {
     /// Reciprocals of the diagonal of L (multiplication instead of division
     /// in the substitution chains).
     inv_diag: Vec<f64>,
+    /// Forward band scaled by the row's diagonal reciprocal:
+    /// `fwd[i * p + k] = L[i, i − p + k] / L[i, i]` (rows i ≥ p).
+    fwd: Vec<f64>,
+    /// Backward band, contiguous and scaled:
+    /// `bwd[i * p + (k − 1)] = L[i + k, i] / L[i, i]` (zero past the end).
+    bwd: Vec<f64>,
 }
 
 impl BandedCholesky {
@@ -38,7 +44,27 @@ impl BandedCholesky {
             }
         }
         let inv_diag = (0..n).map(|i| 1.0 / l[i * w + p]).collect();
-        Ok(BandedCholesky { n, p, l, inv_diag })
+        let mut fwd = vec![0.0; n * p.max(1)];
+        let mut bwd = vec![0.0; n * p.max(1)];
+        for i in 0..n {
+            let inv: f64 = inv_diag_of(&l, i, w, p);
+            for k in 0..p {
+                if i >= p {
+                    fwd[i * p + k] = l[i * w + k] * inv;
+                }
+                if i + k + 1 < n {
+                    bwd[i * p + k] = l[(i + k + 1) * w + (p - k - 1)] * inv;
+                }
+            }
+        }
+        Ok(BandedCholesky {
+            n,
+            p,
+            l,
+            inv_diag,
+            fwd,
+            bwd,
+        })
     }
 
     pub fn dim(&self) -> usize {
@@ -56,38 +82,49 @@ impl BandedCholesky {
         }
     }
 
-    /// Substitutions for a compile-time half-bandwidth: fixed-length inner
-    /// loops, and the term in the previous unknown subtracted last so the
-    /// others run off the dependency chain.
+    /// Substitutions for a compile-time half-bandwidth. The bands are
+    /// pre-scaled by the diagonal reciprocals and the last P unknowns are
+    /// carried in registers, so the dependency chain per row is one multiply
+    /// and one subtraction.
     fn solve_fixed<const P: usize>(&self, b: &mut [f64]) {
         let n = self.n;
-        let w = P + 1;
-        let l = &self.l[..n * w];
-        let inv = &self.inv_diag[..n];
-        let head = n.min(P);
-        self.forward_rows(b, 0, head);
-        for i in head..n {
-            let row = &l[i * w..i * w + w];
-            let mut s = b[i];
-            for k in 0..P - 1 {
-                s -= row[k] * b[i - P + k];
-            }
-            s -= row[P - 1] * b[i - 1];
-            b[i] = s * inv[i];
+        if n <= P {
+            return self.solve_general(b);
         }
-        for i in (0..n).rev() {
-            let mut s = b[i];
-            if i + P < n {
-                for k in (2..=P).rev() {
-                    s -= l[(i + k) * w + (P - k)] * b[i + k];
-                }
-                s -= l[(i + 1) * w + (P - 1)] * b[i + 1];
-            } else {
-                for k in (i + 1)..n {
-                    s -= l[k * w + (i + P - k)] * b[k];
-                }
+        self.forward_rows(b, 0, P);
+        let mut prev: [f64; P] = b[..P].try_into().unwrap();
+        for i in P..n {
+            let a: &[f64; P] = self.fwd[i * P..i * P + P].try_into().unwrap();
+            let mut x = b[i] * self.inv_diag[i];
+            for k in 0..P {
+                x -= a[k] * prev[k];
             }
-            b[i] = s * inv[i];
+            b[i] = x;
+            for k in 0..P - 1 {
+                prev[k] = prev[k + 1];
+            }
+            prev[P - 1] = x;
+        }
+        // Backward: the last P unknowns first, then the steady band.
+        for i in (n - P..n).rev() {
+            let mut x = b[i] * self.inv_diag[i];
+            for k in 1..n - i {
+                x -= self.bwd[i * P + (k - 1)] * b[i + k];
+            }
+            b[i] = x;
+        }
+        let mut next: [f64; P] = b[n - P..n].try_into().unwrap();
+        for i in (0..n - P).rev() {
+            let a: &[f64; P] = self.bwd[i * P..i * P + P].try_into().unwrap();
+            let mut x = b[i] * self.inv_diag[i];
+            for k in (0..P).rev() {
+                x -= a[k] * next[k];
+            }
+            b[i] = x;
+            for k in (1..P).rev() {
+                next[k] = next[k - 1];
+            }
+            next[0] = x;
         }
     }
 
@@ -114,6 +151,10 @@ impl BandedCholesky {
             b[i] = s * self.inv_diag[i];
         }
     }
+}
+
+fn inv_diag_of(l: &[f64], i: usize, w: usize, p: usize) -> f64 {
+    1.0 / l[i * w + p]
 }
 
 #[cfg(test)]

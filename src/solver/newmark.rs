@@ -445,7 +445,7 @@ impl<'a> Newmark<'a> {
             if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
                 return Err(SolverError::Unstable {
                     time: t1,
-                    quantity: format!("wheel {} displacement (m)", j + 1),
+                    quantity: format!("wheel {} displacement (m; bound ±1 m)", j + 1),
                     value: wx,
                 });
             }
