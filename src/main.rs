@@ -31,6 +31,39 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Eigenanalysis of the linearised coupled system: labelled modes.
+    Modes {
+        scenario: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Highest frequency listed.
+        #[arg(long, default_value_t = 2000.0)]
+        max_frequency_hz: f64,
+        /// Skip the state-space (damped) eigenproblem.
+        #[arg(long)]
+        no_damped: bool,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Receptances of the track and of the coupled system at a wheel.
+    Receptance {
+        scenario: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long, default_value_t = 1.0)]
+        f_min_hz: f64,
+        #[arg(long, default_value_t = 5000.0)]
+        f_max_hz: f64,
+        /// Number of log-spaced frequencies.
+        #[arg(long, default_value_t = 2000)]
+        points: usize,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Rebuild figures/ from the paper's four examples in analyses/.
     Figures {
         #[arg(long, default_value = "figures")]
@@ -59,6 +92,23 @@ fn main() -> ExitCode {
             set,
             quiet,
         } => cli::run::main(&scenario, out, &set, quiet),
+        Command::Modes {
+            scenario,
+            out,
+            set,
+            max_frequency_hz,
+            no_damped,
+            quiet,
+        } => cli::modes::main(&scenario, out, &set, max_frequency_hz, !no_damped, quiet),
+        Command::Receptance {
+            scenario,
+            out,
+            set,
+            f_min_hz,
+            f_max_hz,
+            points,
+            quiet,
+        } => cli::receptance::main(&scenario, out, &set, (f_min_hz, f_max_hz, points), quiet),
         Command::Figures {
             out,
             analyses,

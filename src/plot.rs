@@ -22,12 +22,13 @@ fn register_font() {
     });
 }
 
-/// One curve.
+/// One curve (or a set of markers when `points`).
 #[derive(Debug, Clone)]
 pub struct Series {
     pub label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    pub points: bool,
 }
 
 /// A chart: title, axis labels (with units), curves.
@@ -39,6 +40,8 @@ pub struct Chart {
     pub series: Vec<Series>,
     pub log_x: bool,
     pub log_y: bool,
+    /// Text placed at data coordinates.
+    pub annotations: Vec<(f64, f64, String)>,
 }
 
 impl Chart {
@@ -50,6 +53,7 @@ impl Chart {
             series: Vec::new(),
             log_x: false,
             log_y: false,
+            annotations: Vec::new(),
         }
     }
     pub fn with(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
@@ -57,7 +61,26 @@ impl Chart {
             label: label.into(),
             x: x.to_vec(),
             y: y.to_vec(),
+            points: false,
         });
+        self
+    }
+    pub fn with_points(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
+        self.series.push(Series {
+            label: label.into(),
+            x: x.to_vec(),
+            y: y.to_vec(),
+            points: true,
+        });
+        self
+    }
+    pub fn log(mut self, x: bool, y: bool) -> Self {
+        self.log_x = x;
+        self.log_y = y;
+        self
+    }
+    pub fn annotate(mut self, x: f64, y: f64, text: &str) -> Self {
+        self.annotations.push((x, y, text.into()));
         self
     }
 }
@@ -141,13 +164,35 @@ where
         .caption(&chart.title, ("sans-serif", 26))
         .margin(18)
         .x_label_area_size(56)
-        .y_label_area_size(96);
+        .y_label_area_size(110);
+    let fmt = |log: bool, span: f64| {
+        move |v: &f64| -> String {
+            if log {
+                format!("{v:.0e}")
+            } else {
+                let a = v.abs();
+                if a <= 1e-9 * span {
+                    "0".to_string()
+                } else if !(1e-3..1e5).contains(&a) {
+                    format!("{v:.1e}")
+                } else {
+                    format!("{}", (v * 1e6).round() / 1e6)
+                }
+            }
+        }
+    };
+    let (fx, fy) = (
+        fmt(chart.log_x, (x1 - x0).abs()),
+        fmt(chart.log_y, (y1 - y0).abs()),
+    );
     macro_rules! body {
         ($ctx:expr) => {{
             let mut ctx = $ctx;
             ctx.configure_mesh()
                 .x_desc(&chart.x_label)
                 .y_desc(&chart.y_label)
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fy)
                 .label_style(("sans-serif", 18))
                 .axis_desc_style(("sans-serif", 20))
                 .light_line_style(RGBColor(235, 235, 235))
@@ -166,12 +211,27 @@ where
                         })
                         .map(|(x, y)| (*x, *y))
                         .collect();
-                ctx.draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                    .map_err(|e| anyhow!("{e:?}"))?
-                    .label(&s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-                    });
+                if s.points {
+                    ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled())))
+                        .map_err(|e| anyhow!("{e:?}"))?
+                        .label(&s.label)
+                        .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.filled()));
+                } else {
+                    ctx.draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                        .map_err(|e| anyhow!("{e:?}"))?
+                        .label(&s.label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+                        });
+                }
+            }
+            for (x, y, text) in &chart.annotations {
+                ctx.draw_series(std::iter::once(Text::new(
+                    text.clone(),
+                    (*x, *y),
+                    ("sans-serif", 16).into_font(),
+                )))
+                .map_err(|e| anyhow!("{e:?}"))?;
             }
             if chart.series.len() > 1 || !chart.series.iter().all(|s| s.label.is_empty()) {
                 ctx.configure_series_labels()
@@ -206,7 +266,7 @@ where
 pub fn render(chart: &Chart, stem: &Path, staged: &mut Staged) -> Result<()> {
     register_font();
     let mut c = chart.clone();
-    for s in &mut c.series {
+    for s in c.series.iter_mut().filter(|s| !s.points) {
         let (x, y) = decimate(&s.x, &s.y, 3000);
         s.x = x;
         s.y = y;

@@ -27,6 +27,18 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         for (file, chart) in super::run::run_charts(&result) {
             trackdyn::plot::render(&chart, &dir.join(file), &mut staged)?;
         }
+        // Modal and receptance figures of the same scenario.
+        let sc = trackdyn::scenario::Scenario::load(&scenario, &[])?;
+        let model = sc.build()?;
+        let (_, modal) = super::modes::compute(&model.system, &sc.title, 2000.0, false)?;
+        super::modes::stage(&model.system, &modal, &dir.join("modes"), &mut staged)?;
+        super::receptance::stage(
+            &model.system,
+            &sc.title,
+            (1.0, 5000.0, 2000),
+            &dir.join("receptance"),
+            &mut staged,
+        )?;
         if !quiet {
             let s = &result.summary;
             let k = s.peak_factor.iter().cloned().fold(f64::MIN, f64::max);

@@ -1,6 +1,8 @@
 //! Command-line front end: parse, load, call the library, write outputs.
 pub mod bench;
 pub mod figures;
+pub mod modes;
+pub mod receptance;
 pub mod run;
 
 use indicatif::{ProgressBar, ProgressStyle};

@@ -2,6 +2,7 @@
 pub mod contact;
 pub mod foundation;
 pub mod irregularity;
+pub mod linear;
 pub mod rail;
 pub mod system;
 pub mod wagon;

@@ -200,6 +200,17 @@ impl ModalRail {
     }
 }
 
+/// Pinned-pinned frequency (Hz) of a Timoshenko rail between rigid pinned
+/// supports at `spacing`: the bending branch at wavelength `2 × spacing`
+/// (`k = π/spacing`), the lower root of the same 2×2 dispersion relation.
+pub fn pinned_pinned_frequency_hz(section: RailSection, spacing: f64) -> f64 {
+    // A span of one bay, first mode: k = π / spacing.
+    ModalRail::new(section, spacing, 1)
+        .free_mode_frequencies(0)
+        .0
+        / (2.0 * PI)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,427 @@
+//! Direct frequency response `H(ω) = (K − ω² M + iω C)⁻¹` of the track alone
+//! and of the coupled wagon–track system, exploiting the same structure as
+//! the time-domain solver.
+//!
+//! Track: `A(ω) = A₀(ω) + U P(ω) Uᵀ` with the rail's 2×2 blocks per mode
+//! (the rail itself is undamped), the banded bed (complex symmetric, LDLᵀ)
+//! and the pads `P = k_p + iω c_p`; Woodbury with the `N_s × N_s` capacitance
+//! `P⁻¹ + Sᵀ D S + Eᵀ B⁻¹ E`, where `Sᵀ D S = C diag(Σ_{h→m} D_h) Cᵀ` for
+//! uniformly spaced sleepers (the folding of [`crate::solver::shapes`]).
+//! Coupled: the Hertz tangent springs add a rank-n_w term, solved by a second
+//! Woodbury step on top of the track and the 10×10 vehicle.
+
+use faer::linalg::matmul::matmul;
+use faer::linalg::solvers::Solve;
+use faer::{Accum, Mat, MatRef, Par};
+use num_complex::Complex64 as C64;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::model::linear::LinearSystem;
+use crate::model::system::{dot, System, Track};
+use crate::solver::shapes::ShapeMatrix;
+
+/// Complex symmetric banded `A = L D Lᵀ` (no pivoting; the damped bed
+/// matrix has a dominant diagonal).
+struct ComplexBand {
+    n: usize,
+    p: usize,
+    l: Vec<C64>,
+    d: Vec<C64>,
+}
+
+impl ComplexBand {
+    fn new(n: usize, p: usize, entry: impl Fn(usize, usize) -> C64) -> Self {
+        let w = p + 1;
+        let mut l = vec![C64::new(0.0, 0.0); n * w];
+        let mut d = vec![C64::new(0.0, 0.0); n];
+        for i in 0..n {
+            let j0 = i.saturating_sub(p);
+            for j in j0..=i {
+                let mut s = entry(i, j);
+                for k in j0.max(j.saturating_sub(p))..j {
+                    s -= l[i * w + (k + p - i)] * d[k] * l[j * w + (k + p - j)];
+                }
+                if j == i {
+                    d[i] = s;
+                    l[i * w + p] = C64::new(1.0, 0.0);
+                } else {
+                    l[i * w + (j + p - i)] = s / d[j];
+                }
+            }
+        }
+        ComplexBand { n, p, l, d }
+    }
+
+    fn solve(&self, b: &mut [C64]) {
+        let (n, p, w) = (self.n, self.p, self.p + 1);
+        for i in 0..n {
+            let mut s = b[i];
+            for k in i.saturating_sub(p)..i {
+                s -= self.l[i * w + (k + p - i)] * b[k];
+            }
+            b[i] = s;
+        }
+        for i in 0..n {
+            b[i] /= self.d[i];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in (i + 1)..n.min(i + p + 1) {
+                s -= self.l[k * w + (i + p - k)] * b[k];
+            }
+            b[i] = s;
+        }
+    }
+}
+
+/// The track operator at one frequency.
+struct TrackAt<'a> {
+    track: &'a Track,
+    /// Inverse 2×2 rail blocks `[a, b, d]` (real: the rail is undamped).
+    rail: Vec<[f64; 3]>,
+    bed: ComplexBand,
+    pad_inv: Vec<C64>,
+    cap: faer::linalg::solvers::PartialPivLu<C64>,
+}
+
+impl<'a> TrackAt<'a> {
+    fn new(track: &'a Track, shapes: &ShapeMatrix, omega: f64) -> Self {
+        let nc = track.n_modes();
+        let ns = track.n_sleepers();
+        let r = &track.rail;
+        let w2 = omega * omega;
+        let rail: Vec<[f64; 3]> = (0..nc)
+            .map(|h| {
+                let s = r.mode_stiffness(h);
+                let a = s.k_ww - w2 * r.mass_w;
+                let d = s.k_uu - w2 * r.mass_u;
+                let det = w2 * w2 * r.mass_w * r.mass_u
+                    - w2 * (r.mass_w * s.k_uu + r.mass_u * s.k_ww)
+                    + s.det;
+                [d / det, -s.k_wu / det, a / det]
+            })
+            .collect();
+        let bed_m = &track.bed;
+        let p = bed_m.layers;
+        let nb = bed_m.n_dofs();
+        let mut band = vec![C64::new(0.0, 0.0); nb * (p + 1)];
+        let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
+        for (k, m) in bed_m.mass.iter().enumerate() {
+            band[idx(k, k)] -= C64::new(w2 * m, 0.0);
+        }
+        for e in &bed_m.elements {
+            let v = C64::new(e.stiffness, omega * e.damping);
+            band[idx(e.a, e.a)] += v;
+            if let Some(b) = e.b {
+                band[idx(b, b)] += v;
+                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
+                band[idx(i, j)] -= v;
+            }
+        }
+        let bed = ComplexBand::new(nb, p, |i, j| band[idx(i, j)]);
+        let pad_inv: Vec<C64> = (0..ns)
+            .map(|i| {
+                C64::new(1.0, 0.0) / C64::new(track.pad_stiffness[i], omega * track.pad_damping[i])
+            })
+            .collect();
+        // Rail part of the capacitance, real.
+        let rail_part: Mat<f64> = match shapes {
+            ShapeMatrix::Folded { index, sign, c, .. } => {
+                let mut dfold = vec![0.0; ns];
+                for h in 0..nc {
+                    if sign[h] != 0.0 {
+                        dfold[index[h]] += rail[h][0];
+                    }
+                }
+                let scaled = Mat::from_fn(ns, ns, |i, m| c[(i, m)] * dfold[m]);
+                let mut out = Mat::zeros(ns, ns);
+                matmul(
+                    out.as_mut(),
+                    Accum::Replace,
+                    scaled.as_ref(),
+                    c.transpose(),
+                    1.0,
+                    Par::Seq,
+                );
+                out
+            }
+            ShapeMatrix::Dense(s) => {
+                let scaled = Mat::from_fn(nc, ns, |h, i| rail[h][0] * s[(h, i)]);
+                let mut out = Mat::zeros(ns, ns);
+                matmul(
+                    out.as_mut(),
+                    Accum::Replace,
+                    s.transpose(),
+                    scaled.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                out
+            }
+        };
+        let mut cap = Mat::<C64>::from_fn(ns, ns, |i, j| C64::new(rail_part[(i, j)], 0.0));
+        let mut col = vec![C64::new(0.0, 0.0); nb];
+        for i in 0..ns {
+            col.iter_mut().for_each(|v| *v = C64::new(0.0, 0.0));
+            col[bed_m.sleeper_dof(i)] = C64::new(1.0, 0.0);
+            bed.solve(&mut col);
+            for k in 0..ns {
+                cap[(k, i)] += col[bed_m.sleeper_dof(k)];
+            }
+            cap[(i, i)] += pad_inv[i];
+        }
+        TrackAt {
+            track,
+            rail,
+            bed,
+            pad_inv,
+            cap: cap.partial_piv_lu(),
+        }
+    }
+
+    /// Track response to a force vector acting on the rail modes only
+    /// (`rail_force[h]`, N), as a complex track vector.
+    fn solve_rail_load(&self, rail_force: &[f64]) -> Vec<C64> {
+        let t = self.track;
+        let nc = t.n_modes();
+        let ns = t.n_sleepers();
+        let off = t.bed_offset();
+        let mut x = vec![C64::new(0.0, 0.0); t.n_dofs()];
+        for h in 0..nc {
+            x[h] = C64::new(self.rail[h][0] * rail_force[h], 0.0);
+            x[nc + h] = C64::new(self.rail[h][1] * rail_force[h], 0.0);
+        }
+        // t = Sᵀ z_W − z_s (z_s = 0: no bed load).
+        let mut u = Mat::<C64>::zeros(ns, 1);
+        for i in 0..ns {
+            let s = t.shapes_at(i);
+            let mut acc = C64::new(0.0, 0.0);
+            for h in 0..nc {
+                acc += x[h] * s[h];
+            }
+            u[(i, 0)] = acc;
+        }
+        self.cap.solve_in_place(u.as_mut());
+        // x −= A₀⁻¹ [S u ; 0 ; −E u]
+        for h in 0..nc {
+            let mut su = C64::new(0.0, 0.0);
+            for i in 0..ns {
+                su += u[(i, 0)] * t.shapes_at(i)[h];
+            }
+            x[h] -= su * self.rail[h][0];
+            x[nc + h] -= su * self.rail[h][1];
+        }
+        let mut b = vec![C64::new(0.0, 0.0); t.bed.n_dofs()];
+        for i in 0..ns {
+            b[t.bed.sleeper_dof(i)] = u[(i, 0)];
+        }
+        self.bed.solve(&mut b);
+        for (xi, bi) in x[off..].iter_mut().zip(&b) {
+            *xi += bi;
+        }
+        let _ = &self.pad_inv;
+        x
+    }
+}
+
+/// Log-spaced frequency grid (Hz).
+pub fn log_grid(f_min: f64, f_max: f64, n: usize) -> Vec<f64> {
+    let (a, b) = (f_min.ln(), f_max.ln());
+    (0..n)
+        .map(|k| (a + (b - a) * k as f64 / (n - 1).max(1) as f64).exp())
+        .collect()
+}
+
+/// A response of the track alone to a unit vertical force on the rail.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrackPoint {
+    pub name: String,
+    /// Rail position of the force (m).
+    pub force_at: f64,
+    /// Rail position of the response (m), or a sleeper (0-based).
+    pub response: Response,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub enum Response {
+    Rail(f64),
+    Sleeper(usize),
+}
+
+/// Receptances (m/N) of the track alone at `freqs` (Hz): one vector per point.
+pub fn track_receptance(track: &Track, points: &[TrackPoint], freqs: &[f64]) -> Vec<Vec<C64>> {
+    let nc = track.n_modes();
+    let shapes = ShapeMatrix::new(
+        MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, track.n_sleepers()),
+        &track.sleeper_positions,
+        track.rail.length,
+    );
+    let per_freq: Vec<Vec<C64>> = freqs
+        .par_iter()
+        .map(|&f| {
+            let op = TrackAt::new(track, &shapes, 2.0 * std::f64::consts::PI * f);
+            let mut sh = vec![0.0; nc];
+            points
+                .iter()
+                .map(|p| {
+                    track.rail.deflection_shapes(p.force_at, &mut sh);
+                    let x = op.solve_rail_load(&sh);
+                    match p.response {
+                        Response::Rail(xr) => {
+                            let mut s = vec![0.0; nc];
+                            track.rail.deflection_shapes(xr, &mut s);
+                            (0..nc).map(|h| x[h] * s[h]).sum()
+                        }
+                        Response::Sleeper(i) => x[track.sleeper_index(i)],
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    (0..points.len())
+        .map(|k| per_freq.iter().map(|v| v[k]).collect())
+        .collect()
+}
+
+/// Receptances of the coupled system for a unit vertical force on wheel
+/// `wheel` (0-based): (wheel displacement, rail displacement under that
+/// wheel), m/N, at `freqs` (Hz).
+pub fn coupled_receptance(
+    sys: &System,
+    lin: &LinearSystem,
+    wheel: usize,
+    freqs: &[f64],
+) -> (Vec<C64>, Vec<C64>) {
+    let track = &sys.track;
+    let veh = &sys.vehicle;
+    let nv = veh.n_dofs();
+    let nc = track.n_modes();
+    let nw = lin.contacts.len();
+    let shapes = ShapeMatrix::new(
+        MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, track.n_sleepers()),
+        &track.sleeper_positions,
+        track.rail.length,
+    );
+    let res: Vec<(C64, C64)> = freqs
+        .par_iter()
+        .map(|&f| {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let op = TrackAt::new(track, &shapes, omega);
+            // Vehicle block, complex.
+            let av = Mat::<C64>::from_fn(nv, nv, |i, j| {
+                let m = if i == j { veh.mass[i] } else { 0.0 };
+                C64::new(
+                    veh.stiffness[(i, j)] - omega * omega * m,
+                    omega * veh.damping[(i, j)],
+                )
+            });
+            let lu = av.partial_piv_lu();
+            let vsolve = |rhs: &[C64]| -> Vec<C64> {
+                let mut m = Mat::<C64>::from_fn(nv, 1, |i, _| rhs[i]);
+                lu.solve_in_place(m.as_mut());
+                (0..nv).map(|i| m[(i, 0)]).collect()
+            };
+            // Columns A₀⁻¹ g_j, g_j = e_wj − s_j (relative-displacement vector).
+            let mut cols_v = Vec::with_capacity(nw);
+            let mut cols_t = Vec::with_capacity(nw);
+            for c in &lin.contacts {
+                let mut e = vec![C64::new(0.0, 0.0); nv];
+                e[c.wheel_dof] = C64::new(1.0, 0.0);
+                cols_v.push(vsolve(&e));
+                let neg: Vec<f64> = c.shapes.iter().map(|s| -s).collect();
+                cols_t.push(op.solve_rail_load(&neg));
+            }
+            let gdot = |c: &crate::model::linear::ContactSpring, xv: &[C64], xt: &[C64]| -> C64 {
+                xv[c.wheel_dof] - (0..nc).map(|h| xt[h] * c.shapes[h]).sum::<C64>()
+            };
+            // Force on the wheel: z = A₀⁻¹ f.
+            let mut fv = vec![C64::new(0.0, 0.0); nv];
+            fv[veh.wheel_dofs[wheel]] = C64::new(1.0, 0.0);
+            let zv = vsolve(&fv);
+            let zt = vec![C64::new(0.0, 0.0); track.n_dofs()];
+            // (K_c⁻¹ + Gᵀ A₀⁻¹ G) y = Gᵀ z; x = z − A₀⁻¹ G y.
+            let mut cap = Mat::<C64>::zeros(nw, nw);
+            let mut rhs = Mat::<C64>::zeros(nw, 1);
+            for (a, ca) in lin.contacts.iter().enumerate() {
+                for b in 0..nw {
+                    cap[(a, b)] = gdot(ca, &cols_v[b], &cols_t[b]);
+                }
+                cap[(a, a)] += C64::new(1.0 / ca.stiffness, 0.0);
+                rhs[(a, 0)] = gdot(ca, &zv, &zt);
+            }
+            cap.partial_piv_lu().solve_in_place(rhs.as_mut());
+            let wd = veh.wheel_dofs[wheel];
+            let mut wheel_x = zv[wd];
+            let mut rail_x = C64::new(0.0, 0.0);
+            let sj = &lin.contacts[wheel].shapes;
+            for b in 0..nw {
+                wheel_x -= cols_v[b][wd] * rhs[(b, 0)];
+                let r: C64 = (0..nc).map(|h| cols_t[b][h] * sj[h]).sum();
+                rail_x -= r * rhs[(b, 0)];
+            }
+            (wheel_x, rail_x)
+        })
+        .collect();
+    let _ = dot;
+    (
+        res.iter().map(|r| r.0).collect(),
+        res.iter().map(|r| r.1).collect(),
+    )
+}
+
+/// A resonance peak of |H| on the grid.
+#[derive(Debug, Clone, Serialize)]
+pub struct Peak {
+    pub frequency_hz: f64,
+    pub magnitude_m_per_n: f64,
+    pub label: String,
+}
+
+/// Local maxima of |H| that stand at least `prominence` (ratio) above the
+/// lower of the neighbouring minima.
+pub fn peaks(freqs: &[f64], h: &[C64], prominence: f64) -> Vec<(usize, f64)> {
+    let m: Vec<f64> = h.iter().map(|v| v.norm()).collect();
+    let mut out = Vec::new();
+    for k in 1..m.len().saturating_sub(1) {
+        if m[k] > m[k - 1] && m[k] >= m[k + 1] {
+            let left = m[..k]
+                .iter()
+                .rev()
+                .take_while(|_| true)
+                .cloned()
+                .fold(m[k], f64::min);
+            let right = m[k + 1..].iter().cloned().fold(m[k], f64::min);
+            // Minima between this peak and the next higher values on each side.
+            let lmin = m[..k]
+                .iter()
+                .rev()
+                .scan(m[k], |st, &v| {
+                    if v > m[k] {
+                        None
+                    } else {
+                        *st = st.min(v);
+                        Some(*st)
+                    }
+                })
+                .last()
+                .unwrap_or(left);
+            let rmin = m[k + 1..]
+                .iter()
+                .scan(m[k], |st, &v| {
+                    if v > m[k] {
+                        None
+                    } else {
+                        *st = st.min(v);
+                        Some(*st)
+                    }
+                })
+                .last()
+                .unwrap_or(right);
+            if m[k] >= prominence * lmin.max(rmin) {
+                out.push((k, freqs[k]));
+            }
+        }
+    }
+    out
+}
