@@ -24,22 +24,11 @@ impl Recorder for EnergyLog {
 }
 
 fn undamped(extra: &[&str]) -> Vec<String> {
-    let mut v: Vec<String> = [
-        "run.speed_kmh=0",
-        "defect=[]",
-        "pad.damping_n_s_per_m=0",
-        "fastener.damping_n_s_per_m=0",
-        "sleeper.damping_n_s_per_m=0",
-        "ballast.damping_ratio=0",
-        "subballast.damping_ratio=0",
-        "subgrade.damping_n_s_per_m=0",
-        "wagon.secondary_damping_n_s_per_m=0",
-        "wagon.primary_damping_n_s_per_m=0",
-        "track.sleepers=40",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut v: Vec<String> = ["run.speed_kmh=0", "defect=[]", "track.sleepers=40"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    v.extend(common::UNDAMPED.iter().map(|s| s.to_string()));
     v.extend(extra.iter().map(|s| s.to_string()));
     v
 }

@@ -4,16 +4,6 @@ mod common;
 
 use faer::{Mat, Side};
 
-/// Roots λ = ω² of det(K − λ M) = 0 for a 2-DOF system with diagonal M.
-fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
-    let a = m1 * m2;
-    let b = -(k11 * m2 + k22 * m1);
-    let c = k11 * k22 - k12 * k12;
-    let disc = (b * b - 4.0 * a * c).sqrt();
-    let hi = (-b + disc) / (2.0 * a);
-    [c / (a * hi), hi]
-}
-
 #[test]
 fn rigid_track_frequencies_match_closed_form() {
     for name in ["newton-clark-1979", "fermer-nielsen-1995", "zhai-1996"] {
@@ -33,36 +23,7 @@ fn rigid_track_frequencies_match_closed_form() {
         let mut got: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
         got.sort_by(f64::total_cmp);
 
-        let s = w.rail_share;
-        let (mc, jc, mb, jb) = (
-            s * w.body_mass_kg,
-            s * w.body_pitch_inertia_kg_m2,
-            s * w.bogie_mass_kg,
-            s * w.bogie_pitch_inertia_kg_m2,
-        );
-        let (ksc, kpr) = (w.secondary_stiffness_n_per_m, w.primary_stiffness_n_per_m);
-        let (lc, lw) = (w.bogie_centre_distance_m / 2.0, w.wheelset_base_m / 2.0);
-        // Bounce: body with both bogies in phase. Coordinates (w_c, w_b).
-        let bounce = two_dof(mc, 2.0 * mb, 2.0 * ksc, -2.0 * ksc, 2.0 * ksc + 4.0 * kpr);
-        // Pitch: body pitch with the bogies in antiphase (w_b1 = −w_b2 = u).
-        let pitch = two_dof(
-            jc,
-            2.0 * mb,
-            2.0 * ksc * lc * lc,
-            -2.0 * ksc * lc,
-            2.0 * ksc + 4.0 * kpr,
-        );
-        // Bogie pitch on its two primary springs (twice).
-        let bogie_pitch = 2.0 * kpr * lw * lw / jb;
-        let mut expected = vec![
-            bounce[0],
-            bounce[1],
-            pitch[0],
-            pitch[1],
-            bogie_pitch,
-            bogie_pitch,
-        ];
-        expected.sort_by(f64::total_cmp);
+        let expected = common::rigid_track_omega2(&w);
         for (g, e) in got.iter().zip(&expected) {
             assert!(
                 common::rel(*g, *e) < 1e-9,

@@ -7,7 +7,7 @@
 //! Damped: the first-order form `ẋ = A x`, `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`
 //! (faer non-symmetric eigen): frequency `|λ|/2π`, damping ratio `−Re λ/|λ|`.
 
-use faer::{Mat, Side};
+use faer::Mat;
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -70,16 +70,27 @@ impl UndampedModes {
 }
 
 /// All undamped modes of the linear system.
+///
+/// The symmetric problem is solved with nalgebra's `SymmetricEigen`
+/// (Householder tridiagonalisation + implicit QL). faer 0.24.4's
+/// `self_adjoint_eigen` was tried first, as planned, but on this graded
+/// matrix (entries from 1e2 to 1e11: rail rotation DOFs have tiny masses and
+/// large stiffness) it returns eigenvectors whose residual `‖Ay − λy‖/λ`
+/// reaches 0.84 for the 1110-DOF Example 2 model, while nalgebra's is 6e-9,
+/// the backward-stable bound. Correct shapes come first; the test
+/// `mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness` guards it.
 pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes, EigenFailure> {
     let n = lin.n_dofs();
     let s: Vec<f64> = lin.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let a = Mat::from_fn(n, n, |i, j| s[i] * lin.stiffness[(i, j)] * s[j]);
-    let evd = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| EigenFailure)?;
-    let omega2: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
-    let u = evd.U();
-    let shapes = Mat::from_fn(n, n, |i, j| s[i] * u[(i, j)]);
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+        // Exactly symmetric input (average of the two triangles).
+        0.5 * s[i] * s[j] * (lin.stiffness[(i, j)] + lin.stiffness[(j, i)])
+    });
+    let evd = nalgebra::SymmetricEigen::try_new(a, f64::EPSILON, 0).ok_or(EigenFailure)?;
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&x, &y| evd.eigenvalues[x].total_cmp(&evd.eigenvalues[y]));
+    let omega2: Vec<f64> = order.iter().map(|&k| evd.eigenvalues[k]).collect();
+    let shapes = Mat::from_fn(n, n, |i, j| s[i] * evd.eigenvectors[(i, order[j])]);
     Ok(UndampedModes { omega2, shapes })
 }
 
@@ -104,20 +115,29 @@ pub fn damped_roots(
     lin: &LinearSystem,
     with_shapes: bool,
 ) -> Result<Vec<DampedRoot>, EigenFailure> {
+    // Balanced first-order form in y = [M^{1/2} x ; M^{1/2} v / σ]:
+    // A = [[0, σ I], [−K̃/σ, −C̃]], K̃ = M^{-1/2} K M^{-1/2}, C̃ likewise,
+    // σ = sqrt(max K̃_ii) so both block rows have comparable norms
+    // (eigenvalues unchanged; displacement part of a vector = M^{-1/2} y₁).
     let n = lin.n_dofs();
+    let sm: Vec<f64> = lin.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+    let sigma = (0..n)
+        .map(|i| lin.stiffness[(i, i)] * sm[i] * sm[i])
+        .fold(1.0, f64::max)
+        .sqrt();
     let a = Mat::from_fn(2 * n, 2 * n, |i, j| {
         if i < n {
             if j == n + i {
-                1.0
+                sigma
             } else {
                 0.0
             }
         } else {
             let r = i - n;
             if j < n {
-                -lin.stiffness[(r, j)] / lin.mass[r]
+                -sm[r] * lin.stiffness[(r, j)] * sm[j] / sigma
             } else {
-                -lin.damping[(r, j - n)] / lin.mass[r]
+                -sm[r] * lin.damping[(r, j - n)] * sm[j - n]
             }
         }
     });
@@ -150,7 +170,8 @@ pub fn damped_roots(
         let u = evd.U();
         for k in 0..2 * n {
             let lam: Complex64 = s[k];
-            let p: Vec<f64> = (0..n).map(|i| u[(i, k)].norm_sqr()).collect();
+            // Displacement part: x_i = y_i / sqrt(m_i), so m_i |x_i|² = |y_i|².
+            let p: Vec<f64> = (0..n).map(|i| u[(i, k)].norm_sqr() / lin.mass[i]).collect();
             push(lam, Some(p), &mut roots);
         }
     } else {

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::model::linear::LinearSystem;
-use crate::model::system::{dot, System, Track};
+use crate::model::system::{System, Track};
 use crate::solver::shapes::ShapeMatrix;
 
 /// Complex symmetric banded `A = L D Lᵀ` (no pivoting; the damped bed
@@ -81,7 +81,6 @@ struct TrackAt<'a> {
     /// Inverse 2×2 rail blocks `[a, b, d]` (real: the rail is undamped).
     rail: Vec<[f64; 3]>,
     bed: ComplexBand,
-    pad_inv: Vec<C64>,
     cap: faer::linalg::solvers::PartialPivLu<C64>,
 }
 
@@ -175,7 +174,6 @@ impl<'a> TrackAt<'a> {
             track,
             rail,
             bed,
-            pad_inv,
             cap: cap.partial_piv_lu(),
         }
     }
@@ -220,7 +218,6 @@ impl<'a> TrackAt<'a> {
         for (xi, bi) in x[off..].iter_mut().zip(&b) {
             *xi += bi;
         }
-        let _ = &self.pad_inv;
         x
     }
 }
@@ -363,7 +360,6 @@ pub fn coupled_receptance(
             (wheel_x, rail_x)
         })
         .collect();
-    let _ = dot;
     (
         res.iter().map(|r| r.0).collect(),
         res.iter().map(|r| r.1).collect(),
@@ -379,49 +375,58 @@ pub struct Peak {
 }
 
 /// Local maxima of |H| that stand at least `prominence` (ratio) above the
-/// lower of the neighbouring minima.
+/// lowest value between them and the nearest higher value on each side.
 pub fn peaks(freqs: &[f64], h: &[C64], prominence: f64) -> Vec<(usize, f64)> {
     let m: Vec<f64> = h.iter().map(|v| v.norm()).collect();
-    let mut out = Vec::new();
-    for k in 1..m.len().saturating_sub(1) {
-        if m[k] > m[k - 1] && m[k] >= m[k + 1] {
-            let left = m[..k]
-                .iter()
-                .rev()
-                .take_while(|_| true)
-                .cloned()
-                .fold(m[k], f64::min);
-            let right = m[k + 1..].iter().cloned().fold(m[k], f64::min);
-            // Minima between this peak and the next higher values on each side.
-            let lmin = m[..k]
-                .iter()
-                .rev()
-                .scan(m[k], |st, &v| {
-                    if v > m[k] {
-                        None
-                    } else {
-                        *st = st.min(v);
-                        Some(*st)
-                    }
-                })
-                .last()
-                .unwrap_or(left);
-            let rmin = m[k + 1..]
-                .iter()
-                .scan(m[k], |st, &v| {
-                    if v > m[k] {
-                        None
-                    } else {
-                        *st = st.min(v);
-                        Some(*st)
-                    }
-                })
-                .last()
-                .unwrap_or(right);
-            if m[k] >= prominence * lmin.max(rmin) {
-                out.push((k, freqs[k]));
+    // Lowest value walking from k (exclusive) until a value above m[k].
+    let valley = |k: usize, side: &mut dyn Iterator<Item = usize>| -> f64 {
+        side.map(|i| m[i])
+            .take_while(|&v| v <= m[k])
+            .fold(m[k], f64::min)
+    };
+    (1..m.len().saturating_sub(1))
+        .filter(|&k| m[k] > m[k - 1] && m[k] >= m[k + 1])
+        .filter(|&k| {
+            let left = valley(k, &mut (0..k).rev());
+            let right = valley(k, &mut (k + 1..m.len()));
+            m[k] >= prominence * left.max(right)
+        })
+        .map(|k| (k, freqs[k]))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peaks_need_prominence() {
+        let f: Vec<f64> = (0..7).map(|k| k as f64).collect();
+        let h: Vec<C64> = [1.0, 3.0, 2.9, 2.95, 1.0, 2.0, 1.0]
+            .iter()
+            .map(|&v| C64::new(v, 0.0))
+            .collect();
+        // 3.0 stands 3 x above its valleys; 2.95 only 1.02 x above 2.9.
+        assert_eq!(peaks(&f, &h, 1.5), vec![(1, 1.0), (5, 5.0)]);
+    }
+
+    #[test]
+    fn complex_band_solves_a_complex_symmetric_system() {
+        let n = 12;
+        let a = |i: usize, j: usize| -> C64 {
+            match i.abs_diff(j) {
+                0 => C64::new(4.0, 0.5 * i as f64),
+                1 => C64::new(-1.0, 0.1),
+                _ => C64::new(0.0, 0.0),
             }
+        };
+        let band = ComplexBand::new(n, 1, a);
+        let b: Vec<C64> = (0..n).map(|i| C64::new(i as f64, 1.0)).collect();
+        let mut x = b.clone();
+        band.solve(&mut x);
+        for i in 0..n {
+            let ax: C64 = (0..n).map(|j| a(i, j) * x[j]).sum();
+            assert!((ax - b[i]).norm() < 1e-12);
         }
     }
-    out
 }

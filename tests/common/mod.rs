@@ -26,3 +26,56 @@ pub fn run(name: &str, set: &[&str]) -> RunOutput {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
 }
+
+/// Overrides that remove every damper of the Table 4 scenario.
+pub const UNDAMPED: [&str; 8] = [
+    "pad.damping_n_s_per_m=0",
+    "fastener.damping_n_s_per_m=0",
+    "sleeper.damping_n_s_per_m=0",
+    "ballast.damping_ratio=0",
+    "subballast.damping_ratio=0",
+    "subgrade.damping_n_s_per_m=0",
+    "wagon.secondary_damping_n_s_per_m=0",
+    "wagon.primary_damping_n_s_per_m=0",
+];
+
+/// Roots λ = ω² of det(K − λ M) = 0 for a 2-DOF system with diagonal M.
+pub fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
+    let (a, b, c) = (m1 * m2, -(k11 * m2 + k22 * m1), k11 * k22 - k12 * k12);
+    let hi = (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    [c / (a * hi), hi]
+}
+
+/// Closed-form ω² (ascending) of the wagon with its wheels held: body
+/// bounce with the bogies in phase, body pitch with the bogies in antiphase
+/// (two 2-DOF systems) and the two bogie pitch modes.
+pub fn rigid_track_omega2(w: &trackdyn::scenario::WagonSpec) -> [f64; 6] {
+    let s = w.rail_share;
+    let (mc, jc, mb, jb) = (
+        s * w.body_mass_kg,
+        s * w.body_pitch_inertia_kg_m2,
+        s * w.bogie_mass_kg,
+        s * w.bogie_pitch_inertia_kg_m2,
+    );
+    let (ksc, kpr) = (w.secondary_stiffness_n_per_m, w.primary_stiffness_n_per_m);
+    let (lc, lw) = (w.bogie_centre_distance_m / 2.0, w.wheelset_base_m / 2.0);
+    let bounce = two_dof(mc, 2.0 * mb, 2.0 * ksc, -2.0 * ksc, 2.0 * ksc + 4.0 * kpr);
+    let pitch = two_dof(
+        jc,
+        2.0 * mb,
+        2.0 * ksc * lc * lc,
+        -2.0 * ksc * lc,
+        2.0 * ksc + 4.0 * kpr,
+    );
+    let bogie_pitch = 2.0 * kpr * lw * lw / jb;
+    let mut e = [
+        bounce[0],
+        bounce[1],
+        pitch[0],
+        pitch[1],
+        bogie_pitch,
+        bogie_pitch,
+    ];
+    e.sort_by(f64::total_cmp);
+    e
+}
