@@ -17,14 +17,24 @@ fn modes(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("linearise", |b| b.iter(|| sys.linearise(0.0)));
     let lin = sys.linearise(0.0);
-    g.bench_function("all undamped modes (1110 DOF)", |b| b.iter(|| undamped_modes(&lin).unwrap()));
+    g.bench_function("all undamped modes (1110 DOF)", |b| {
+        b.iter(|| undamped_modes(&lin).unwrap())
+    });
     let m = undamped_modes(&lin).unwrap();
-    g.bench_function("labels of modes below 2 kHz", |b| b.iter(|| describe(sys, &lin, &m, 2000.0)));
+    g.bench_function("labels of modes below 2 kHz", |b| {
+        b.iter(|| describe(sys, &lin, &m, 2000.0))
+    });
     let t = &sys.track;
     let x = t.sleeper_positions[50];
-    let pts = [TrackPoint { name: "above".into(), force_at: x, response: Response::Rail(x) }];
+    let pts = [TrackPoint {
+        name: "above".into(),
+        force_at: x,
+        response: Response::Rail(x),
+    }];
     let f = log_grid(1.0, 5000.0, 2000);
-    g.bench_function("track receptance, 2000 frequencies", |b| b.iter(|| track_receptance(t, &pts, &f)));
+    g.bench_function("track receptance, 2000 frequencies", |b| {
+        b.iter(|| track_receptance(t, &pts, &f))
+    });
     g.finish();
 }
 

@@ -47,7 +47,9 @@ fn small_model(set: &[&str]) -> trackdyn::scenario::Model {
 
 #[test]
 fn mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness() {
-    let model = small_model(&[]);
+    // The default model (1110 DOF): the size at which an unnormalised faer
+    // eigensolve went wrong.
+    let model = common::load("newton-clark-1979", &[]).build().unwrap();
     let lin = model.system.linearise(0.0);
     let modes = undamped_modes(&lin).unwrap();
     let n = lin.n_dofs();
@@ -67,8 +69,8 @@ fn mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness() {
     }
     eprintln!("n = {n}: max |ΦᵀMΦ − I| = {e_m:.2e}, max |ΦᵀKΦ − Ω²| / ω²_max = {e_k:.2e}");
     assert!(e_m < 1e-9 && e_k < 1e-9);
-    // The element-wise strain energies add up to ½ ω² for every mode: the
-    // labels are computed from the same matrices as the eigenproblem.
+    // The element-wise strain energies (from which the labels come) add up
+    // to ½ φᵀKφ of the assembled matrix, mode by mode.
     let info = describe(&model.system, &lin, &modes, 1e9);
     for (k, m) in info.iter().enumerate().step_by(37) {
         let phi_k: Vec<f64> = (0..n).map(|i| modes.shapes[(i, k)]).collect();
@@ -76,10 +78,10 @@ fn mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness() {
             .iter()
             .sum();
         assert!(
-            common::rel(total, 0.5 * modes.omega2[k]) < 1e-8,
+            common::rel(total, 0.5 * ptkp[(k, k)]) < 1e-10,
             "mode {}: {total} vs {}",
             m.mode,
-            0.5 * modes.omega2[k]
+            0.5 * ptkp[(k, k)]
         );
     }
 }

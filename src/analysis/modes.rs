@@ -7,7 +7,7 @@
 //! Damped: the first-order form `ẋ = A x`, `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`
 //! (faer non-symmetric eigen): frequency `|λ|/2π`, damping ratio `−Re λ/|λ|`.
 
-use faer::Mat;
+use faer::{Mat, Side};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -71,26 +71,31 @@ impl UndampedModes {
 
 /// All undamped modes of the linear system.
 ///
-/// The symmetric problem is solved with nalgebra's `SymmetricEigen`
-/// (Householder tridiagonalisation + implicit QL). faer 0.24.4's
-/// `self_adjoint_eigen` was tried first, as planned, but on this graded
-/// matrix (entries from 1e2 to 1e11: rail rotation DOFs have tiny masses and
-/// large stiffness) it returns eigenvectors whose residual `‖Ay − λy‖/λ`
-/// reaches 0.84 for the 1110-DOF Example 2 model, while nalgebra's is 6e-9,
-/// the backward-stable bound. Correct shapes come first; the test
+/// Solved with faer's `self_adjoint_eigen` on `M^{-1/2} K M^{-1/2}` divided by
+/// its largest entry (the eigenvalues are scaled back). The normalisation is
+/// needed: faer 0.24.4 is not scale-invariant here: on the unnormalised
+/// matrix (entries up to 1e11: rail rotation DOFs have small masses and large
+/// stiffness) its eigenvectors of the 1110-DOF Example 2 model have residuals
+/// `‖Ay − λy‖/λ` up to 0.84, on the normalised one 1.5e-8 (nalgebra's
+/// `SymmetricEigen` agrees, 4× slower). The test
 /// `mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness` guards it.
 pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes, EigenFailure> {
     let n = lin.n_dofs();
     let s: Vec<f64> = lin.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| {
-        // Exactly symmetric input (average of the two triangles).
-        0.5 * s[i] * s[j] * (lin.stiffness[(i, j)] + lin.stiffness[(j, i)])
-    });
-    let evd = nalgebra::SymmetricEigen::try_new(a, f64::EPSILON, 0).ok_or(EigenFailure)?;
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&x, &y| evd.eigenvalues[x].total_cmp(&evd.eigenvalues[y]));
-    let omega2: Vec<f64> = order.iter().map(|&k| evd.eigenvalues[k]).collect();
-    let shapes = Mat::from_fn(n, n, |i, j| s[i] * evd.eigenvectors[(i, order[j])]);
+    let mut scale = 0.0f64;
+    for j in 0..n {
+        for i in j..n {
+            scale = scale.max((s[i] * lin.stiffness[(i, j)] * s[j]).abs());
+        }
+    }
+    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let a = Mat::from_fn(n, n, |i, j| s[i] * lin.stiffness[(i, j)] * s[j] / scale);
+    let evd = a
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| EigenFailure)?;
+    let omega2: Vec<f64> = (0..n).map(|i| evd.S()[i] * scale).collect();
+    let u = evd.U();
+    let shapes = Mat::from_fn(n, n, |i, j| s[i] * u[(i, j)]);
     Ok(UndampedModes { omega2, shapes })
 }
 
