@@ -39,6 +39,10 @@ pub struct Summary {
     pub first_contact_loss_s: Vec<Option<f64>>,
     /// max contact force / static wheel load.
     pub peak_factor: Vec<f64>,
+    /// Standard deviation and 99th percentile of each wheel's contact force
+    /// over the recorded samples (every `output.record_every`-th step), N.
+    pub contact_force_std_n: Vec<f64>,
+    pub contact_force_p99_n: Vec<f64>,
     pub hertz_constant_n_per_m1_5: f64,
     pub rail_modes: usize,
     /// Frequency of the bending branch of the highest rail mode kept (Hz).
@@ -77,8 +81,12 @@ pub fn simulate(
     let mid = nearest_midspan(sys, centre);
     let k_mid = track_static_stiffness(sys, mid, static_loads[0])?;
     let k_above = track_static_stiffness(sys, mid + d / 2.0, static_loads[0])?;
+    let history = hist.finish();
+    let (std, p99) = contact_statistics(&history, sys.n_wheels());
     let summary = Summary {
         title: title.to_string(),
+        contact_force_std_n: std,
+        contact_force_p99_n: p99,
         peak_factor: stats
             .max_force_n
             .iter()
@@ -109,10 +117,26 @@ pub fn simulate(
         derived: model.derived.clone(),
     };
     Ok(RunOutput {
-        history: hist.finish(),
+        history,
         summary,
         final_state: state,
     })
+}
+
+/// Sample standard deviation and 99th percentile of each wheel's recorded
+/// contact force (statrs).
+fn contact_statistics(h: &History, n_wheels: usize) -> (Vec<f64>, Vec<f64>) {
+    use statrs::statistics::{Data, OrderStatistics, Statistics};
+    (1..=n_wheels)
+        .map(|j| {
+            let p = h
+                .column(&format!("contact_force_n_w{j}"))
+                .unwrap_or_default();
+            let std = p.iter().std_dev();
+            let p99 = Data::new(p).percentile(99);
+            (if std.is_finite() { std } else { 0.0 }, p99)
+        })
+        .unzip()
 }
 
 /// Mid-span point between the two sleepers nearest to x.

@@ -40,6 +40,14 @@ fn example1_dong_sleeper_passing_period_and_mean_force() {
         hertz * 1e3
     );
     assert!(common::rel(diff, hertz) < 0.01);
+    // summary.json's statistics (statrs) against a direct computation.
+    let n = p.len() as f64;
+    let m = p.iter().sum::<f64>() / n;
+    let sd = (p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt();
+    assert!(common::rel(out.summary.contact_force_std_n[0], sd) < 1e-9);
+    let p99 = out.summary.contact_force_p99_n[0];
+    let below = p.iter().filter(|&&x| x <= p99).count() as f64 / n;
+    assert!((0.985..=0.995).contains(&below), "{below}");
     // The force does fluctuate with the sleeper passing (not a flat line).
     let (lo, hi) = p[k0..]
         .iter()
