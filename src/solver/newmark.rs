@@ -344,7 +344,7 @@ impl<'a> Newmark<'a> {
             let y_j = self.tcols.col(3 + j);
             rail[j] = dot(sh, &xt[..nc]);
             let rail_acc = dot(sh, &self.z[..nc]) - dot_col(y_j, self.ucols.col(0));
-            cvec[j] = xt_wheel(&s.x, wd) - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
+            cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
             for k in j..nw {
                 let dk = self.zcols.col(3 + k).try_as_col_major().unwrap().as_slice();
                 // b_jᵀ A⁻¹ b_k (symmetric in j, k).
@@ -544,10 +544,6 @@ impl<'a> Newmark<'a> {
 
 fn col(m: faer::MatRef<'_, f64>, c: usize) -> &[f64] {
     m.col(c).try_as_col_major().unwrap().as_slice()
-}
-
-fn xt_wheel(x: &[f64], dof: usize) -> f64 {
-    x[dof]
 }
 
 fn dot_col(a: faer::ColRef<'_, f64>, b: faer::ColRef<'_, f64>) -> f64 {

@@ -12,6 +12,7 @@
 //! dense matrix.
 
 use faer::linalg::matmul::matmul;
+use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
 /// The mode-shape matrix at the sleepers, folded when the layout allows.
@@ -134,8 +135,6 @@ impl ShapeMatrix {
         }
     }
 }
-
-use faer::reborrow::ReborrowMut;
 
 #[cfg(test)]
 mod tests {

@@ -283,10 +283,6 @@ impl TrackOperator {
     pub fn sleeper_dofs(&self) -> &[usize] {
         &self.sleeper_dof
     }
-    /// Solve with the capacitance matrix in place (columns of `rhs`).
-    pub fn capacitance_solve(&self, rhs: MatMut<'_, f64>) {
-        self.cap.solve_in_place(rhs);
-    }
     /// Solve the bed block `A_bed x = b` in place.
     pub fn bed_solve(&self, b: &mut [f64]) {
         self.bed.solve_in_place(b);
