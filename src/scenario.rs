@@ -85,7 +85,9 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     pub speed_kmh: f64,
-    pub duration_s: f64,
+    /// Simulated time (s). Default: until the rear wheel is 0.05 s of travel
+    /// past the last defect; without defects, 0.2 s.
+    pub duration_s: Option<f64>,
     #[serde(default = "d_dt")]
     pub dt_s: f64,
     /// Position of the leading wheel at t = 0 (m). Default: 0.05 s of travel
@@ -499,7 +501,7 @@ impl Scenario {
             } else {
                 let offsets = self.wheel_offsets();
                 let span = offsets[offsets.len() - 1] - offsets[0];
-                0.5 * (self.track_length() + span - self.speed() * self.run.duration_s)
+                0.5 * (self.track_length() + span - self.speed() * self.duration())
             }
         })
     }
@@ -510,9 +512,32 @@ impl Scenario {
             .unwrap_or(10.0 * self.track.sleeper_spacing_m)
     }
 
+    /// Simulated time (s): `run.duration_s`, or the default: the rear wheel
+    /// runs 0.05 s past the last defect (the leading wheel starts 0.05 s
+    /// before the first one), or 0.2 s without defects (or at zero speed).
+    pub fn duration(&self) -> f64 {
+        if let Some(d) = self.run.duration_s {
+            return d;
+        }
+        let v = self.speed();
+        if self.defects.is_empty() || v <= 0.0 {
+            return 0.2;
+        }
+        let offsets = self.wheel_offsets();
+        let span = offsets[offsets.len() - 1] - offsets[0];
+        let last = self
+            .defects
+            .iter()
+            .map(|d| self.defect_position(d))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let x0 = self.start_position();
+        // Rear wheel at x0 − span must reach last + 0.05 V.
+        (last + 0.05 * v - (x0 - span)) / v
+    }
+
     /// Number of time steps of the run.
     pub fn steps(&self) -> usize {
-        (self.run.duration_s / self.run.dt_s).round() as usize
+        (self.duration() / self.run.dt_s).round() as usize
     }
 
     /// Check every value against its rule; the first violation is reported.
@@ -534,9 +559,11 @@ impl Scenario {
         };
         let r = &self.run;
         nonneg("run.speed_kmh", r.speed_kmh)?;
-        pos("run.duration_s", r.duration_s)?;
+        if let Some(d) = r.duration_s {
+            pos("run.duration_s", d)?;
+        }
         pos("run.dt_s", r.dt_s)?;
-        if r.dt_s > r.duration_s {
+        if r.dt_s > self.duration() {
             return Err(invalid(
                 "run.dt_s",
                 r.dt_s,
@@ -872,7 +899,7 @@ impl Scenario {
         let x0 = self.start_position();
         let offsets = self.wheel_offsets();
         let rear = x0 + offsets[0] - offsets[offsets.len() - 1];
-        let lead_end = x0 + self.speed() * r.duration_s;
+        let lead_end = x0 + self.speed() * self.duration();
         if !x0.is_finite() || rear < margin {
             return Err(invalid(
                 "run.start_position_m",
@@ -884,7 +911,7 @@ impl Scenario {
             let max_t = (length - margin - x0) / self.speed().max(1e-12);
             return Err(invalid(
                 "run.duration_s",
-                r.duration_s,
+                format!("{:.4}", self.duration()),
                 &format!(
                     "the leading wheel would reach {lead_end:.3} m, beyond {:.3} m (track end minus track.end_margin_m); at most {max_t:.4} s fits: shorten the run or add track.sleepers",
                     length - margin

@@ -248,3 +248,28 @@ fn a_successful_run_writes_every_output() {
     assert_eq!(csv.lines().count(), 1 + 201);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn default_duration_lets_every_wheel_pass_the_defect() {
+    // Without run.duration_s: the leading wheel starts 0.05 s before the
+    // defect and the run ends 0.05 s after the rear wheel passed it:
+    // T = 0.1 s + (wheel span)/V.
+    let text = std::fs::read_to_string(common::analysis("newton-clark-1979")).unwrap();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("duration_s"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let sc = Scenario::from_toml_str(&text, &[], "no-duration").unwrap();
+    assert!(sc.run.duration_s.is_none());
+    let span = 10.36 + 1.675;
+    let expected = 0.1 + span / (117.0 / 3.6);
+    assert!(
+        (sc.duration() - expected).abs() < 1e-12,
+        "{} vs {expected}",
+        sc.duration()
+    );
+    assert_eq!(sc.steps(), (expected / 1e-5).round() as usize);
+    let none = Scenario::from_toml_str(&text, &["defect=[]".into()], "no-defect").unwrap();
+    assert_eq!(none.duration(), 0.2);
+}
