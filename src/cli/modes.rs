@@ -292,11 +292,9 @@ fn shape_chart(sys: &System, res: &ModalResult, k: usize) -> Chart {
     let mut wagon: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     let x0 = sys.start_position;
     if nv == 10 {
-        let (lc, lw) = (
-            veh.wheel_offsets[3] - veh.wheel_offsets[2],
-            veh.wheel_offsets[2] + veh.wheel_offsets[3],
-        );
-        let (lw, lc) = (lc / 2.0, lw / 2.0);
+        // Offsets are [−L_c−L_w, −L_c+L_w, L_c−L_w, L_c+L_w] from the body centre.
+        let o = &veh.wheel_offsets;
+        let (lw, lc) = ((o[3] - o[2]) / 2.0, (o[2] + o[3]) / 2.0);
         let body: Vec<f64> = [-lc - lw, lc + lw].to_vec();
         wagon.push((
             "car body".into(),
