@@ -118,19 +118,47 @@ impl ModalRail {
     }
 
     /// Deflection mode shapes `sin(k_h x)` for all h, written into `out`.
-    /// Uses the Chebyshev recurrence `sin((h+1)θ) = 2cosθ sin(hθ) − sin((h−1)θ)`
-    /// (one `sin_cos` per call instead of one per mode); accurate to ~1e-13 for
-    /// a few thousand modes.
+    /// The first eight come from the Chebyshev recurrence
+    /// `sin((h+1)θ) = 2cosθ sin(hθ) − sin((h−1)θ)`; each further block of
+    /// eight is the previous block rotated by 8θ
+    /// (`sin(a+8θ) = sin a cos 8θ + cos a sin 8θ`, likewise for cos), eight
+    /// independent lanes instead of one long dependency chain. Accurate to
+    /// ~1e-13 for a few thousand modes (tested against direct sines).
     pub fn deflection_shapes(&self, x: f64, out: &mut [f64]) {
+        const B: usize = 8;
         let theta = PI * x / self.length;
         let (s1, c1) = theta.sin_cos();
-        let two_c = 2.0 * c1;
-        let (mut prev, mut cur) = (0.0, s1);
-        for o in out.iter_mut() {
-            *o = cur;
-            let next = two_c * cur - prev;
-            prev = cur;
-            cur = next;
+        let n = out.len();
+        let mut s = [0.0f64; B];
+        let mut c = [0.0f64; B];
+        // sin(hθ), cos(hθ) for h = 1..=8.
+        let (mut sp, mut cp) = (0.0, 1.0);
+        let (mut sc, mut cc) = (s1, c1);
+        for k in 0..B {
+            s[k] = sc;
+            c[k] = cc;
+            let (sn, cn) = (2.0 * c1 * sc - sp, 2.0 * c1 * cc - cp);
+            sp = sc;
+            cp = cc;
+            sc = sn;
+            cc = cn;
+        }
+        let (sb, cb) = ((B as f64) * theta).sin_cos();
+        let mut h = 0;
+        while h < n {
+            let m = (n - h).min(B);
+            for (o, v) in out[h..h + m].iter_mut().zip(&s) {
+                *o = *v;
+            }
+            h += B;
+            if h >= n {
+                break;
+            }
+            for k in 0..B {
+                let (a, b) = (s[k], c[k]);
+                s[k] = a * cb + b * sb;
+                c[k] = b * cb - a * sb;
+            }
         }
     }
 

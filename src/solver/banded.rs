@@ -77,8 +77,46 @@ impl BandedCholesky {
         match self.p {
             1 => self.solve_fixed::<1>(b),
             2 => self.solve_fixed::<2>(b),
+            3 if self.n > 3 => self.solve_p3(b),
             3 => self.solve_fixed::<3>(b),
             _ => self.solve_general(b),
+        }
+    }
+
+    /// Half-bandwidth 3 (the four-layer bed) with the three previous unknowns
+    /// in scalar registers: the chain per row is one multiply and one
+    /// subtraction.
+    fn solve_p3(&self, b: &mut [f64]) {
+        let n = self.n;
+        let (fwd, bwd, inv) = (&self.fwd[..3 * n], &self.bwd[..3 * n], &self.inv_diag[..n]);
+        self.forward_rows(b, 0, 3);
+        let (mut p0, mut p1, mut p2) = (b[0], b[1], b[2]);
+        for ((bi, a), d) in b[3..]
+            .iter_mut()
+            .zip(fwd[9..].chunks_exact(3))
+            .zip(&inv[3..])
+        {
+            let x = (*bi * d - a[0] * p0 - a[1] * p1) - a[2] * p2;
+            *bi = x;
+            p0 = p1;
+            p1 = p2;
+            p2 = x;
+        }
+        for i in (n - 3..n).rev() {
+            let mut x = b[i] * inv[i];
+            for k in 1..n - i {
+                x -= bwd[i * 3 + (k - 1)] * b[i + k];
+            }
+            b[i] = x;
+        }
+        let (mut q0, mut q1, mut q2) = (b[n - 3], b[n - 2], b[n - 1]);
+        for i in (0..n - 3).rev() {
+            let a = &bwd[i * 3..i * 3 + 3];
+            let x = (b[i] * inv[i] - a[2] * q2 - a[1] * q1) - a[0] * q0;
+            b[i] = x;
+            q2 = q1;
+            q1 = q0;
+            q0 = x;
         }
     }
 

@@ -85,7 +85,6 @@ pub struct Newmark<'a> {
     sys: &'a System,
     p: NewmarkParams,
     op: TrackOperator,
-    vehicle_inv: DMatrix<f64>,
     /// `A_v⁻¹ (−e_wheel_j)`, constant.
     vehicle_g: Vec<DVector<f64>>,
     /// Track scratch: `z = A₀⁻¹ r₀`, then the accelerations.
@@ -104,6 +103,11 @@ pub struct Newmark<'a> {
     force_scale: f64,
     tangent_ref: f64,
     pending_impulses: Vec<(usize, f64, f64)>,
+    /// `A_v⁻¹ F`, `A_v⁻¹ K`, `A_v⁻¹ C` (row-major), for the vehicle predictor.
+    vehicle_f: Vec<f64>,
+    vehicle_k: Vec<f64>,
+    vehicle_c: Vec<f64>,
+    steps_done: u64,
 }
 
 impl<'a> Newmark<'a> {
@@ -117,6 +121,11 @@ impl<'a> Newmark<'a> {
         let veh = &sys.vehicle;
         let nv = veh.n_dofs();
         let nw = sys.n_wheels();
+        if nv > 16 {
+            return Err(SolverError::Factor(
+                "at most 16 vehicle DOFs are supported".into(),
+            ));
+        }
         if nw > 8 {
             return Err(SolverError::Factor("at most 8 wheels are supported".into()));
         }
@@ -130,6 +139,9 @@ impl<'a> Newmark<'a> {
         let vehicle_g = (0..nw)
             .map(|j| -vehicle_inv.column(veh.wheel_dofs[j]).into_owned())
             .collect();
+        let vehicle_f: Vec<f64> = (&vehicle_inv * &veh.load).iter().copied().collect();
+        let vehicle_k = row_major(&(&vehicle_inv * &veh.stiffness));
+        let vehicle_c = row_major(&(&vehicle_inv * &veh.damping));
         let nt = sys.track.n_dofs();
         let ns = sys.track.n_sleepers();
         let nc = sys.track.n_modes();
@@ -145,7 +157,6 @@ impl<'a> Newmark<'a> {
             sys,
             p,
             op,
-            vehicle_inv,
             vehicle_g,
             z: vec![0.0; nt],
             force: vec![0.0; nt],
@@ -160,6 +171,10 @@ impl<'a> Newmark<'a> {
             force_scale: pmax.max(1.0),
             tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
             pending_impulses: pending,
+            vehicle_f,
+            vehicle_k,
+            vehicle_c,
+            steps_done: 0,
         })
     }
 
@@ -329,10 +344,15 @@ impl<'a> Newmark<'a> {
             .capacitance_apply(self.rhs_u.as_ref(), self.ucols.as_mut());
 
         // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
-        let xv = DVector::from_column_slice(&s.x[..nv]);
-        let vv = DVector::from_column_slice(&s.v[..nv]);
-        let rv = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
-        let av0 = &self.vehicle_inv * rv;
+        // a_v0 = A_v⁻¹F − (A_v⁻¹K) x̃ − (A_v⁻¹C) ṽ, precomputed row-major.
+        let mut av0 = [0.0f64; 16];
+        for i in 0..nv {
+            let (rk, rc) = (
+                &self.vehicle_k[i * nv..(i + 1) * nv],
+                &self.vehicle_c[i * nv..(i + 1) * nv],
+            );
+            av0[i] = self.vehicle_f[i] - dot(rk, &s.x[..nv]) - dot(rc, &s.v[..nv]);
+        }
 
         // Contact: δ = c − F p.
         let bdt2 = beta * dt * dt;
@@ -450,6 +470,12 @@ impl<'a> Newmark<'a> {
                 });
             }
         }
+        // The wheels and contact forces are checked every step above; the
+        // whole state every 64 steps.
+        self.steps_done += 1;
+        if !self.steps_done.is_multiple_of(64) {
+            return Ok(());
+        }
         if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
             return Err(SolverError::Unstable {
                 time: t1,
@@ -540,6 +566,12 @@ impl<'a> Newmark<'a> {
             }
         }
     }
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
 }
 
 fn col(m: faer::MatRef<'_, f64>, c: usize) -> &[f64] {

@@ -73,8 +73,9 @@ impl ShapeMatrix {
     pub fn t_mul(&self, z: MatRef<'_, f64>, out: MatMut<'_, f64>, scratch: &mut Mat<f64>) {
         match self {
             ShapeMatrix::Dense(s) => matmul(out, Accum::Replace, s.transpose(), z, 1.0, Par::Seq),
-            ShapeMatrix::Folded { nc, index, sign, c } => {
+            ShapeMatrix::Folded { nc, c, .. } => {
                 let m = z.ncols();
+                let ns = c.nrows();
                 for col in 0..m {
                     let dst = scratch
                         .as_mut()
@@ -83,10 +84,8 @@ impl ShapeMatrix {
                         .unwrap()
                         .as_slice_mut();
                     dst.iter_mut().for_each(|v| *v = 0.0);
-                    let src = z.col(col).try_as_col_major().unwrap().as_slice();
-                    for h in 0..*nc {
-                        dst[index[h]] += sign[h] * src[h];
-                    }
+                    let src = &z.col(col).try_as_col_major().unwrap().as_slice()[..*nc];
+                    fold_into(src, dst, ns);
                 }
                 matmul(
                     out,
@@ -104,8 +103,9 @@ impl ShapeMatrix {
     pub fn mul(&self, u: MatRef<'_, f64>, mut out: MatMut<'_, f64>, scratch: &mut Mat<f64>) {
         match self {
             ShapeMatrix::Dense(s) => matmul(out, Accum::Replace, s.as_ref(), u, 1.0, Par::Seq),
-            ShapeMatrix::Folded { nc, index, sign, c } => {
+            ShapeMatrix::Folded { nc, c, .. } => {
                 let m = u.ncols();
+                let ns = c.nrows();
                 matmul(
                     scratch.as_mut().subcols_mut(0, m),
                     Accum::Replace,
@@ -121,16 +121,68 @@ impl ShapeMatrix {
                         .try_as_col_major()
                         .unwrap()
                         .as_slice();
-                    let dst = out
+                    let dst = &mut out
                         .rb_mut()
                         .col_mut(col)
                         .try_as_col_major_mut()
                         .unwrap()
-                        .as_slice_mut();
-                    for h in 0..*nc {
-                        dst[h] = sign[h] * src[index[h]];
-                    }
+                        .as_slice_mut()[..*nc];
+                    unfold_from(&src[..ns], dst, ns);
                 }
+            }
+        }
+    }
+}
+
+/// Modes come in chunks of N_s: chunk 2k holds modes `2kN_s + 1 ..= 2kN_s + N_s`,
+/// equal at the sleepers to `(−1)^k` × modes `1..=N_s` in order; chunk 2k+1
+/// holds `(2k+1)N_s + 1 ..= (2k+2)N_s`, equal to `(−1)^k` × modes `N_s−1 ..= 1`
+/// (reversed), its last one vanishing at every sleeper.
+fn chunks(nc: usize, ns: usize) -> impl Iterator<Item = (usize, usize, bool, f64)> {
+    (0..nc.div_ceil(ns)).map(move |ch| {
+        let start = ch * ns;
+        let len = (nc - start).min(ns);
+        let sign = if (ch / 2) % 2 == 0 { 1.0 } else { -1.0 };
+        (start, len, ch % 2 == 1, sign)
+    })
+}
+
+/// `dst[m] += Σ_{h → m} sign_h src[h]` (the fold F), by contiguous chunks.
+fn fold_into(src: &[f64], dst: &mut [f64], ns: usize) {
+    for (start, len, reversed, sign) in chunks(src.len(), ns) {
+        let part = &src[start..start + len];
+        if !reversed {
+            for (d, v) in dst[..len].iter_mut().zip(part) {
+                *d += sign * v;
+            }
+        } else {
+            // Position p maps to index ns − 2 − p; p = ns − 1 vanishes.
+            let l = len.min(ns - 1);
+            for (d, v) in dst[ns - 1 - l..ns - 1].iter_mut().rev().zip(&part[..l]) {
+                *d += sign * v;
+            }
+        }
+    }
+}
+
+/// `dst[h] = sign_h src[index_h]` (Fᵀ), by contiguous chunks.
+fn unfold_from(src: &[f64], dst: &mut [f64], ns: usize) {
+    for (start, len, reversed, sign) in chunks(dst.len(), ns) {
+        let part = &mut dst[start..start + len];
+        if !reversed {
+            for (d, v) in part.iter_mut().zip(&src[..len]) {
+                *d = sign * v;
+            }
+        } else {
+            let l = len.min(ns - 1);
+            for (d, v) in part[..l]
+                .iter_mut()
+                .zip(src[ns - 1 - l..ns - 1].iter().rev())
+            {
+                *d = sign * v;
+            }
+            if len == ns {
+                part[ns - 1] = 0.0;
             }
         }
     }
