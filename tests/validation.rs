@@ -140,28 +140,36 @@ fn non_finite_state_stops_the_run_with_time_and_quantity() {
     assert!(err.to_string().contains("t = "), "{err}");
 }
 
+/// `trackdyn run analyses/<name>.toml --quiet --out dir --set …`.
+fn run_cli(name: &str, dir: &std::path::Path, set: &[&str]) -> std::process::Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_trackdyn"));
+    cmd.args([
+        "run",
+        common::analysis(name).to_str().unwrap(),
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    for s in set {
+        cmd.args(["--set", s]);
+    }
+    cmd.output().unwrap()
+}
+
 #[test]
 fn a_failing_run_writes_no_outputs() {
     let dir = std::env::temp_dir().join(format!("trackdyn-fail-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     // A raised weld of 10 km as an impact velocity: the wheel is thrown off
     // and the run must stop, not write garbage.
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "run",
-            common::analysis("zhai-1996").to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-        ])
-        .args([
-            "--set",
+    let out = run_cli(
+        "zhai-1996",
+        &dir,
+        &[
             "defect=[{kind = \"welded_joint\", height_m = 1e4}]",
-            "--set",
             "run.duration_s=0.1",
-        ])
-        .output()
-        .unwrap();
+        ],
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "run succeeded: {stderr}");
     assert!(
@@ -178,22 +186,11 @@ fn a_failing_run_writes_no_outputs() {
 fn a_successful_run_writes_every_output() {
     let dir = std::env::temp_dir().join(format!("trackdyn-ok-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "run",
-            common::analysis("dong-1994").to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-        ])
-        .args([
-            "--set",
-            "run.duration_s=0.02",
-            "--set",
-            "output.record_every=10",
-        ])
-        .output()
-        .unwrap();
+    let out = run_cli(
+        "dong-1994",
+        &dir,
+        &["run.duration_s=0.02", "output.record_every=10"],
+    );
     assert!(
         out.status.success(),
         "{}",

@@ -104,20 +104,11 @@ impl<'a> TrackAt<'a> {
         let bed_m = &track.bed;
         let p = bed_m.layers;
         let nb = bed_m.n_dofs();
-        let mut band = vec![C64::new(0.0, 0.0); nb * (p + 1)];
+        let band = bed_m.band(
+            |m| C64::new(-w2 * m, 0.0),
+            |e| C64::new(e.stiffness, omega * e.damping),
+        );
         let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
-        for (k, m) in bed_m.mass.iter().enumerate() {
-            band[idx(k, k)] -= C64::new(w2 * m, 0.0);
-        }
-        for e in &bed_m.elements {
-            let v = C64::new(e.stiffness, omega * e.damping);
-            band[idx(e.a, e.a)] += v;
-            if let Some(b) = e.b {
-                band[idx(b, b)] += v;
-                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
-                band[idx(i, j)] -= v;
-            }
-        }
         let bed = ComplexBand::new(nb, p, |i, j| band[idx(i, j)]);
         let pad_inv: Vec<C64> = (0..ns)
             .map(|i| {

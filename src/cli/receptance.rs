@@ -65,6 +65,42 @@ pub fn main(
     Ok(())
 }
 
+/// Log-log magnitude and semi-log phase charts of several responses, the
+/// magnitude annotated at the given peaks (with their labels if `labels`).
+fn magnitude_phase(
+    title: &str,
+    phase_title: &str,
+    series: &[(String, Vec<Complex64>)],
+    freqs: &[f64],
+    peaks: &[&Peak],
+    labels: bool,
+) -> (Chart, Chart) {
+    let mut m = Chart::new(title, "Frequency (Hz)", "Receptance (m/N)").log(true, true);
+    let mut p = Chart::new(phase_title, "Frequency (Hz)", "Phase (deg)").log(true, false);
+    for (name, hs) in series {
+        let label = name.replace('_', " ");
+        m = m.with(
+            &label,
+            freqs,
+            &hs.iter().map(|v| v.norm()).collect::<Vec<_>>(),
+        );
+        p = p.with(
+            &label,
+            freqs,
+            &hs.iter().map(|v| v.arg().to_degrees()).collect::<Vec<_>>(),
+        );
+    }
+    for pk in peaks {
+        let text = if labels {
+            format!("{:.0} Hz {}", pk.frequency_hz, pk.label)
+        } else {
+            format!("{:.1} Hz", pk.frequency_hz)
+        };
+        m = m.annotate(pk.frequency_hz * 1.05, pk.magnitude_m_per_n * 1.1, &text);
+    }
+    (m, p)
+}
+
 pub fn stage(
     sys: &trackdyn::model::system::System,
     title: &str,
@@ -188,59 +224,33 @@ pub fn stage(
         &w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
     )?;
     // Figures.
-    let mag = |hs: &[Complex64]| hs.iter().map(|v| v.norm()).collect::<Vec<_>>();
-    let phase = |hs: &[Complex64]| hs.iter().map(|v| v.arg().to_degrees()).collect::<Vec<_>>();
-    let mut tm = Chart::new(
-        &format!("{title}: track receptance"),
-        "Frequency (Hz)",
-        "Receptance (m/N)",
-    )
-    .log(true, true);
-    let mut tp =
-        Chart::new("Track receptance: phase", "Frequency (Hz)", "Phase (deg)").log(true, false);
-    for (name, hs) in &series[..3] {
-        tm = tm.with(&name.replace('_', " "), &freqs, &mag(hs));
-        tp = tp.with(&name.replace('_', " "), &freqs, &phase(hs));
-    }
-    for p in all_peaks
+    let track_peaks: Vec<&Peak> = all_peaks
         .iter()
         .filter(|(n, _)| n.starts_with("rail_midspan"))
         .flat_map(|(_, ps)| ps)
-    {
-        tm = tm.annotate(
-            p.frequency_hz * 1.05,
-            p.magnitude_m_per_n * 1.1,
-            &format!("{:.0} Hz {}", p.frequency_hz, p.label),
-        );
-    }
-    let mut cm = Chart::new(
-        &format!("{title}: coupled receptance at wheel {}", lead + 1),
-        "Frequency (Hz)",
-        "Receptance (m/N)",
-    )
-    .log(true, true);
-    let mut cp = Chart::new(
-        &format!("Coupled receptance at wheel {}: phase", lead + 1),
-        "Frequency (Hz)",
-        "Phase (deg)",
-    )
-    .log(true, false);
-    for (name, hs) in &series[3..] {
-        cm = cm.with(&name.replace('_', " "), &freqs, &mag(hs));
-        cp = cp.with(&name.replace('_', " "), &freqs, &phase(hs));
-    }
-    for p in all_peaks
+        .collect();
+    let (tm, tp) = magnitude_phase(
+        &format!("{title}: track receptance"),
+        "Track receptance: phase",
+        &series[..3],
+        &freqs,
+        &track_peaks,
+        true,
+    );
+    let wheel_peaks: Vec<&Peak> = all_peaks
         .iter()
         .filter(|(n, _)| n.starts_with("wheel"))
         .flat_map(|(_, ps)| ps)
         .take(8)
-    {
-        cm = cm.annotate(
-            p.frequency_hz * 1.05,
-            p.magnitude_m_per_n * 1.1,
-            &format!("{:.1} Hz", p.frequency_hz),
-        );
-    }
+        .collect();
+    let (cm, cp) = magnitude_phase(
+        &format!("{title}: coupled receptance at wheel {}", lead + 1),
+        &format!("Coupled receptance at wheel {}: phase", lead + 1),
+        &series[3..],
+        &freqs,
+        &wheel_peaks,
+        false,
+    );
     render(&tm, &dir.join("receptance_track"), staged)?;
     render(&tp, &dir.join("receptance_track_phase"), staged)?;
     render(&cm, &dir.join("receptance_coupled"), staged)?;

@@ -289,6 +289,31 @@ impl TrackBed {
         self.mass.len()
     }
 
+    /// Lower band (half-bandwidth = `layers`, row-wise, `(i, j)` at
+    /// `i (p+1) + j + p − i`) of `Σ mass(m_k) e_k e_kᵀ + Σ element(e) g gᵀ`,
+    /// e.g. `c_m M + c_c C + c_k K` (real) or `K + iωC − ω²M` (complex).
+    pub fn band<T>(&self, mass: impl Fn(f64) -> T, element: impl Fn(&BedElement) -> T) -> Vec<T>
+    where
+        T: Copy + Default + std::ops::AddAssign + std::ops::SubAssign,
+    {
+        let p = self.layers;
+        let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
+        let mut band = vec![T::default(); self.n_dofs() * (p + 1)];
+        for (k, m) in self.mass.iter().enumerate() {
+            band[idx(k, k)] += mass(*m);
+        }
+        for e in &self.elements {
+            let v = element(e);
+            band[idx(e.a, e.a)] += v;
+            if let Some(b) = e.b {
+                band[idx(b, b)] += v;
+                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
+                band[idx(i, j)] -= v;
+            }
+        }
+        band
+    }
+
     /// Index of the sleeper DOF of sleeper i.
     pub fn sleeper_dof(&self, i: usize) -> usize {
         i * self.layers

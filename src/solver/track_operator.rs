@@ -117,20 +117,11 @@ impl TrackOperator {
         }
         // Banded bed matrix from masses and elements.
         let p = track.bed.layers;
-        let mut band = vec![0.0; nb * (p + 1)];
+        let band = track.bed.band(
+            |m| c.mass * m,
+            |e| c.stiffness * e.stiffness + c.damping * e.damping,
+        );
         let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
-        for (k, m) in track.bed.mass.iter().enumerate() {
-            band[idx(k, k)] += c.mass * m;
-        }
-        for e in &track.bed.elements {
-            let v = c.stiffness * e.stiffness + c.damping * e.damping;
-            band[idx(e.a, e.a)] += v;
-            if let Some(b) = e.b {
-                band[idx(b, b)] += v;
-                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
-                band[idx(i, j)] -= v;
-            }
-        }
         let bed = BandedCholesky::new(nb, p, |i, j| band[idx(i, j)]).map_err(FactorError::Bed)?;
         let sleeper_dof: Vec<usize> = (0..ns).map(|i| track.bed.sleeper_dof(i)).collect();
         let mut pad_inv = Vec::with_capacity(ns);
