@@ -23,13 +23,19 @@ fn steps(c: &mut Criterion) {
     g.sample_size(20);
     // A state 0.4 ms before the leading wheel meets the indentation, so each
     // batch of 1000 steps covers the loss of contact and the impact.
-    let mut nm = Newmark::new(sys, model.newmark).unwrap();
-    let mut pre_impact = start.clone();
-    nm.run(&mut pre_impact, 4960, &mut [], &mut |_| {}).unwrap();
+    let mut nm = Newmark::new(sys.clone(), model.settings.newmark, start.clone()).unwrap();
+    nm.run(4960, &mut []).unwrap();
+    let pre_impact = nm.state().clone();
     g.bench_function("1000 steps (10 ms simulated, impact included)", |b| {
         b.iter_batched_ref(
-            || pre_impact.clone(),
-            |s| nm.run(s, 1000, &mut [], &mut |_| {}).unwrap(),
+            || {
+                let mut n =
+                    Newmark::new(sys.clone(), model.settings.newmark, pre_impact.clone()).unwrap();
+                // Impulses and counters as in the run that reached this state.
+                n.set_state(pre_impact.clone()).unwrap();
+                n
+            },
+            |n| n.run(1000, &mut []).unwrap(),
             criterion::BatchSize::LargeInput,
         );
     });
@@ -37,7 +43,7 @@ fn steps(c: &mut Criterion) {
         b.iter(|| static_equilibrium(sys).unwrap())
     });
     g.bench_function("Newmark factorisation", |b| {
-        b.iter(|| Newmark::new(sys, model.newmark).unwrap())
+        b.iter(|| Newmark::new(sys.clone(), model.settings.newmark, start.clone()).unwrap())
     });
     g.finish();
 }
@@ -51,11 +57,10 @@ fn modes_scaling(c: &mut Criterion) {
             .unwrap();
         let sys = &model.system;
         let start = static_equilibrium(sys).unwrap();
-        let mut nm = Newmark::new(sys, model.newmark).unwrap();
         g.bench_function(format!("1000 steps, {nc} modes"), |b| {
             b.iter_batched_ref(
-                || start.clone(),
-                |s| nm.run(s, 1000, &mut [], &mut |_| {}).unwrap(),
+                || Newmark::new(sys.clone(), model.settings.newmark, start.clone()).unwrap(),
+                |n| n.run(1000, &mut []).unwrap(),
                 criterion::BatchSize::LargeInput,
             )
         });

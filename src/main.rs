@@ -1,8 +1,8 @@
-//! `trackdyn` command line. See README.md.
+//! `trackdyn` command line: a thin layer over the library. See README.md.
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
 mod cli;
 
@@ -12,103 +12,98 @@ mod cli;
     version,
     about = "Vertical wagon–track dynamic interaction (Sun & Dhanasekar 2002)"
 )]
-struct Args {
+struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
+/// Arguments every scenario command takes.
+#[derive(Args, Debug, Clone)]
+pub struct Common {
+    /// Scenario file (TOML), e.g. analyses/newton-clark-1979.toml.
+    pub scenario: PathBuf,
+    /// Output folder (default out/<scenario-stem>/). Replaced whole by the
+    /// run; an existing folder not written by trackdyn is never replaced.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scenario value by its dotted path, e.g. run.speed_kmh=80,
+    /// excitation.0.depth_m=1e-3, 'excitation=[]'. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar and no summary on the console.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
-    /// Time-domain run: summary.json, history.csv and figures.
-    Run {
-        scenario: PathBuf,
-        /// Output folder (default out/<scenario-stem>/).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a scenario value by its dotted path, e.g. run.speed_kmh=80.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        #[arg(long)]
-        quiet: bool,
-    },
+    /// Time-domain run: summary.json, history.csv, figures, scenario.toml, run.json.
+    Run(Common),
     /// Eigenanalysis of the linearised coupled system: labelled modes.
     Modes {
-        scenario: PathBuf,
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Highest frequency listed.
+        #[command(flatten)]
+        common: Common,
+        /// Highest frequency listed (Hz).
         #[arg(long, default_value_t = 2000.0)]
         max_frequency_hz: f64,
         /// Skip the state-space (damped) eigenproblem.
         #[arg(long)]
         no_damped: bool,
-        #[arg(long)]
-        quiet: bool,
     },
-    /// Receptances of the track and of the coupled system at a wheel.
+    /// Receptances of the track and of the coupled system at the leading wheel.
     Receptance {
-        scenario: PathBuf,
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        common: Common,
+        /// Lowest frequency of the log-spaced grid (Hz).
         #[arg(long, default_value_t = 1.0)]
         f_min_hz: f64,
+        /// Highest frequency of the grid (Hz).
         #[arg(long, default_value_t = 5000.0)]
         f_max_hz: f64,
         /// Number of log-spaced frequencies.
         #[arg(long, default_value_t = 2000)]
         points: usize,
-        #[arg(long)]
-        quiet: bool,
     },
     /// Rebuild figures/ from the paper's four examples in analyses/.
     Figures {
+        /// Folder to (re)write whole.
         #[arg(long, default_value = "figures")]
         out: PathBuf,
+        /// Folder holding the four example scenarios.
         #[arg(long, default_value = "analyses")]
         analyses: PathBuf,
+        /// No progress and no console summary.
         #[arg(long)]
         quiet: bool,
     },
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
+        /// Scenario file (TOML).
         scenario: PathBuf,
+        /// Override a scenario value, as for `run`. Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Timed repetitions (the median is reported); at least 1.
         #[arg(long, default_value_t = 3)]
         repeats: usize,
     },
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args = Cli::parse();
     let result = match args.command {
-        Command::Run {
-            scenario,
-            out,
-            set,
-            quiet,
-        } => cli::run::main(&scenario, out, &set, quiet),
+        Command::Run(c) => cli::run::main(&c),
         Command::Modes {
-            scenario,
-            out,
-            set,
+            common,
             max_frequency_hz,
             no_damped,
-            quiet,
-        } => cli::modes::main(&scenario, out, &set, max_frequency_hz, !no_damped, quiet),
+        } => cli::modes::main(&common, max_frequency_hz, !no_damped),
         Command::Receptance {
-            scenario,
-            out,
-            set,
+            common,
             f_min_hz,
             f_max_hz,
             points,
-            quiet,
-        } => cli::receptance::main(&scenario, out, &set, (f_min_hz, f_max_hz, points), quiet),
+        } => cli::receptance::main(&common, (f_min_hz, f_max_hz, points)),
         Command::Figures {
             out,
             analyses,
@@ -124,7 +119,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            let interrupted = e
+                .downcast_ref::<trackdyn::Error>()
+                .is_some_and(|e| matches!(e, trackdyn::Error::Interrupted { .. }));
+            ExitCode::from(if interrupted { 130 } else { 1 })
         }
     }
 }

@@ -1,81 +1,450 @@
-//! Output files: written whole or not at all.
+//! Output directories, published whole or not at all, and the provenance
+//! written into each.
 //!
-//! Every file is first written to a temporary sibling (`.name.tmp.ext`) and
-//! renamed into place only when all files of a command are ready, so a failed
-//! run leaves no partial or mixed outputs.
+//! Design. All files of a command are written into a staging directory
+//! beside the target (`.<name>.staging-<pid>-<n>`, unique per process and
+//! call). When everything is written (and synced), the staging directory is
+//! published with one atomic step:
+//!
+//! * target absent: `rename(staging, target)`;
+//! * target present: `renameat2(staging, target, RENAME_EXCHANGE)` swaps the
+//!   two directories atomically (Linux), then the old one, now at the
+//!   staging path, is removed.
+//!
+//! So at every instant the target is either the old complete directory or
+//! the new complete one — under a kill, a failed write or a concurrent run
+//! into the same directory (the last publisher wins, whole). A run that fails
+//! or is interrupted removes its staging directory; one killed outright
+//! leaves it (hidden, beside the target), and the next run into the same
+//! target removes staging directories whose process is gone. A target that
+//! exists but is not a trackdyn output (no [`MARKER`] file) and is not empty
+//! is never replaced: that is an error before any work.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 
-/// A set of files staged as temporaries and committed together.
-#[derive(Debug, Default)]
-pub struct Staged {
-    files: Vec<(PathBuf, PathBuf)>,
+/// File that marks a directory as written by trackdyn (and so replaceable).
+pub const MARKER: &str = ".trackdyn-output";
+
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Staging directories of this process that are not yet published; the
+/// lock also serialises publishing against [`abandon_all`].
+static ACTIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn active() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    ACTIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-impl Staged {
-    pub fn new() -> Self {
-        Self::default()
+/// Remove every staging directory of this process (for a signal handler
+/// that is about to exit). Waits for a publish in progress to finish.
+pub fn abandon_all() {
+    let mut a = active();
+    for p in a.drain(..) {
+        let _ = fs::remove_dir_all(p);
     }
+}
 
-    /// Temporary path for `target` (created directory included).
-    pub fn temp_for(&mut self, target: &Path) -> Result<PathBuf> {
-        if let Some(dir) = target.parent() {
-            fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create directory {}", dir.display()))?;
-        }
+/// An output directory being written.
+#[derive(Debug)]
+pub struct OutputDir {
+    target: PathBuf,
+    staging: PathBuf,
+    files: Vec<PathBuf>,
+    published: bool,
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::write(path, e)
+}
+
+impl OutputDir {
+    /// Check that `target` can be published and start staging beside it.
+    /// Fails at once (before any work) if the parent cannot be written, the
+    /// target is a file, or it is a non-empty directory trackdyn did not write.
+    pub fn create(target: &Path) -> Result<Self> {
         let name = target
             .file_name()
-            .context("output path has no file name")?
-            .to_string_lossy();
-        // Keep the extension last: encoders choose the format by it.
-        let tmp = match name.rsplit_once('.') {
-            Some((stem, ext)) => target.with_file_name(format!(".{stem}.tmp.{ext}")),
-            None => target.with_file_name(format!(".{name}.tmp")),
+            .ok_or_else(|| io_err(target, "the output path has no directory name"))?
+            .to_string_lossy()
+            .to_string();
+        let parent = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
         };
-        self.files.push((tmp.clone(), target.to_path_buf()));
-        Ok(tmp)
-    }
-
-    /// Stage bytes for `target`.
-    pub fn write(&mut self, target: &Path, bytes: &[u8]) -> Result<()> {
-        let tmp = self.temp_for(target)?;
-        let mut f =
-            fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        Ok(())
-    }
-
-    /// Rename every staged file into place.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>> {
-        let mut out = Vec::new();
-        for (tmp, target) in self.files.drain(..) {
-            fs::rename(&tmp, &target)
-                .with_context(|| format!("cannot move {} into place", target.display()))?;
-            out.push(target);
+        fs::create_dir_all(&parent).map_err(|e| io_err(&parent, e))?;
+        if target.exists() {
+            if !target.is_dir() {
+                return Err(io_err(target, "exists and is not a directory"));
+            }
+            if !replaceable(target) {
+                return Err(io_err(
+                    target,
+                    format!(
+                        "exists, is not empty and was not written by trackdyn (no {MARKER} file): choose another --out or remove it"
+                    ),
+                ));
+            }
         }
-        Ok(out)
+        remove_stale_staging(&parent, &name);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let staging = parent.join(format!(".{name}.staging-{}-{n}", std::process::id()));
+        fs::create_dir(&staging).map_err(|e| io_err(&staging, e))?;
+        active().push(staging.clone());
+        let mut dir = OutputDir {
+            target: target.to_path_buf(),
+            staging,
+            files: Vec::new(),
+            published: false,
+        };
+        dir.write(
+            MARKER,
+            b"Written by trackdyn. The whole directory is replaced by the next run into it.\n",
+        )?;
+        Ok(dir)
+    }
+
+    /// The final location of the directory.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Files written so far.
+    pub fn file_count(&self) -> usize {
+        self.files.len()
+    }
+
+    /// A view that writes below `prefix` (a relative directory).
+    pub fn subdir(&mut self, prefix: &str) -> SubDir<'_> {
+        SubDir {
+            dir: self,
+            prefix: prefix.trim_end_matches('/').to_string(),
+        }
+    }
+
+    /// Publish the staged directory as the target, atomically.
+    pub fn publish(mut self) -> Result<PathBuf> {
+        sync_tree(&self.staging).map_err(|e| io_err(&self.target, e))?;
+        let mut a = active();
+        if !a.contains(&self.staging) {
+            return Err(io_err(
+                &self.target,
+                "abandoned (interrupted) before publishing",
+            ));
+        }
+        publish_dir(&self.staging, &self.target)?;
+        a.retain(|p| p != &self.staging);
+        self.published = true;
+        Ok(self.target.clone())
     }
 }
 
-impl Drop for Staged {
+impl Drop for OutputDir {
     fn drop(&mut self) {
-        for (tmp, _) in &self.files {
-            let _ = fs::remove_file(tmp);
+        if !self.published {
+            let mut a = active();
+            a.retain(|p| p != &self.staging);
+            let _ = fs::remove_dir_all(&self.staging);
         }
     }
 }
 
-/// CSV text of a table with a header row.
+impl Files for OutputDir {
+    fn path_for(&mut self, rel: &str) -> Result<PathBuf> {
+        let p = self.staging.join(rel);
+        if let Some(d) = p.parent() {
+            fs::create_dir_all(d).map_err(|e| io_err(d, e))?;
+        }
+        if !self.files.contains(&p) {
+            self.files.push(p.clone());
+        }
+        Ok(p)
+    }
+
+    fn shown(&self, rel: &str) -> PathBuf {
+        self.target.join(rel)
+    }
+}
+
+/// Files of an [`OutputDir`] below a relative directory.
+#[derive(Debug)]
+pub struct SubDir<'a> {
+    dir: &'a mut OutputDir,
+    prefix: String,
+}
+
+impl Files for SubDir<'_> {
+    fn path_for(&mut self, rel: &str) -> Result<PathBuf> {
+        let r = format!("{}/{rel}", self.prefix);
+        self.dir.path_for(&r)
+    }
+    fn shown(&self, rel: &str) -> PathBuf {
+        self.dir.shown(&format!("{}/{rel}", self.prefix))
+    }
+}
+
+/// Where report files go: an [`OutputDir`] or a [`SubDir`] of one.
+pub trait Files {
+    /// Writable path of `rel` (a relative file path), its directories created.
+    fn path_for(&mut self, rel: &str) -> Result<PathBuf>;
+    /// The path `rel` will have once published (for messages).
+    fn shown(&self, rel: &str) -> PathBuf;
+
+    /// Write a whole file.
+    fn write(&mut self, rel: &str, bytes: &[u8]) -> Result<()> {
+        let p = self.path_for(rel)?;
+        let shown = self.shown(rel);
+        let mut f = fs::File::create(&p).map_err(|e| io_err(&shown, e))?;
+        f.write_all(bytes).map_err(|e| io_err(&shown, e))
+    }
+
+    /// Pretty JSON of `value`, with a final newline.
+    fn write_json(&mut self, rel: &str, value: &dyn erased::Json) -> Result<()> {
+        let text = value.to_json().map_err(|e| io_err(&self.shown(rel), e))?;
+        self.write(rel, format!("{text}\n").as_bytes())
+    }
+}
+
+/// Object-safe JSON serialisation for [`Files::write_json`].
+pub mod erased {
+    /// Anything serde can write as pretty JSON.
+    pub trait Json {
+        fn to_json(&self) -> serde_json::Result<String>;
+    }
+    impl<T: serde::Serialize> Json for T {
+        fn to_json(&self) -> serde_json::Result<String> {
+            serde_json::to_string_pretty(self)
+        }
+    }
+}
+
+/// A directory trackdyn may replace: it holds the marker, or nothing.
+fn replaceable(dir: &Path) -> bool {
+    dir.join(MARKER).is_file()
+        || fs::read_dir(dir)
+            .map(|mut d| d.next().is_none())
+            .unwrap_or(false)
+}
+
+fn sync_tree(dir: &Path) -> std::io::Result<()> {
+    for e in fs::read_dir(dir)? {
+        let e = e?;
+        let p = e.path();
+        if e.file_type()?.is_dir() {
+            sync_tree(&p)?;
+        } else {
+            fs::File::open(&p)?.sync_all()?;
+        }
+    }
+    fs::File::open(dir)?.sync_all()
+}
+
+/// Staging directories of processes that no longer run (killed mid-write).
+fn remove_stale_staging(parent: &Path, name: &str) {
+    let prefix = format!(".{name}.staging-");
+    let Ok(entries) = fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let f = e.file_name().to_string_lossy().to_string();
+        let Some(rest) = f.strip_prefix(&prefix) else {
+            continue;
+        };
+        let pid = rest.split('-').next().and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid {
+            if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = fs::remove_dir_all(e.path());
+            }
+        }
+    }
+}
+
+fn publish_dir(staging: &Path, target: &Path) -> Result<()> {
+    for _attempt in 0..3 {
+        if !target.exists() {
+            match fs::rename(staging, target) {
+                Ok(()) => return Ok(()),
+                // A concurrent run published first: swap with it instead.
+                Err(e) if target.exists() => {
+                    let _ = e;
+                }
+                Err(e) => return Err(io_err(target, e)),
+            }
+        }
+        if !replaceable(target) {
+            return Err(io_err(
+                target,
+                format!(
+                    "is no longer a trackdyn output directory (no {MARKER} file); not replaced"
+                ),
+            ));
+        }
+        match exchange(staging, target) {
+            Ok(()) => {
+                // `staging` now holds the previous output.
+                let _ = fs::remove_dir_all(staging);
+                return Ok(());
+            }
+            Err(e) if e.raw_os_error() == Some(libc::ENOENT) => continue,
+            Err(e) => return Err(io_err(target, e)),
+        }
+    }
+    Err(io_err(
+        target,
+        "could not be published (changed concurrently 3 times)",
+    ))
+}
+
+/// Swap two paths atomically (Linux `renameat2(RENAME_EXCHANGE)`); elsewhere
+/// a rename of the old directory aside, then of the new one into place.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let ca = CString::new(a.as_os_str().as_bytes())?;
+    let cb = CString::new(b.as_os_str().as_bytes())?;
+    // SAFETY: both paths are valid NUL-terminated strings; AT_FDCWD makes
+    // them relative to the working directory, as std's rename does.
+    let r = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            ca.as_ptr(),
+            libc::AT_FDCWD,
+            cb.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        let e = std::io::Error::last_os_error();
+        match e.raw_os_error() {
+            // Filesystems without RENAME_EXCHANGE.
+            Some(libc::EINVAL) | Some(libc::ENOSYS) => swap_by_renames(a, b),
+            _ => Err(e),
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    swap_by_renames(a, b)
+}
+
+/// Not atomic: between the two renames the target is briefly absent.
+fn swap_by_renames(new: &Path, target: &Path) -> std::io::Result<()> {
+    let aside = new.with_extension("old");
+    fs::rename(target, &aside)?;
+    if let Err(e) = fs::rename(new, target) {
+        let _ = fs::rename(&aside, target);
+        return Err(e);
+    }
+    fs::rename(&aside, new)
+}
+
+/// CSV text of a table with a header row; numbers in `{:.9e}`.
 pub fn csv_table(names: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(names)?;
+    let err = |e: csv::Error| Error::Write {
+        path: "CSV table".into(),
+        message: e.to_string(),
+    };
+    w.write_record(names).map_err(err)?;
     for r in rows {
-        w.write_record(r.iter().map(|v| format!("{v:.9e}")))?;
+        w.write_record(r.iter().map(|v| format!("{v:.9e}")))
+            .map_err(err)?;
     }
-    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+    w.into_inner().map_err(|e| Error::Write {
+        path: "CSV table".into(),
+        message: e.to_string(),
+    })
+}
+
+/// CSV text of string records with a header row.
+pub fn csv_records(header: &[&str], rows: &[Vec<String>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let err = |e: csv::Error| Error::Write {
+        path: "CSV table".into(),
+        message: e.to_string(),
+    };
+    w.write_record(header).map_err(err)?;
+    for r in rows {
+        w.write_record(r).map_err(err)?;
+    }
+    w.into_inner().map_err(|e| Error::Write {
+        path: "CSV table".into(),
+        message: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("trackdyn-out-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_second_publish_replaces_the_whole_directory() {
+        let root = tmp("replace");
+        let target = root.join("run");
+        let mut a = OutputDir::create(&target).unwrap();
+        a.write("one.txt", b"1").unwrap();
+        a.write("sub/two.txt", b"2").unwrap();
+        a.publish().unwrap();
+        assert_eq!(listing(&target), vec![MARKER, "one.txt", "sub"]);
+        let mut b = OutputDir::create(&target).unwrap();
+        b.write("three.txt", b"3").unwrap();
+        b.publish().unwrap();
+        // No stale file of the first run, no staging left beside it.
+        assert_eq!(listing(&target), vec![MARKER, "three.txt"]);
+        assert_eq!(listing(&root), vec!["run"]);
+        // A dropped (failed) output leaves the old one and no staging.
+        let mut c = OutputDir::create(&target).unwrap();
+        c.write("four.txt", b"4").unwrap();
+        drop(c);
+        assert_eq!(listing(&target), vec![MARKER, "three.txt"]);
+        assert_eq!(listing(&root), vec!["run"]);
+        let _ = fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn foreign_directories_and_files_are_not_replaced() {
+        let root = tmp("foreign");
+        let target = root.join("mine");
+        fs::create_dir_all(&target).unwrap();
+        fs::write(target.join("thesis.tex"), b"x").unwrap();
+        let e = OutputDir::create(&target).unwrap_err().to_string();
+        assert!(e.contains("not written by trackdyn"), "{e}");
+        fs::write(root.join("file"), b"x").unwrap();
+        let e = OutputDir::create(&root.join("file"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a directory"), "{e}");
+        // An empty directory may be used.
+        fs::create_dir_all(root.join("empty")).unwrap();
+        OutputDir::create(&root.join("empty"))
+            .unwrap()
+            .publish()
+            .unwrap();
+        let _ = fs::remove_dir_all(&root);
+    }
 }

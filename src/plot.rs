@@ -1,14 +1,20 @@
 //! Figures in PNG and SVG through plotters, with an embedded font (no system
 //! libraries): line charts of time histories for publication.
 
-use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::output::Staged;
+use crate::error::{Error, Result};
+use crate::output::Files;
+
+/// A drawing failure, as text (plotters' errors are generic over the backend).
+type DrawResult = std::result::Result<(), String>;
+
+fn draw_err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
 
 static FONT: Once = Once::new();
 
@@ -146,11 +152,11 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &Chart) -> Result<()>
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &Chart) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    root.fill(&WHITE).map_err(draw_err)?;
     let (x0, x1) = range(
         chart.series.iter().flat_map(|s| s.x.iter().copied()),
         chart.log_x,
@@ -197,7 +203,7 @@ where
                 .axis_desc_style(("sans-serif", 20))
                 .light_line_style(RGBColor(235, 235, 235))
                 .draw()
-                .map_err(|e| anyhow!("{e:?}"))?;
+                .map_err(draw_err)?;
             for (k, s) in chart.series.iter().enumerate() {
                 let color = COLORS[k % COLORS.len()];
                 let pts: Vec<(f64, f64)> =
@@ -213,12 +219,12 @@ where
                         .collect();
                 if s.points {
                     ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled())))
-                        .map_err(|e| anyhow!("{e:?}"))?
+                        .map_err(draw_err)?
                         .label(&s.label)
                         .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.filled()));
                 } else {
                     ctx.draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                        .map_err(|e| anyhow!("{e:?}"))?
+                        .map_err(draw_err)?
                         .label(&s.label)
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
@@ -231,7 +237,7 @@ where
                     (*x, *y),
                     ("sans-serif", 16).into_font(),
                 )))
-                .map_err(|e| anyhow!("{e:?}"))?;
+                .map_err(draw_err)?;
             }
             if chart.series.len() > 1 || !chart.series.iter().all(|s| s.label.is_empty()) {
                 ctx.configure_series_labels()
@@ -240,30 +246,31 @@ where
                     .label_font(("sans-serif", 18))
                     .position(SeriesLabelPosition::UpperRight)
                     .draw()
-                    .map_err(|e| anyhow!("{e:?}"))?;
+                    .map_err(draw_err)?;
             }
         }};
     }
     match (chart.log_x, chart.log_y) {
         (false, false) => body!(builder
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow!("{e:?}"))?),
+            .map_err(draw_err)?),
         (true, true) => body!(builder
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(|e| anyhow!("{e:?}"))?),
+            .map_err(draw_err)?),
         (true, false) => body!(builder
             .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-            .map_err(|e| anyhow!("{e:?}"))?),
+            .map_err(draw_err)?),
         (false, true) => body!(builder
             .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
-            .map_err(|e| anyhow!("{e:?}"))?),
+            .map_err(draw_err)?),
     }
-    root.present().map_err(|e| anyhow!("{e:?}"))?;
+    root.present().map_err(draw_err)?;
     Ok(())
 }
 
-/// Render `chart` to `stem.png` (1400×900) and `stem.svg`, staged.
-pub fn render(chart: &Chart, stem: &Path, staged: &mut Staged) -> Result<()> {
+/// Render `chart` to `<stem>.png` (1400×900) and `<stem>.svg` in `dir`
+/// (`stem` relative to the output directory).
+pub fn render(chart: &Chart, stem: &str, dir: &mut dyn Files) -> Result<()> {
     register_font();
     let mut c = chart.clone();
     for s in c.series.iter_mut().filter(|s| !s.points) {
@@ -271,18 +278,19 @@ pub fn render(chart: &Chart, stem: &Path, staged: &mut Staged) -> Result<()> {
         s.x = x;
         s.y = y;
     }
-    let png = staged.temp_for(&stem.with_extension("png"))?;
+    let png_name = format!("{stem}.png");
+    let png = dir.path_for(&png_name)?;
     {
         let root = BitMapBackend::new(&png, (1400, 900)).into_drawing_area();
-        draw(root, &c)?;
+        draw(root, &c).map_err(|e| Error::write(&dir.shown(&png_name), e))?;
     }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000, 640)).into_drawing_area();
-        draw(root, &c)?;
+        let name = format!("{stem}.svg");
+        draw(root, &c).map_err(|e| Error::write(&dir.shown(&name), e))?;
     }
-    staged.write(&stem.with_extension("svg"), svg.as_bytes())?;
-    Ok(())
+    dir.write(&format!("{stem}.svg"), svg.as_bytes())
 }
 
 #[cfg(test)]

@@ -3,7 +3,8 @@
 //! strain + Hertz energy − work of gravity stays constant.
 mod common;
 
-use trackdyn::solver::newmark::{Newmark, Recorder, StepView};
+use trackdyn::solver::newmark::Newmark;
+use trackdyn::solver::observe::{Control, Observer, StepView};
 use trackdyn::solver::statics::static_equilibrium;
 
 struct EnergyLog {
@@ -11,20 +12,21 @@ struct EnergyLog {
     values: Vec<f64>,
 }
 
-impl Recorder for EnergyLog {
-    fn record(&mut self, v: &StepView<'_>) {
-        if v.step.is_multiple_of(self.every) {
-            let sys = v.system;
+impl Observer for EnergyLog {
+    fn observe(&mut self, v: &StepView<'_>) -> Control {
+        if v.step().is_multiple_of(self.every) {
+            let sys = v.system();
             let nv = sys.vehicle.n_dofs();
-            let s = v.state;
+            let s = v.state();
             self.values
                 .push(sys.energy(s.t, &s.x[..nv], &s.v[..nv], &s.x[nv..], &s.v[nv..]));
         }
+        Control::Continue
     }
 }
 
 fn undamped(extra: &[&str]) -> Vec<String> {
-    let mut v: Vec<String> = ["run.speed_kmh=0", "defect=[]", "track.sleepers=40"]
+    let mut v: Vec<String> = ["run.speed_kmh=0", "excitation=[]", "track.sleepers=40"]
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -47,7 +49,6 @@ fn energy_drift(wheel_velocity: f64, dt: f64, steps: usize) -> (f64, f64) {
         every: 20,
         values: Vec::new(),
     };
-    let mut nm = Newmark::new(sys, model.newmark).unwrap();
     let nv = sys.vehicle.n_dofs();
     let e0 = sys.energy(
         0.0,
@@ -56,8 +57,8 @@ fn energy_drift(wheel_velocity: f64, dt: f64, steps: usize) -> (f64, f64) {
         &state.x[nv..],
         &state.v[nv..],
     );
-    nm.run(&mut state, steps, &mut [&mut log], &mut |_| {})
-        .unwrap();
+    let mut nm = Newmark::new(sys.clone(), model.settings.newmark, state).unwrap();
+    nm.run(steps, &mut [&mut log]).unwrap();
     let drift = log
         .values
         .iter()

@@ -9,7 +9,8 @@ use trackdyn::analysis::receptance::{
 use trackdyn::analysis::spectrum::dominant_frequency;
 use trackdyn::model::linear::LinearSystem;
 use trackdyn::model::rail::pinned_pinned_frequency_hz;
-use trackdyn::solver::newmark::{Newmark, Recorder, StepView};
+use trackdyn::solver::newmark::Newmark;
+use trackdyn::solver::observe::{Control, Observer, StepView};
 use trackdyn::solver::statics::static_equilibrium;
 
 #[test]
@@ -17,7 +18,7 @@ fn wagon_on_rigid_track_matches_closed_form() {
     // Wheels held: the sprung block of the assembled wagon, through the same
     // eigen pipeline (undamped_modes) as the coupled system.
     let sc = common::load("newton-clark-1979", &[]);
-    let w = sc.wagon.clone().unwrap();
+    let w = sc.model.wagon.clone().unwrap();
     let model = sc.build().unwrap();
     let veh = &model.system.vehicle;
     let s = veh.sprung_dofs();
@@ -39,8 +40,8 @@ fn wagon_on_rigid_track_matches_closed_form() {
     }
 }
 
-fn small_model(set: &[&str]) -> trackdyn::scenario::Model {
-    let mut all = vec!["track.sleepers=40", "defect=[]", "run.duration_s=0.05"];
+fn small_model(set: &[&str]) -> trackdyn::simulation::Simulation {
+    let mut all = vec!["track.sleepers=40", "excitation=[]", "run.duration_s=0.05"];
     all.extend_from_slice(set);
     common::load("newton-clark-1979", &all).build().unwrap()
 }
@@ -109,7 +110,7 @@ fn damped_and_undamped_agree_without_damping() {
 }
 
 /// A track on rigid supports: very stiff pads on a very stiff bed.
-fn stiff_track() -> trackdyn::scenario::Model {
+fn stiff_track() -> trackdyn::simulation::Simulation {
     common::load(
         "dong-1994",
         &[
@@ -221,9 +222,10 @@ fn receptance_peaks_sit_at_eigenfrequencies() {
 }
 
 struct ForceLog(Vec<f64>);
-impl Recorder for ForceLog {
-    fn record(&mut self, v: &StepView<'_>) {
-        self.0.push(v.state.contact[0]);
+impl Observer for ForceLog {
+    fn observe(&mut self, v: &StepView<'_>) -> Control {
+        self.0.push(v.contact_forces()[0]);
+        Control::Continue
     }
 }
 
@@ -244,11 +246,11 @@ fn free_decay_in_the_time_domain_oscillates_at_a_labelled_mode() {
     let mut state = static_equilibrium(sys).unwrap();
     state.v[0] += 0.01;
     let mut log = ForceLog(Vec::new());
-    Newmark::new(sys, model.newmark)
+    Newmark::new(sys.clone(), model.settings.newmark, state)
         .unwrap()
-        .run(&mut state, 40000, &mut [&mut log], &mut |_| {})
+        .run(40000, &mut [&mut log])
         .unwrap();
-    let f = dominant_frequency(&log.0, 1.0 / model.newmark.dt, 5.0).unwrap();
+    let f = dominant_frequency(&log.0, 1.0 / model.settings.newmark.dt, 5.0).unwrap();
     eprintln!(
         "free decay {f:.2} Hz; P2 mode {:.2} Hz (ζ {:.3})",
         p2.frequency_hz, p2.damping_ratio

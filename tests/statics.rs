@@ -6,7 +6,7 @@ use trackdyn::solver::statics::{static_equilibrium, track_static_stiffness};
 
 #[test]
 fn contact_forces_carry_the_vehicle_weight_and_the_state_is_in_equilibrium() {
-    let model = common::load("newton-clark-1979", &["run.speed_kmh=0", "defect=[]"])
+    let model = common::load("newton-clark-1979", &["run.speed_kmh=0", "excitation=[]"])
         .build()
         .unwrap();
     let sys = &model.system;

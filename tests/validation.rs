@@ -4,10 +4,11 @@ mod common;
 
 use std::process::Command;
 
-use trackdyn::model::irregularity::Defect;
+use std::sync::Arc;
+
+use trackdyn::model::excitation::Excitation;
 use trackdyn::scenario::Scenario;
-use trackdyn::simulation::simulate;
-use trackdyn::solver::SolverError;
+use trackdyn::Error;
 
 fn error_of(set: &[&str]) -> String {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
@@ -30,8 +31,8 @@ fn bad_values_name_the_field_the_value_and_the_rule() {
         ),
         ("run.speed_kmh=nan", &["run.speed_kmh", "NaN", "finite"]),
         (
-            "defect.0.position_m=500",
-            &["defect[0].position_m", "500", "must lie on the track"],
+            "excitation.0.position_m=500",
+            &["excitation[0].position_m", "500", "must lie on the track"],
         ),
         (
             "run.duration_s=10",
@@ -40,8 +41,8 @@ fn bad_values_name_the_field_the_value_and_the_rule() {
         ("track.layers=three", &["track.layers", "three"]),
         ("output.record_every=0", &["output.record_every"]),
         (
-            "defect.0.depth_m=-1e-3",
-            &["defect[0].depth_m", "must be positive"],
+            "excitation.0.depth_m=-1e-3",
+            &["excitation[0].depth_m", "must be positive"],
         ),
         ("rail.poisson_ratio=0.7", &["rail.poisson_ratio", "0.7"]),
         ("run.newmark_gamma=0.4", &["run.newmark_beta"]),
@@ -82,14 +83,14 @@ fn overrides_reach_nested_values_and_array_elements() {
         "newton-clark-1979",
         &[
             "run.speed_kmh=80",
-            "defect.0.depth_m=1e-3",
+            "excitation.0.depth_m=1e-3",
             "track.rail_modes=123",
         ],
     );
     assert_eq!(sc.run.speed_kmh, 80.0);
     assert_eq!(sc.rail_modes(), 123);
-    match &sc.defects[0] {
-        trackdyn::scenario::DefectSpec::RailIndentation { depth_m, .. } => {
+    match &sc.model.excitations[0] {
+        trackdyn::model::excitation::ExcitationSpec::RailIndentation { depth_m, .. } => {
             assert_eq!(*depth_m, 1e-3)
         }
         other => panic!("{other:?}"),
@@ -99,35 +100,31 @@ fn overrides_reach_nested_values_and_array_elements() {
 /// A defect that returns NaN past a rail position: a corrupted excitation.
 #[derive(Debug)]
 struct Poisoned(f64);
-impl Defect for Poisoned {
-    fn depth(&self, _wheel: usize, x: f64, _rolled: f64) -> f64 {
+impl Excitation for Poisoned {
+    fn irregularity(&self, _wheel: usize, x: f64) -> f64 {
         if x > self.0 {
             f64::NAN
         } else {
             0.0
         }
     }
-    fn rail_extent(&self) -> Option<(f64, f64)> {
-        None
-    }
-    fn name(&self) -> String {
-        "poisoned".into()
-    }
 }
 
 #[test]
 fn non_finite_state_stops_the_run_with_time_and_quantity() {
-    let sc = common::load("newton-clark-1979", &["run.duration_s=0.05", "defect=[]"]);
+    let sc = common::load(
+        "newton-clark-1979",
+        &["run.duration_s=0.05", "excitation=[]"],
+    );
     let mut model = sc.build().unwrap();
     let x_lead = model.system.wheel_position(3, 0.0);
     model
         .system
-        .excitation
-        .defects
-        .push(Box::new(Poisoned(x_lead + 0.3)));
-    let err = simulate(&model, "poisoned", &mut |_| {}).unwrap_err();
+        .excitations
+        .push(Arc::new(Poisoned(x_lead + 0.3)));
+    let err = model.run(&mut []).unwrap_err();
     match &err {
-        SolverError::Unstable { time, quantity, .. } => {
+        Error::Unstable { time, quantity, .. } => {
             let expected = 0.3 / model.system.speed;
             assert!(
                 (time - expected).abs() < 2e-5,
@@ -160,20 +157,22 @@ fn run_cli(name: &str, dir: &std::path::Path, set: &[&str]) -> std::process::Out
 fn a_failing_run_writes_no_outputs() {
     let dir = std::env::temp_dir().join(format!("trackdyn-fail-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    // A raised weld of 10 km as an impact velocity: the wheel is thrown off
-    // and the run must stop, not write garbage.
+    // A raised weld 90 mm high over 100 mm, as geometry: the leading wheel
+    // is thrown off the rail and the run must stop, not write garbage.
     let out = run_cli(
         "zhai-1996",
         &dir,
         &[
-            "defect=[{kind = \"welded_joint\", height_m = 1e4}]",
+            "excitation=[{kind = \"welded_joint\", model = \"geometry\", height_m = 0.09}]",
             "run.duration_s=0.1",
         ],
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "run succeeded: {stderr}");
     assert!(
-        stderr.contains("t = ") && stderr.contains("no outputs were written"),
+        stderr.contains("t = ")
+            && stderr.contains("lift of wheel 4")
+            && stderr.contains("no outputs were written"),
         "{stderr}"
     );
     let files: Vec<_> = std::fs::read_dir(&dir)
@@ -231,10 +230,15 @@ fn a_successful_run_writes_every_output() {
         "dof_count",
         "steps",
         "dt_s",
-        "wall_time_s",
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }
+    // Wall time is not a result: it is in timing.json, so that summary.json
+    // is the same on every run.
+    let timing: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("timing.json")).unwrap()).unwrap();
+    assert!(timing["wall_time_s"].as_f64().unwrap() > 0.0);
+    assert!(summary.get("wall_time_s").is_none());
     assert_eq!(summary["steps"], 2000);
     let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     let header = csv.lines().next().unwrap();
@@ -262,11 +266,11 @@ fn default_duration_lets_every_wheel_pass_the_defect() {
     let span = 10.36 + 1.675;
     let expected = 0.1 + span / (117.0 / 3.6);
     assert!(
-        (sc.duration() - expected).abs() < 1e-12,
+        (sc.duration_s() - expected).abs() < 1e-12,
         "{} vs {expected}",
-        sc.duration()
+        sc.duration_s()
     );
     assert_eq!(sc.steps(), (expected / 1e-5).round() as usize);
-    let none = Scenario::from_toml_str(&text, &["defect=[]".into()], "no-defect").unwrap();
-    assert_eq!(none.duration(), 0.2);
+    let none = Scenario::from_toml_str(&text, &["excitation=[]".into()], "no-defect").unwrap();
+    assert_eq!(none.duration_s(), 0.2);
 }

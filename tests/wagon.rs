@@ -8,7 +8,7 @@ use faer::{Mat, Side};
 fn rigid_track_frequencies_match_closed_form() {
     for name in ["newton-clark-1979", "fermer-nielsen-1995", "zhai-1996"] {
         let sc = common::load(name, &[]);
-        let w = sc.wagon.clone().unwrap();
+        let w = sc.model.wagon.clone().unwrap();
         let model = sc.build().unwrap();
         let veh = &model.system.vehicle;
         // Eigenvalues of the sprung DOFs with the wheels fixed, via faer:

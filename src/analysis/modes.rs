@@ -7,12 +7,16 @@
 //! Damped: the first-order form `ẋ = A x`, `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`
 //! (faer non-symmetric eigen): frequency `|λ|/2π`, damping ratio `−Re λ/|λ|`.
 
+use std::time::Instant;
+
 use faer::{Mat, Side};
 use num_complex::Complex64;
 use serde::Serialize;
 
+use crate::error::{Error, Result};
 use crate::model::linear::LinearSystem;
-use crate::model::system::{dot, System};
+use crate::model::system::System;
+use crate::numeric::dot;
 
 /// Kinetic-energy groups (DOF sets).
 pub const KINETIC_GROUPS: [&str; 10] = [
@@ -44,16 +48,6 @@ pub const STRAIN_GROUPS: [&str; 12] = [
     "ballast_support",
 ];
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct EigenFailure;
-
-impl std::fmt::Display for EigenFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "the eigenvalue solver did not converge")
-    }
-}
-impl std::error::Error for EigenFailure {}
-
 /// Undamped modes, ascending.
 #[derive(Debug, Clone)]
 pub struct UndampedModes {
@@ -79,7 +73,7 @@ impl UndampedModes {
 /// `‖Ay − λy‖/λ` up to 0.84, on the normalised one 1.5e-8 (nalgebra's
 /// `SymmetricEigen` agrees, 4× slower). The test
 /// `mode_shapes_are_mass_orthonormal_and_diagonalise_stiffness` guards it.
-pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes, EigenFailure> {
+pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes> {
     let n = lin.n_dofs();
     let s: Vec<f64> = lin.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
     let mut scale = 0.0f64;
@@ -92,7 +86,7 @@ pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes, EigenFailure>
     let a = Mat::from_fn(n, n, |i, j| s[i] * lin.stiffness[(i, j)] * s[j] / scale);
     let evd = a
         .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| EigenFailure)?;
+        .map_err(|e| Error::Eigen(format!("symmetric eigensolver: {e:?}")))?;
     let omega2: Vec<f64> = (0..n).map(|i| evd.S()[i] * scale).collect();
     let u = evd.U();
     let shapes = Mat::from_fn(n, n, |i, j| s[i] * u[(i, j)]);
@@ -119,7 +113,7 @@ pub fn damped_roots(
     sys: &System,
     lin: &LinearSystem,
     with_shapes: bool,
-) -> Result<Vec<DampedRoot>, EigenFailure> {
+) -> Result<Vec<DampedRoot>> {
     // Balanced first-order form in y = [M^{1/2} x ; M^{1/2} v / σ]:
     // A = [[0, σ I], [−K̃/σ, −C̃]], K̃ = M^{-1/2} K M^{-1/2}, C̃ likewise,
     // σ = sqrt(max K̃_ii) so both block rows have comparable norms
@@ -170,7 +164,9 @@ pub fn damped_roots(
         });
     };
     if with_shapes {
-        let evd = a.eigen().map_err(|_| EigenFailure)?;
+        let evd = a
+            .eigen()
+            .map_err(|e| Error::Eigen(format!("state-space eigensolver: {e:?}")))?;
         let s = evd.S();
         let u = evd.U();
         for k in 0..2 * n {
@@ -180,7 +176,10 @@ pub fn damped_roots(
             push(lam, Some(p), &mut roots);
         }
     } else {
-        for lam in a.eigenvalues().map_err(|_| EigenFailure)? {
+        for lam in a
+            .eigenvalues()
+            .map_err(|e| Error::Eigen(format!("state-space eigenvalues: {e:?}")))?
+        {
             push(lam, None, &mut roots);
         }
     }
@@ -313,6 +312,7 @@ pub struct ModeInfo {
     /// Modal (diagonal) damping ratio `φᵀCφ / (2ω)`; the state-space roots
     /// are reported separately.
     pub damping_ratio: f64,
+    pub kind: ModeKind,
     pub label: String,
     /// Kinetic-energy share per [`KINETIC_GROUPS`] entry.
     pub kinetic: Vec<f64>,
@@ -325,71 +325,181 @@ pub struct ModeInfo {
 /// Label of the pinned-pinned mode.
 pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
 
-/// Label from energy shares: the dominant kinetic group, refined by the
-/// strain groups and the shape (nodes at the sleepers).
-pub fn label(kin: &[f64], strain: &[f64], node_ratio: f64) -> String {
-    let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap();
-    let s = |name: &str| STRAIN_GROUPS.iter().position(|n| *n == name).unwrap();
+/// What a mode is, from its energy shares (the rules of README, "Labels").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeKind {
+    CarBodyBounce,
+    CarBodyPitch,
+    BogieBounce,
+    BogiePitch,
+    /// The unsprung mass on the track stiffness.
+    P2,
+    WheelsetsOnPrimary,
+    PinnedPinned,
+    RailOnPads,
+    RailShear,
+    RailBending,
+    SleepersOnBallast,
+    Ballast,
+    Subballast,
+    RailAndSleepers,
+    /// The two largest bed layers (kinetic group indices).
+    TrackBed(usize, usize),
+    /// The two largest kinetic groups.
+    Mixed(usize, usize),
+    /// A real root of the damped system.
+    Overdamped,
+}
+
+/// The families a chart groups modes into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModeFamily {
+    Wagon,
+    Wheelsets,
+    Rail,
+    Bed,
+}
+
+impl ModeFamily {
+    pub const ALL: [ModeFamily; 4] = [
+        ModeFamily::Wagon,
+        ModeFamily::Wheelsets,
+        ModeFamily::Rail,
+        ModeFamily::Bed,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeFamily::Wagon => "wagon body and bogies",
+            ModeFamily::Wheelsets => "wheelsets on track",
+            ModeFamily::Rail => "rail",
+            ModeFamily::Bed => "track bed",
+        }
+    }
+}
+
+impl ModeKind {
+    /// The label text (as in `modes.csv`).
+    pub fn label(self) -> String {
+        match self {
+            ModeKind::CarBodyBounce => "car body bounce".into(),
+            ModeKind::CarBodyPitch => "car body pitch".into(),
+            ModeKind::BogieBounce => "bogie bounce".into(),
+            ModeKind::BogiePitch => "bogie pitch".into(),
+            ModeKind::P2 => "P2: wheelset on track".into(),
+            ModeKind::WheelsetsOnPrimary => "wheelsets on primary suspension".into(),
+            ModeKind::PinnedPinned => PINNED_PINNED.into(),
+            ModeKind::RailOnPads => "rail on pads".into(),
+            ModeKind::RailShear => "rail shear/rotation".into(),
+            ModeKind::RailBending => "rail bending".into(),
+            ModeKind::SleepersOnBallast => "sleepers on ballast".into(),
+            ModeKind::Ballast => "ballast".into(),
+            ModeKind::Subballast => "subballast".into(),
+            ModeKind::RailAndSleepers => "rail and sleepers in phase on ballast".into(),
+            ModeKind::TrackBed(a, b) => {
+                format!("track bed ({} + {})", bed_layer_name(a), bed_layer_name(b))
+            }
+            ModeKind::Mixed(a, b) => format!(
+                "{} + {}",
+                KINETIC_GROUPS[a].replace('_', " "),
+                KINETIC_GROUPS[b].replace('_', " ")
+            ),
+            ModeKind::Overdamped => "overdamped".into(),
+        }
+    }
+
+    /// The chart family of the mode.
+    pub fn family(self) -> ModeFamily {
+        match self {
+            ModeKind::CarBodyBounce
+            | ModeKind::CarBodyPitch
+            | ModeKind::BogieBounce
+            | ModeKind::BogiePitch => ModeFamily::Wagon,
+            ModeKind::P2 | ModeKind::WheelsetsOnPrimary => ModeFamily::Wheelsets,
+            ModeKind::PinnedPinned
+            | ModeKind::RailOnPads
+            | ModeKind::RailShear
+            | ModeKind::RailBending
+            | ModeKind::RailAndSleepers => ModeFamily::Rail,
+            _ => ModeFamily::Bed,
+        }
+    }
+}
+
+fn bed_layer_name(group: usize) -> &'static str {
+    match group {
+        7 => "sleepers",
+        8 => "ballast",
+        _ => "subballast",
+    }
+}
+
+/// Classify a mode from its energy shares: the dominant kinetic group,
+/// refined by the strain groups and the shape (nodes at the sleepers).
+pub fn classify(kin: &[f64], strain: &[f64], node_ratio: f64) -> ModeKind {
+    let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
+    let s = |name: &str| STRAIN_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
     let rail = kin[g("rail_bending")] + kin[g("rail_rotation")];
     let bed = kin[g("sleepers")] + kin[g("ballast")] + kin[g("subballast")];
     if kin[g("body_bounce")] > 0.5 {
-        return "car body bounce".into();
+        return ModeKind::CarBodyBounce;
     }
     if kin[g("body_pitch")] > 0.5 {
-        return "car body pitch".into();
+        return ModeKind::CarBodyPitch;
     }
     if kin[g("bogie_bounce")] > 0.5 {
-        return "bogie bounce".into();
+        return ModeKind::BogieBounce;
     }
     if kin[g("bogie_pitch")] > 0.5 {
-        return "bogie pitch".into();
+        return ModeKind::BogiePitch;
     }
     if kin[g("wheelsets")] > 0.25 && rail + bed > 0.1 {
-        return "P2: wheelset on track".into();
+        return ModeKind::P2;
     }
     if kin[g("wheelsets")] > 0.5 {
-        return "wheelsets on primary suspension".into();
+        return ModeKind::WheelsetsOnPrimary;
     }
     if rail > 0.6 {
         if node_ratio < 0.1 {
-            return PINNED_PINNED.into();
+            return ModeKind::PinnedPinned;
         }
         if strain[s("pads")] > 0.35 {
-            return "rail on pads".into();
+            return ModeKind::RailOnPads;
         }
         if kin[g("rail_rotation")] > kin[g("rail_bending")] {
-            return "rail shear/rotation".into();
+            return ModeKind::RailShear;
         }
-        return "rail bending".into();
+        return ModeKind::RailBending;
     }
     if kin[g("sleepers")] > 0.5 {
-        return "sleepers on ballast".into();
+        return ModeKind::SleepersOnBallast;
     }
     if kin[g("ballast")] > 0.5 {
-        return "ballast".into();
+        return ModeKind::Ballast;
     }
     if kin[g("subballast")] > 0.5 {
-        return "subballast".into();
+        return ModeKind::Subballast;
     }
     if rail + kin[g("sleepers")] > 0.6 && strain[s("pads")] < 0.35 {
-        return "rail and sleepers in phase on ballast".into();
+        return ModeKind::RailAndSleepers;
     }
     if bed > 0.5 {
         let mut layers = [
-            ("sleepers", kin[g("sleepers")]),
-            ("ballast", kin[g("ballast")]),
-            ("subballast", kin[g("subballast")]),
+            (g("sleepers"), kin[g("sleepers")]),
+            (g("ballast"), kin[g("ballast")]),
+            (g("subballast"), kin[g("subballast")]),
         ];
         layers.sort_by(|a, b| b.1.total_cmp(&a.1));
-        return format!("track bed ({} + {})", layers[0].0, layers[1].0);
+        return ModeKind::TrackBed(layers[0].0, layers[1].0);
     }
     let mut idx: Vec<usize> = (0..kin.len()).collect();
     idx.sort_by(|&a, &b| kin[b].total_cmp(&kin[a]));
-    format!(
-        "{} + {}",
-        KINETIC_GROUPS[idx[0]].replace('_', " "),
-        KINETIC_GROUPS[idx[1]].replace('_', " ")
-    )
+    ModeKind::Mixed(idx[0], idx[1])
+}
+
+/// The label text of [`classify`].
+pub fn label(kin: &[f64], strain: &[f64], node_ratio: f64) -> String {
+    classify(kin, strain, node_ratio).label()
 }
 
 /// Energy shares and labels of the undamped modes up to `max_hz`.
@@ -437,7 +547,8 @@ pub fn describe(
             } else {
                 0.0
             },
-            label: label(&kin, &strain, node),
+            kind: classify(&kin, &strain, node),
+            label: classify(&kin, &strain, node).label(),
             contact_share: strain[2],
             kinetic: kin,
             strain,
@@ -447,7 +558,7 @@ pub fn describe(
     // On realistic (flexible) supports the pinned-pinned mode keeps some
     // motion at the sleepers: it is the rail-dominated mode with the
     // smallest sleeper/mid-span ratio, if that ratio is clearly below 1.
-    if !out.iter().any(|m| m.label == PINNED_PINNED) {
+    if !out.iter().any(|m| m.kind == ModeKind::PinnedPinned) {
         let rail = |m: &ModeInfo| m.kinetic[5] + m.kinetic[6] > 0.6;
         if let Some(best) = out
             .iter_mut()
@@ -455,6 +566,7 @@ pub fn describe(
             .min_by(|a, b| a.sleeper_node_ratio.total_cmp(&b.sleeper_node_ratio))
         {
             if best.sleeper_node_ratio < 0.5 {
+                best.kind = ModeKind::PinnedPinned;
                 best.label = PINNED_PINNED.into();
             }
         }
@@ -465,20 +577,22 @@ pub fn describe(
 /// The named modes a railway engineer looks for: the lowest mode of each
 /// named label (body, bogie, P2, rail on pads, pinned-pinned).
 pub fn named_modes(modes: &[ModeInfo]) -> Vec<&ModeInfo> {
-    let names = [
-        "car body bounce",
-        "car body pitch",
-        "bogie bounce",
-        "bogie pitch",
-        "P2: wheelset on track",
-        "rail on pads",
-        PINNED_PINNED,
-    ];
-    names
+    NAMED
         .iter()
-        .filter_map(|n| modes.iter().find(|m| m.label == *n))
+        .filter_map(|k| modes.iter().find(|m| m.kind == *k))
         .collect()
 }
+
+/// The kinds [`named_modes`] looks for, in order.
+pub const NAMED: [ModeKind; 7] = [
+    ModeKind::CarBodyBounce,
+    ModeKind::CarBodyPitch,
+    ModeKind::BogieBounce,
+    ModeKind::BogiePitch,
+    ModeKind::P2,
+    ModeKind::RailOnPads,
+    ModeKind::PinnedPinned,
+];
 
 /// Frequency band (Hz) that holds the central `fraction` of the summed
 /// contact-spring strain shares: where the "P1" contact energy concentrates.
@@ -502,4 +616,102 @@ pub fn contact_band(modes: &[ModeInfo], fraction: f64) -> Option<(f64, f64, f64)
         }
     }
     Some((lo?, hi?, mean / total))
+}
+
+/// A labelled natural frequency.
+#[derive(Debug, Clone, Serialize)]
+pub struct NamedMode {
+    pub label: String,
+    pub mode: usize,
+    pub frequency_hz: f64,
+    pub damping_ratio: f64,
+}
+
+/// Everything `modes` computes for one system.
+#[derive(Debug, Clone)]
+pub struct ModalAnalysis {
+    pub modes: UndampedModes,
+    /// Labelled undamped modes up to `max_frequency_hz`.
+    pub info: Vec<ModeInfo>,
+    /// State-space roots up to `max_frequency_hz`, with their kinds.
+    pub damped: Option<Vec<(DampedRoot, ModeKind)>>,
+    pub max_frequency_hz: f64,
+    /// Tangent stiffness of each wheel's contact spring (N/m).
+    pub contact_tangent_stiffness_n_per_m: Vec<f64>,
+    pub dof_count: usize,
+    /// Wall times (s): undamped (linearisation, eigen, labels) and damped.
+    pub undamped_time_s: f64,
+    pub damped_time_s: Option<f64>,
+}
+
+impl ModalAnalysis {
+    /// Linearise `sys` about its static equilibrium (wheels at t = 0), solve
+    /// the undamped eigenproblem and, if `damped`, the state-space one; label
+    /// the modes up to `max_hz`.
+    pub fn compute(sys: &System, max_hz: f64, damped: bool) -> Result<Self> {
+        if !(max_hz.is_finite() && max_hz > 0.0) {
+            return Err(Error::invalid(
+                "--max-frequency-hz",
+                max_hz,
+                "must be a positive finite frequency",
+            ));
+        }
+        let t0 = Instant::now();
+        let lin = sys.linearise(0.0);
+        let modes = undamped_modes(&lin)?;
+        let info = describe(sys, &lin, &modes, max_hz);
+        if info.is_empty() {
+            return Err(Error::invalid(
+                "--max-frequency-hz",
+                max_hz,
+                format!(
+                    "no mode lies below it (the lowest is at {:.3} Hz)",
+                    modes.frequency_hz(0)
+                ),
+            ));
+        }
+        let undamped_time = t0.elapsed().as_secs_f64();
+        let (damped_roots_out, damped_time) = if damped {
+            let t1 = Instant::now();
+            let r = damped_roots(sys, &lin, true)?;
+            let kinds = r
+                .into_iter()
+                .filter(|r| r.frequency_hz <= max_hz)
+                .map(|r| {
+                    let k = if r.overdamped {
+                        ModeKind::Overdamped
+                    } else {
+                        classify(&r.kinetic, &[0.0; STRAIN_GROUPS.len()], 1.0)
+                    };
+                    (r, k)
+                })
+                .collect();
+            (Some(kinds), Some(t1.elapsed().as_secs_f64()))
+        } else {
+            (None, None)
+        };
+        Ok(ModalAnalysis {
+            contact_tangent_stiffness_n_per_m: lin.contacts.iter().map(|c| c.stiffness).collect(),
+            dof_count: lin.n_dofs(),
+            modes,
+            info,
+            damped: damped_roots_out,
+            max_frequency_hz: max_hz,
+            undamped_time_s: undamped_time,
+            damped_time_s: damped_time,
+        })
+    }
+
+    /// The named modes with their frequencies and modal damping.
+    pub fn named(&self) -> Vec<NamedMode> {
+        named_modes(&self.info)
+            .into_iter()
+            .map(|m| NamedMode {
+                label: m.label.clone(),
+                mode: m.mode,
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+            })
+            .collect()
+    }
 }

@@ -17,8 +17,11 @@ use num_complex::Complex64 as C64;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::error::{Error, Result};
 use crate::model::linear::LinearSystem;
-use crate::model::system::{System, Track};
+use crate::model::rail::pinned_pinned_frequency_hz;
+use crate::model::system::System;
+use crate::model::track::Track;
 use crate::solver::shapes::ShapeMatrix;
 
 /// Complex symmetric banded `A = L D Lᵀ` (no pivoting; the damped bed
@@ -384,6 +387,133 @@ pub fn peaks(freqs: &[f64], h: &[C64], prominence: f64) -> Vec<(usize, f64)> {
         })
         .map(|k| (k, freqs[k]))
         .collect()
+}
+
+/// Receptances of a scenario: the track alone (rail at mid-span, rail above
+/// a sleeper, the transfer to that sleeper, at the track centre) and the
+/// coupled system at the leading wheel, with labelled peaks.
+#[derive(Debug, Clone)]
+pub struct ReceptanceAnalysis {
+    /// The requested grid: (f_min, f_max, points).
+    pub grid: (f64, f64, usize),
+    pub freqs: Vec<f64>,
+    /// `(name, H(f))` per response: `rail_midspan`, `rail_above_sleeper`,
+    /// `sleeper_transfer`, `wheel<j>`, `rail_under_wheel<j>`.
+    pub series: Vec<(String, Vec<C64>)>,
+    /// Labelled peaks per response (the sleeper transfer has none).
+    pub peaks: Vec<(String, Vec<Peak>)>,
+    /// Timoshenko pinned-pinned frequency between rigid pins (Hz).
+    pub pinned_pinned_estimate_hz: f64,
+    /// The leading wheel (0-based).
+    pub wheel: usize,
+    /// Wall times (s).
+    pub track_time_s: f64,
+    pub coupled_time_s: f64,
+}
+
+impl ReceptanceAnalysis {
+    /// `grid` = (f_min, f_max, points) of a log-spaced grid (Hz).
+    pub fn compute(sys: &System, grid: (f64, f64, usize)) -> Result<Self> {
+        let (f0, f1, n) = grid;
+        if !(f0.is_finite() && f1.is_finite() && f0 > 0.0 && f1 > f0 && n >= 2) {
+            return Err(Error::invalid(
+                "--f-min-hz, --f-max-hz, --points",
+                format!("{f0}, {f1}, {n}"),
+                "need 0 < f_min < f_max (finite) and at least 2 points",
+            ));
+        }
+        let track = &sys.track;
+        let freqs = log_grid(f0, f1, n);
+        let d = track.sleeper_positions[1] - track.sleeper_positions[0];
+        let i_mid = track.n_sleepers() / 2;
+        let above = track.sleeper_positions[i_mid];
+        let mid = above - d / 2.0;
+        let points = vec![
+            TrackPoint {
+                name: "rail_midspan".into(),
+                force_at: mid,
+                response: Response::Rail(mid),
+            },
+            TrackPoint {
+                name: "rail_above_sleeper".into(),
+                force_at: above,
+                response: Response::Rail(above),
+            },
+            TrackPoint {
+                name: "sleeper_transfer".into(),
+                force_at: above,
+                response: Response::Sleeper(i_mid),
+            },
+        ];
+        let t0 = std::time::Instant::now();
+        let h = track_receptance(track, &points, &freqs);
+        let track_time = t0.elapsed().as_secs_f64();
+        let lin = sys.linearise(0.0);
+        let lead = sys.n_wheels() - 1;
+        let t1 = std::time::Instant::now();
+        let (hw, hr) = coupled_receptance(sys, &lin, lead, &freqs);
+        let coupled_time = t1.elapsed().as_secs_f64();
+        let modes = crate::analysis::modes::undamped_modes(&lin)?;
+        let info = crate::analysis::modes::describe(sys, &lin, &modes, f1 * 1.2);
+        let fpp = pinned_pinned_frequency_hz(track.rail.section, d);
+        let mut series: Vec<(String, Vec<C64>)> =
+            points.iter().map(|p| p.name.clone()).zip(h).collect();
+        series.push((format!("wheel{}", lead + 1), hw));
+        series.push((format!("rail_under_wheel{}", lead + 1), hr));
+        let mut all_peaks = Vec::new();
+        for (name, hs) in &series {
+            if name == "sleeper_transfer" {
+                continue;
+            }
+            let ps: Vec<Peak> = peaks(&freqs, hs, 1.05)
+                .into_iter()
+                .map(|(k, f)| {
+                    let label = if name.starts_with("rail_midspan")
+                        || name.starts_with("rail_above")
+                    {
+                        let ratio_pp = series[0].1[k].norm() / series[1].1[k].norm();
+                        let transfer = series[2].1[k].norm() / series[1].1[k].norm();
+                        if (f / fpp - 1.0).abs() < 0.05 && ratio_pp > 2.0 {
+                            "pinned-pinned (mid-span only)".to_string()
+                        } else if transfer > 0.5 {
+                            "track on ballast (rail and sleepers in phase)".to_string()
+                        } else if f < fpp {
+                            "rail on pads (rail against sleepers)".to_string()
+                        } else {
+                            "rail bending (above pinned-pinned)".to_string()
+                        }
+                    } else {
+                        info.iter()
+                            .min_by(|a, b| {
+                                (a.frequency_hz - f)
+                                    .abs()
+                                    .total_cmp(&(b.frequency_hz - f).abs())
+                            })
+                            .map(|m| {
+                                format!("{} (mode {}, {:.1} Hz)", m.label, m.mode, m.frequency_hz)
+                            })
+                            .unwrap_or_default()
+                    };
+                    Peak {
+                        frequency_hz: f,
+                        magnitude_m_per_n: hs[k].norm(),
+                        label,
+                    }
+                })
+                .collect();
+            all_peaks.push((name.clone(), ps));
+        }
+        Ok(ReceptanceAnalysis {
+            grid,
+            freqs,
+            series,
+            peaks: all_peaks,
+            pinned_pinned_estimate_hz: fpp,
+            wheel: lead,
+            track_time_s: track_time,
+            coupled_time_s: coupled_time,
+        })
+    }
 }
 
 #[cfg(test)]

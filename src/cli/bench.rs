@@ -1,9 +1,10 @@
-//! `trackdyn bench`: time the time-domain core on a scenario.
+//! `trackdyn bench`: time the time-domain core on a scenario, with the same
+//! loop as `run` (`Newmark::run`), without recorders.
 
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 
 use trackdyn::scenario::Scenario;
 use trackdyn::solver::newmark::Newmark;
@@ -18,20 +19,25 @@ pub fn peak_rss_bytes() -> Option<u64> {
 }
 
 pub fn main(scenario: &Path, set: &[String], repeats: usize) -> Result<()> {
+    if repeats == 0 {
+        bail!("--repeats 0: at least one timed repetition is needed");
+    }
     let sc = Scenario::load(scenario, set)?;
-    let model = sc.build()?;
-    let sys = &model.system;
+    let sim = sc.build()?;
+    let sys = &sim.system;
+    let steps = sim.settings.steps;
     let mut times = Vec::new();
-    for _ in 0..repeats.max(1) {
-        let mut state = static_equilibrium(sys)?;
-        let mut nm = Newmark::new(sys, model.newmark)?;
+    for _ in 0..repeats {
+        let state = static_equilibrium(sys)?;
+        let mut nm = Newmark::new(sys.clone(), sim.settings.newmark, state)?;
         let t0 = Instant::now();
-        nm.run(&mut state, model.steps, &mut [], &mut |_| {})?;
+        nm.run(steps, &mut [])?;
         times.push(t0.elapsed().as_secs_f64());
     }
     times.sort_by(f64::total_cmp);
     let median = times[times.len() / 2];
-    let per_step = median / model.steps as f64;
+    let per_step = median / steps.max(1) as f64;
+    let dt = sim.settings.newmark.dt;
     println!("scenario        {}", scenario.display());
     println!(
         "model           {} DOF, {} rail modes, {} sleepers",
@@ -41,16 +47,16 @@ pub fn main(scenario: &Path, set: &[String], repeats: usize) -> Result<()> {
     );
     println!(
         "steps           {} x dt = {:.1e} s ({:.3} s simulated)",
-        model.steps,
-        model.newmark.dt,
-        model.steps as f64 * model.newmark.dt
+        steps,
+        dt,
+        steps as f64 * dt
     );
     println!("median of {}    {:.3} s", times.len(), median);
     println!("time per step   {:.2} us", per_step * 1e6);
     println!("steps per s     {:.0}", 1.0 / per_step);
     println!(
         "real-time factor {:.3} (simulated s per wall s)",
-        model.newmark.dt / per_step
+        dt / per_step
     );
     if let Some(b) = peak_rss_bytes() {
         println!("peak memory     {:.1} MiB", b as f64 / 1048576.0);

@@ -1,10 +1,15 @@
 //! `trackdyn figures`: rebuild `figures/` from the paper's four examples.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
-use trackdyn::output::Staged;
+use trackdyn::analysis::modes::ModalAnalysis;
+use trackdyn::analysis::receptance::ReceptanceAnalysis;
+use trackdyn::output::{Files, OutputDir};
+use trackdyn::report;
+use trackdyn::scenario::Scenario;
+use trackdyn::solver::observe::{Observer, Progress};
 
 /// The paper's examples, in order.
 pub const PAPER_EXAMPLES: [&str; 4] = [
@@ -15,29 +20,42 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
 ];
 
 pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
-    let mut staged = Staged::new();
+    let mut dir = OutputDir::create(out)?;
+    let stop = super::interrupt_flag(false);
     for name in PAPER_EXAMPLES {
-        let scenario: PathBuf = analyses.join(format!("{name}.toml"));
-        let (_, result) = super::run::run_scenario(&scenario, &[], quiet)?;
-        let dir = out.join(name);
-        staged.write(
-            &dir.join("summary.json"),
-            serde_json::to_string_pretty(&result.summary)?.as_bytes(),
-        )?;
-        for (file, chart) in super::run::run_charts(&result) {
-            trackdyn::plot::render(&chart, &dir.join(file), &mut staged)?;
+        let path = analyses.join(format!("{name}.toml"));
+        let sc = Scenario::load(&path, &[])?;
+        let sim = sc.build()?;
+        let pb = super::progress(sim.settings.steps, quiet, name);
+        let mut progress = Progress {
+            every: 1000,
+            report: |k| pb.set_position(k as u64),
+        };
+        let mut stop_obs = stop.clone();
+        let result = {
+            let mut obs: [&mut dyn Observer; 2] = [&mut progress, &mut stop_obs];
+            sim.run(&mut obs)
+                .with_context(|| format!("simulation of {} failed", path.display()))?
+        };
+        pb.finish_and_clear();
+        let mut sub = dir.subdir(name);
+        sub.write_json("summary.json", &result.summary)?;
+        for (file, chart) in report::run::charts(&result) {
+            trackdyn::plot::render(&chart, file, &mut sub)?;
         }
-        // Modal and receptance figures of the same scenario.
-        let sc = trackdyn::scenario::Scenario::load(&scenario, &[])?;
-        let model = sc.build()?;
-        let (_, modal) = super::modes::compute(&model.system, &sc.title, 2000.0, false)?;
-        super::modes::stage(&model.system, &modal, &dir.join("modes"), &mut staged)?;
-        super::receptance::stage(
-            &model.system,
-            &sc.title,
-            (1.0, 5000.0, 2000),
-            &dir.join("receptance"),
-            &mut staged,
+        let heading = report::heading(&sim.title, &sim.subtitle);
+        let modal = ModalAnalysis::compute(&sim.system, 2000.0, false)?;
+        report::modes::write(
+            &sim.system,
+            &heading,
+            &modal,
+            &mut dir.subdir(&format!("{name}/modes")),
+        )?;
+        let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, 5000.0, 2000))?;
+        report::receptance::write(
+            &heading,
+            &rec,
+            &mut dir.subdir(&format!("{name}/receptance")),
         )?;
         if !quiet {
             let s = &result.summary;
@@ -48,9 +66,10 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
             );
         }
     }
-    let files = staged.commit()?;
+    let files = dir.file_count();
+    let path = dir.publish()?;
     if !quiet {
-        println!("wrote {} files to {}", files.len(), out.display());
+        println!("wrote {files} files to {}", path.display());
     }
     Ok(())
 }

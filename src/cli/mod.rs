@@ -1,11 +1,24 @@
-//! Command-line front end: parse, load, call the library, write outputs.
+//! Command-line front end: parse, load, call the library, print. Nothing
+//! here computes or formats results; that is `trackdyn::report`.
 pub mod bench;
 pub mod figures;
 pub mod modes;
 pub mod receptance;
 pub mod run;
 
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+
+use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
+
+use trackdyn::output::{Files, OutputDir};
+use trackdyn::report::Provenance;
+use trackdyn::scenario::Scenario;
+use trackdyn::solver::observe::StopFlag;
+
+use crate::Common;
 
 /// A progress bar over `total` steps, hidden when `quiet`.
 pub fn progress(total: usize, quiet: bool, label: &str) -> ProgressBar {
@@ -15,9 +28,79 @@ pub fn progress(total: usize, quiet: bool, label: &str) -> ProgressBar {
     let pb = ProgressBar::new(total as u64);
     pb.set_style(
         ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} steps ({eta} left)")
-            .unwrap()
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
     pb.set_message(label.to_string());
     pb
+}
+
+/// Default output folder: `out/<scenario-stem>/`.
+pub fn default_out(scenario: &Path) -> PathBuf {
+    PathBuf::from("out").join(stem(scenario))
+}
+
+/// File stem of a scenario path.
+pub fn stem(scenario: &Path) -> String {
+    scenario
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "run".into())
+}
+
+static STOP: OnceLock<StopFlag> = OnceLock::new();
+static COOPERATIVE: AtomicBool = AtomicBool::new(false);
+
+/// The flag raised by SIGINT/SIGTERM. The first signal stops a time loop
+/// at its next step (`cooperative`); otherwise, or on a second signal, the
+/// staging directories are removed and the process exits with 130.
+pub fn interrupt_flag(cooperative: bool) -> StopFlag {
+    COOPERATIVE.store(cooperative, Ordering::Relaxed);
+    STOP.get_or_init(|| {
+        let flag = StopFlag(Arc::new(AtomicBool::new(false)));
+        let f = flag.clone();
+        let _ = ctrlc::set_handler(move || {
+            let again = f.0.swap(true, Ordering::Relaxed);
+            if again || !COOPERATIVE.load(Ordering::Relaxed) {
+                trackdyn::output::abandon_all();
+                eprintln!("error: interrupted; no outputs were written");
+                std::process::exit(130);
+            }
+        });
+        flag
+    })
+    .clone()
+}
+
+/// Load the scenario and open its output directory (checked before any work).
+pub fn open(c: &Common) -> Result<(Scenario, OutputDir)> {
+    let sc = Scenario::load(&c.scenario, &c.set)?;
+    let dir = OutputDir::create(&c.out.clone().unwrap_or_else(|| default_out(&c.scenario)))?;
+    Ok((sc, dir))
+}
+
+/// `scenario.toml` (resolved) and `run.json` of a command.
+pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Result<()> {
+    let resolved = sc.resolved();
+    let header = format!(
+        "# Resolved by trackdyn {} from {}{}: every default filled in.\n# `trackdyn run` on this file reproduces the run.\n",
+        env!("CARGO_PKG_VERSION"),
+        c.scenario.display(),
+        if c.set.is_empty() {
+            String::new()
+        } else {
+            format!(" with --set {}", c.set.join(" --set "))
+        }
+    );
+    dir.write(
+        "scenario.toml",
+        format!("{header}{}", resolved.to_toml()?).as_bytes(),
+    )?;
+    let command: Vec<String> = std::env::args().collect();
+    let scenario_file = c.scenario.display().to_string();
+    dir.write_json(
+        "run.json",
+        &Provenance::new(sc, &command, Some(&scenario_file), &c.set),
+    )?;
+    Ok(())
 }

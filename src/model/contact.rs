@@ -3,6 +3,76 @@
 //! `P = C_H δ^{3/2}` for compression `δ = w_w − w_r(x_j) − w_d > 0`, zero
 //! otherwise (the wheel may leave the rail). Units: `C_H` in N/m^{3/2}.
 
+use serde::{Deserialize, Serialize};
+
+use super::rail::RailSpec;
+use super::rules::{field, positive, MAX_HERTZ_N_PER_M1_5};
+use crate::error::{Error, Result};
+
+/// How the contact constant is obtained: given (the tables), or Eq. (6).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// C_H (N/m^1.5); computed from Eq. (6) when absent.
+    pub hertz_constant_n_per_m1_5: Option<f64>,
+    /// Transverse wheel profile radius ρ_w for Eq. (6) (m, negative =
+    /// concave); absent = cylindrical tread.
+    pub wheel_profile_radius_m: Option<f64>,
+}
+
+impl ContactSpec {
+    /// Check every value (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        if let Some(c) = self.hertz_constant_n_per_m1_5 {
+            positive(
+                &field(prefix, "hertz_constant_n_per_m1_5"),
+                c,
+                MAX_HERTZ_N_PER_M1_5,
+            )?;
+        }
+        if let Some(r) = self.wheel_profile_radius_m {
+            if !r.is_finite() || r == 0.0 || r.abs() > 1e4 {
+                return Err(Error::invalid(
+                    field(prefix, "wheel_profile_radius_m"),
+                    r,
+                    "must be finite, non-zero and at most 1e4 m in magnitude (negative = concave)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The Hertz law: the given constant, or Eq. (6) from the rail steel and
+    /// the radii. A non-finite or non-positive Eq. (6) value (e.g. a wheel
+    /// profile radius equal to the rolling radius) is an error naming its inputs.
+    pub fn hertz(&self, rail: &RailSpec, wheel_radius_m: f64) -> Result<Hertz> {
+        if let Some(c) = self.hertz_constant_n_per_m1_5 {
+            return Ok(Hertz { constant: c });
+        }
+        let c = johnson_constant(
+            rail.shear_modulus_pa,
+            rail.poisson_ratio,
+            wheel_radius_m,
+            rail.profile_radius_m,
+            self.wheel_profile_radius_m,
+        );
+        if !(c.is_finite() && c > 0.0 && c <= MAX_HERTZ_N_PER_M1_5) {
+            return Err(Error::Derived {
+                quantity: "Hertz constant of Eq. (6)".into(),
+                value: format!("{c:e} N/m^1.5"),
+                inputs: format!(
+                    "rail.shear_modulus_pa = {}, rail.poisson_ratio = {}, wheel radius = {wheel_radius_m} m, rail.profile_radius_m = {}, contact.wheel_profile_radius_m = {:?}",
+                    rail.shear_modulus_pa, rail.poisson_ratio, rail.profile_radius_m, self.wheel_profile_radius_m
+                ),
+                rule: format!(
+                    "must be finite and in (0, {MAX_HERTZ_N_PER_M1_5:e}]: the profile radius must differ from the rolling radius and give R = ρ_w R_t/(ρ_w − r) > 0, or give contact.hertz_constant_n_per_m1_5"
+                ),
+            });
+        }
+        Ok(Hertz { constant: c })
+    }
+}
+
 /// Hertz contact law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hertz {

@@ -1,8 +1,172 @@
-//! The physical model: sub-systems and their assembly (no files, no CLI).
+//! The physical model: sub-systems, their parameters and their assembly.
+//! No files, no CLI: plain Rust values in, plain Rust values out.
+//!
+//! | module | job | paper |
+//! |---|---|---|
+//! | [`wagon`] | 10-DOF wagon or single wheel | Eqs. (15)–(24) |
+//! | [`rail`] | modal Timoshenko rail | Eqs. (1)–(4) |
+//! | [`foundation`] | pads, sleepers, pyramid ballast/subballast, subgrade | Eqs. (7)–(14) |
+//! | [`track`] | track layout and the assembled linear track | Eqs. (1)–(14) |
+//! | [`contact`] | Hertz law, Eq. (6) constant | Eqs. (5)–(6) |
+//! | [`excitation`] | defects, profiles | Tables 1–2 |
+//! | [`system`] | the coupled system, energy | Eq. (25) |
+//! | [`linear`] | dense linearised M, C, K | — |
+//!
+//! [`ModelSpec`] holds every physical parameter (SI, units in the names, the
+//! shape of a scenario file); [`ModelSpec::build`] validates it once and
+//! assembles the [`System`](system::System). After that nothing can fail on
+//! a parameter value.
+
 pub mod contact;
+pub mod defaults;
+pub mod excitation;
 pub mod foundation;
-pub mod irregularity;
 pub mod linear;
 pub mod rail;
+pub mod rules;
 pub mod system;
+pub mod track;
 pub mod wagon;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use contact::ContactSpec;
+use excitation::{Context, ExcitationSpec};
+use foundation::{SupportSpec, TrackBed};
+use rail::{ModalRail, RailSpec};
+use rules::{finite, non_negative};
+use system::System;
+use track::{Track, TrackSpec};
+use wagon::{SingleWheelSpec, VehicleSpec, WagonSpec};
+
+/// Every physical parameter of a wagon–track model. Exactly one of
+/// `wagon` and `single_wheel` is given; the bed tables of `support` match
+/// `track.layers`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelSpec {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wagon: Option<WagonSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub single_wheel: Option<SingleWheelSpec>,
+    pub track: TrackSpec,
+    pub rail: RailSpec,
+    #[serde(flatten)]
+    pub support: SupportSpec,
+    #[serde(default)]
+    pub contact: ContactSpec,
+    /// Excitations of the contact (defects, profiles); irregularities add up.
+    #[serde(default, rename = "excitation", skip_serializing_if = "Vec::is_empty")]
+    pub excitations: Vec<ExcitationSpec>,
+}
+
+/// How the model is operated in a run: speed, where the wagon starts, gravity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Operation {
+    /// Running speed V (m/s).
+    pub speed_m_per_s: f64,
+    /// Position of the leading wheel at t = 0 (m along the modelled track).
+    pub start_position_m: f64,
+    /// Gravitational acceleration (m/s²), on every mass.
+    pub gravity_m_per_s2: f64,
+}
+
+impl ModelSpec {
+    /// The vehicle: exactly one of `wagon`, `single_wheel`.
+    pub fn vehicle(&self) -> Result<VehicleSpec> {
+        match (&self.wagon, &self.single_wheel) {
+            (Some(w), None) => Ok(VehicleSpec::Wagon(w.clone())),
+            (None, Some(s)) => Ok(VehicleSpec::SingleWheel(s.clone())),
+            (Some(_), Some(_)) => Err(Error::invalid(
+                "wagon / single_wheel",
+                "both given",
+                "give exactly one vehicle table",
+            )),
+            (None, None) => Err(Error::invalid(
+                "wagon / single_wheel",
+                "none given",
+                "give exactly one vehicle table",
+            )),
+        }
+    }
+
+    /// What the excitations see of this model at speed `speed_m_per_s`.
+    pub fn excitation_context(&self, speed_m_per_s: f64) -> Result<Context> {
+        let v = self.vehicle()?;
+        Ok(Context {
+            track_length_m: self.track.length_m(),
+            wheels: v.wheel_offsets().len(),
+            wheel_radius_m: v.wheel_radius_m(),
+            speed_m_per_s,
+        })
+    }
+
+    /// Check every parameter against its rule; the first violation is
+    /// reported with its field (as named in a scenario file), value and rule.
+    pub fn validate(&self) -> Result<()> {
+        let vehicle = self.vehicle()?;
+        vehicle.validate()?;
+        self.track.validate("track")?;
+        self.rail.validate("rail")?;
+        self.support.validate(self.track.layers)?;
+        self.contact.validate("contact")?;
+        let ctx = self.excitation_context(0.0)?;
+        for (k, e) in self.excitations.iter().enumerate() {
+            e.validate(&format!("excitation[{k}]"), &ctx)?;
+        }
+        Ok(())
+    }
+
+    /// Validate and assemble the coupled system for `op`.
+    pub fn build(&self, op: &Operation) -> Result<System> {
+        self.validate()?;
+        non_negative("speed (m/s)", op.speed_m_per_s, 1e3)?;
+        finite("start position (m)", op.start_position_m)?;
+        non_negative("gravity (m/s²)", op.gravity_m_per_s2, 1e3)?;
+        let vspec = self.vehicle()?;
+        let g = op.gravity_m_per_s2;
+        let vehicle = vspec.build(g);
+        vehicle.check()?;
+        let section = self.rail.section();
+        let length = self.track.length_m();
+        let rail = ModalRail::new(section, length, self.track.rail_modes());
+        let f_max = rail.highest_bending_frequency_hz();
+        if !f_max.is_finite() {
+            return Err(Error::Derived {
+                quantity: "frequency of the highest rail mode".into(),
+                value: format!("{f_max}"),
+                inputs: "[rail] and [track]".into(),
+                rule: "must be finite".into(),
+            });
+        }
+        let (support, derived) = self.support.build(self.track.layers)?;
+        let bed = TrackBed::new(self.track.sleepers, &support);
+        let track = Track::new(
+            rail,
+            bed,
+            self.track.sleeper_positions(),
+            support.pad_stiffness,
+            support.pad_damping,
+            g,
+        );
+        let hertz = self.contact.hertz(&self.rail, vspec.wheel_radius_m())?;
+        let ctx = self.excitation_context(op.speed_m_per_s)?;
+        let excitations = self.excitations.iter().map(|e| e.build(&ctx)).collect();
+        // Vehicle reference point: the leading wheel has offset max(ξ).
+        let lead_offset = vehicle
+            .wheel_offsets
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
+        Ok(System {
+            vehicle,
+            track,
+            hertz,
+            excitations,
+            speed: op.speed_m_per_s,
+            start_position: op.start_position_m - lead_offset,
+            gravity: g,
+            derived,
+        })
+    }
+}

@@ -24,6 +24,81 @@
 
 use std::f64::consts::PI;
 
+use serde::{Deserialize, Serialize};
+
+use super::defaults as d;
+use super::rules::{field, open_interval, positive, MAX_MODULUS_PA, MAX_SECTION};
+use crate::error::Result;
+
+/// The rail as a scenario gives it (Tables 3–6), SI units in the names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailSpec {
+    /// Mass per unit length ρA (kg/m).
+    pub mass_per_length_kg_per_m: f64,
+    /// Cross-section area A (m²).
+    pub area_m2: f64,
+    /// Young's modulus E (Pa).
+    pub youngs_modulus_pa: f64,
+    /// Shear modulus G (Pa); also the G of Eq. (6).
+    pub shear_modulus_pa: f64,
+    /// Second moment of area I (m⁴).
+    pub second_moment_m4: f64,
+    /// Timoshenko shear coefficient κ (-).
+    pub shear_coefficient: f64,
+    /// Poisson's ratio ν of Eq. (6). Default [`d::POISSON_RATIO`].
+    #[serde(default = "d::poisson_ratio")]
+    pub poisson_ratio: f64,
+    /// Rail-head profile radius R_t (m), for Eq. (6). Default [`d::RAIL_PROFILE_RADIUS_M`].
+    #[serde(default = "d::rail_profile_radius_m")]
+    pub profile_radius_m: f64,
+}
+
+impl RailSpec {
+    /// Check every value (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| field(prefix, n);
+        positive(
+            &f("mass_per_length_kg_per_m"),
+            self.mass_per_length_kg_per_m,
+            1e4,
+        )?;
+        positive(&f("area_m2"), self.area_m2, MAX_SECTION)?;
+        positive(
+            &f("youngs_modulus_pa"),
+            self.youngs_modulus_pa,
+            MAX_MODULUS_PA,
+        )?;
+        positive(
+            &f("shear_modulus_pa"),
+            self.shear_modulus_pa,
+            MAX_MODULUS_PA,
+        )?;
+        positive(&f("second_moment_m4"), self.second_moment_m4, MAX_SECTION)?;
+        positive(&f("shear_coefficient"), self.shear_coefficient, 10.0)?;
+        open_interval(
+            &f("poisson_ratio"),
+            self.poisson_ratio,
+            -1.0,
+            0.5,
+            "a Poisson ratio",
+        )?;
+        positive(&f("profile_radius_m"), self.profile_radius_m, 1e3)
+    }
+
+    /// The section of Eqs. (1)–(4).
+    pub fn section(&self) -> RailSection {
+        RailSection {
+            mass_per_length: self.mass_per_length_kg_per_m,
+            area: self.area_m2,
+            youngs_modulus: self.youngs_modulus_pa,
+            shear_modulus: self.shear_modulus_pa,
+            second_moment: self.second_moment_m4,
+            shear_coefficient: self.shear_coefficient,
+        }
+    }
+}
+
 /// Section and material of the rail (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RailSection {

@@ -10,8 +10,225 @@
 //! The matrices are assembled from spring *connection vectors* `g` (the
 //! spring's extension is `gᵀx`, stiffness `k g gᵀ`), which reproduces every
 //! term of Eqs. (15)–(24) by construction; a test checks them term by term.
+//!
+//! Inputs: [`WagonSpec`] (the tables' whole-wagon values) or
+//! [`SingleWheelSpec`]; [`WagonSpec::params`] gives the one-rail
+//! [`WagonParams`] the equations use.
 
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::defaults as d;
+use super::rules::{
+    field, non_negative, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2, MAX_LENGTH_M,
+    MAX_MASS_KG, MAX_STIFFNESS_N_PER_M,
+};
+use crate::error::{Error, Result};
+
+/// The full wagon as the paper's tables list it (whole-wagon masses, full
+/// distances). SI units, in the names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WagonSpec {
+    /// Car body mass, whole wagon (kg).
+    pub body_mass_kg: f64,
+    /// Car body pitch inertia, whole wagon (kg·m²).
+    pub body_pitch_inertia_kg_m2: f64,
+    /// Mass of one bogie (both side frames) (kg).
+    pub bogie_mass_kg: f64,
+    /// Pitch inertia of one bogie (kg·m²).
+    pub bogie_pitch_inertia_kg_m2: f64,
+    /// Wheelset mass (kg). Default [`d::WHEELSET_MASS_KG`]: not in Tables 4–6.
+    #[serde(default = "d::wheelset_mass_kg")]
+    pub wheelset_mass_kg: f64,
+    /// Secondary suspension stiffness per bogie side (N/m).
+    pub secondary_stiffness_n_per_m: f64,
+    /// Secondary suspension damping per bogie side (N·s/m).
+    pub secondary_damping_n_s_per_m: f64,
+    /// Primary suspension stiffness per wheel (axle box) (N/m).
+    pub primary_stiffness_n_per_m: f64,
+    /// Primary suspension damping per wheel (N·s/m).
+    pub primary_damping_n_s_per_m: f64,
+    /// Full distance between bogie centres (m); the equations use half of it.
+    pub bogie_centre_distance_m: f64,
+    /// Full wheelset base (m); the equations use half of it.
+    pub wheelset_base_m: f64,
+    /// Wheel rolling radius (m).
+    pub wheel_radius_m: f64,
+    /// Share of body, bogie and wheelset masses and inertias carried by the
+    /// modelled rail. Default [`d::RAIL_SHARE`] (one of two rails).
+    #[serde(default = "d::rail_share")]
+    pub rail_share: f64,
+}
+
+impl WagonSpec {
+    /// Check every value (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| field(prefix, n);
+        positive(&f("body_mass_kg"), self.body_mass_kg, MAX_MASS_KG)?;
+        positive(
+            &f("body_pitch_inertia_kg_m2"),
+            self.body_pitch_inertia_kg_m2,
+            MAX_INERTIA_KG_M2,
+        )?;
+        positive(&f("bogie_mass_kg"), self.bogie_mass_kg, MAX_MASS_KG)?;
+        positive(
+            &f("bogie_pitch_inertia_kg_m2"),
+            self.bogie_pitch_inertia_kg_m2,
+            MAX_INERTIA_KG_M2,
+        )?;
+        positive(&f("wheelset_mass_kg"), self.wheelset_mass_kg, MAX_MASS_KG)?;
+        positive(
+            &f("secondary_stiffness_n_per_m"),
+            self.secondary_stiffness_n_per_m,
+            MAX_STIFFNESS_N_PER_M,
+        )?;
+        non_negative(
+            &f("secondary_damping_n_s_per_m"),
+            self.secondary_damping_n_s_per_m,
+            MAX_DAMPING_N_S_PER_M,
+        )?;
+        positive(
+            &f("primary_stiffness_n_per_m"),
+            self.primary_stiffness_n_per_m,
+            MAX_STIFFNESS_N_PER_M,
+        )?;
+        non_negative(
+            &f("primary_damping_n_s_per_m"),
+            self.primary_damping_n_s_per_m,
+            MAX_DAMPING_N_S_PER_M,
+        )?;
+        positive(
+            &f("bogie_centre_distance_m"),
+            self.bogie_centre_distance_m,
+            MAX_LENGTH_M,
+        )?;
+        positive(&f("wheelset_base_m"), self.wheelset_base_m, MAX_LENGTH_M)?;
+        if self.wheelset_base_m >= self.bogie_centre_distance_m {
+            return Err(Error::invalid(
+                f("wheelset_base_m"),
+                self.wheelset_base_m,
+                format!("must be less than {}", f("bogie_centre_distance_m")),
+            ));
+        }
+        // Pitch stiffnesses k L² must stay far from overflow and from the
+        // round-off of the bounce terms (the statically determinate solve).
+        if self.wheelset_base_m < 1e-3 * self.bogie_centre_distance_m {
+            return Err(Error::invalid(
+                f("wheelset_base_m"),
+                self.wheelset_base_m,
+                format!(
+                    "must be at least 1e-3 x {} (a bogie needs a wheelbase)",
+                    f("bogie_centre_distance_m")
+                ),
+            ));
+        }
+        positive(&f("wheel_radius_m"), self.wheel_radius_m, 10.0)?;
+        positive(&f("rail_share"), self.rail_share, 1.0)?;
+        Ok(())
+    }
+
+    /// The one-rail parameters of Eqs. (15)–(24): masses and inertias times
+    /// the rail share, half distances.
+    pub fn params(&self) -> WagonParams {
+        let s = self.rail_share;
+        WagonParams {
+            body_mass: s * self.body_mass_kg,
+            body_pitch_inertia: s * self.body_pitch_inertia_kg_m2,
+            bogie_mass: s * self.bogie_mass_kg,
+            bogie_pitch_inertia: s * self.bogie_pitch_inertia_kg_m2,
+            wheel_mass: s * self.wheelset_mass_kg,
+            secondary_stiffness: self.secondary_stiffness_n_per_m,
+            secondary_damping: self.secondary_damping_n_s_per_m,
+            primary_stiffness: self.primary_stiffness_n_per_m,
+            primary_damping: self.primary_damping_n_s_per_m,
+            half_bogie_distance: self.bogie_centre_distance_m / 2.0,
+            half_wheelbase: self.wheelset_base_m / 2.0,
+        }
+    }
+
+    /// Wheel offsets from the body centre (m),
+    /// rear first: `[−L_c−L_w, −L_c+L_w, L_c−L_w, L_c+L_w]`.
+    pub fn wheel_offsets(&self) -> Vec<f64> {
+        let (lc, lw) = (
+            self.bogie_centre_distance_m / 2.0,
+            self.wheelset_base_m / 2.0,
+        );
+        vec![-lc - lw, -lc + lw, lc - lw, lc + lw]
+    }
+}
+
+/// One wheel carrying a static load (the paper's Example 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SingleWheelSpec {
+    /// Unsprung mass of the wheel (kg).
+    pub wheel_mass_kg: f64,
+    /// Total static contact force (load plus the wheel's weight) (N).
+    pub static_wheel_load_n: f64,
+    /// Rolling radius (m). Default [`d::WHEEL_RADIUS_M`].
+    #[serde(default = "d::wheel_radius_m")]
+    pub wheel_radius_m: f64,
+}
+
+impl SingleWheelSpec {
+    /// Check every value (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| field(prefix, n);
+        positive(&f("wheel_mass_kg"), self.wheel_mass_kg, MAX_MASS_KG)?;
+        positive(
+            &f("static_wheel_load_n"),
+            self.static_wheel_load_n,
+            MAX_MASS_KG * 100.0,
+        )?;
+        positive(&f("wheel_radius_m"), self.wheel_radius_m, 10.0)
+    }
+}
+
+/// The vehicle of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VehicleSpec {
+    Wagon(WagonSpec),
+    SingleWheel(SingleWheelSpec),
+}
+
+impl VehicleSpec {
+    /// Check every value; fields are named as in a scenario file.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            VehicleSpec::Wagon(w) => w.validate("wagon"),
+            VehicleSpec::SingleWheel(s) => s.validate("single_wheel"),
+        }
+    }
+    /// Wheel rolling radius (m).
+    pub fn wheel_radius_m(&self) -> f64 {
+        match self {
+            VehicleSpec::Wagon(w) => w.wheel_radius_m,
+            VehicleSpec::SingleWheel(s) => s.wheel_radius_m,
+        }
+    }
+    /// Wheel offsets from the vehicle reference point (m), rear first.
+    pub fn wheel_offsets(&self) -> Vec<f64> {
+        match self {
+            VehicleSpec::Wagon(w) => w.wheel_offsets(),
+            VehicleSpec::SingleWheel(_) => vec![0.0],
+        }
+    }
+    /// Distance from the rear to the leading wheel (m).
+    pub fn wheel_span_m(&self) -> f64 {
+        let o = self.wheel_offsets();
+        o[o.len() - 1] - o[0]
+    }
+    /// Build the vehicle under gravity `g` (m/s²).
+    pub fn build(&self, g: f64) -> Vehicle {
+        match self {
+            VehicleSpec::Wagon(w) => Vehicle::wagon(&w.params(), g),
+            VehicleSpec::SingleWheel(s) => {
+                Vehicle::single_wheel(s.wheel_mass_kg, s.static_wheel_load_n)
+            }
+        }
+    }
+}
 
 /// Wagon parameters as carried by the one-rail model (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +263,15 @@ pub struct Suspension {
     pub g: DVector<f64>,
     pub stiffness: f64,
     pub damping: f64,
+}
+
+impl Suspension {
+    /// Force (N, compression positive) for vehicle state `x`, `v`.
+    pub fn force(&self, x: &[f64], v: &[f64]) -> f64 {
+        let ext: f64 = self.g.iter().zip(x).map(|(a, b)| a * b).sum();
+        let rate: f64 = self.g.iter().zip(v).map(|(a, b)| a * b).sum();
+        -(self.stiffness * ext + self.damping * rate)
+    }
 }
 
 /// The vehicle subsystem, linear (the contact is added by the coupled system).
@@ -152,7 +378,7 @@ impl Vehicle {
 
     /// One wheel of mass `wheel_mass` carrying `static_load` (N) in total: a
     /// constant force `static_load − wheel_mass g` plus its own weight.
-    pub fn single_wheel(wheel_mass: f64, static_load: f64, _g: f64) -> Self {
+    pub fn single_wheel(wheel_mass: f64, static_load: f64) -> Self {
         Vehicle {
             dof_names: vec!["wheel1"],
             mass: vec![wheel_mass],
@@ -194,6 +420,24 @@ impl Vehicle {
             .collect()
     }
 
+    /// Check that the sprung stiffness (wheels held) is positive definite,
+    /// which [`Vehicle::sprung_static`] relies on.
+    pub fn check(&self) -> Result<()> {
+        let sprung = self.sprung_dofs();
+        if sprung.is_empty() {
+            return Ok(());
+        }
+        let n = sprung.len();
+        let kss = DMatrix::from_fn(n, n, |i, j| self.stiffness[(sprung[i], sprung[j])]);
+        if kss.cholesky().is_none() {
+            return Err(Error::Factorisation {
+                matrix: "sprung stiffness of the wagon (wheels held)".into(),
+                pivot: "one of the body/bogie DOFs".into(),
+            });
+        }
+        Ok(())
+    }
+
     /// Displacements (or, with `with_load = false`, velocities) of the sprung
     /// DOFs for given wheel displacements: `K_ss x_s = F_s − K_sw x_w`.
     pub fn sprung_static(&self, wheels: &[f64], with_load: bool) -> Vec<f64> {
@@ -211,11 +455,13 @@ impl Vehicle {
             }
             r
         });
-        let sol = kss
-            .lu()
-            .solve(&rhs)
-            .expect("sprung stiffness is non-singular");
-        sol.iter().copied().collect()
+        // Positive definite for every vehicle that passed `check` (springs
+        // positive, wheelbase shorter than the bogie distance): Cholesky
+        // cannot fail; the zero fallback is unreachable in practice.
+        match kss.lu().solve(&rhs) {
+            Some(sol) => sol.iter().copied().collect(),
+            None => vec![0.0; n],
+        }
     }
 
     /// Full vehicle vector from sprung and wheel parts.
@@ -234,14 +480,7 @@ impl Vehicle {
     /// pushes the upper body up), for state `x`, `v`. The connection vector
     /// measures `lower − upper` displacement, which is negative in compression.
     pub fn suspension_forces(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
-        self.suspensions
-            .iter()
-            .map(|s| {
-                let ext: f64 = s.g.iter().zip(x).map(|(a, b)| a * b).sum();
-                let rate: f64 = s.g.iter().zip(v).map(|(a, b)| a * b).sum();
-                -(s.stiffness * ext + s.damping * rate)
-            })
-            .collect()
+        self.suspensions.iter().map(|s| s.force(x, v)).collect()
     }
 }
 
@@ -340,7 +579,7 @@ mod tests {
         for l in loads {
             assert!((l / hand - 1.0).abs() < 1e-12, "{l} vs {hand}");
         }
-        let single = Vehicle::single_wheel(500.0, 82e3, g);
+        let single = Vehicle::single_wheel(500.0, 82e3);
         assert!((single.static_wheel_loads()[0] - 82e3).abs() < 1e-9);
     }
 }

@@ -1,11 +1,13 @@
-//! Solvers: static equilibrium and Newmark-β time integration.
+//! Solvers: static equilibrium and Newmark-β time integration, on the
+//! structure of the track (Woodbury on the pads, folded mode shapes, banded
+//! bed). The caller drives the time loop ([`newmark::Newmark::step`]) or
+//! hands [`observe::Observer`]s to [`newmark::Newmark::run`].
 pub mod banded;
 pub mod newmark;
+pub mod observe;
 pub mod shapes;
 pub mod statics;
 pub mod track_operator;
-
-use thiserror::Error;
 
 /// The state of the whole system at one instant (global DOF order of
 /// [`crate::model::system::System`]).
@@ -21,38 +23,4 @@ pub struct State {
     pub a: Vec<f64>,
     /// Contact force of each wheel (N).
     pub contact: Vec<f64>,
-}
-
-/// Why a solve or a run stopped.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum SolverError {
-    #[error("cannot factor the system matrix: {0}")]
-    Factor(String),
-    #[error("simulation unstable at t = {time:.6} s: {quantity} = {value:e}")]
-    Unstable {
-        time: f64,
-        quantity: String,
-        value: f64,
-    },
-    #[error(
-        "contact did not converge at t = {time:.6} s (wheel {wheel}) after {iterations} iterations"
-    )]
-    ContactNotConverged {
-        time: f64,
-        wheel: usize,
-        iterations: usize,
-    },
-    #[error("wheel {wheel} at x = {position:.3} m left the modelled track (0..{length:.3} m) at t = {time:.6} s")]
-    LeftTrack {
-        time: f64,
-        wheel: usize,
-        position: f64,
-        length: f64,
-    },
-}
-
-impl From<track_operator::FactorError> for SolverError {
-    fn from(e: track_operator::FactorError) -> Self {
-        SolverError::Factor(e.to_string())
-    }
 }

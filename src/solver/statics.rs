@@ -13,12 +13,14 @@
 //! is quasi-static: inertia of the moving load is what the dynamics adds).
 
 use super::track_operator::{Combination, TrackOperator};
-use super::{SolverError, State};
-use crate::model::system::{dot, System};
+use super::State;
+use crate::error::{Error, Result};
+use crate::model::system::System;
+use crate::numeric::dot;
 
 /// Static equilibrium of `sys` at t = 0, with the velocities of the moving
 /// quasi-static state and the consistent accelerations.
-pub fn static_equilibrium(sys: &System) -> Result<State, SolverError> {
+pub fn static_equilibrium(sys: &System) -> Result<State> {
     let track = &sys.track;
     let veh = &sys.vehicle;
     let nc = track.n_modes();
@@ -27,10 +29,10 @@ pub fn static_equilibrium(sys: &System) -> Result<State, SolverError> {
     let op = TrackOperator::new(track, Combination::STIFFNESS)?;
     let loads = veh.static_wheel_loads();
     if let Some((j, p)) = loads.iter().enumerate().find(|(_, p)| **p <= 0.0) {
-        return Err(SolverError::Factor(format!(
-            "wheel {} carries a non-positive static load {p:.1} N",
-            j + 1
-        )));
+        return Err(Error::NonPositiveLoad {
+            wheel: j + 1,
+            load_n: *p,
+        });
     }
     let mut xt = track.gravity_load.clone();
     let mut vt = vec![0.0; track.n_dofs()];
@@ -53,8 +55,8 @@ pub fn static_equilibrium(sys: &System) -> Result<State, SolverError> {
     for j in 0..nw {
         let xj = sys.wheel_position(j, 0.0);
         track.rail.deflection_slopes(xj, &mut slopes);
-        let depth = sys.excitation.depth(j, xj, 0.0);
-        let rate = sys.speed * sys.excitation.slope(j, xj, 0.0);
+        let depth = sys.irregularity_at(j, xj);
+        let rate = sys.speed * sys.irregularity_slope(j, xj);
         wheel_x[j] = dot(&shapes[j], &xt[..nc]) + sys.hertz.compression(loads[j]) + depth;
         wheel_v[j] = sys.speed * dot(&slopes, &xt[..nc]) + dot(&shapes[j], &vt[..nc]) + rate;
     }
@@ -117,7 +119,7 @@ pub fn accelerations(
 
 /// Static stiffness of the track alone (N/m) at rail position `x`: a load P
 /// (N) divided by the rail deflection it causes (gravity excluded).
-pub fn track_static_stiffness(sys: &System, x: f64, load: f64) -> Result<f64, SolverError> {
+pub fn track_static_stiffness(sys: &System, x: f64, load: f64) -> Result<f64> {
     let track = &sys.track;
     let nc = track.n_modes();
     let op = TrackOperator::new(track, Combination::STIFFNESS)?;

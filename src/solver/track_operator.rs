@@ -24,7 +24,8 @@ use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 use super::banded::BandedCholesky;
 use super::shapes::ShapeMatrix;
-use crate::model::system::Track;
+use crate::error::{Error, Result};
+use crate::model::track::Track;
 
 /// Coefficients of `A = c_m M + c_c C + c_k K`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,33 +70,8 @@ pub struct Workspace {
     bed: Vec<f64>,
 }
 
-/// Failure to factor: which part was not positive definite.
-#[derive(Debug, Clone, PartialEq)]
-pub enum FactorError {
-    Rail(usize),
-    Bed(usize),
-    Capacitance,
-    Pad(usize),
-}
-
-impl std::fmt::Display for FactorError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FactorError::Rail(h) => write!(f, "rail mode {} block is not positive definite", h + 1),
-            FactorError::Bed(d) => {
-                write!(f, "track bed matrix is not positive definite at DOF {d}")
-            }
-            FactorError::Capacitance => write!(
-                f,
-                "pad coupling (capacitance) matrix is not positive definite"
-            ),
-            FactorError::Pad(i) => write!(f, "pad {} has zero stiffness and damping", i + 1),
-        }
-    }
-}
-
 impl TrackOperator {
-    pub fn new(track: &Track, c: Combination) -> Result<Self, FactorError> {
+    pub fn new(track: &Track, c: Combination) -> Result<Self> {
         let nc = track.n_modes();
         let ns = track.n_sleepers();
         let nb = track.bed.n_dofs();
@@ -111,7 +87,10 @@ impl TrackOperator {
                 + c.mass * c.stiffness * (rail.mass_w * s.k_uu + rail.mass_u * s.k_ww)
                 + c.stiffness * c.stiffness * s.det;
             if !(a > 0.0 && det > 0.0) {
-                return Err(FactorError::Rail(h));
+                return Err(Error::Factorisation {
+                    matrix: "rail mode block (mass, shear and bending of one mode)".into(),
+                    pivot: format!("rail mode {}", h + 1),
+                });
             }
             rail_inv.push([d / det, -b / det, a / det]);
         }
@@ -122,13 +101,21 @@ impl TrackOperator {
             |e| c.stiffness * e.stiffness + c.damping * e.damping,
         );
         let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
-        let bed = BandedCholesky::new(nb, p, |i, j| band[idx(i, j)]).map_err(FactorError::Bed)?;
+        let bed = BandedCholesky::new(nb, p, |i, j| band[idx(i, j)]).map_err(|d| {
+            Error::Factorisation {
+                matrix: "track bed matrix (sleepers, ballast, subballast, subgrade)".into(),
+                pivot: format!("bed DOF {d} (sleeper {}, layer {})", d / p + 1, d % p + 1),
+            }
+        })?;
         let sleeper_dof: Vec<usize> = (0..ns).map(|i| track.bed.sleeper_dof(i)).collect();
         let mut pad_inv = Vec::with_capacity(ns);
         for i in 0..ns {
             let v = c.stiffness * track.pad_stiffness[i] + c.damping * track.pad_damping[i];
             if v <= 0.0 {
-                return Err(FactorError::Pad(i));
+                return Err(Error::Factorisation {
+                    matrix: "pad coupling".into(),
+                    pivot: format!("pad {}: zero stiffness and damping", i + 1),
+                });
             }
             pad_inv.push(1.0 / v);
         }
@@ -154,7 +141,10 @@ impl TrackOperator {
             }
             cap[(i, i)] += pad_inv[i];
         }
-        let cap = Llt::new(cap.as_ref(), Side::Lower).map_err(|_| FactorError::Capacitance)?;
+        let cap = Llt::new(cap.as_ref(), Side::Lower).map_err(|e| Error::Factorisation {
+            matrix: "pad coupling (capacitance) matrix".into(),
+            pivot: format!("{e:?}"),
+        })?;
         let mut cap_inv = Mat::<f64>::identity(ns, ns);
         cap.solve_in_place(cap_inv.as_mut());
         let shapes = ShapeMatrix::new(shapes.as_ref(), &track.sleeper_positions, track.rail.length);

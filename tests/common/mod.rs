@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use trackdyn::scenario::Scenario;
-use trackdyn::simulation::{simulate, RunOutput};
+use trackdyn::simulation::RunOutput;
 
 pub fn analysis(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -17,9 +17,7 @@ pub fn load(name: &str, set: &[&str]) -> Scenario {
 }
 
 pub fn run(name: &str, set: &[&str]) -> RunOutput {
-    let sc = load(name, set);
-    let model = sc.build().unwrap();
-    simulate(&model, &sc.title, &mut |_| {}).unwrap()
+    load(name, set).build().unwrap().run(&mut []).unwrap()
 }
 
 /// Relative difference |a/b − 1|.
@@ -49,7 +47,7 @@ pub fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
 /// Closed-form ω² (ascending) of the wagon with its wheels held: body
 /// bounce with the bogies in phase, body pitch with the bogies in antiphase
 /// (two 2-DOF systems) and the two bogie pitch modes.
-pub fn rigid_track_omega2(w: &trackdyn::scenario::WagonSpec) -> [f64; 6] {
+pub fn rigid_track_omega2(w: &trackdyn::model::wagon::WagonSpec) -> [f64; 6] {
     let s = w.rail_share;
     let (mc, jc, mb, jb) = (
         s * w.body_mass_kg,

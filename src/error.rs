@@ -1,0 +1,127 @@
+//! The library's error type: one enum whose variants carry the numbers a
+//! user needs to act (the field, the value and the rule; the time and the
+//! quantity; the matrix and the pivot; the requested size and the limit).
+//!
+//! The physics (`model`, `solver`, `analysis`) only builds the variants
+//! about values and numerics; the front end (`scenario`) and the outputs
+//! (`output`, `plot`) add the file and argument variants. The binary wraps
+//! them in `anyhow` for printing; the library never does.
+
+use thiserror::Error;
+
+/// `Result` with the library's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in trackdyn.
+#[derive(Debug, Error)]
+pub enum Error {
+    /// A parameter breaks its rule.
+    #[error("invalid {field} = {value}: {rule}")]
+    Invalid {
+        /// Dotted path of the parameter, e.g. `wagon.body_mass_kg`.
+        field: String,
+        value: String,
+        rule: String,
+    },
+    /// A quantity derived from valid-looking inputs is non-finite or absurd.
+    #[error("{quantity} = {value} (from {inputs}): {rule}")]
+    Derived {
+        quantity: String,
+        value: String,
+        /// The inputs it was computed from.
+        inputs: String,
+        rule: String,
+    },
+    /// A size or amount of work beyond a limit, with the estimate.
+    #[error("{what} needs {requested}, more than the limit {limit}{hint}")]
+    Capacity {
+        what: String,
+        requested: String,
+        limit: String,
+        /// How to raise the limit or reduce the need (starts with "; ").
+        hint: String,
+    },
+    /// The static equilibrium needs every wheel to press on the rail.
+    #[error("wheel {wheel} carries a non-positive static load {load_n:.1} N")]
+    NonPositiveLoad { wheel: usize, load_n: f64 },
+    /// A matrix that must be positive definite is not.
+    #[error("cannot factor the {matrix}: not positive definite at {pivot}")]
+    Factorisation { matrix: String, pivot: String },
+    /// A non-finite or unbounded value appeared during a run.
+    #[error("simulation unstable at t = {time:.6} s: {quantity} = {value:.4e}")]
+    Unstable {
+        time: f64,
+        quantity: String,
+        value: f64,
+    },
+    /// A result left the range where the model applies.
+    #[error("at t = {time:.6} s: {quantity} = {value:.4e}: {rule}")]
+    Unphysical {
+        time: f64,
+        quantity: String,
+        value: f64,
+        rule: String,
+    },
+    /// Newton on the contact compressions did not converge.
+    #[error(
+        "contact did not converge at t = {time:.6} s (wheel {wheel}) after {iterations} iterations"
+    )]
+    ContactNotConverged {
+        time: f64,
+        wheel: usize,
+        iterations: usize,
+    },
+    /// A wheel reached the end of the modelled track.
+    #[error("wheel {wheel} at x = {position:.3} m left the modelled track (0..{length:.3} m) at t = {time:.6} s")]
+    LeftTrack {
+        time: f64,
+        wheel: usize,
+        position: f64,
+        length: f64,
+    },
+    /// An eigenvalue solver failed.
+    #[error("eigenanalysis failed: {0}")]
+    Eigen(String),
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A scenario (file or `--set` value) does not fit the schema.
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    /// A `--set key=value` argument is malformed or addresses nothing.
+    #[error("--set {arg}: {message}")]
+    Override { arg: String, message: String },
+    /// An output could not be written.
+    #[error("cannot write {path}: {message}")]
+    Write { path: String, message: String },
+    /// The run was stopped from outside (signal) before it finished.
+    #[error("interrupted at t = {time:.6} s ({reason}); no outputs were written")]
+    Interrupted { time: f64, reason: String },
+}
+
+impl Error {
+    /// An [`Error::Invalid`] from a field path, the offending value and the rule.
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        rule: impl Into<String>,
+    ) -> Self {
+        Error::Invalid {
+            field: field.into(),
+            value: value.to_string(),
+            rule: rule.into(),
+        }
+    }
+
+    /// An [`Error::Write`] for `path`.
+    pub fn write(path: &std::path::Path, message: impl std::fmt::Display) -> Self {
+        Error::Write {
+            path: path.display().to_string(),
+            message: message.to_string(),
+        }
+    }
+}

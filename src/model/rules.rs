@@ -1,0 +1,139 @@
+//! Parameter rules: finite, signed and inside a physically meaningful range,
+//! each with one readable message naming the field, the value and the rule.
+//!
+//! The upper limits are generous (no real track or wagon comes near them);
+//! they exist so that a typo such as `1e300` is an error at once instead of
+//! an overflow deep inside a factorisation.
+
+use crate::error::{Error, Result};
+
+/// Largest mass (kg) of one body.
+pub const MAX_MASS_KG: f64 = 1e8;
+/// Largest pitch inertia (kg·m²).
+pub const MAX_INERTIA_KG_M2: f64 = 1e10;
+/// Largest spring stiffness (N/m).
+pub const MAX_STIFFNESS_N_PER_M: f64 = 1e14;
+/// Largest damping coefficient (N·s/m).
+pub const MAX_DAMPING_N_S_PER_M: f64 = 1e12;
+/// Largest elastic modulus (Pa); 1e16 still lets a test make the rail's
+/// shear stiffness "rigid".
+pub const MAX_MODULUS_PA: f64 = 1e16;
+/// Largest subgrade modulus (N/m³).
+pub const MAX_SUBGRADE_MODULUS_N_PER_M3: f64 = 1e14;
+/// Largest length or distance (m).
+pub const MAX_LENGTH_M: f64 = 1e5;
+/// Largest cross-section area (m²) and second moment (m⁴).
+pub const MAX_SECTION: f64 = 1.0;
+/// Largest running speed (km/h).
+pub const MAX_SPEED_KMH: f64 = 1000.0;
+/// Largest Hertz constant (N/m^1.5).
+pub const MAX_HERTZ_N_PER_M1_5: f64 = 1e14;
+
+/// A number as messages show it: shortest round-trip form, exponent for
+/// very large or small magnitudes (`1e300`, not 301 digits).
+pub fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+/// `prefix.name`.
+pub fn field(prefix: &str, name: &str) -> String {
+    if prefix.is_empty() {
+        name.to_string()
+    } else {
+        format!("{prefix}.{name}")
+    }
+}
+
+/// Finite and strictly positive, at most `max`.
+pub fn positive(field: &str, v: f64, max: f64) -> Result<()> {
+    finite(field, v)?;
+    if v <= 0.0 {
+        return Err(Error::invalid(field, num(v), "must be positive"));
+    }
+    at_most(field, v, max)
+}
+
+/// Finite and `>= 0`, at most `max`.
+pub fn non_negative(field: &str, v: f64, max: f64) -> Result<()> {
+    finite(field, v)?;
+    if v < 0.0 {
+        return Err(Error::invalid(
+            field,
+            num(v),
+            "must be a finite number >= 0",
+        ));
+    }
+    at_most(field, v, max)
+}
+
+/// A finite number.
+pub fn finite(field: &str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(Error::invalid(field, num(v), "must be a finite number"));
+    }
+    Ok(())
+}
+
+fn at_most(field: &str, v: f64, max: f64) -> Result<()> {
+    if v > max {
+        return Err(Error::invalid(
+            field,
+            num(v),
+            format!("must not exceed {max:e} (beyond any physical value)"),
+        ));
+    }
+    Ok(())
+}
+
+/// Finite and inside the open interval `(lo, hi)`.
+pub fn open_interval(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<()> {
+    if !(v.is_finite() && v > lo && v < hi) {
+        return Err(Error::invalid(
+            field,
+            num(v),
+            format!("must be {what} in ({lo}, {hi})"),
+        ));
+    }
+    Ok(())
+}
+
+/// An integer count in `lo..=hi`.
+pub fn count(field: &str, n: usize, lo: usize, hi: usize) -> Result<()> {
+    if n < lo {
+        return Err(Error::invalid(field, n, format!("must be at least {lo}")));
+    }
+    if n > hi {
+        return Err(Error::invalid(
+            field,
+            n,
+            format!("must be at most {hi} (raise the limit in the rule if you really need more)"),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_field_value_and_rule() {
+        let e = positive("wagon.body_mass_kg", -5.0, MAX_MASS_KG)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wagon.body_mass_kg") && e.contains("-5") && e.contains("must be positive")
+        );
+        let e = positive("rail.youngs_modulus_pa", 1e300, MAX_MODULUS_PA)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1e300") && e.contains("must not exceed"), "{e}");
+        let e = non_negative("pad.damping_n_s_per_m", f64::NAN, 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("NaN") && e.contains("finite"), "{e}");
+        assert!(open_interval("x", 0.5, -1.0, 0.5, "a ratio").is_err());
+        assert!(count("n", 0, 1, 10).is_err() && count("n", 11, 1, 10).is_err());
+        assert!(count("n", 5, 1, 10).is_ok());
+    }
+}

@@ -1,0 +1,261 @@
+//! The linear track: its layout ([`TrackSpec`]) and the assembled modal rail
+//! on discrete pads over the bed layers ([`Track`]), Eqs. (1)–(4), (12)–(14).
+//!
+//! Track state vector: `[rail W_1..W_Nc | rail U_1..U_Nc | bed]`, the bed
+//! numbered sleeper by sleeper (see [`TrackBed`]). Sleepers sit at
+//! `x_i = (i + ½) d` on the span `L = N_s d`.
+
+use serde::{Deserialize, Serialize};
+
+use super::defaults as d;
+use super::foundation::{Layers, TrackBed};
+use super::rail::ModalRail;
+use super::rules::{count, field, non_negative, positive, MAX_LENGTH_M};
+use crate::error::Result;
+use crate::numeric::dot;
+
+/// Largest number of sleepers of a modelled track.
+pub const MAX_SLEEPERS: usize = 20_000;
+/// Largest number of rail modes.
+pub const MAX_RAIL_MODES: usize = 200_000;
+
+/// Layout of the modelled track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSpec {
+    /// `"four"` (sleeper, ballast, subballast, subgrade) or `"two"` (sleeper
+    /// on a spring-damper to ground, `[ballast_support]`). Default four.
+    #[serde(default)]
+    pub layers: Layers,
+    /// Number of sleepers N_s. Default [`d::SLEEPERS`].
+    #[serde(default = "d::sleepers")]
+    pub sleepers: usize,
+    /// Sleeper spacing d (m).
+    pub sleeper_spacing_m: f64,
+    /// Number of rail modes N_c; default `ceil(modes_per_bay × N_s)`.
+    pub rail_modes: Option<usize>,
+    /// Half-waves of the shortest rail mode per sleeper bay. Default [`d::MODES_PER_BAY`].
+    #[serde(default = "d::modes_per_bay")]
+    pub modes_per_bay: f64,
+    /// Smallest distance a wheel may come to a rail end (m); default
+    /// [`d::END_MARGIN_BAYS`] sleeper spacings.
+    pub end_margin_m: Option<f64>,
+}
+
+impl TrackSpec {
+    /// Modelled span L = N_s d (m).
+    pub fn length_m(&self) -> f64 {
+        self.sleepers as f64 * self.sleeper_spacing_m
+    }
+
+    /// Number of rail modes: explicit, or `ceil(modes_per_bay × N_s)`.
+    pub fn rail_modes(&self) -> usize {
+        self.rail_modes
+            .unwrap_or_else(|| (self.modes_per_bay * self.sleepers as f64).ceil() as usize)
+    }
+
+    /// Smallest wheel distance from a rail end (m).
+    pub fn end_margin_m(&self) -> f64 {
+        self.end_margin_m
+            .unwrap_or(d::END_MARGIN_BAYS * self.sleeper_spacing_m)
+    }
+
+    /// Rail-seat positions `(i + ½) d` (m).
+    pub fn sleeper_positions(&self) -> Vec<f64> {
+        (0..self.sleepers)
+            .map(|i| (i as f64 + 0.5) * self.sleeper_spacing_m)
+            .collect()
+    }
+
+    /// Check every value (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| field(prefix, n);
+        count(&f("sleepers"), self.sleepers, 2, MAX_SLEEPERS)?;
+        positive(&f("sleeper_spacing_m"), self.sleeper_spacing_m, 100.0)?;
+        positive(&f("modes_per_bay"), self.modes_per_bay, 100.0)?;
+        match self.rail_modes {
+            Some(n) => count(&f("rail_modes"), n, 1, MAX_RAIL_MODES)?,
+            None => count(
+                &format!(
+                    "{} (= ceil({} x {}))",
+                    f("rail_modes"),
+                    f("modes_per_bay"),
+                    f("sleepers")
+                ),
+                self.rail_modes(),
+                1,
+                MAX_RAIL_MODES,
+            )?,
+        }
+        if let Some(m) = self.end_margin_m {
+            non_negative(&f("end_margin_m"), m, MAX_LENGTH_M)?;
+        }
+        positive(
+            &format!("{} x {}", f("sleepers"), f("sleeper_spacing_m")),
+            self.length_m(),
+            MAX_LENGTH_M,
+        )
+    }
+}
+
+/// The linear track: modal rail on discrete pads over the bed layers.
+#[derive(Debug, Clone)]
+pub struct Track {
+    pub rail: ModalRail,
+    pub bed: TrackBed,
+    /// Sleeper (rail seat) positions x_i (m).
+    pub sleeper_positions: Vec<f64>,
+    /// Pad + fastener stiffness per sleeper (N/m).
+    pub pad_stiffness: Vec<f64>,
+    /// Pad + fastener damping per sleeper (N·s/m).
+    pub pad_damping: Vec<f64>,
+    /// Mode shapes at the sleepers, column-major `N_c × N_s`: `S[h,i] = sin(k_h x_i)`.
+    pub shapes_at_sleepers: Vec<f64>,
+    /// Gravity load on the track DOFs (N): rail self-weight on W, bed weights.
+    pub gravity_load: Vec<f64>,
+}
+
+impl Track {
+    pub fn new(
+        rail: ModalRail,
+        bed: TrackBed,
+        sleeper_positions: Vec<f64>,
+        pad_stiffness: f64,
+        pad_damping: f64,
+        gravity: f64,
+    ) -> Self {
+        let nc = rail.n_modes();
+        let ns = sleeper_positions.len();
+        let mut shapes = vec![0.0; nc * ns];
+        for (i, &x) in sleeper_positions.iter().enumerate() {
+            rail.deflection_shapes(x, &mut shapes[i * nc..(i + 1) * nc]);
+        }
+        let mut gravity_load = vec![0.0; 2 * nc + bed.n_dofs()];
+        let rail_weight = rail.uniform_load(rail.section.mass_per_length * gravity);
+        gravity_load[..nc].copy_from_slice(&rail_weight);
+        for (k, m) in bed.mass.iter().enumerate() {
+            gravity_load[2 * nc + k] = m * gravity;
+        }
+        Track {
+            rail,
+            bed,
+            pad_stiffness: vec![pad_stiffness; ns],
+            pad_damping: vec![pad_damping; ns],
+            sleeper_positions,
+            shapes_at_sleepers: shapes,
+            gravity_load,
+        }
+    }
+
+    pub fn n_modes(&self) -> usize {
+        self.rail.n_modes()
+    }
+    pub fn n_sleepers(&self) -> usize {
+        self.sleeper_positions.len()
+    }
+    pub fn n_dofs(&self) -> usize {
+        2 * self.n_modes() + self.bed.n_dofs()
+    }
+    /// Offset of the bed DOFs in the track vector.
+    pub fn bed_offset(&self) -> usize {
+        2 * self.n_modes()
+    }
+    /// Track-vector index of the sleeper DOF of sleeper i.
+    pub fn sleeper_index(&self, i: usize) -> usize {
+        self.bed_offset() + self.bed.sleeper_dof(i)
+    }
+    /// Mode shapes at sleeper i (length N_c).
+    pub fn shapes_at(&self, i: usize) -> &[f64] {
+        let nc = self.n_modes();
+        &self.shapes_at_sleepers[i * nc..(i + 1) * nc]
+    }
+
+    /// Diagonal of the track mass matrix.
+    pub fn mass_diagonal(&self) -> Vec<f64> {
+        let nc = self.n_modes();
+        let mut m = vec![self.rail.mass_w; nc];
+        m.extend(std::iter::repeat_n(self.rail.mass_u, nc));
+        m.extend_from_slice(&self.bed.mass);
+        m
+    }
+
+    /// Rail deflection (m) at x for track state `xt`: `Σ sin(k_h x) W_h`,
+    /// given precomputed shapes.
+    pub fn rail_deflection(&self, shapes: &[f64], xt: &[f64]) -> f64 {
+        dot(shapes, &xt[..self.n_modes()])
+    }
+
+    /// Pad compressions `Sᵀ W − w_s` (m) for track state `xt`, into `out`.
+    pub fn pad_compressions(&self, xt: &[f64], out: &mut [f64]) {
+        let nc = self.n_modes();
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = dot(self.shapes_at(i), &xt[..nc]) - xt[self.sleeper_index(i)];
+        }
+    }
+
+    /// Internal force `K x + C v` of the track (N), accumulated into `out`.
+    pub fn internal_force(&self, xt: &[f64], vt: &[f64], out: &mut [f64]) {
+        self.internal_force_without_pads(xt, vt, out);
+        let mut dx = vec![0.0; self.n_sleepers()];
+        let mut dv = vec![0.0; self.n_sleepers()];
+        self.pad_compressions(xt, &mut dx);
+        self.pad_compressions(vt, &mut dv);
+        let f: Vec<f64> = (0..self.n_sleepers())
+            .map(|i| self.pad_stiffness[i] * dx[i] + self.pad_damping[i] * dv[i])
+            .collect();
+        self.add_pad_forces(&f, out);
+    }
+
+    /// Add the track forces of pad forces `f` (N, compression positive):
+    /// `+f_i sin(k_h x_i)` on W_h, `−f_i` on sleeper i.
+    pub fn add_pad_forces(&self, f: &[f64], out: &mut [f64]) {
+        let nc = self.n_modes();
+        for (i, fi) in f.iter().enumerate() {
+            for (o, s) in out[..nc].iter_mut().zip(self.shapes_at(i)) {
+                *o += fi * s;
+            }
+            out[self.sleeper_index(i)] -= fi;
+        }
+    }
+
+    /// `K₀ x + C₀ v` without the pads: rail mode blocks and bed elements.
+    pub fn internal_force_without_pads(&self, xt: &[f64], vt: &[f64], out: &mut [f64]) {
+        let nc = self.n_modes();
+        let (w, rest) = xt.split_at(nc);
+        let u = &rest[..nc];
+        let (ow, orest) = out.split_at_mut(nc);
+        let ou = &mut orest[..nc];
+        for ((((s, w), u), ow), ou) in self
+            .rail
+            .stiffness
+            .iter()
+            .zip(w)
+            .zip(u)
+            .zip(ow.iter_mut())
+            .zip(ou.iter_mut())
+        {
+            *ow += s.k_ww * w + s.k_wu * u;
+            *ou += s.k_wu * w + s.k_uu * u;
+        }
+        let off = self.bed_offset();
+        let (xb, vb, ob) = (&xt[off..], &vt[off..], &mut out[off..]);
+        for e in &self.bed.elements {
+            match e.b {
+                Some(b) => {
+                    let f = e.stiffness * (xb[e.a] - xb[b]) + e.damping * (vb[e.a] - vb[b]);
+                    ob[e.a] += f;
+                    ob[b] -= f;
+                }
+                None => ob[e.a] += e.stiffness * xb[e.a] + e.damping * vb[e.a],
+            }
+        }
+    }
+
+    /// Strain energy `½ xᵀ K x` of the track (J).
+    pub fn strain_energy(&self, xt: &[f64]) -> f64 {
+        let mut f = vec![0.0; xt.len()];
+        let zero = vec![0.0; xt.len()];
+        self.internal_force(xt, &zero, &mut f);
+        0.5 * dot(&f, xt)
+    }
+}

@@ -1,0 +1,257 @@
+//! The outputs of `modes`: `modes.csv`, `damped_modes.csv`, `modes.json`
+//! and the figures (labelled frequencies, contact-energy shares, shapes).
+
+use serde::Serialize;
+
+use crate::analysis::modes::{
+    contact_band, named_modes, ModalAnalysis, ModeFamily, NamedMode, KINETIC_GROUPS, STRAIN_GROUPS,
+};
+use crate::error::Result;
+use crate::model::system::System;
+use crate::numeric::dot;
+use crate::output::{csv_records, Files};
+use crate::plot::{render, Chart};
+
+/// The numbers of `modes.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModalSummary {
+    pub title: String,
+    pub dof_count: usize,
+    pub rail_modes: usize,
+    pub sleepers: usize,
+    pub modes_listed: usize,
+    pub max_frequency_hz: f64,
+    pub named_modes: Vec<NamedMode>,
+    /// Band (Hz) holding the central 80 % of the contact-spring strain
+    /// shares, and their share-weighted mean frequency.
+    pub contact_band_hz: Option<(f64, f64)>,
+    pub contact_mean_frequency_hz: Option<f64>,
+    pub contact_tangent_stiffness_n_per_m: Vec<f64>,
+    pub damped_roots: usize,
+    pub overdamped_roots: usize,
+}
+
+impl ModalSummary {
+    pub fn new(sys: &System, title: &str, res: &ModalAnalysis) -> Self {
+        let band = contact_band(&res.info, 0.8);
+        ModalSummary {
+            title: title.to_string(),
+            dof_count: res.dof_count,
+            rail_modes: sys.track.n_modes(),
+            sleepers: sys.track.n_sleepers(),
+            modes_listed: res.info.len(),
+            max_frequency_hz: res.max_frequency_hz,
+            named_modes: res.named(),
+            contact_band_hz: band.map(|b| (b.0, b.1)),
+            contact_mean_frequency_hz: band.map(|b| b.2),
+            contact_tangent_stiffness_n_per_m: res.contact_tangent_stiffness_n_per_m.clone(),
+            damped_roots: res.damped.as_ref().map_or(0, |d| d.len()),
+            overdamped_roots: res
+                .damped
+                .as_ref()
+                .map_or(0, |d| d.iter().filter(|r| r.0.overdamped).count()),
+        }
+    }
+}
+
+/// Write modes.csv, damped_modes.csv, modes.json, timing.json and the figures.
+pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files) -> Result<()> {
+    let mut names: Vec<String> = ["mode", "frequency_hz", "damping_ratio"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    names.extend(KINETIC_GROUPS.iter().map(|g| format!("kinetic_{g}")));
+    names.extend(STRAIN_GROUPS.iter().map(|g| format!("strain_{g}")));
+    names.push("sleeper_node_ratio".into());
+    let mut header = names.clone();
+    header.insert(3, "label".into());
+    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut rows = Vec::new();
+    for m in &res.info {
+        let mut row = vec![
+            m.mode.to_string(),
+            format!("{:.6}", m.frequency_hz),
+            format!("{:.6}", m.damping_ratio),
+            m.label.clone(),
+        ];
+        row.extend(m.kinetic.iter().chain(&m.strain).map(|v| format!("{v:.5}")));
+        row.push(format!("{:.5}", m.sleeper_node_ratio));
+        rows.push(row);
+    }
+    dir.write("modes.csv", &csv_records(&header, &rows)?)?;
+    if let Some(d) = &res.damped {
+        let mut h = vec![
+            "root".to_string(),
+            "frequency_hz".into(),
+            "damping_ratio".into(),
+            "damped_frequency_hz".into(),
+            "overdamped".into(),
+            "label".into(),
+        ];
+        h.extend(KINETIC_GROUPS.iter().map(|g| format!("kinetic_{g}")));
+        let h: Vec<&str> = h.iter().map(|s| s.as_str()).collect();
+        let mut rows = Vec::new();
+        for (k, (r, l)) in d.iter().enumerate() {
+            let mut row = vec![
+                (k + 1).to_string(),
+                format!("{:.6}", r.frequency_hz),
+                format!("{:.6}", r.damping_ratio),
+                format!("{:.6}", r.damped_frequency_hz),
+                r.overdamped.to_string(),
+                l.label(),
+            ];
+            row.extend(r.kinetic.iter().map(|v| format!("{v:.5}")));
+            rows.push(row);
+        }
+        dir.write("damped_modes.csv", &csv_records(&h, &rows)?)?;
+    }
+    dir.write_json("modes.json", &ModalSummary::new(sys, title, res))?;
+    dir.write_json(
+        "timing.json",
+        &serde_json::json!({
+            "undamped_time_s": res.undamped_time_s,
+            "damped_time_s": res.damped_time_s,
+        }),
+    )?;
+    for (name, chart) in charts(sys, title, res) {
+        render(&chart, &name, dir)?;
+    }
+    Ok(())
+}
+
+fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)> {
+    let mut out = Vec::new();
+    let mut chart = Chart::new(
+        &format!("{title}: natural frequencies"),
+        "Mode number",
+        "Frequency (Hz)",
+    )
+    .log(false, true);
+    for family in ModeFamily::ALL {
+        let (x, y): (Vec<f64>, Vec<f64>) = res
+            .info
+            .iter()
+            .filter(|m| m.kind.family() == family)
+            .map(|m| (m.mode as f64, m.frequency_hz))
+            .unzip();
+        if !x.is_empty() {
+            chart = chart.with_points(family.name(), &x, &y);
+        }
+    }
+    for m in named_modes(&res.info) {
+        chart = chart.annotate(
+            m.mode as f64 + 8.0,
+            m.frequency_hz,
+            &format!("{} {:.1} Hz", m.label, m.frequency_hz),
+        );
+    }
+    out.push(("mode_frequencies".to_string(), chart));
+    // Contact-spring share per mode.
+    let (x, y): (Vec<f64>, Vec<f64>) = res
+        .info
+        .iter()
+        .map(|m| (m.frequency_hz.max(1e-3), m.contact_share))
+        .unzip();
+    out.push((
+        "mode_contact_share".to_string(),
+        Chart::new(
+            "Share of modal strain energy in the wheel-rail contact springs",
+            "Frequency (Hz)",
+            "Contact-spring share (-)",
+        )
+        .log(true, false)
+        .with_points("mode", &x, &y),
+    ));
+    // Mode shapes: the six lowest and the named ones.
+    let mut picks: Vec<usize> = (0..res.info.len().min(6)).collect();
+    for m in named_modes(&res.info) {
+        if !picks.contains(&(m.mode - 1)) {
+            picks.push(m.mode - 1);
+        }
+    }
+    for k in picks {
+        out.push((format!("mode_{:04}", k + 1), shape_chart(sys, res, k)));
+    }
+    out
+}
+
+/// Mode shape along the track: rail deflection, bed layers at the sleepers,
+/// and the wagon's rigid bodies and wheels at their positions (normalised to
+/// the largest absolute value).
+fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
+    let n = res.modes.shapes.nrows();
+    let phi: Vec<f64> = (0..n).map(|i| res.modes.shapes[(i, k)]).collect();
+    let track = &sys.track;
+    let veh = &sys.vehicle;
+    let nv = veh.n_dofs();
+    let nc = track.n_modes();
+    let len = track.rail.length;
+    let npts = 2000;
+    let mut sh = vec![0.0; nc];
+    let xs: Vec<f64> = (0..=npts).map(|i| len * i as f64 / npts as f64).collect();
+    let rail: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            track.rail.deflection_shapes(x, &mut sh);
+            dot(&sh, &phi[nv..nv + nc])
+        })
+        .collect();
+    let mut layers = Vec::new();
+    for l in 0..track.bed.layers {
+        let v: Vec<f64> = (0..track.n_sleepers())
+            .map(|i| phi[nv + track.sleeper_index(i) + l])
+            .collect();
+        layers.push(v);
+    }
+    let mut wagon: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+    let x0 = sys.start_position;
+    if nv == 10 {
+        // Offsets are [−L_c−L_w, −L_c+L_w, L_c−L_w, L_c+L_w] from the body centre.
+        let o = &veh.wheel_offsets;
+        let (lw, lc) = ((o[3] - o[2]) / 2.0, (o[2] + o[3]) / 2.0);
+        let body: Vec<f64> = [-lc - lw, lc + lw].to_vec();
+        wagon.push((
+            "car body".into(),
+            body.iter().map(|x| x0 + x).collect(),
+            body.iter().map(|x| phi[0] - x * phi[1]).collect(),
+        ));
+        for (b, c) in [(2usize, -lc), (4, lc)] {
+            let xb = [c - lw, c + lw];
+            wagon.push((
+                format!("bogie {}", b / 2),
+                xb.iter().map(|x| x0 + x).collect(),
+                xb.iter().map(|x| phi[b] - (x - c) * phi[b + 1]).collect(),
+            ));
+        }
+    }
+    let wx: Vec<f64> = veh.wheel_offsets.iter().map(|x| x0 + x).collect();
+    let wy: Vec<f64> = veh.wheel_dofs.iter().map(|&d| phi[d]).collect();
+    let mut scale = rail
+        .iter()
+        .chain(layers.iter().flatten())
+        .chain(&wy)
+        .map(|v| v.abs())
+        .fold(0.0, f64::max);
+    for (_, _, y) in &wagon {
+        scale = y.iter().map(|v| v.abs()).fold(scale, f64::max);
+    }
+    let s = 1.0 / scale.max(1e-300);
+    let m = &res.info[k];
+    let mut c = Chart::new(
+        &format!("Mode {}: {:.2} Hz, {}", m.mode, m.frequency_hz, m.label),
+        "Position along the track (m)",
+        "Normalised displacement, downward (-)",
+    )
+    .with("rail", &xs, &rail.iter().map(|v| v * s).collect::<Vec<_>>());
+    for (l, name) in layers.iter().zip(["sleepers", "ballast", "subballast"]) {
+        c = c.with(
+            name,
+            &track.sleeper_positions,
+            &l.iter().map(|v| v * s).collect::<Vec<_>>(),
+        );
+    }
+    for (name, x, y) in wagon {
+        c = c.with(&name, &x, &y.iter().map(|v| v * s).collect::<Vec<_>>());
+    }
+    c.with_points("wheels", &wx, &wy.iter().map(|v| v * s).collect::<Vec<_>>())
+}

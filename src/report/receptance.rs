@@ -1,0 +1,150 @@
+//! The outputs of `receptance`: `receptance.csv`, `receptance_peaks.csv`,
+//! `receptance.json` and log-log magnitude and phase plots.
+
+use num_complex::Complex64;
+use serde::Serialize;
+
+use crate::analysis::receptance::{Peak, ReceptanceAnalysis};
+use crate::error::Result;
+use crate::output::{csv_records, csv_table, Files};
+use crate::plot::{render, Chart};
+
+/// The numbers of `receptance.json`.
+#[derive(Debug, Serialize)]
+pub struct ReceptanceSummary {
+    pub title: String,
+    pub frequencies: usize,
+    pub f_min_hz: f64,
+    pub f_max_hz: f64,
+    pub pinned_pinned_estimate_hz: f64,
+    pub peaks: Vec<(String, Vec<Peak>)>,
+}
+
+/// Log-log magnitude and semi-log phase charts of several responses, the
+/// magnitude annotated at the given peaks (with their labels if `labels`).
+fn magnitude_phase(
+    title: &str,
+    phase_title: &str,
+    series: &[(String, Vec<Complex64>)],
+    freqs: &[f64],
+    peaks: &[&Peak],
+    labels: bool,
+) -> (Chart, Chart) {
+    let mut m = Chart::new(title, "Frequency (Hz)", "Receptance (m/N)").log(true, true);
+    let mut p = Chart::new(phase_title, "Frequency (Hz)", "Phase (deg)").log(true, false);
+    for (name, hs) in series {
+        let label = name.replace('_', " ");
+        m = m.with(
+            &label,
+            freqs,
+            &hs.iter().map(|v| v.norm()).collect::<Vec<_>>(),
+        );
+        p = p.with(
+            &label,
+            freqs,
+            &hs.iter().map(|v| v.arg().to_degrees()).collect::<Vec<_>>(),
+        );
+    }
+    for pk in peaks {
+        let text = if labels {
+            format!("{:.0} Hz {}", pk.frequency_hz, pk.label)
+        } else {
+            format!("{:.1} Hz", pk.frequency_hz)
+        };
+        m = m.annotate(pk.frequency_hz * 1.05, pk.magnitude_m_per_n * 1.1, &text);
+    }
+    (m, p)
+}
+
+/// Write the tables and figures of `res` into `dir`.
+pub fn write(
+    title: &str,
+    res: &ReceptanceAnalysis,
+    dir: &mut dyn Files,
+) -> Result<ReceptanceSummary> {
+    let freqs = &res.freqs;
+    let n = freqs.len();
+    let series = &res.series;
+    let all_peaks = &res.peaks;
+    let lead = res.wheel;
+    let mut names = vec!["frequency_hz".to_string()];
+    for (name, _) in series {
+        names.push(format!("{name}_magnitude_m_per_n"));
+        names.push(format!("{name}_phase_deg"));
+    }
+    let rows = (0..n).map(|k| {
+        let mut r = vec![freqs[k]];
+        for (_, hs) in series {
+            r.push(hs[k].norm());
+            r.push(hs[k].arg().to_degrees());
+        }
+        r
+    });
+    dir.write("receptance.csv", &csv_table(&names, rows)?)?;
+    let mut rows = Vec::new();
+    for (name, ps) in all_peaks {
+        for p in ps {
+            rows.push(vec![
+                name.clone(),
+                format!("{:.4}", p.frequency_hz),
+                format!("{:.6e}", p.magnitude_m_per_n),
+                p.label.clone(),
+            ]);
+        }
+    }
+    dir.write(
+        "receptance_peaks.csv",
+        &csv_records(
+            &["response", "frequency_hz", "magnitude_m_per_n", "label"],
+            &rows,
+        )?,
+    )?;
+    let track_peaks: Vec<&Peak> = all_peaks
+        .iter()
+        .filter(|(n, _)| n.starts_with("rail_midspan"))
+        .flat_map(|(_, ps)| ps)
+        .collect();
+    let (tm, tp) = magnitude_phase(
+        &format!("{title}: track receptance"),
+        "Track receptance: phase",
+        &series[..3],
+        freqs,
+        &track_peaks,
+        true,
+    );
+    let wheel_peaks: Vec<&Peak> = all_peaks
+        .iter()
+        .filter(|(n, _)| n.starts_with("wheel"))
+        .flat_map(|(_, ps)| ps)
+        .take(8)
+        .collect();
+    let (cm, cp) = magnitude_phase(
+        &format!("{title}: coupled receptance at wheel {}", lead + 1),
+        &format!("Coupled receptance at wheel {}: phase", lead + 1),
+        &series[3..],
+        freqs,
+        &wheel_peaks,
+        false,
+    );
+    render(&tm, "receptance_track", dir)?;
+    render(&tp, "receptance_track_phase", dir)?;
+    render(&cm, "receptance_coupled", dir)?;
+    render(&cp, "receptance_coupled_phase", dir)?;
+    let summary = ReceptanceSummary {
+        title: title.to_string(),
+        frequencies: n,
+        f_min_hz: res.grid.0,
+        f_max_hz: res.grid.1,
+        pinned_pinned_estimate_hz: res.pinned_pinned_estimate_hz,
+        peaks: all_peaks.clone(),
+    };
+    dir.write_json("receptance.json", &summary)?;
+    dir.write_json(
+        "timing.json",
+        &serde_json::json!({
+            "track_time_s": res.track_time_s,
+            "coupled_time_s": res.coupled_time_s,
+        }),
+    )?;
+    Ok(summary)
+}

@@ -1,0 +1,146 @@
+//! The outputs of a time-domain run: `summary.json`, `history.csv`,
+//! `timing.json` and the counterparts of the paper's Figs. 5–8.
+
+use crate::error::Result;
+use crate::output::{csv_table, Files};
+use crate::plot::{render, Chart};
+use crate::results::{BedLayer, Channel};
+use crate::simulation::RunOutput;
+
+/// Write the tables and figures of a run into `dir`.
+pub fn write(out: &RunOutput, dir: &mut dyn Files) -> Result<()> {
+    dir.write_json("summary.json", &out.summary)?;
+    dir.write_json("timing.json", &out.timing)?;
+    let h = &out.history;
+    dir.write(
+        "history.csv",
+        &csv_table(&h.names(), h.data.rows().into_iter().map(|r| r.to_vec()))?,
+    )?;
+    for (name, chart) in charts(out) {
+        render(&chart, name, dir)?;
+    }
+    Ok(())
+}
+
+/// Index range of the samples within [t0, t1].
+fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
+    let a = t.iter().position(|&x| x >= t0).unwrap_or(0);
+    let b = t.iter().rposition(|&x| x <= t1).map_or(t.len(), |i| i + 1);
+    a..b.max(a)
+}
+
+/// The counterparts of the paper's Figs. 5–8 for one run: the contact force
+/// of every wheel over the whole run, and, around the largest impact (when
+/// the peak exceeds 1.1 × static), the contact force, the displacements at
+/// the contact, the track bed and the suspension forces of that wheel.
+pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
+    let h = &out.history;
+    let s = &out.summary;
+    let t: Vec<f64> = h
+        .channel(&Channel::Time)
+        .map(|c| c.to_vec())
+        .unwrap_or_default();
+    let nw = s.static_wheel_load_n.len();
+    let p0 = s.static_wheel_load_n[0];
+    let col = |c: Channel| {
+        h.channel(&c)
+            .map(|v| v.to_vec())
+            .unwrap_or_else(|| vec![f64::NAN; t.len()])
+    };
+    let mut charts = Vec::new();
+    let mut cf = Chart::new(
+        &format!("{}: contact force", super::heading(&s.title, &s.subtitle)),
+        "Time (s)",
+        "Contact force factor P / P_static (-)",
+    );
+    for j in 1..=nw {
+        let p: Vec<f64> = col(Channel::ContactForce { wheel: j - 1 })
+            .iter()
+            .map(|v| v / s.static_wheel_load_n[j - 1])
+            .collect();
+        cf = cf.with(&format!("wheel {j}"), &t, &p);
+    }
+    charts.push(("contact_force", cf));
+    let j = (0..nw)
+        .max_by(|&a, &b| s.peak_factor[a].total_cmp(&s.peak_factor[b]))
+        .unwrap_or(0)
+        + 1;
+    let impact = s.peak_factor[j - 1] > 1.1;
+    let r = if impact {
+        let tm = s.time_of_max_contact_force_s[j - 1];
+        window(&t, tm - 0.012, tm + 0.038)
+    } else {
+        0..t.len()
+    };
+    let tw = &t[r.clone()];
+    let scaled =
+        |c: Channel, f: f64| -> Vec<f64> { col(c)[r.clone()].iter().map(|v| v * f).collect() };
+    let suffix = if impact {
+        format!(" (wheel {j}, around the impact)")
+    } else {
+        format!(" (wheel {j})")
+    };
+    if impact {
+        let cfi = Chart::new(
+            &format!("Contact force factor{suffix}"),
+            "Time (s)",
+            "P / P_static (-)",
+        )
+        .with(
+            &format!("wheel {j}"),
+            tw,
+            &scaled(
+                Channel::ContactForce { wheel: j - 1 },
+                1.0 / s.static_wheel_load_n[j - 1],
+            ),
+        );
+        charts.push(("contact_force_impact", cfi));
+    }
+    let disp = Chart::new(
+        &format!("Displacements at the contact point{suffix}"),
+        "Time (s)",
+        "Displacement, downward (mm)",
+    )
+    .with(
+        "wheel",
+        tw,
+        &scaled(Channel::WheelDisplacement { wheel: j - 1 }, 1e3),
+    )
+    .with(
+        "rail under wheel",
+        tw,
+        &scaled(Channel::RailDisplacement { wheel: j - 1 }, 1e3),
+    )
+    .with(
+        "irregularity depth",
+        tw,
+        &scaled(Channel::Irregularity { wheel: j - 1 }, 1e3),
+    );
+    charts.push(("displacement", disp));
+    let mut layers = Chart::new(
+        "Track bed at the monitored sleeper",
+        "Time (s)",
+        "Displacement, downward (mm)",
+    );
+    for layer in BedLayer::ALL {
+        let c = Channel::BedDisplacement { layer };
+        if h.channel(&c).is_some() {
+            layers = layers.with(layer.name(), tw, &scaled(c, 1e3));
+        }
+    }
+    charts.push(("track_layers", layers));
+    if nw > 1 {
+        let mut susp = Chart::new(
+            &format!("Suspension force factors{suffix}"),
+            "Time (s)",
+            "Force / P_static (-), compression positive",
+        );
+        for c in &h.channels {
+            if let Channel::SuspensionForce { name } = c {
+                susp = susp.with(&name.replace('_', " "), tw, &scaled(*c, 1.0 / p0));
+            }
+        }
+        charts.push(("suspension", susp));
+    }
+    charts
+}

@@ -1,0 +1,13 @@
+//! Recorded results: typed channels ([`channel`]), time histories with their
+//! sample interval ([`history`]), per-wheel contact statistics ([`stats`])
+//! and the summary of a run ([`summary`]). Recorders are
+//! [`Observer`](crate::solver::observe::Observer)s of the time loop.
+pub mod channel;
+pub mod history;
+pub mod stats;
+pub mod summary;
+
+pub use channel::{BedLayer, Channel};
+pub use history::{History, HistoryRecorder};
+pub use stats::ContactStats;
+pub use summary::{RunSummary, Timing};

@@ -1,0 +1,64 @@
+//! The numbers of a run (`summary.json`), deterministic: the same scenario
+//! gives the same bytes. Wall time and machine facts are in [`Timing`].
+
+use serde::Serialize;
+
+use crate::model::foundation::Derived;
+
+/// The summary of one time-domain run. Per-wheel vectors are in wheel order
+/// (wheel 1 = rearmost).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    pub title: String,
+    /// The resolved operating values (speed, excitations) in words.
+    pub subtitle: String,
+    pub static_wheel_load_n: Vec<f64>,
+    /// Single wheel load over the rail deflection it causes, track alone,
+    /// static, at the track centre: at mid-span and above a sleeper (N/m).
+    pub track_static_stiffness_n_per_m: f64,
+    pub track_static_stiffness_above_sleeper_n_per_m: f64,
+    /// Sleeper, ballast, subballast and subgrade springs in series (N/m);
+    /// the paper quotes 26.9 MN/m (Table 4) and 28.8 MN/m (Tables 5, 6).
+    pub foundation_series_stiffness_n_per_m: f64,
+    pub max_contact_force_n: Vec<f64>,
+    pub time_of_max_contact_force_s: Vec<f64>,
+    pub min_contact_force_n: Vec<f64>,
+    pub mean_contact_force_n: Vec<f64>,
+    pub contact_loss_duration_s: Vec<f64>,
+    pub first_contact_loss_s: Vec<Option<f64>>,
+    /// max contact force / static wheel load.
+    pub peak_factor: Vec<f64>,
+    /// Standard deviation and 99th percentile of each wheel's contact force
+    /// over the recorded samples (every `output.record_every`-th step), N.
+    pub contact_force_std_n: Vec<f64>,
+    pub contact_force_p99_n: Vec<f64>,
+    pub hertz_constant_n_per_m1_5: f64,
+    pub rail_modes: usize,
+    /// Frequency of the bending branch of the highest rail mode kept (Hz).
+    pub highest_rail_mode_hz: f64,
+    pub sleepers: usize,
+    pub track_length_m: f64,
+    pub dof_count: usize,
+    pub steps: usize,
+    pub dt_s: f64,
+    pub duration_s: f64,
+    pub speed_m_per_s: f64,
+    /// The run was stopped by an observer before its planned end.
+    pub stopped_early: bool,
+    pub derived: Derived,
+}
+
+/// Wall times and machine facts of a run (`timing.json`): not results, and
+/// different on every run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Timing {
+    pub wall_time_s: f64,
+    /// Static equilibrium and factorisation (s).
+    pub setup_s: f64,
+    /// Time loop with its observers (s).
+    pub integration_s: f64,
+    pub steps_per_s: f64,
+    /// Simulated seconds per wall-clock second.
+    pub real_time_factor: f64,
+    pub threads: usize,
+}

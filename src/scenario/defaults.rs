@@ -1,0 +1,39 @@
+//! Defaults of `[run]` and `[output]` (the model's are in
+//! [`crate::model::defaults`]).
+
+/// Time step (s): converged (README, "Convergence").
+pub const DT_S: f64 = 1e-5;
+/// Gravitational acceleration (m/s²).
+pub const GRAVITY_M_PER_S2: f64 = 9.81;
+/// Newmark average acceleration: β = 1/4, γ = 1/2 (unconditionally stable).
+pub const NEWMARK_BETA: f64 = 0.25;
+pub const NEWMARK_GAMMA: f64 = 0.5;
+/// Contact force tolerance relative to the largest static wheel load.
+pub const CONTACT_TOLERANCE: f64 = 1e-9;
+/// Newton iterations allowed per step.
+pub const CONTACT_ITERATIONS: usize = 50;
+/// Record every n-th step.
+pub const RECORD_EVERY: usize = 10;
+/// Travel time (s) before the first and after the last excitation.
+pub const LEAD_TIME_S: f64 = 0.05;
+/// Duration (s) of a run without excitations.
+pub const PERFECT_TRACK_DURATION_S: f64 = 0.2;
+
+pub(crate) fn dt() -> f64 {
+    DT_S
+}
+pub(crate) fn gravity() -> f64 {
+    GRAVITY_M_PER_S2
+}
+pub(crate) fn beta() -> f64 {
+    NEWMARK_BETA
+}
+pub(crate) fn gamma() -> f64 {
+    NEWMARK_GAMMA
+}
+pub(crate) fn contact_tolerance() -> f64 {
+    CONTACT_TOLERANCE
+}
+pub(crate) fn record_every() -> usize {
+    RECORD_EVERY
+}

@@ -1,0 +1,221 @@
+//! Scenario files: the TOML front end of the library. Split by job:
+//!
+//! | module | job |
+//! |---|---|
+//! | [`schema`] | the file's sections and keys ([`Scenario`], [`RunSpec`], [`OutputSpec`]) |
+//! | [`defaults`] | defaults of `[run]` and `[output]` |
+//! | [`overrides`] | `--set key.path=value` |
+//! | `validate` | every rule, and the fit of the run on the track |
+//! | `plan` | start position, duration, steps, monitored sleeper |
+//! | `build` | the [`Simulation`](crate::simulation::Simulation) and the resolved scenario |
+//!
+//! Every key is in SI with its unit in the name; unknown keys are errors.
+//! See `analyses/*.toml` for complete, commented examples.
+
+mod build;
+pub mod defaults;
+pub mod overrides;
+mod plan;
+pub mod schema;
+mod validate;
+
+use std::path::Path;
+
+pub use overrides::apply_override;
+pub use schema::{OutputSpec, RunSpec, Scenario, TOP_LEVEL_KEYS};
+pub use validate::MAX_DT_S;
+
+use crate::error::{Error, Result};
+
+/// Largest scenario file read (bytes): a scenario is a few kB; anything
+/// much larger is not one (and `/dev/zero` must not fill the memory).
+pub const MAX_SCENARIO_BYTES: u64 = 4 << 20;
+
+impl Scenario {
+    /// Read a scenario file, apply `--set key=value` overrides, check it.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Self> {
+        let text = read_limited(path)?;
+        Self::from_toml_str(&text, overrides, &path.display().to_string())
+    }
+
+    /// Parse TOML text (named `origin` in messages), apply the overrides,
+    /// deserialize and validate.
+    pub fn from_toml_str(text: &str, overrides: &[String], origin: &str) -> Result<Self> {
+        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Parse {
+            origin: origin.into(),
+            message: e.to_string(),
+        })?;
+        check_keys(&table, origin)?;
+        for arg in overrides {
+            apply_override(&mut table, arg)?;
+        }
+        check_keys_after_overrides(&table, overrides)?;
+        let s = Sections {
+            table,
+            origin,
+            overrides,
+        }
+        .scenario()?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The scenario as TOML text (for `scenario.toml` of an output).
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string_pretty(self).map_err(|e| Error::Parse {
+            origin: "scenario".into(),
+            message: format!("cannot write as TOML: {e}"),
+        })
+    }
+}
+
+/// The sections of a parsed file, deserialized one by one so that every
+/// error names its full key path (serde loses it through flattened structs).
+struct Sections<'a> {
+    table: toml::Table,
+    origin: &'a str,
+    overrides: &'a [String],
+}
+
+impl Sections<'_> {
+    fn error(&self, path: &str, message: String) -> Error {
+        // Name the --set argument that touched the failing key, if any.
+        let origin = self
+            .overrides
+            .iter()
+            .find(|a| {
+                let k = overrides::override_key(a);
+                path.starts_with(k) || k.starts_with(path)
+            })
+            .map(|a| format!("--set {a}"))
+            .unwrap_or_else(|| self.origin.to_string());
+        Error::Parse {
+            origin,
+            message: format!("{path}: {message}"),
+        }
+    }
+
+    fn take<T: serde::de::DeserializeOwned>(&mut self, key: &str) -> Result<Option<T>> {
+        let Some(v) = self.table.remove(key) else {
+            return Ok(None);
+        };
+        serde_path_to_error::deserialize(v).map(Some).map_err(
+            |e: serde_path_to_error::Error<toml::de::Error>| {
+                let inner = e.path().to_string();
+                let path = if inner == "." {
+                    key.to_string()
+                } else if inner.starts_with('[') {
+                    format!("{key}{inner}")
+                } else {
+                    format!("{key}.{inner}")
+                };
+                let message = e.inner().to_string().trim_end().to_string();
+                self.error(&path, message)
+            },
+        )
+    }
+
+    fn need<T: serde::de::DeserializeOwned>(&mut self, key: &str) -> Result<T> {
+        self.take(key)?
+            .ok_or_else(|| self.error(&format!("[{key}]"), "missing section".into()))
+    }
+
+    fn scenario(mut self) -> Result<Scenario> {
+        use crate::model::foundation::SupportSpec;
+        use crate::model::ModelSpec;
+        Ok(Scenario {
+            title: self.take("title")?.unwrap_or_default(),
+            run: self.need("run")?,
+            model: ModelSpec {
+                wagon: self.take("wagon")?,
+                single_wheel: self.take("single_wheel")?,
+                track: self.need("track")?,
+                rail: self.need("rail")?,
+                support: SupportSpec {
+                    pad: self.need("pad")?,
+                    fastener: self.take("fastener")?.unwrap_or_default(),
+                    sleeper: self.need("sleeper")?,
+                    ballast: self.take("ballast")?,
+                    subballast: self.take("subballast")?,
+                    subgrade: self.take("subgrade")?,
+                    ballast_support: self.take("ballast_support")?,
+                    rail_seat: self.take("rail_seat")?.unwrap_or_default(),
+                },
+                contact: self.take("contact")?.unwrap_or_default(),
+                excitations: self.take("excitation")?.unwrap_or_default(),
+            },
+            output: self.take("output")?.unwrap_or_default(),
+        })
+    }
+}
+
+fn unknown_key(key: &str) -> String {
+    if key == "defect" {
+        return "`defect` is now called `excitation` ([[excitation]] with the same keys)".into();
+    }
+    format!(
+        "unknown field `{key}`, expected one of {}",
+        TOP_LEVEL_KEYS
+            .iter()
+            .map(|k| format!("`{k}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// Top-level keys: the model sections are flattened into [`Scenario`], so
+/// serde cannot reject unknown ones; this does.
+fn check_keys(table: &toml::Table, origin: &str) -> Result<()> {
+    for key in table.keys() {
+        if !TOP_LEVEL_KEYS.contains(&key.as_str()) {
+            return Err(Error::Parse {
+                origin: origin.into(),
+                message: unknown_key(key),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn check_keys_after_overrides(table: &toml::Table, overrides: &[String]) -> Result<()> {
+    for key in table.keys() {
+        if !TOP_LEVEL_KEYS.contains(&key.as_str()) {
+            let arg = overrides
+                .iter()
+                .find(|a| overrides::override_key(a).split('.').next() == Some(key.as_str()))
+                .cloned()
+                .unwrap_or_else(|| key.clone());
+            return Err(Error::Override {
+                arg,
+                message: unknown_key(key),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Read at most [`MAX_SCENARIO_BYTES`] of a text file.
+pub fn read_limited(path: &Path) -> Result<String> {
+    use std::io::Read;
+    let read_err = |source| Error::Read {
+        path: path.display().to_string(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(read_err)?;
+    let mut buf = Vec::new();
+    file.take(MAX_SCENARIO_BYTES + 1)
+        .read_to_end(&mut buf)
+        .map_err(read_err)?;
+    if buf.len() as u64 > MAX_SCENARIO_BYTES {
+        return Err(Error::Capacity {
+            what: format!("scenario file {}", path.display()),
+            requested: format!("more than {MAX_SCENARIO_BYTES} bytes"),
+            limit: format!("{MAX_SCENARIO_BYTES} bytes"),
+            hint: "; a scenario is a few kB of TOML".into(),
+        });
+    }
+    String::from_utf8(buf).map_err(|e| Error::Parse {
+        origin: path.display().to_string(),
+        message: format!("not UTF-8 text: {e}"),
+    })
+}

@@ -1,0 +1,127 @@
+//! `--set key.path=value`: overrides of single scenario values by their
+//! dotted TOML path, applied to the parsed file before it is checked.
+
+use crate::error::{Error, Result};
+
+/// The dotted key of an override argument (`run.speed_kmh` of
+/// `run.speed_kmh=80`), trimmed.
+pub fn override_key(arg: &str) -> &str {
+    arg.split_once('=').map_or(arg, |(k, _)| k).trim()
+}
+
+/// Apply one `key.path=value` override to a TOML table. The value is parsed
+/// as TOML (number, boolean, string, array), else taken as a bare string.
+/// Array elements are addressed by index: `defect.0.depth_m=1e-3`.
+pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
+    let err = |m: String| Error::Override {
+        arg: arg.into(),
+        message: m,
+    };
+    let (key, raw) = arg
+        .split_once('=')
+        .ok_or_else(|| err("expected key.path=value".into()))?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(err("empty key".into()));
+    }
+    if key == "defect" || key.starts_with("defect.") {
+        return Err(err(
+            "`defect` is now called `excitation` (e.g. excitation.0.depth_m=1e-3, 'excitation=[]')"
+                .into(),
+        ));
+    }
+    let value: toml::Value = match format!("v = {}", raw.trim()).parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(raw.trim().to_string())),
+        Err(_) => toml::Value::String(raw.trim().to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut node = root;
+    for (depth, part) in parts[..parts.len() - 1].iter().enumerate() {
+        let next = node
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        node = match next {
+            toml::Value::Table(t) => t,
+            toml::Value::Array(a) => {
+                let idx: usize = parts[depth + 1].parse().map_err(|_| {
+                    err(format!(
+                        "`{part}` is an array: address an element by index, e.g. {part}.0.…"
+                    ))
+                })?;
+                let len = a.len();
+                let el = a
+                    .get_mut(idx)
+                    .ok_or_else(|| err(format!("`{part}` has {len} elements, no index {idx}")))?;
+                if depth + 2 == parts.len() {
+                    return Err(err("cannot replace a whole array element".into()));
+                }
+                // Skip the index part.
+                return set_in(
+                    el.as_table_mut()
+                        .ok_or_else(|| err(format!("`{part}.{idx}` is not a table")))?,
+                    &parts[depth + 2..],
+                    value,
+                )
+                .map_err(err);
+            }
+            _ => return Err(err(format!("`{part}` is not a table"))),
+        };
+    }
+    node.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(())
+}
+
+fn set_in(table: &mut toml::Table, parts: &[&str], value: toml::Value) -> Result<(), String> {
+    let mut node = table;
+    for part in &parts[..parts.len() - 1] {
+        node = node
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            .as_table_mut()
+            .ok_or_else(|| format!("`{part}` is not a table"))?;
+    }
+    node.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table() -> toml::Table {
+        "[run]\nspeed_kmh = 1.0\n[[excitation]]\nkind = \"rail_indentation\"\ndepth_m = 1.0\n"
+            .parse()
+            .unwrap()
+    }
+
+    #[test]
+    fn values_are_toml_or_bare_strings() {
+        let mut t = table();
+        apply_override(&mut t, "run.speed_kmh=80").unwrap();
+        assert_eq!(t["run"]["speed_kmh"].as_integer(), Some(80));
+        apply_override(&mut t, "track.layers=two").unwrap();
+        assert_eq!(t["track"]["layers"].as_str(), Some("two"));
+        apply_override(&mut t, "excitation.0.depth_m=2e-3").unwrap();
+        assert_eq!(t["excitation"][0]["depth_m"].as_float(), Some(2e-3));
+        apply_override(&mut t, "excitation=[]").unwrap();
+        assert_eq!(t["excitation"].as_array().map(|a| a.len()), Some(0));
+    }
+
+    #[test]
+    fn malformed_arguments_are_named() {
+        let mut t = table();
+        for (arg, needle) in [
+            ("run.speed_kmh", "key.path=value"),
+            ("=3", "empty key"),
+            ("excitation.5.depth_m=1", "no index 5"),
+            ("run.speed_kmh.x=1", "not a table"),
+            ("defect=[]", "now called `excitation`"),
+        ] {
+            let e = apply_override(&mut t, arg).unwrap_err().to_string();
+            assert!(e.contains(arg) && e.contains(needle), "{arg}: {e}");
+        }
+        assert_eq!(override_key(" run.dt_s = 1"), "run.dt_s");
+    }
+}

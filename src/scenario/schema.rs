@@ -1,0 +1,100 @@
+//! The scenario file: its sections and keys (TOML, SI units in every key
+//! name, unknown keys rejected). The model sections are the model's own
+//! parameter types ([`ModelSpec`]); this module adds `title`, `[run]` and
+//! `[output]`.
+
+use serde::{Deserialize, Serialize};
+
+use super::defaults as d;
+use crate::model::ModelSpec;
+
+/// A complete study of one run: what to model, how to run it, what to record.
+/// (Deserialized section by section by [`Scenario::from_toml_str`], so that
+/// every error names its key path; serialized as one file.)
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Free text naming the study; the resolved values are added to it in
+    /// reports (see [`Scenario::subtitle`]).
+    #[serde(default)]
+    pub title: String,
+    pub run: RunSpec,
+    #[serde(flatten)]
+    pub model: ModelSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// Every top-level key a scenario file may hold.
+pub const TOP_LEVEL_KEYS: [&str; 17] = [
+    "title",
+    "run",
+    "output",
+    "wagon",
+    "single_wheel",
+    "track",
+    "rail",
+    "pad",
+    "fastener",
+    "sleeper",
+    "ballast",
+    "subballast",
+    "subgrade",
+    "ballast_support",
+    "rail_seat",
+    "contact",
+    "excitation",
+];
+
+/// How to run: speed, time, integrator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Running speed (km/h).
+    pub speed_kmh: f64,
+    /// Simulated time (s). Default: until the rear wheel is 0.05 s of travel
+    /// past the last excitation; without excitations, 0.2 s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
+    /// Time step Δt (s). Default [`d::DT_S`].
+    #[serde(default = "d::dt")]
+    pub dt_s: f64,
+    /// Position of the leading wheel at t = 0 (m). Default: 0.05 s of travel
+    /// before the first excitation; without excitations the travel is centred.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start_position_m: Option<f64>,
+    /// Gravity on every mass (m/s²). Default [`d::GRAVITY_M_PER_S2`].
+    #[serde(default = "d::gravity")]
+    pub gravity_m_per_s2: f64,
+    /// Newmark β. Default 1/4 (average acceleration).
+    #[serde(default = "d::beta")]
+    pub newmark_beta: f64,
+    /// Newmark γ. Default 1/2.
+    #[serde(default = "d::gamma")]
+    pub newmark_gamma: f64,
+    /// Contact force tolerance relative to the largest static wheel load.
+    /// Default [`d::CONTACT_TOLERANCE`].
+    #[serde(default = "d::contact_tolerance")]
+    pub contact_tolerance: f64,
+}
+
+/// What to record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Record every n-th step in `history.csv`. Default [`d::RECORD_EVERY`].
+    #[serde(default = "d::record_every")]
+    pub record_every: usize,
+    /// Sleeper (1-based) whose layers are recorded; default: nearest the
+    /// first excitation, else under the leading wheel at t = 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monitor_sleeper: Option<usize>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            record_every: d::RECORD_EVERY,
+            monitor_sleeper: None,
+        }
+    }
+}

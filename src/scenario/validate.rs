@@ -1,0 +1,94 @@
+//! Checks of a whole scenario: `[run]` and `[output]` here, the model's
+//! sections by [`ModelSpec::validate`](crate::model::ModelSpec::validate),
+//! and that the wagon stays on the modelled track for the whole run.
+
+use super::Scenario;
+use crate::error::{Error, Result};
+use crate::model::rules::{non_negative, positive, MAX_SPEED_KMH};
+
+/// Longest time step accepted (s): beyond it the model's dynamics are not
+/// resolved at all.
+pub const MAX_DT_S: f64 = 1e-2;
+
+impl Scenario {
+    /// Check every value against its rule; the first violation is reported
+    /// with its field, value and rule.
+    pub fn validate(&self) -> Result<()> {
+        let r = &self.run;
+        non_negative("run.speed_kmh", r.speed_kmh, MAX_SPEED_KMH)?;
+        if let Some(t) = r.duration_s {
+            positive("run.duration_s", t, 1e6)?;
+        }
+        positive("run.dt_s", r.dt_s, MAX_DT_S)?;
+        if let Some(x) = r.start_position_m {
+            crate::model::rules::finite("run.start_position_m", x)?;
+        }
+        non_negative("run.gravity_m_per_s2", r.gravity_m_per_s2, 1e3)?;
+        positive("run.newmark_gamma", r.newmark_gamma, 10.0)?;
+        positive("run.newmark_beta", r.newmark_beta, 10.0)?;
+        if r.newmark_gamma < 0.5 || r.newmark_beta < 0.25 * (0.5 + r.newmark_gamma).powi(2) {
+            return Err(Error::invalid(
+                "run.newmark_beta",
+                r.newmark_beta,
+                "needs gamma >= 0.5 and beta >= (gamma + 0.5)^2 / 4 for unconditional stability",
+            ));
+        }
+        positive("run.contact_tolerance", r.contact_tolerance, 1e-2)?;
+        self.model.validate()?;
+        if r.dt_s > self.duration_s() {
+            return Err(Error::invalid(
+                "run.dt_s",
+                r.dt_s,
+                "must not exceed run.duration_s",
+            ));
+        }
+        if self.output.record_every == 0 {
+            return Err(Error::invalid(
+                "output.record_every",
+                0,
+                "must be at least 1",
+            ));
+        }
+        let ns = self.model.track.sleepers;
+        if let Some(m) = self.output.monitor_sleeper {
+            if m == 0 || m > ns {
+                return Err(Error::invalid(
+                    "output.monitor_sleeper",
+                    m,
+                    format!("must be in 1..={ns}"),
+                ));
+            }
+        }
+        self.validate_fit()
+    }
+
+    /// The wagon must stay on the modelled track, `track.end_margin_m` away
+    /// from its ends, for the whole run.
+    fn validate_fit(&self) -> Result<()> {
+        let length = self.track_length_m();
+        let margin = self.end_margin_m();
+        let x0 = self.start_position_m();
+        let offsets = self.wheel_offsets();
+        let rear = x0 + offsets[0] - offsets[offsets.len() - 1];
+        let lead_end = x0 + self.speed_m_per_s() * self.duration_s();
+        if !x0.is_finite() || rear < margin {
+            return Err(Error::invalid(
+                "run.start_position_m",
+                format!("{x0:.3}"),
+                format!("the rear wheel starts at {rear:.3} m, closer than {margin:.3} m (track.end_margin_m) to the track start"),
+            ));
+        }
+        if lead_end > length - margin {
+            let max_t = (length - margin - x0) / self.speed_m_per_s().max(1e-12);
+            return Err(Error::invalid(
+                "run.duration_s",
+                format!("{:.4}", self.duration_s()),
+                format!(
+                    "the leading wheel would reach {lead_end:.3} m, beyond {:.3} m (track end minus track.end_margin_m); at most {max_t:.4} s fits: shorten the run or add track.sleepers",
+                    length - margin
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
