@@ -93,7 +93,9 @@ impl<F: FnMut(usize)> Observer for Progress<F> {
     }
 }
 
-/// Stops the run at the first step whose time reaches `time_s`.
+/// Stops the run at the step nearest `time_s`: the first whose time is
+/// within half a step of it or later (so that the round-off of the summed
+/// steps cannot add one).
 #[derive(Debug, Clone, Copy)]
 pub struct StopAt {
     pub time_s: f64,
@@ -101,7 +103,7 @@ pub struct StopAt {
 
 impl Observer for StopAt {
     fn observe(&mut self, view: &StepView<'_>) -> Control {
-        if view.time() >= self.time_s {
+        if view.time() >= self.time_s - 0.5 * view.dt() {
             Control::Stop
         } else {
             Control::Continue
