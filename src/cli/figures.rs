@@ -9,7 +9,6 @@ use trackdyn::analysis::receptance::ReceptanceAnalysis;
 use trackdyn::output::{Files, OutputDir};
 use trackdyn::report;
 use trackdyn::scenario::Scenario;
-use trackdyn::solver::observe::{Observer, Progress};
 
 /// The paper's examples, in order.
 pub const PAPER_EXAMPLES: [&str; 4] = [
@@ -21,23 +20,12 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
 
 pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     let mut dir = OutputDir::create(out)?;
-    let stop = super::interrupt_flag(false);
     for name in PAPER_EXAMPLES {
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
-        let pb = super::progress(sim.settings.steps, quiet, name);
-        let mut progress = Progress {
-            every: 1000,
-            report: |k| pb.set_position(k as u64),
-        };
-        let mut stop_obs = stop.clone();
-        let result = {
-            let mut obs: [&mut dyn Observer; 2] = [&mut progress, &mut stop_obs];
-            sim.run(&mut obs)
-                .with_context(|| format!("simulation of {} failed", path.display()))?
-        };
-        pb.finish_and_clear();
+        let result = super::simulate(&sim, quiet, name)
+            .with_context(|| format!("simulation of {} failed", path.display()))?;
         let mut sub = dir.subdir(name);
         sub.write_json("summary.json", &result.summary)?;
         for (file, chart) in report::run::charts(&result) {

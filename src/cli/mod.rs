@@ -72,6 +72,37 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
     .clone()
 }
 
+/// Run a simulation with a progress bar (unless `quiet`) and the interrupt
+/// flag; an interrupted run is an error.
+pub fn simulate(
+    sim: &trackdyn::simulation::Simulation,
+    quiet: bool,
+    label: &str,
+) -> Result<trackdyn::simulation::RunOutput> {
+    use trackdyn::solver::observe::{Observer, Progress};
+    let stop = interrupt_flag(true);
+    let pb = progress(sim.settings.steps, quiet, label);
+    let mut progress = Progress {
+        every: 1000,
+        report: |k| pb.set_position(k as u64),
+    };
+    let mut stop_obs = stop.clone();
+    let mut obs: [&mut dyn Observer; 2] = [&mut progress, &mut stop_obs];
+    let out = sim.run(&mut obs);
+    pb.finish_and_clear();
+    // Outside the time loop a signal ends the process at once.
+    interrupt_flag(false);
+    let out = out?;
+    if stop.raised() {
+        return Err(trackdyn::Error::Interrupted {
+            time: out.final_state.t,
+            reason: "SIGINT/SIGTERM".into(),
+        }
+        .into());
+    }
+    Ok(out)
+}
+
 /// Load the scenario and open its output directory (checked before any work).
 pub fn open(c: &Common) -> Result<(Scenario, OutputDir)> {
     let sc = Scenario::load(&c.scenario, &c.set)?;

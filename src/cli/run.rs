@@ -3,37 +3,18 @@
 use anyhow::{Context, Result};
 
 use trackdyn::report;
-use trackdyn::solver::observe::{Observer, Progress};
 
 use crate::Common;
 
 pub fn main(c: &Common) -> Result<()> {
     let (sc, mut dir) = super::open(c)?;
     let sim = sc.build()?;
-    let stop = super::interrupt_flag(true);
-    let pb = super::progress(sim.settings.steps, c.quiet, &super::stem(&c.scenario));
-    let mut progress = Progress {
-        every: 1000,
-        report: |k| pb.set_position(k as u64),
-    };
-    let mut stop_obs = stop.clone();
-    let out = {
-        let mut obs: [&mut dyn Observer; 2] = [&mut progress, &mut stop_obs];
-        sim.run(&mut obs).with_context(|| {
-            format!(
-                "simulation of {} failed; no outputs were written",
-                c.scenario.display()
-            )
-        })?
-    };
-    pb.finish_and_clear();
-    if stop.raised() {
-        return Err(trackdyn::Error::Interrupted {
-            time: out.final_state.t,
-            reason: "SIGINT/SIGTERM".into(),
-        }
-        .into());
-    }
+    let out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario)).with_context(|| {
+        format!(
+            "simulation of {} failed; no outputs were written",
+            c.scenario.display()
+        )
+    })?;
     report::run::write(&out, &mut dir)?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();

@@ -184,6 +184,17 @@ fn angle(field: &str, v: f64) -> Result<()> {
     open_interval(field, v, 0.0, 90.0, "an angle in degrees")
 }
 
+/// Rules of a ballast or subballast layer: `[E, H, ρ]` and `[θ, ζ, shear factor]`.
+fn granular_layer(name: &str, [e, h, rho]: [f64; 3], [theta, zeta, shear]: [f64; 3]) -> Result<()> {
+    let f = |n: &str| field(name, n);
+    positive(&f("youngs_modulus_pa"), e, MAX_MODULUS_PA)?;
+    positive(&f("height_m"), h, 100.0)?;
+    positive(&f("density_kg_per_m3"), rho, 1e5)?;
+    angle(&f("friction_angle_deg"), theta)?;
+    non_negative(&f("damping_ratio"), zeta, 100.0)?;
+    non_negative(&f("shear_factor"), shear, 100.0)
+}
+
 fn required<'a, T>(v: &'a Option<T>, name: &str, layers: &str) -> Result<&'a T> {
     v.as_ref().ok_or_else(|| {
         Error::invalid(
@@ -240,27 +251,17 @@ impl SupportSpec {
                 )?;
                 non_negative("sleeper.damping_n_s_per_m", cs, MAX_DAMPING_N_S_PER_M)?;
                 let b = required(&self.ballast, "[ballast]", "four")?;
-                positive(
-                    "ballast.youngs_modulus_pa",
-                    b.youngs_modulus_pa,
-                    MAX_MODULUS_PA,
+                granular_layer(
+                    "ballast",
+                    [b.youngs_modulus_pa, b.height_m, b.density_kg_per_m3],
+                    [b.friction_angle_deg, b.damping_ratio, b.shear_factor],
                 )?;
-                positive("ballast.height_m", b.height_m, 100.0)?;
-                positive("ballast.density_kg_per_m3", b.density_kg_per_m3, 1e5)?;
-                angle("ballast.friction_angle_deg", b.friction_angle_deg)?;
-                non_negative("ballast.damping_ratio", b.damping_ratio, 100.0)?;
-                non_negative("ballast.shear_factor", b.shear_factor, 100.0)?;
                 let sb = required(&self.subballast, "[subballast]", "four")?;
-                positive(
-                    "subballast.youngs_modulus_pa",
-                    sb.youngs_modulus_pa,
-                    MAX_MODULUS_PA,
+                granular_layer(
+                    "subballast",
+                    [sb.youngs_modulus_pa, sb.height_m, sb.density_kg_per_m3],
+                    [sb.friction_angle_deg, sb.damping_ratio, sb.shear_factor],
                 )?;
-                positive("subballast.height_m", sb.height_m, 100.0)?;
-                positive("subballast.density_kg_per_m3", sb.density_kg_per_m3, 1e5)?;
-                angle("subballast.friction_angle_deg", sb.friction_angle_deg)?;
-                non_negative("subballast.damping_ratio", sb.damping_ratio, 100.0)?;
-                non_negative("subballast.shear_factor", sb.shear_factor, 100.0)?;
                 let sg = required(&self.subgrade, "[subgrade]", "four")?;
                 positive(
                     "subgrade.modulus_n_per_m3",
