@@ -203,7 +203,6 @@ impl ModalRail {
         const B: usize = 8;
         let theta = PI * x / self.length;
         let (s1, c1) = theta.sin_cos();
-        let n = out.len();
         let mut s = [0.0f64; B];
         let mut c = [0.0f64; B];
         // sin(hθ), cos(hθ) for h = 1..=8.
@@ -219,22 +218,19 @@ impl ModalRail {
             cc = cn;
         }
         let (sb, cb) = ((B as f64) * theta).sin_cos();
-        let mut h = 0;
-        while h < n {
-            let m = (n - h).min(B);
-            for (o, v) in out[h..h + m].iter_mut().zip(&s) {
-                *o = *v;
-            }
-            h += B;
-            if h >= n {
-                break;
-            }
+        // Fixed-size chunks: stores, not a memcpy call per block.
+        let mut chunks = out.chunks_exact_mut(B);
+        for chunk in &mut chunks {
+            chunk.copy_from_slice(&s);
             for k in 0..B {
                 let (a, b) = (s[k], c[k]);
                 s[k] = a * cb + b * sb;
                 c[k] = b * cb - a * sb;
             }
         }
+        let rest = chunks.into_remainder();
+        let m = rest.len();
+        rest.copy_from_slice(&s[..m]);
     }
 
     /// Slopes of the deflection shapes, `k_h cos(k_h x)` (1/m), into `out`.

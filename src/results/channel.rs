@@ -87,25 +87,21 @@ impl Channel {
     /// sleeper (0-based).
     pub fn value(&self, view: &StepView<'_>, monitor: usize) -> f64 {
         let sys = view.system();
-        let s = view.state();
+        let (xv, vv, _) = view.vehicle_motion();
         match *self {
-            Channel::Time => s.t,
-            Channel::ContactForce { wheel } => s.contact[wheel],
-            Channel::WheelDisplacement { wheel } => s.x[sys.vehicle.wheel_dofs[wheel]],
+            Channel::Time => view.time(),
+            Channel::ContactForce { wheel } => view.contact_forces()[wheel],
+            Channel::WheelDisplacement { wheel } => xv[sys.vehicle.wheel_dofs[wheel]],
             Channel::RailDisplacement { wheel } => view.rail_under_wheels()[wheel],
             Channel::Irregularity { wheel } => view.irregularities()[wheel],
-            Channel::BedDisplacement { layer } => {
-                s.x[sys.vehicle.n_dofs() + sys.track.sleeper_index(monitor) + layer.index()]
-            }
-            Channel::SuspensionForce { name } => {
-                let nv = sys.vehicle.n_dofs();
-                sys.vehicle
-                    .suspensions
-                    .iter()
-                    .find(|e| e.name == name)
-                    .map(|e| e.force(&s.x[..nv], &s.v[..nv]))
-                    .unwrap_or(f64::NAN)
-            }
+            Channel::BedDisplacement { layer } => view.bed_motion(monitor, layer.index())[0],
+            Channel::SuspensionForce { name } => sys
+                .vehicle
+                .suspensions
+                .iter()
+                .find(|e| e.name == name)
+                .map(|e| e.force(xv, vv))
+                .unwrap_or(f64::NAN),
         }
     }
 

@@ -2,12 +2,11 @@
 //! structure of the track (Woodbury on the pads, folded mode shapes, banded
 //! bed). The caller drives the time loop ([`newmark::Newmark::step`]) or
 //! hands [`observe::Observer`]s to [`newmark::Newmark::run`].
-pub mod banded;
+pub mod modal;
 pub mod newmark;
 pub mod observe;
 pub mod shapes;
 pub mod statics;
-pub mod track_operator;
 
 /// The state of the whole system at one instant (global DOF order of
 /// [`crate::model::system::System`]).

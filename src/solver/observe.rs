@@ -5,6 +5,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
+use super::newmark::Newmark;
 use super::State;
 use crate::model::system::System;
 
@@ -15,16 +16,22 @@ pub enum Control {
     Stop,
 }
 
-/// The solution after a step (or the initial state, step 0).
-#[derive(Debug, Clone, Copy)]
+/// The solution after a step (or the initial state, step 0). Cheap
+/// accessors give what recorders need; [`StepView::state`] builds the whole
+/// physical state on first request (a transform of the bed, O(N_s²)).
+#[derive(Clone, Copy)]
 pub struct StepView<'a> {
     pub(crate) step: usize,
-    pub(crate) dt: f64,
-    pub(crate) system: &'a System,
-    pub(crate) state: &'a State,
-    pub(crate) wheel_position: &'a [f64],
-    pub(crate) rail_under_wheel: &'a [f64],
-    pub(crate) irregularity: &'a [f64],
+    pub(crate) nm: &'a Newmark,
+}
+
+impl std::fmt::Debug for StepView<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StepView")
+            .field("step", &self.step)
+            .field("time", &self.time())
+            .finish()
+    }
 }
 
 impl<'a> StepView<'a> {
@@ -34,35 +41,49 @@ impl<'a> StepView<'a> {
     }
     /// Time (s).
     pub fn time(&self) -> f64 {
-        self.state.t
+        self.nm.time()
     }
     /// Time step (s).
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.nm.params().dt
     }
     /// The system being integrated.
     pub fn system(&self) -> &'a System {
-        self.system
+        self.nm.system()
     }
-    /// The full state (global DOF order).
+    /// The full state in physical coordinates (global DOF order).
     pub fn state(&self) -> &'a State {
-        self.state
+        self.nm.state()
     }
     /// Contact force of each wheel (N).
     pub fn contact_forces(&self) -> &'a [f64] {
-        &self.state.contact
+        self.nm.contact_forces()
     }
     /// Rail position of each wheel (m).
     pub fn wheel_positions(&self) -> &'a [f64] {
-        self.wheel_position
+        self.nm.wheel_positions()
     }
     /// Rail deflection under each wheel (m).
     pub fn rail_under_wheels(&self) -> &'a [f64] {
-        self.rail_under_wheel
+        self.nm.rail_under_wheels()
     }
     /// Irregularity under each wheel (m).
     pub fn irregularities(&self) -> &'a [f64] {
-        self.irregularity
+        self.nm.irregularities()
+    }
+    /// Vehicle displacements, velocities and accelerations (vehicle DOF order).
+    pub fn vehicle_motion(&self) -> (&'a [f64], &'a [f64], &'a [f64]) {
+        self.nm.vehicle_motion()
+    }
+    /// Rail modal displacements `W_h` (m): the rail deflection at x is
+    /// `Σ sin(k_h x) W_h`.
+    pub fn rail_modes(&self) -> &'a [f64] {
+        self.nm.rail_modes()
+    }
+    /// Displacement, velocity and acceleration of bed layer `layer`
+    /// (0 = sleeper) of sleeper `i` (0-based), O(N_s).
+    pub fn bed_motion(&self, i: usize, layer: usize) -> [f64; 3] {
+        self.nm.bed_motion(i, layer)
     }
 }
 

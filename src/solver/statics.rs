@@ -12,7 +12,7 @@
 //! started from it has no start-up transient (to the extent the moving state
 //! is quasi-static: inertia of the moving load is what the dynamics adds).
 
-use super::track_operator::{Combination, TrackOperator};
+use super::modal::{Combination, ModalOperator, ModalTrack, Scratch};
 use super::State;
 use crate::error::{Error, Result};
 use crate::model::system::System;
@@ -26,7 +26,8 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
     let nc = track.n_modes();
     let nv = veh.n_dofs();
     let nw = sys.n_wheels();
-    let op = TrackOperator::new(track, Combination::STIFFNESS)?;
+    let mt = ModalTrack::new(track)?;
+    let op = ModalOperator::new(&mt, Combination::STIFFNESS)?;
     let loads = veh.static_wheel_loads();
     if let Some((j, p)) = loads.iter().enumerate().find(|(_, p)| **p <= 0.0) {
         return Err(Error::NonPositiveLoad {
@@ -34,7 +35,8 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
             load_n: *p,
         });
     }
-    let mut xt = track.gravity_load.clone();
+    // Solved in modal coordinates (gravity transformed), then back.
+    let mut xt = mt.gravity.clone();
     let mut vt = vec![0.0; track.n_dofs()];
     let mut shapes = vec![vec![0.0; nc]; nw];
     let mut slopes = vec![0.0; nc];
@@ -47,8 +49,12 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
             vt[h] += sys.speed * loads[j] * slopes[h];
         }
     }
-    op.solve_vec(&mut xt);
-    op.solve_vec(&mut vt);
+    let mut sc = Scratch::new(&mt.basis);
+    op.solve(&mut xt, &mut sc);
+    op.solve(&mut vt, &mut sc);
+    let xt = mt.basis.to_physical(&xt);
+    let vt = mt.basis.to_physical(&vt);
+    check_static_deflection(&xt, nc)?;
     // Wheels: rail under the wheel + Hertz compression + defect depth.
     let mut wheel_x = vec![0.0; nw];
     let mut wheel_v = vec![0.0; nw];
@@ -75,6 +81,27 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
         a,
         contact: loads,
     })
+}
+
+/// Largest static rail deflection (m) accepted: a track that sags more
+/// under the wagon's weight is not a railway track (a typo in a stiffness).
+pub const MAX_STATIC_DEFLECTION_M: f64 = 0.1;
+
+fn check_static_deflection(xt: &[f64], nc: usize) -> Result<()> {
+    let worst = xt[..nc].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    // Modal amplitudes bound the deflection: |w(x)| ≤ Σ |W_h|.
+    let bound: f64 = xt[..nc].iter().map(|v| v.abs()).sum();
+    if !(bound.is_finite() && worst.is_finite()) || bound > MAX_STATIC_DEFLECTION_M {
+        return Err(Error::Derived {
+            quantity: "static rail deflection under the wagon".into(),
+            value: format!("up to {bound:.3e} m"),
+            inputs: "[pad], [fastener], [sleeper], the bed layers and the wheel loads".into(),
+            rule: format!(
+                "must stay below {MAX_STATIC_DEFLECTION_M} m: a stiffness of the track is far too small"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Accelerations from the equations of motion: `a = M⁻¹ (F − K x − C v + B p)`,
@@ -122,13 +149,12 @@ pub fn accelerations(
 pub fn track_static_stiffness(sys: &System, x: f64, load: f64) -> Result<f64> {
     let track = &sys.track;
     let nc = track.n_modes();
-    let op = TrackOperator::new(track, Combination::STIFFNESS)?;
+    let mt = ModalTrack::new(track)?;
+    let op = ModalOperator::new(&mt, Combination::STIFFNESS)?;
     let mut shapes = vec![0.0; nc];
     track.rail.deflection_shapes(x, &mut shapes);
+    let load_modes: Vec<f64> = shapes.iter().map(|s| load * s).collect();
     let mut r = vec![0.0; track.n_dofs()];
-    for h in 0..nc {
-        r[h] = load * shapes[h];
-    }
-    op.solve_vec(&mut r);
+    op.solve_rail_load(&load_modes, &mut r, &mut Scratch::new(&mt.basis));
     Ok(load / dot(&shapes, &r[..nc]))
 }

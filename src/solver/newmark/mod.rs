@@ -8,33 +8,27 @@
 //!
 //! Contact condensation: `a = a₀ + G p` with `a₀ = A⁻¹(F − K x̃ − C ṽ)` and the
 //! columns of `G = A⁻¹ B` (one per wheel, B moving with the wheels). The
-//! compressions are then `δ = c − F p` with the 4×4 flexibility
+//! compressions are then `δ = c − F p` with the n_w × n_w flexibility
 //! `F = −βΔt² Bᵀ G`, and `p_j = C_H max(δ_j, 0)^{3/2}` is solved by Newton
 //! on δ to a force tolerance (`contact_tolerance` × largest static wheel
 //! load). Vehicle and track are separate blocks of A.
 //!
-//! Track block, by the Woodbury split of [`TrackOperator`]: a wheel load only
-//! touches the rail modes, so `A₀⁻¹ b_j = D s_j` is diagonal work and
-//! `Uᵀ A₀⁻¹ b_j = Sᵀ D s_j =: y_j`. With `z = A₀⁻¹ r₀`, `u = Cap⁻¹(Uᵀz + P⁻¹q)`:
-//!
-//! ```text
-//! s_jᵀ a₀,W   = s_jᵀ z_W − y_jᵀ u
-//! b_jᵀ A⁻¹ b_k = s_jᵀ D s_k − y_jᵀ Cap⁻¹ y_k
-//! a_t = z + Σ p_k A₀⁻¹ b_k − A₀⁻¹ U (u + Σ p_k Cap⁻¹ y_k)
-//! ```
-//!
-//! so a step costs one `Sᵀ` product with `3 + n_wheels` columns
-//! (`[W̃, Ṽ, z_W, D s_j]`: pad compressions, `Uᵀz`, `y_j`), one `S u` product,
-//! `1 + n_wheels` capacitance solves and two banded bed solves.
+//! The track part works in the modal coordinates of [`crate::solver::modal`],
+//! where A is block diagonal per DST class plus a rank-r end correction: the
+//! internal force, `A⁻¹ r₀`, the flexibilities `b_jᵀ A⁻¹ b_k` and the final
+//! `A⁻¹ (Σ p_k b_k)` all cost O(N_c + N_s). The state is held in these
+//! coordinates; [`StepView`] gives physical values (one bed value costs a row
+//! of the transform, the whole physical state a full transform, on demand).
+//! Time is `t_n = t_0 + n Δt` (no accumulated round-off).
 
 mod contact;
 
-use faer::reborrow::Reborrow;
-use faer::Mat;
+use std::cell::OnceCell;
+
 use nalgebra::{DMatrix, DVector};
 
+use super::modal::{Combination, ModalOperator, ModalTrack, Scratch, WheelLoad, MAX_CORRECTIONS};
 use super::observe::{notify, Control, Observer, StepView};
-use super::track_operator::{Combination, TrackOperator};
 use super::State;
 use crate::error::{Error, Result};
 use crate::model::system::System;
@@ -77,47 +71,57 @@ pub struct Outcome {
     pub stopped: bool,
 }
 
+/// The state in solver coordinates (vehicle, rail modes, modal bed).
+#[derive(Debug, Clone)]
+pub(crate) struct SolverState {
+    pub t0: f64,
+    pub t: f64,
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    pub contact: Vec<f64>,
+}
+
 /// The integrator: the system, its state, and the factorisations and
 /// scratch space for one Δt. The caller drives it with [`Newmark::step`] or
 /// [`Newmark::run`]; [`Newmark::view`] shows the current solution.
 pub struct Newmark {
     sys: System,
     p: NewmarkParams,
-    state: State,
+    pub(crate) s: SolverState,
     steps_done: usize,
     /// Rail position, rail deflection and irregularity under each wheel at
     /// the current time.
     wheel_position: Vec<f64>,
     rail_under_wheel: Vec<f64>,
     irregularity: Vec<f64>,
-    work: Work,
+    /// The physical state, made when first asked for after a step.
+    physical: OnceCell<State>,
+    pub(crate) work: Work,
 }
 
 /// Factorisations and scratch space of one step.
-struct Work {
-    op: TrackOperator,
+pub(crate) struct Work {
+    pub(crate) track: ModalTrack,
+    op: ModalOperator,
     /// `A_v⁻¹ (−e_wheel_j)`, constant.
     vehicle_g: Vec<DVector<f64>>,
-    /// Track scratch: `z = A₀⁻¹ r₀`, then the accelerations.
-    z: Vec<f64>,
-    force: Vec<f64>,
-    /// `[W̃, Ṽ, z_W, D s_1 .. D s_nw]` (N_c × (3 + n_w)) and its `Sᵀ` product.
-    zcols: Mat<f64>,
-    tcols: Mat<f64>,
-    /// `u` and `Cap⁻¹ y_j`, side by side (N_s × (1 + n_w)).
-    ucols: Mat<f64>,
-    rhs_u: Mat<f64>,
-    fold: Mat<f64>,
-    su: Mat<f64>,
-    bed: Vec<f64>,
-    shapes: Vec<Vec<f64>>,
-    force_scale: f64,
-    tangent_ref: f64,
-    pending_impulses: Vec<(usize, f64, f64)>,
     /// `A_v⁻¹ F`, `A_v⁻¹ K`, `A_v⁻¹ C` (row-major), for the vehicle predictor.
     vehicle_f: Vec<f64>,
     vehicle_k: Vec<f64>,
     vehicle_c: Vec<f64>,
+    /// Track scratch: `z = A_d⁻¹ r₀`, the contact part of the accelerations,
+    /// the internal force.
+    z: Vec<f64>,
+    acc: Vec<f64>,
+    force: Vec<f64>,
+    scratch: Vec<f64>,
+    solve_scratch: Scratch,
+    shapes: Vec<Vec<f64>>,
+    loads: Vec<WheelLoad>,
+    force_scale: f64,
+    tangent_ref: f64,
+    pending_impulses: Vec<(usize, f64, f64)>,
     steps_done: u64,
 }
 
@@ -127,35 +131,18 @@ impl Newmark {
     pub fn new(sys: System, p: NewmarkParams, initial: State) -> Result<Self> {
         let n = sys.n_dofs();
         let nw = sys.n_wheels();
-        for (name, len) in [
-            ("x", initial.x.len()),
-            ("v", initial.v.len()),
-            ("a", initial.a.len()),
-        ] {
-            if len != n {
-                return Err(Error::invalid(
-                    format!("initial state {name}"),
-                    len,
-                    format!("must have one entry per DOF ({n})"),
-                ));
-            }
-        }
-        if initial.contact.len() != nw {
-            return Err(Error::invalid(
-                "initial state contact",
-                initial.contact.len(),
-                format!("must have one entry per wheel ({nw})"),
-            ));
-        }
+        check_state(&initial, n, nw)?;
         let work = Work::new(&sys, &p)?;
+        let s = work.to_solver(&initial, sys.vehicle.n_dofs());
         let mut nm = Newmark {
             wheel_position: vec![0.0; nw],
             rail_under_wheel: vec![0.0; nw],
             irregularity: vec![0.0; nw],
             sys,
             p,
-            state: initial,
+            s,
             steps_done: 0,
+            physical: OnceCell::new(),
             work,
         };
         nm.update_wheels();
@@ -170,39 +157,38 @@ impl Newmark {
         let nc = sys.track.n_modes();
         let mut shapes = vec![0.0; nc];
         for j in 0..sys.n_wheels() {
-            let x = sys.wheel_position(j, self.state.t);
+            let x = sys.wheel_position(j, self.s.t);
             self.wheel_position[j] = x;
             sys.track.rail.deflection_shapes(x, &mut shapes);
-            self.rail_under_wheel[j] = dot(&shapes, &self.state.x[nv..nv + nc]);
-            self.irregularity[j] = sys.irregularity(j, self.state.t);
+            self.rail_under_wheel[j] = dot(&shapes, &self.s.x[nv..nv + nc]);
+            self.irregularity[j] = sys.irregularity(j, self.s.t);
         }
+        self.physical = OnceCell::new();
     }
 
     /// The solution now.
     pub fn view(&self) -> StepView<'_> {
         StepView {
             step: self.steps_done,
-            dt: self.p.dt,
-            system: &self.sys,
-            state: &self.state,
-            wheel_position: &self.wheel_position,
-            rail_under_wheel: &self.rail_under_wheel,
-            irregularity: &self.irregularity,
+            nm: self,
         }
     }
 
     /// One step of Δt.
     pub fn step(&mut self) -> Result<()> {
+        let t1 = self.s.t0 + (self.steps_done + 1) as f64 * self.p.dt;
         advance(
             &self.sys,
             &self.p,
             &mut self.work,
-            &mut self.state,
+            &mut self.s,
+            t1,
             &mut self.wheel_position,
             &mut self.rail_under_wheel,
             &mut self.irregularity,
         )?;
         self.steps_done += 1;
+        self.physical = OnceCell::new();
         Ok(())
     }
 
@@ -225,18 +211,45 @@ impl Newmark {
         })
     }
 
-    /// The current state.
+    /// The current state, physical coordinates (made on first request after
+    /// each step: a full transform of the bed).
     pub fn state(&self) -> &State {
-        &self.state
+        self.physical
+            .get_or_init(|| self.work.to_physical(&self.s, self.sys.vehicle.n_dofs()))
+    }
+    /// Time now (s).
+    pub fn time(&self) -> f64 {
+        self.s.t
+    }
+    /// Contact force of each wheel (N).
+    pub fn contact_forces(&self) -> &[f64] {
+        &self.s.contact
+    }
+    /// Vehicle displacements, velocities, accelerations (vehicle DOF order).
+    pub fn vehicle_motion(&self) -> (&[f64], &[f64], &[f64]) {
+        let nv = self.sys.vehicle.n_dofs();
+        (&self.s.x[..nv], &self.s.v[..nv], &self.s.a[..nv])
+    }
+    /// Rail modal displacements `W_h` (m).
+    pub fn rail_modes(&self) -> &[f64] {
+        let nv = self.sys.vehicle.n_dofs();
+        &self.s.x[nv..nv + self.sys.track.n_modes()]
+    }
+    /// Displacement, velocity and acceleration of bed layer `layer` of
+    /// sleeper `i` (physical; O(N_s)).
+    pub fn bed_motion(&self, i: usize, layer: usize) -> [f64; 3] {
+        let nv = self.sys.vehicle.n_dofs();
+        let b = &self.work.track.basis;
+        [
+            b.bed_at(&self.s.x[nv..], i, layer),
+            b.bed_at(&self.s.v[nv..], i, layer),
+            b.bed_at(&self.s.a[nv..], i, layer),
+        ]
     }
     /// The system being integrated.
     pub fn system(&self) -> &System {
         &self.sys
     }
-    /// Largest lift of a wheel above the rail (m) the vertical model accepts:
-    /// beyond a flange height (about 30 mm) the wheel would derail.
-    pub const MAX_WHEEL_LIFT_M: f64 = 0.05;
-
     /// Integration parameters.
     pub fn params(&self) -> &NewmarkParams {
         &self.p
@@ -245,39 +258,67 @@ impl Newmark {
     pub fn steps_done(&self) -> usize {
         self.steps_done
     }
-    /// Replace the state (e.g. to restart from a saved one); the step
-    /// counter is kept.
+    /// Rail position of each wheel (m).
+    pub fn wheel_positions(&self) -> &[f64] {
+        &self.wheel_position
+    }
+    /// Rail deflection under each wheel (m).
+    pub fn rail_under_wheels(&self) -> &[f64] {
+        &self.rail_under_wheel
+    }
+    /// Irregularity under each wheel (m).
+    pub fn irregularities(&self) -> &[f64] {
+        &self.irregularity
+    }
+    /// Replace the state (e.g. to restart from a saved one): time restarts
+    /// from `state.t`; the step counter is kept.
     pub fn set_state(&mut self, state: State) -> Result<()> {
-        if state.x.len() != self.sys.n_dofs() || state.contact.len() != self.sys.n_wheels() {
-            return Err(Error::invalid(
-                "state",
-                state.x.len(),
-                format!(
-                    "must have {} DOFs and {} contact forces",
-                    self.sys.n_dofs(),
-                    self.sys.n_wheels()
-                ),
-            ));
-        }
-        self.state = state;
+        check_state(&state, self.sys.n_dofs(), self.sys.n_wheels())?;
+        let mut s = self.work.to_solver(&state, self.sys.vehicle.n_dofs());
+        s.t0 = state.t - self.steps_done as f64 * self.p.dt;
+        self.s = s;
         self.update_wheels();
         Ok(())
     }
-    /// Give back the system and the final state.
+    /// Give back the system and the final (physical) state.
     pub fn into_parts(self) -> (System, State) {
-        (self.sys, self.state)
+        let state = self.work.to_physical(&self.s, self.sys.vehicle.n_dofs());
+        (self.sys, state)
     }
+}
+
+fn check_state(s: &State, n: usize, nw: usize) -> Result<()> {
+    for (name, len) in [("x", s.x.len()), ("v", s.v.len()), ("a", s.a.len())] {
+        if len != n {
+            return Err(Error::invalid(
+                format!("state {name}"),
+                len,
+                format!("must have one entry per DOF ({n})"),
+            ));
+        }
+    }
+    if s.contact.len() != nw {
+        return Err(Error::invalid(
+            "state contact",
+            s.contact.len(),
+            format!("must have one entry per wheel ({nw})"),
+        ));
+    }
+    if !s.t.is_finite() {
+        return Err(Error::invalid("state t", s.t, "must be finite"));
+    }
+    Ok(())
 }
 
 impl Work {
     fn new(sys: &System, p: &NewmarkParams) -> Result<Self> {
-        let p = *p;
         let c = Combination {
             mass: 1.0,
             damping: p.gamma * p.dt,
             stiffness: p.beta * p.dt * p.dt,
         };
-        let op = TrackOperator::new(&sys.track, c)?;
+        let track = ModalTrack::new(&sys.track)?;
+        let op = ModalOperator::new(&track, c)?;
         let veh = &sys.vehicle;
         let nv = veh.n_dofs();
         let nw = sys.n_wheels();
@@ -311,9 +352,9 @@ impl Work {
         let vehicle_f: Vec<f64> = (&vehicle_inv * &veh.load).iter().copied().collect();
         let vehicle_k = row_major(&(&vehicle_inv * &veh.stiffness));
         let vehicle_c = row_major(&(&vehicle_inv * &veh.damping));
-        let nt = sys.track.n_dofs();
-        let ns = sys.track.n_sleepers();
-        let nc = sys.track.n_modes();
+        let nt = track.n_dofs();
+        let ns = track.basis.ns;
+        let nc = track.basis.nc;
         let loads = veh.static_wheel_loads();
         let pmax = loads.iter().cloned().fold(0.0, f64::max);
         let pending = sys
@@ -324,34 +365,68 @@ impl Work {
         Ok(Work {
             op,
             vehicle_g,
-            z: vec![0.0; nt],
-            force: vec![0.0; nt],
-            zcols: Mat::zeros(nc, 3 + nw),
-            tcols: Mat::zeros(ns, 3 + nw),
-            ucols: Mat::zeros(ns, 1 + nw),
-            rhs_u: Mat::zeros(ns, 1 + nw),
-            fold: Mat::zeros(ns, 3 + nw),
-            su: Mat::zeros(nc, 1),
-            bed: vec![0.0; sys.track.bed.n_dofs()],
-            shapes: vec![vec![0.0; nc]; nw],
-            force_scale: pmax.max(1.0),
-            tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
-            pending_impulses: pending,
             vehicle_f,
             vehicle_k,
             vehicle_c,
+            z: vec![0.0; nt],
+            acc: vec![0.0; nt],
+            force: vec![0.0; nt],
+            scratch: vec![0.0; 2 * ns + nc],
+            solve_scratch: Scratch::new(&track.basis),
+            shapes: vec![vec![0.0; nc]; nw],
+            loads: (0..nw).map(|_| WheelLoad::new(nc, ns)).collect(),
+            force_scale: pmax.max(1.0),
+            tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
+            pending_impulses: pending,
             steps_done: 0,
+            track,
         })
+    }
+
+    fn to_solver(&self, s: &State, nv: usize) -> SolverState {
+        let b = &self.track.basis;
+        let conv = |v: &[f64]| {
+            let mut out = v[..nv].to_vec();
+            out.extend(b.to_solver(&v[nv..]));
+            out
+        };
+        SolverState {
+            t0: s.t,
+            t: s.t,
+            x: conv(&s.x),
+            v: conv(&s.v),
+            a: conv(&s.a),
+            contact: s.contact.clone(),
+        }
+    }
+
+    fn to_physical(&self, s: &SolverState, nv: usize) -> State {
+        let b = &self.track.basis;
+        let conv = |v: &[f64]| {
+            let mut out = v[..nv].to_vec();
+            out.extend(b.to_physical(&v[nv..]));
+            out
+        };
+        State {
+            t: s.t,
+            x: conv(&s.x),
+            v: conv(&s.v),
+            a: conv(&s.a),
+            contact: s.contact.clone(),
+        }
     }
 }
 
-/// One step from `s` (time t) to t + Δt; `xw`, `rail`, `depth` receive the
-/// wheel positions, rails under the wheels and irregularities at t + Δt.
+/// One step from `s` (time t) to `t1` = t + Δt; `xw`, `rail`, `depth`
+/// receive the wheel positions, rails under the wheels and irregularities
+/// at t1.
+#[allow(clippy::too_many_arguments)]
 fn advance(
     sys: &System,
     prm: &NewmarkParams,
     w: &mut Work,
-    s: &mut State,
+    s: &mut SolverState,
+    t1: f64,
     xw: &mut [f64],
     rail: &mut [f64],
     depth: &mut [f64],
@@ -360,11 +435,8 @@ fn advance(
     let track = &sys.track;
     let nv = veh.n_dofs();
     let nc = track.n_modes();
-    let ns = track.n_sleepers();
     let nw = sys.n_wheels();
-    let off = track.bed_offset();
     let (dt, beta, gamma) = (prm.dt, prm.beta, prm.gamma);
-    let t1 = s.t + dt;
     apply_impulses(sys, w, s, t1);
 
     // Predictors.
@@ -374,8 +446,6 @@ fn advance(
         *x += dt * *v + c1 * a;
         *v += c2 * a;
     }
-    let xt = &s.x[nv..];
-    let vt = &s.v[nv..];
 
     // Wheel positions and mode shapes at t1.
     for j in 0..nw {
@@ -392,63 +462,20 @@ fn advance(
         depth[j] = sys.irregularity_at(j, xw[j]);
     }
 
-    // r₀ = F − K₀x̃ − C₀ṽ (pads excluded), z = A₀⁻¹ r₀.
-    w.force.iter_mut().for_each(|f| *f = 0.0);
-    track.internal_force_without_pads(xt, vt, &mut w.force);
-    for ((z, g), f) in w.z.iter_mut().zip(&track.gravity_load).zip(&w.force) {
-        *z = g - f;
-    }
-    w.op.apply_a0_inverse(&mut w.z);
-
-    // One Sᵀ product: [W̃, Ṽ, z_W, D s_j].
-    let rinv = w.op.rail_inverse();
-    for h in 0..nc {
-        w.zcols[(h, 0)] = xt[h];
-        w.zcols[(h, 1)] = vt[h];
-        w.zcols[(h, 2)] = w.z[h];
-    }
-    for j in 0..nw {
-        let col = w
-            .zcols
-            .as_mut()
-            .col_mut(3 + j)
-            .try_as_col_major_mut()
-            .unwrap()
-            .as_slice_mut();
-        for ((c, sh), r) in col.iter_mut().zip(&w.shapes[j]).zip(rinv) {
-            *c = r[0] * sh;
+    // z = A_d⁻¹ (F − K x̃ − C ṽ) and its end-correction amplitudes: the
+    // track accelerations without contact are z + Y zc.
+    let (wz, zc) = {
+        let (xt, vt) = (&s.x[nv..], &s.v[nv..]);
+        w.track.internal_force(xt, vt, &mut w.force, &mut w.scratch);
+        for ((z, g), f) in w.z.iter_mut().zip(&w.track.gravity).zip(&w.force) {
+            *z = g - f;
         }
-    }
-    w.op.shapes()
-        .t_mul(w.zcols.as_ref(), w.tcols.as_mut(), &mut w.fold);
+        w.op.solve_diagonal(&mut w.z, &mut w.solve_scratch);
+        let wz = w.op.correction_weights(&w.z);
+        (wz, w.op.correction_amplitudes(&wz))
+    };
 
-    // u = Cap⁻¹ (Uᵀz + P⁻¹ q), q = pad forces of the predictors; Cap⁻¹ y_j.
-    let pinv = w.op.pad_inverse();
-    let sdof = w.op.sleeper_dofs();
-    {
-        let t = w.tcols.as_ref();
-        let (td, tv, tz) = (col(t, 0), col(t, 1), col(t, 2));
-        let rhs0 = w
-            .rhs_u
-            .as_mut()
-            .col_mut(0)
-            .try_as_col_major_mut()
-            .unwrap()
-            .as_slice_mut();
-        for i in 0..ns {
-            let si = off + sdof[i];
-            let q =
-                track.pad_stiffness[i] * (td[i] - xt[si]) + track.pad_damping[i] * (tv[i] - vt[si]);
-            rhs0[i] = tz[i] - w.z[si] + pinv[i] * q;
-        }
-        for j in 0..nw {
-            w.rhs_u.as_mut().col_mut(1 + j).copy_from(t.col(3 + j));
-        }
-    }
-    w.op.capacitance_apply(w.rhs_u.as_ref(), w.ucols.as_mut());
-
-    // Vehicle: a_v0 = A_v⁻¹ (F − K x̃ − C ṽ).
-    // a_v0 = A_v⁻¹F − (A_v⁻¹K) x̃ − (A_v⁻¹C) ṽ, precomputed row-major.
+    // Vehicle: a_v0 = A_v⁻¹F − (A_v⁻¹K) x̃ − (A_v⁻¹C) ṽ, precomputed row-major.
     let mut av0 = [0.0f64; 16];
     for i in 0..nv {
         let (rk, rc) = (
@@ -459,20 +486,21 @@ fn advance(
     }
 
     // Contact: δ = c − F p.
+    for j in 0..nw {
+        w.op.wheel_load(&w.shapes[j], &mut w.loads[j]);
+    }
     let bdt2 = beta * dt * dt;
     let mut cvec = [0.0f64; 8];
     let mut fmat = [[0.0f64; 8]; 8];
     for j in 0..nw {
         let wd = veh.wheel_dofs[j];
         let sh = &w.shapes[j];
-        let y_j = w.tcols.col(3 + j);
-        rail[j] = dot(sh, &xt[..nc]);
-        let rail_acc = dot(sh, &w.z[..nc]) - dot_col(y_j, w.ucols.col(0));
+        rail[j] = dot(sh, &s.x[nv..nv + nc]);
+        let rail_acc = w.op.rail_response(sh, &w.loads[j], &w.z, &zc);
         cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
         for k in j..nw {
-            let dk = w.zcols.col(3 + k).try_as_col_major().unwrap().as_slice();
             // b_jᵀ A⁻¹ b_k (symmetric in j, k).
-            let flex = dot(sh, dk) - dot_col(y_j, w.ucols.col(1 + k));
+            let flex = w.op.flexibility(sh, &w.loads[j], &w.loads[k]);
             fmat[j][k] = flex;
             fmat[k][j] = flex;
         }
@@ -503,54 +531,14 @@ fn advance(
         t1,
     )?;
 
-    // Track accelerations: z + Σ p_k D s_k (and its rotation part) − A₀⁻¹ U u'.
-    {
-        let (u0, rest) = w.ucols.as_mut().split_at_col_mut(1);
-        let u0 = u0.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
-        for (k, pk) in p.iter().enumerate() {
-            let uk = rest.rb().col(k).try_as_col_major().unwrap().as_slice();
-            for (a, b) in u0.iter_mut().zip(uk) {
-                *a += pk * b;
-            }
-        }
+    // Track accelerations: A⁻¹ (r₀ + Σ p_k b_k) = z + A_d⁻¹ Σ p_k b_k + Y H (w_z + w_p).
+    let wp =
+        w.op.rail_loads_response(&p, &w.shapes, &w.loads, &mut w.acc, &mut w.solve_scratch);
+    let mut wt = [0.0f64; MAX_CORRECTIONS];
+    for q in 0..MAX_CORRECTIONS {
+        wt[q] = wz[q] + wp[q];
     }
-    w.op.shapes()
-        .mul(w.ucols.as_ref().subcols(0, 1), w.su.as_mut(), &mut w.fold);
-    {
-        let su =
-            w.su.as_mut()
-                .col_mut(0)
-                .try_as_col_major_mut()
-                .unwrap()
-                .as_slice_mut();
-        for v in su.iter_mut() {
-            *v = -*v;
-        }
-        for (k, pk) in p.iter().enumerate() {
-            for (v, sh) in su.iter_mut().zip(&w.shapes[k]) {
-                *v += pk * sh;
-            }
-        }
-        let (zw, zrest) = w.z.split_at_mut(nc);
-        for (((zw, zu), r), load) in zw
-            .iter_mut()
-            .zip(zrest[..nc].iter_mut())
-            .zip(rinv)
-            .zip(su.iter())
-        {
-            *zw += r[0] * load;
-            *zu += r[1] * load;
-        }
-    }
-    w.bed.iter_mut().for_each(|v| *v = 0.0);
-    let u0 = col(w.ucols.as_ref(), 0);
-    for i in 0..ns {
-        w.bed[sdof[i]] = u0[i];
-    }
-    w.op.bed_solve(&mut w.bed);
-    for (z, b) in w.z[off..].iter_mut().zip(&w.bed) {
-        *z += b;
-    }
+    let zt = w.op.correction_amplitudes(&wt);
 
     // Vehicle accelerations, then x, v.
     for i in 0..nv {
@@ -560,7 +548,10 @@ fn advance(
         }
         s.a[i] = a;
     }
-    s.a[nv..].copy_from_slice(&w.z);
+    for ((a, z), c) in s.a[nv..].iter_mut().zip(&w.z).zip(&w.acc) {
+        *a = z + c;
+    }
+    w.op.add_correction(&zt, &mut s.a[nv..], &mut w.solve_scratch);
     let c3 = gamma * dt;
     for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
         *x += bdt2 * a;
@@ -609,7 +600,7 @@ fn advance(
 /// Table 2 impulses: add the closing velocity to a wheel when it reaches
 /// the impulse position during this step, and make its acceleration
 /// consistent again.
-fn apply_impulses(sys: &System, w: &mut Work, s: &mut State, t1: f64) {
+fn apply_impulses(sys: &System, w: &mut Work, s: &mut SolverState, t1: f64) {
     if w.pending_impulses.is_empty() {
         return;
     }
@@ -643,15 +634,4 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
     (0..m.nrows())
         .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
         .collect()
-}
-
-fn col(m: faer::MatRef<'_, f64>, c: usize) -> &[f64] {
-    m.col(c).try_as_col_major().unwrap().as_slice()
-}
-
-fn dot_col(a: faer::ColRef<'_, f64>, b: faer::ColRef<'_, f64>) -> f64 {
-    dot(
-        a.try_as_col_major().unwrap().as_slice(),
-        b.try_as_col_major().unwrap().as_slice(),
-    )
 }
