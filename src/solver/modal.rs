@@ -82,7 +82,11 @@ impl TrackBasis {
         let mut sign = Vec::with_capacity(nc);
         for h in 1..=nc {
             let r = h % (2 * ns);
-            let s = if (h / (2 * ns)) % 2 == 0 { 1.0 } else { -1.0 };
+            let s = if (h / (2 * ns)).is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             if r == 0 {
                 class.push(0);
                 sign.push(0.0);
