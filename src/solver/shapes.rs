@@ -15,6 +15,8 @@ use faer::linalg::matmul::matmul;
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
+use super::modal::{fold_into, unfold_from};
+
 /// The mode-shape matrix at the sleepers, folded when the layout allows.
 #[derive(Debug, Clone)]
 pub enum ShapeMatrix {
@@ -129,60 +131,6 @@ impl ShapeMatrix {
                         .as_slice_mut()[..*nc];
                     unfold_from(&src[..ns], dst, ns);
                 }
-            }
-        }
-    }
-}
-
-/// Modes come in chunks of N_s: chunk 2k holds modes `2kN_s + 1 ..= 2kN_s + N_s`,
-/// equal at the sleepers to `(−1)^k` × modes `1..=N_s` in order; chunk 2k+1
-/// holds `(2k+1)N_s + 1 ..= (2k+2)N_s`, equal to `(−1)^k` × modes `N_s−1 ..= 1`
-/// (reversed), its last one vanishing at every sleeper.
-fn chunks(nc: usize, ns: usize) -> impl Iterator<Item = (usize, usize, bool, f64)> {
-    (0..nc.div_ceil(ns)).map(move |ch| {
-        let start = ch * ns;
-        let len = (nc - start).min(ns);
-        let sign = if (ch / 2) % 2 == 0 { 1.0 } else { -1.0 };
-        (start, len, ch % 2 == 1, sign)
-    })
-}
-
-/// `dst[m] += Σ_{h → m} sign_h src[h]` (the fold F), by contiguous chunks.
-fn fold_into(src: &[f64], dst: &mut [f64], ns: usize) {
-    for (start, len, reversed, sign) in chunks(src.len(), ns) {
-        let part = &src[start..start + len];
-        if !reversed {
-            for (d, v) in dst[..len].iter_mut().zip(part) {
-                *d += sign * v;
-            }
-        } else {
-            // Position p maps to index ns − 2 − p; p = ns − 1 vanishes.
-            let l = len.min(ns - 1);
-            for (d, v) in dst[ns - 1 - l..ns - 1].iter_mut().rev().zip(&part[..l]) {
-                *d += sign * v;
-            }
-        }
-    }
-}
-
-/// `dst[h] = sign_h src[index_h]` (Fᵀ), by contiguous chunks.
-fn unfold_from(src: &[f64], dst: &mut [f64], ns: usize) {
-    for (start, len, reversed, sign) in chunks(dst.len(), ns) {
-        let part = &mut dst[start..start + len];
-        if !reversed {
-            for (d, v) in part.iter_mut().zip(&src[..len]) {
-                *d = sign * v;
-            }
-        } else {
-            let l = len.min(ns - 1);
-            for (d, v) in part[..l]
-                .iter_mut()
-                .zip(src[ns - 1 - l..ns - 1].iter().rev())
-            {
-                *d = sign * v;
-            }
-            if len == ns {
-                part[ns - 1] = 0.0;
             }
         }
     }
