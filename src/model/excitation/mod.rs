@@ -11,6 +11,7 @@
 
 pub mod defects;
 pub mod profile;
+pub mod roughness;
 
 use std::f64::consts::PI;
 use std::fmt::Debug;
