@@ -41,11 +41,12 @@ pub fn example2_model() -> ModelSpec {
         single_wheel: None,
         track: TrackSpec {
             layers: Layers::Four,
-            sleepers: 100,
+            sleepers: Some(100),
             sleeper_spacing_m: 0.79,
             rail_modes: None,
             modes_per_bay: 4.0,
             end_margin_m: None,
+            window: false,
         },
         rail: RailSpec {
             mass_per_length_kg_per_m: 56.0,
@@ -114,11 +115,13 @@ pub fn example2_model() -> ModelSpec {
 pub fn example2() -> trackdyn::Result<Simulation> {
     let spec = example2_model();
     let speed = 117.0 / 3.6;
-    let indentation = spec.track.length_m() / 2.0;
+    let indentation = spec.track_length_m() / 2.0;
     let op = Operation {
         speed_m_per_s: speed,
         start_position_m: indentation - 0.05 * speed,
         gravity_m_per_s2: 9.81,
+        track_origin_m: 0.0,
+        path_m: (0.0, spec.track_length_m()),
     };
     let system = spec.build(&op)?;
     let dt = 1e-5;
@@ -135,6 +138,7 @@ pub fn example2() -> trackdyn::Result<Simulation> {
             record_every: 5,
             // Nearest the indentation (1-based 51).
             monitor_sleeper: 50,
+            window: None,
         },
     })
 }

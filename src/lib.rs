@@ -47,11 +47,12 @@
 //!     }),
 //!     track: TrackSpec {
 //!         layers: Layers::Two,
-//!         sleepers: 30,
+//!         sleepers: Some(30),
 //!         sleeper_spacing_m: 0.79,
 //!         rail_modes: None,
 //!         modes_per_bay: 4.0,
 //!         end_margin_m: None,
+//!         window: false,
 //!     },
 //!     rail: RailSpec {
 //!         mass_per_length_kg_per_m: 56.0,
@@ -76,7 +77,13 @@
 //!     contact: ContactSpec { hertz_constant_n_per_m1_5: Some(1e11), wheel_profile_radius_m: None },
 //!     excitations: vec![],
 //! };
-//! let op = Operation { speed_m_per_s: 148.0 / 3.6, start_position_m: 9.0, gravity_m_per_s2: 9.81 };
+//! let op = Operation {
+//!     speed_m_per_s: 148.0 / 3.6,
+//!     start_position_m: 9.0,
+//!     gravity_m_per_s2: 9.81,
+//!     track_origin_m: 0.0,
+//!     path_m: (9.0, 9.0 + 148.0 / 3.6 * 0.005),
+//! };
 //! let system = spec.build(&op)?;
 //! let sim = Simulation {
 //!     title: "one wheel".into(),
@@ -87,6 +94,7 @@
 //!         steps: 500,
 //!         record_every: 10,
 //!         monitor_sleeper: 12,
+//!         window: None,
 //!     },
 //! };
 //! let out = sim.run(&mut [])?;

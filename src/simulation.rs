@@ -9,6 +9,7 @@ use crate::results::{Channel, ContactStats, History, HistoryRecorder, RunSummary
 use crate::solver::newmark::{Newmark, NewmarkParams};
 use crate::solver::observe::{notify, Control, Observer};
 use crate::solver::statics::{static_equilibrium, track_static_stiffness};
+pub use crate::solver::window::WindowSettings;
 use crate::solver::State;
 
 /// How to run a built system.
@@ -19,8 +20,11 @@ pub struct RunSettings {
     pub steps: usize,
     /// Record every n-th step in the history.
     pub record_every: usize,
-    /// 0-based sleeper whose bed layers are recorded.
+    /// Sleeper whose bed layers are recorded (0-based on the line: the
+    /// sleeper at `(i + ½) d`).
     pub monitor_sleeper: usize,
+    /// The track is a window moving with the wagon.
+    pub window: Option<WindowSettings>,
 }
 
 /// A system ready to run.
@@ -60,6 +64,9 @@ impl Simulation {
         );
         let mut stats = ContactStats::new(sys.n_wheels());
         let mut nm = Newmark::new(sys.clone(), set.newmark, state)?;
+        if let Some(w) = set.window {
+            nm = nm.with_window(w)?;
+        }
         let setup = start.elapsed().as_secs_f64();
         let loop_start = Instant::now();
         let outcome = {

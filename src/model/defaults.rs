@@ -41,6 +41,11 @@ pub const RAMP_LENGTH_M: f64 = 0.5;
 /// Length of the cosine bump of a raised weld modelled as geometry (m).
 pub const WELD_LENGTH_M: f64 = 0.1;
 
+/// Seed of random profiles.
+pub const SEED: u64 = 1;
+/// Cosines of the direct-sum profile generation.
+pub const COSINES: usize = 1000;
+
 macro_rules! default_fns {
     ($($name:ident: $t:ty = $value:expr;)*) => {
         $(pub(crate) fn $name() -> $t { $value })*
@@ -51,7 +56,6 @@ default_fns! {
     wheelset_mass_kg: f64 = WHEELSET_MASS_KG;
     rail_share: f64 = RAIL_SHARE;
     wheel_radius_m: f64 = WHEEL_RADIUS_M;
-    sleepers: usize = SLEEPERS;
     modes_per_bay: f64 = MODES_PER_BAY;
     poisson_ratio: f64 = POISSON_RATIO;
     rail_profile_radius_m: f64 = RAIL_PROFILE_RADIUS_M;
@@ -66,4 +70,6 @@ default_fns! {
     seat_width: f64 = SEAT_WIDTH_M;
     ramp_length: f64 = RAMP_LENGTH_M;
     weld_length: f64 = WELD_LENGTH_M;
+    seed: u64 = SEED;
+    cosines: usize = COSINES;
 }

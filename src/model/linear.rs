@@ -80,7 +80,7 @@ impl System {
         let nc = track.n_modes();
         let mut contacts = Vec::new();
         for j in 0..self.n_wheels() {
-            let x = self.wheel_position(j, t);
+            let x = self.local_position(j, t);
             let mut shapes = vec![0.0; nc];
             track.rail.deflection_shapes(x, &mut shapes);
             let kh = self.hertz.tangent_at_force(loads[j]);

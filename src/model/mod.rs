@@ -69,6 +69,12 @@ pub struct Operation {
     pub start_position_m: f64,
     /// Gravitational acceleration (m/s²), on every mass.
     pub gravity_m_per_s2: f64,
+    /// Position on the line of the modelled track's start (m): 0 for a
+    /// fixed track; the start of the first window for a moving one.
+    pub track_origin_m: f64,
+    /// The stretch of line (m) the wheels run over in the run: where
+    /// generated profiles are laid by default.
+    pub path_m: (f64, f64),
 }
 
 impl ModelSpec {
@@ -90,14 +96,54 @@ impl ModelSpec {
         }
     }
 
-    /// What the excitations see of this model at speed `speed_m_per_s`.
-    pub fn excitation_context(&self, speed_m_per_s: f64) -> Result<Context> {
+    /// Distance from the rear to the leading wheel (m); 0 if the vehicle
+    /// tables are inconsistent (validation reports it).
+    pub fn wheel_span_m(&self) -> f64 {
+        self.vehicle().map(|v| v.wheel_span_m()).unwrap_or(0.0)
+    }
+
+    /// Number of sleepers of the modelled track.
+    pub fn n_sleepers(&self) -> usize {
+        self.track.n_sleepers(self.wheel_span_m())
+    }
+
+    /// Length of the modelled track L = N_s d (m).
+    pub fn track_length_m(&self) -> f64 {
+        self.track.length_m(self.wheel_span_m())
+    }
+
+    /// Number of rail modes.
+    pub fn rail_modes(&self) -> usize {
+        self.track.rail_modes(self.wheel_span_m())
+    }
+
+    /// What the excitations see of this model in `op`; without an operation
+    /// (before the run is planned) the path is the modelled track, or
+    /// unbounded for a window.
+    pub fn excitation_context(&self, op: Option<&Operation>) -> Result<Context> {
         let v = self.vehicle()?;
+        let offsets = v.wheel_offsets();
+        let lead = offsets[offsets.len() - 1];
+        let length = self.track_length_m();
+        let (path_m, starts) = match op {
+            Some(op) => (
+                op.path_m,
+                offsets
+                    .iter()
+                    .map(|o| op.start_position_m + o - lead)
+                    .collect(),
+            ),
+            None if self.track.window => ((f64::NEG_INFINITY, f64::INFINITY), Vec::new()),
+            None => ((0.0, length), Vec::new()),
+        };
+        let default_position_m = length / 2.0;
         Ok(Context {
-            track_length_m: self.track.length_m(),
-            wheels: v.wheel_offsets().len(),
+            default_position_m,
+            path_m,
+            wheels: offsets.len(),
             wheel_radius_m: v.wheel_radius_m(),
-            speed_m_per_s,
+            speed_m_per_s: op.map_or(0.0, |o| o.speed_m_per_s),
+            wheel_starts_m: starts,
         })
     }
 
@@ -106,13 +152,15 @@ impl ModelSpec {
     pub fn validate(&self) -> Result<()> {
         let vehicle = self.vehicle()?;
         vehicle.validate()?;
-        self.track.validate("track")?;
+        self.track.validate("track", vehicle.wheel_span_m())?;
         self.rail.validate("rail")?;
         self.support.validate(self.track.layers)?;
         self.contact.validate("contact")?;
-        let ctx = self.excitation_context(0.0)?;
+        let ctx = self.excitation_context(None)?;
         for (k, e) in self.excitations.iter().enumerate() {
-            e.validate(&format!("excitation[{k}]"), &ctx)?;
+            if e.is_discrete() || !self.track.window {
+                e.validate(&format!("excitation[{k}]"), &ctx)?;
+            }
         }
         Ok(())
     }
@@ -122,14 +170,22 @@ impl ModelSpec {
         self.validate()?;
         non_negative("speed (m/s)", op.speed_m_per_s, 1e3)?;
         finite("start position (m)", op.start_position_m)?;
+        finite("track origin (m)", op.track_origin_m)?;
         non_negative("gravity (m/s²)", op.gravity_m_per_s2, 1e3)?;
+        if !(op.path_m.0.is_finite() && op.path_m.1.is_finite() && op.path_m.1 >= op.path_m.0) {
+            return Err(Error::invalid(
+                "path (m)",
+                format!("{:?}", op.path_m),
+                "must be a finite stretch of line",
+            ));
+        }
         let vspec = self.vehicle()?;
         let g = op.gravity_m_per_s2;
         let vehicle = vspec.build(g);
         vehicle.check()?;
         let section = self.rail.section();
-        let length = self.track.length_m();
-        let rail = ModalRail::new(section, length, self.track.rail_modes());
+        let length = self.track_length_m();
+        let rail = ModalRail::new(section, length, self.rail_modes());
         let f_max = rail.highest_bending_frequency_hz();
         if !f_max.is_finite() {
             return Err(Error::Derived {
@@ -140,18 +196,22 @@ impl ModelSpec {
             });
         }
         let (support, derived) = self.support.build(self.track.layers)?;
-        let bed = TrackBed::new(self.track.sleepers, &support);
+        let bed = TrackBed::new(self.n_sleepers(), &support);
         let track = Track::new(
             rail,
             bed,
-            self.track.sleeper_positions(),
+            self.track.sleeper_positions(self.wheel_span_m()),
             support.pad_stiffness,
             support.pad_damping,
             g,
         );
         let hertz = self.contact.hertz(&self.rail, vspec.wheel_radius_m())?;
-        let ctx = self.excitation_context(op.speed_m_per_s)?;
-        let excitations = self.excitations.iter().map(|e| e.build(&ctx)).collect();
+        let ctx = self.excitation_context(Some(op))?;
+        let mut excitations = Vec::with_capacity(self.excitations.len());
+        for (k, e) in self.excitations.iter().enumerate() {
+            e.validate(&format!("excitation[{k}]"), &ctx)?;
+            excitations.push(e.build(&ctx)?);
+        }
         // Vehicle reference point: the leading wheel has offset max(ξ).
         let lead_offset = vehicle
             .wheel_offsets
@@ -165,6 +225,7 @@ impl ModelSpec {
             excitations,
             speed: op.speed_m_per_s,
             start_position: op.start_position_m - lead_offset,
+            track_origin: op.track_origin_m,
             gravity: g,
             derived,
         })

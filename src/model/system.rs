@@ -25,8 +25,11 @@ pub struct System {
     pub excitations: Vec<Arc<dyn Excitation>>,
     /// Running speed V (m/s).
     pub speed: f64,
-    /// Position of the vehicle reference point at t = 0 (m).
+    /// Position of the vehicle reference point at t = 0 (m along the line).
     pub start_position: f64,
+    /// Position on the line of the modelled track's x = 0 (m): zero for a
+    /// fixed track; a moving window advances it by whole sleeper bays.
+    pub track_origin: f64,
     /// Gravity (m/s²).
     pub gravity: f64,
     /// Pyramid-model values the support was built from (for reports).
@@ -40,9 +43,14 @@ impl System {
     pub fn n_wheels(&self) -> usize {
         self.vehicle.n_wheels()
     }
-    /// Position of wheel j at time t: `x_j(t) = x_0 + ξ_j + V t` (m).
+    /// Position of wheel j on the line at time t: `x_j(t) = x_0 + ξ_j + V t` (m).
     pub fn wheel_position(&self, j: usize, t: f64) -> f64 {
         self.start_position + self.vehicle.wheel_offsets[j] + self.speed * t
+    }
+    /// Position of wheel j on the modelled track (m, 0..L): where its mode
+    /// shapes are evaluated.
+    pub fn local_position(&self, j: usize, t: f64) -> f64 {
+        self.wheel_position(j, t) - self.track_origin
     }
     /// Irregularity under wheel j at time t (m).
     pub fn irregularity(&self, j: usize, t: f64) -> f64 {
@@ -86,7 +94,7 @@ impl System {
         for j in 0..self.n_wheels() {
             self.track
                 .rail
-                .deflection_shapes(self.wheel_position(j, t), &mut shapes);
+                .deflection_shapes(self.local_position(j, t), &mut shapes);
             let d = self.compression(j, xv, xt, &shapes, self.irregularity(j, t));
             hertz += self.hertz.energy(d);
         }

@@ -11,13 +11,22 @@ use super::defaults as d;
 use super::foundation::{Layers, TrackBed};
 use super::rail::ModalRail;
 use super::rules::{count, field, non_negative, positive, MAX_LENGTH_M};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::numeric::dot;
 
 /// Largest number of sleepers of a modelled track.
-pub const MAX_SLEEPERS: usize = 20_000;
+pub const MAX_SLEEPERS: usize = 2_000;
 /// Largest number of rail modes.
 pub const MAX_RAIL_MODES: usize = 200_000;
+
+/// Sleepers of a window holding a wheel span `span_m` with `margin_m` at
+/// both ends and one bay to move in: `ceil((span + 2 margin)/d) + 1`.
+pub fn window_sleepers(span_m: f64, margin_m: f64, spacing_m: f64) -> usize {
+    ((span_m + 2.0 * margin_m) / spacing_m - 1e-9)
+        .ceil()
+        .max(1.0) as usize
+        + 1
+}
 
 /// Layout of the modelled track.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,9 +36,10 @@ pub struct TrackSpec {
     /// on a spring-damper to ground, `[ballast_support]`). Default four.
     #[serde(default)]
     pub layers: Layers,
-    /// Number of sleepers N_s. Default [`d::SLEEPERS`].
-    #[serde(default = "d::sleepers")]
-    pub sleepers: usize,
+    /// Number of sleepers N_s. Default: [`d::SLEEPERS`] for a fixed track;
+    /// for a window, `ceil((wheel span + 2 × end margin) / d) + 1`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sleepers: Option<usize>,
     /// Sleeper spacing d (m).
     pub sleeper_spacing_m: f64,
     /// Number of rail modes N_c; default `ceil(modes_per_bay × N_s)`.
@@ -39,19 +49,37 @@ pub struct TrackSpec {
     pub modes_per_bay: f64,
     /// Smallest distance a wheel may come to a rail end (m); default
     /// [`d::END_MARGIN_BAYS`] sleeper spacings.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub end_margin_m: Option<f64>,
+    /// The modelled track is a window of `sleepers` that moves with the
+    /// wagon by whole bays (the run's length is then free).
+    #[serde(default)]
+    pub window: bool,
 }
 
 impl TrackSpec {
+    /// Number of sleepers for a wagon whose wheels span `span_m` (m): as
+    /// given, or the default (see [`TrackSpec::sleepers`]).
+    pub fn n_sleepers(&self, span_m: f64) -> usize {
+        self.sleepers.unwrap_or_else(|| {
+            if self.window {
+                window_sleepers(span_m, self.end_margin_m(), self.sleeper_spacing_m)
+            } else {
+                d::SLEEPERS
+            }
+        })
+    }
+
     /// Modelled span L = N_s d (m).
-    pub fn length_m(&self) -> f64 {
-        self.sleepers as f64 * self.sleeper_spacing_m
+    pub fn length_m(&self, span_m: f64) -> f64 {
+        self.n_sleepers(span_m) as f64 * self.sleeper_spacing_m
     }
 
     /// Number of rail modes: explicit, or `ceil(modes_per_bay × N_s)`.
-    pub fn rail_modes(&self) -> usize {
-        self.rail_modes
-            .unwrap_or_else(|| (self.modes_per_bay * self.sleepers as f64).ceil() as usize)
+    pub fn rail_modes(&self, span_m: f64) -> usize {
+        self.rail_modes.unwrap_or_else(|| {
+            (self.modes_per_bay * self.n_sleepers(span_m) as f64).ceil() as usize
+        })
     }
 
     /// Smallest wheel distance from a rail end (m).
@@ -60,18 +88,36 @@ impl TrackSpec {
             .unwrap_or(d::END_MARGIN_BAYS * self.sleeper_spacing_m)
     }
 
-    /// Rail-seat positions `(i + ½) d` (m).
-    pub fn sleeper_positions(&self) -> Vec<f64> {
-        (0..self.sleepers)
+    /// Rail-seat positions `(i + ½) d` (m, on the modelled track).
+    pub fn sleeper_positions(&self, span_m: f64) -> Vec<f64> {
+        (0..self.n_sleepers(span_m))
             .map(|i| (i as f64 + 0.5) * self.sleeper_spacing_m)
             .collect()
     }
 
-    /// Check every value (fields named `prefix.<name>`).
-    pub fn validate(&self, prefix: &str) -> Result<()> {
+    /// Check every value (fields named `prefix.<name>`), for a wagon whose
+    /// wheels span `span_m`.
+    pub fn validate(&self, prefix: &str, span_m: f64) -> Result<()> {
         let f = |n: &str| field(prefix, n);
-        count(&f("sleepers"), self.sleepers, 2, MAX_SLEEPERS)?;
         positive(&f("sleeper_spacing_m"), self.sleeper_spacing_m, 100.0)?;
+        if let Some(m) = self.end_margin_m {
+            non_negative(&f("end_margin_m"), m, MAX_LENGTH_M)?;
+        }
+        let n = self.n_sleepers(span_m);
+        count(&f("sleepers"), n, 2, MAX_SLEEPERS)?;
+        if self.window {
+            let need = window_sleepers(span_m, self.end_margin_m(), self.sleeper_spacing_m);
+            if n < need {
+                return Err(Error::invalid(
+                    f("sleepers"),
+                    n,
+                    format!(
+                        "a window must hold the wheel span ({span_m:.3} m) plus track.end_margin_m ({:.3} m) at both ends and one bay: at least {need}",
+                        self.end_margin_m()
+                    ),
+                ));
+            }
+        }
         positive(&f("modes_per_bay"), self.modes_per_bay, 100.0)?;
         match self.rail_modes {
             Some(n) => count(&f("rail_modes"), n, 1, MAX_RAIL_MODES)?,
@@ -82,17 +128,14 @@ impl TrackSpec {
                     f("modes_per_bay"),
                     f("sleepers")
                 ),
-                self.rail_modes(),
+                self.rail_modes(span_m),
                 1,
                 MAX_RAIL_MODES,
             )?,
         }
-        if let Some(m) = self.end_margin_m {
-            non_negative(&f("end_margin_m"), m, MAX_LENGTH_M)?;
-        }
         positive(
             &format!("{} x {}", f("sleepers"), f("sleeper_spacing_m")),
-            self.length_m(),
+            self.length_m(span_m),
             MAX_LENGTH_M,
         )
     }

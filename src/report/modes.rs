@@ -204,7 +204,7 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
         layers.push(v);
     }
     let mut wagon: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
-    let x0 = sys.start_position;
+    let x0 = sys.start_position - sys.track_origin;
     if nv == 10 {
         // Offsets are [−L_c−L_w, −L_c+L_w, L_c−L_w, L_c+L_w] from the body centre.
         let o = &veh.wheel_offsets;

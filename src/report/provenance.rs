@@ -87,7 +87,7 @@ impl Provenance {
             dt_s: sc.run.dt_s,
             steps: sc.steps(),
             track_length_m: sc.track_length_m(),
-            sleepers: sc.model.track.sleepers,
+            sleepers: sc.n_sleepers(),
             rail_modes: sc.rail_modes(),
             leading_wheel: offsets.len(),
             wheels: offsets

@@ -43,7 +43,9 @@ impl Scenario {
         let mut r = self.clone();
         let ctx = self.excitation_context();
         r.run.duration_s = Some(self.duration_s());
+        r.run.distance_m = None;
         r.run.start_position_m = Some(self.start_position_m());
+        r.model.track.sleepers = Some(self.n_sleepers());
         r.model.track.rail_modes = Some(self.rail_modes());
         r.model.track.end_margin_m = Some(self.end_margin_m());
         r.output.monitor_sleeper = Some(self.monitor_sleeper() + 1);

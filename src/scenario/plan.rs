@@ -1,11 +1,18 @@
-//! Run planning: where the wagon starts, how long it runs, which sleeper is
-//! monitored, from the scenario's values and documented defaults.
+//! Run planning: where the wagon starts, how long it runs, where the track
+//! window starts, which sleeper is monitored, from the scenario's values and
+//! documented defaults.
+//!
+//! Positions are on the line: for a fixed track the line is the modelled
+//! track (0..L); with `track.window = true` the line is unbounded, the
+//! excitations lie anywhere on it and the modelled track is a window of N_s
+//! sleepers around the wagon (its start, the track origin, advances by whole
+//! bays). Sleeper k of the line sits at `(k + ½) d`.
 
 use super::defaults as d;
 use super::Scenario;
 use crate::model::excitation::Context;
 use crate::model::Operation;
-use crate::simulation::RunSettings;
+use crate::simulation::{RunSettings, WindowSettings};
 use crate::solver::newmark::NewmarkParams;
 
 impl Scenario {
@@ -14,14 +21,24 @@ impl Scenario {
         self.run.speed_kmh / 3.6
     }
 
-    /// Modelled track length L = N_s d (m).
+    /// Length of the modelled track (or window) L = N_s d (m).
     pub fn track_length_m(&self) -> f64 {
-        self.model.track.length_m()
+        self.model.track_length_m()
+    }
+
+    /// Number of sleepers of the modelled track (or window).
+    pub fn n_sleepers(&self) -> usize {
+        self.model.n_sleepers()
     }
 
     /// Number of rail modes.
     pub fn rail_modes(&self) -> usize {
-        self.model.track.rail_modes()
+        self.model.rail_modes()
+    }
+
+    /// The track is a moving window.
+    pub fn is_window(&self) -> bool {
+        self.model.track.window
     }
 
     /// Wheel offsets from the vehicle reference point, rear first (m); one
@@ -38,34 +55,53 @@ impl Scenario {
         o[o.len() - 1] - o[0]
     }
 
-    /// What the excitations see (positions default to the track centre).
+    /// What the excitations see once the run is planned.
     pub fn excitation_context(&self) -> Context {
-        let radius = self
-            .model
-            .vehicle()
-            .map(|v| v.wheel_radius_m())
-            .unwrap_or(crate::model::defaults::WHEEL_RADIUS_M);
-        Context {
-            track_length_m: self.track_length_m(),
-            wheels: self.wheel_offsets().len(),
-            wheel_radius_m: radius,
-            speed_m_per_s: self.speed_m_per_s(),
-        }
+        let op = self.operation();
+        self.model
+            .excitation_context(Some(&op))
+            .unwrap_or_else(|_| Context {
+                default_position_m: self.track_length_m() / 2.0,
+                path_m: op.path_m,
+                wheels: 1,
+                wheel_radius_m: crate::model::defaults::WHEEL_RADIUS_M,
+                speed_m_per_s: op.speed_m_per_s,
+                wheel_starts_m: Vec::new(),
+            })
     }
 
-    fn excitation_positions(&self) -> impl Iterator<Item = f64> + '_ {
-        let ctx = self.excitation_context();
-        self.model.excitations.iter().map(move |e| e.position(&ctx))
+    /// Positions (m) of the discrete excitations (defects), which the run is
+    /// planned around: as given, or the centre of the modelled track.
+    fn discrete_positions(&self) -> impl Iterator<Item = f64> + '_ {
+        let centre = self.track_length_m() / 2.0;
+        self.model
+            .excitations
+            .iter()
+            .filter(|e| e.is_discrete())
+            .map(move |e| {
+                let ctx = Context {
+                    default_position_m: centre,
+                    path_m: (0.0, 0.0),
+                    wheels: 1,
+                    wheel_radius_m: 1.0,
+                    speed_m_per_s: 0.0,
+                    wheel_starts_m: Vec::new(),
+                };
+                e.position(&ctx)
+            })
     }
 
-    /// Leading-wheel position at t = 0 (m): `run.start_position_m`, or
-    /// [`d::LEAD_TIME_S`] of travel before the first excitation; without
-    /// excitations the wagon's travel is centred on the track.
+    /// Leading-wheel position at t = 0 (m on the line): `run.start_position_m`,
+    /// or [`d::LEAD_TIME_S`] of travel before the first defect; without
+    /// defects, the travel is centred on a fixed track, and a window run
+    /// starts with the rear wheel at x = 0.
     pub fn start_position_m(&self) -> f64 {
         self.run.start_position_m.unwrap_or_else(|| {
-            let first = self.excitation_positions().fold(f64::INFINITY, f64::min);
+            let first = self.discrete_positions().fold(f64::INFINITY, f64::min);
             if first.is_finite() {
                 first - d::LEAD_TIME_S * self.speed_m_per_s()
+            } else if self.is_window() {
+                self.wheel_span_m()
             } else {
                 0.5 * (self.track_length_m() + self.wheel_span_m()
                     - self.speed_m_per_s() * self.duration_s())
@@ -78,20 +114,23 @@ impl Scenario {
         self.model.track.end_margin_m()
     }
 
-    /// Simulated time (s): `run.duration_s`, or until the rear wheel is
-    /// [`d::LEAD_TIME_S`] of travel past the last excitation, or
-    /// [`d::PERFECT_TRACK_DURATION_S`] without excitations (or at zero speed).
+    /// Simulated time (s): `run.duration_s`; or `run.distance_m / V`; or
+    /// until the rear wheel is [`d::LEAD_TIME_S`] of travel past the last
+    /// defect; or [`d::PERFECT_TRACK_DURATION_S`] (also at zero speed).
     pub fn duration_s(&self) -> f64 {
         if let Some(t) = self.run.duration_s {
             return t;
         }
         let v = self.speed_m_per_s();
-        if self.model.excitations.is_empty() || v <= 0.0 {
+        if let Some(dist) = self.run.distance_m {
+            if v > 0.0 {
+                return dist / v;
+            }
+        }
+        let last = self.discrete_positions().fold(f64::NEG_INFINITY, f64::max);
+        if !last.is_finite() || v <= 0.0 {
             return d::PERFECT_TRACK_DURATION_S;
         }
-        let last = self
-            .excitation_positions()
-            .fold(f64::NEG_INFINITY, f64::max);
         let x0 = self.start_position_m();
         // The rear wheel at x0 − span must reach last + lead·V.
         (last + d::LEAD_TIME_S * v - (x0 - self.wheel_span_m())) / v
@@ -102,34 +141,64 @@ impl Scenario {
         (self.duration_s() / self.run.dt_s).round() as usize
     }
 
-    /// Monitored sleeper (0-based): `output.monitor_sleeper − 1`, or the one
-    /// nearest the first excitation, else the one under the leading wheel at
-    /// t = 0.
+    /// The stretch of line the wheels cover, with the end margin on both sides
+    /// for a window (m); the modelled track for a fixed one.
+    pub fn path_m(&self) -> (f64, f64) {
+        if !self.is_window() {
+            return (0.0, self.track_length_m());
+        }
+        let x0 = self.start_position_m();
+        let m = self.end_margin_m();
+        let end = x0 + self.speed_m_per_s() * self.duration_s();
+        (x0 - self.wheel_span_m() - m, end + m)
+    }
+
+    /// Where the modelled track starts on the line at t = 0 (m): 0 for a
+    /// fixed track; for a window a whole number of bays, with the leading
+    /// wheel within one bay behind `L − end margin`.
+    pub fn track_origin_m(&self) -> f64 {
+        if !self.is_window() {
+            return 0.0;
+        }
+        let dd = self.model.track.sleeper_spacing_m;
+        let front = self.track_length_m() - self.end_margin_m();
+        dd * ((self.start_position_m() - front) / dd).ceil()
+    }
+
+    /// Monitored sleeper (0-based on the line): `output.monitor_sleeper − 1`,
+    /// or the one nearest the first defect, else the one under the leading
+    /// wheel at t = 0.
     pub fn monitor_sleeper(&self) -> usize {
-        let ns = self.model.track.sleepers;
         let spacing = self.model.track.sleeper_spacing_m;
+        let last = if self.is_window() {
+            usize::MAX
+        } else {
+            self.n_sleepers().saturating_sub(1)
+        };
         self.output
             .monitor_sleeper
             .map(|m| m - 1)
             .unwrap_or_else(|| {
                 let x = self
-                    .excitation_positions()
+                    .discrete_positions()
                     .next()
                     .unwrap_or_else(|| self.start_position_m());
-                (((x / spacing) - 0.5).round().max(0.0) as usize).min(ns.saturating_sub(1))
+                (((x / spacing) - 0.5).round().max(0.0) as usize).min(last)
             })
     }
 
-    /// Speed, start and gravity for building the model.
+    /// Speed, start, gravity, track origin and path for building the model.
     pub fn operation(&self) -> Operation {
         Operation {
             speed_m_per_s: self.speed_m_per_s(),
             start_position_m: self.start_position_m(),
             gravity_m_per_s2: self.run.gravity_m_per_s2,
+            track_origin_m: self.track_origin_m(),
+            path_m: self.path_m(),
         }
     }
 
-    /// Integrator and recording settings of the run.
+    /// Integrator, recording and window settings of the run.
     pub fn settings(&self) -> RunSettings {
         RunSettings {
             newmark: NewmarkParams {
@@ -142,6 +211,9 @@ impl Scenario {
             steps: self.steps(),
             record_every: self.output.record_every,
             monitor_sleeper: self.monitor_sleeper(),
+            window: self.is_window().then(|| WindowSettings {
+                front_margin_m: self.end_margin_m(),
+            }),
         }
     }
 }

@@ -55,6 +55,9 @@ pub struct RunSpec {
     /// past the last excitation; without excitations, 0.2 s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<f64>,
+    /// Distance run (m), instead of `duration_s`: duration = distance / V.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distance_m: Option<f64>,
     /// Time step Δt (s). Default [`d::DT_S`].
     #[serde(default = "d::dt")]
     pub dt_s: f64,

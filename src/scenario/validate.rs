@@ -19,6 +19,23 @@ impl Scenario {
         if let Some(t) = r.duration_s {
             positive("run.duration_s", t, 1e6)?;
         }
+        if let Some(x) = r.distance_m {
+            positive("run.distance_m", x, 1e7)?;
+            if r.duration_s.is_some() {
+                return Err(Error::invalid(
+                    "run.distance_m",
+                    x,
+                    "give run.duration_s or run.distance_m, not both",
+                ));
+            }
+            if r.speed_kmh <= 0.0 {
+                return Err(Error::invalid(
+                    "run.distance_m",
+                    x,
+                    "needs a positive run.speed_kmh",
+                ));
+            }
+        }
         positive("run.dt_s", r.dt_s, MAX_DT_S)?;
         if let Some(x) = r.start_position_m {
             crate::model::rules::finite("run.start_position_m", x)?;
@@ -49,15 +66,22 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
-        let ns = self.model.track.sleepers;
+        let ns = self.n_sleepers();
         if let Some(m) = self.output.monitor_sleeper {
-            if m == 0 || m > ns {
+            if m == 0 || (!self.is_window() && m > ns) {
                 return Err(Error::invalid(
                     "output.monitor_sleeper",
                     m,
-                    format!("must be in 1..={ns}"),
+                    if self.is_window() {
+                        "must be at least 1 (sleepers of the line, from x = 0)".to_string()
+                    } else {
+                        format!("must be in 1..={ns}")
+                    },
                 ));
             }
+        }
+        if self.is_window() {
+            return Ok(());
         }
         self.validate_fit()
     }

@@ -7,6 +7,7 @@ pub mod newmark;
 pub mod observe;
 pub mod shapes;
 pub mod statics;
+pub mod window;
 
 /// The state of the whole system at one instant (global DOF order of
 /// [`crate::model::system::System`]).

@@ -41,7 +41,7 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
     let mut shapes = vec![vec![0.0; nc]; nw];
     let mut slopes = vec![0.0; nc];
     for j in 0..nw {
-        let xj = sys.wheel_position(j, 0.0);
+        let xj = sys.local_position(j, 0.0);
         track.rail.deflection_shapes(xj, &mut shapes[j]);
         track.rail.deflection_slopes(xj, &mut slopes);
         for h in 0..nc {
@@ -59,10 +59,10 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
     let mut wheel_x = vec![0.0; nw];
     let mut wheel_v = vec![0.0; nw];
     for j in 0..nw {
-        let xj = sys.wheel_position(j, 0.0);
+        let (xj, xa) = (sys.local_position(j, 0.0), sys.wheel_position(j, 0.0));
         track.rail.deflection_slopes(xj, &mut slopes);
-        let depth = sys.irregularity_at(j, xj);
-        let rate = sys.speed * sys.irregularity_slope(j, xj);
+        let depth = sys.irregularity_at(j, xa);
+        let rate = sys.speed * sys.irregularity_slope(j, xa);
         wheel_x[j] = dot(&shapes[j], &xt[..nc]) + sys.hertz.compression(loads[j]) + depth;
         wheel_v[j] = sys.speed * dot(&slopes, &xt[..nc]) + dot(&shapes[j], &vt[..nc]) + rate;
     }

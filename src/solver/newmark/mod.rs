@@ -29,6 +29,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::modal::{Combination, ModalOperator, ModalTrack, Scratch, WheelLoad, MAX_CORRECTIONS};
 use super::observe::{notify, Control, Observer, StepView};
+use super::window::{Window, WindowSettings};
 use super::State;
 use crate::error::{Error, Result};
 use crate::model::system::System;
@@ -98,6 +99,8 @@ pub struct Newmark {
     /// The physical state, made when first asked for after a step.
     physical: OnceCell<State>,
     pub(crate) work: Work,
+    /// The moving track window, if the track is one.
+    window: Option<Window>,
 }
 
 /// Factorisations and scratch space of one step.
@@ -144,9 +147,43 @@ impl Newmark {
             steps_done: 0,
             physical: OnceCell::new(),
             work,
+            window: None,
         };
         nm.update_wheels();
         Ok(nm)
+    }
+
+    /// Make the modelled track a window that moves with the wagon (see
+    /// [`crate::solver::window`]); the wagon must be on the window.
+    pub fn with_window(mut self, settings: WindowSettings) -> Result<Self> {
+        let w = Window::new(&self.work.track, self.sys.track.rail.length, settings)?;
+        self.window = Some(w);
+        self.shift_if_due();
+        Ok(self)
+    }
+
+    /// The window, if the track moves with the wagon.
+    pub fn window(&self) -> Option<&Window> {
+        self.window.as_ref()
+    }
+
+    /// Advance the window while the leading wheel is past its front limit.
+    fn shift_if_due(&mut self) {
+        let Some(w) = self.window.as_mut() else {
+            return;
+        };
+        let nv = self.sys.vehicle.n_dofs();
+        let lead = self.sys.n_wheels() - 1;
+        let mut moved = false;
+        while w.due(self.sys.local_position(lead, self.s.t)) {
+            let (x, v, a) = (&mut self.s.x, &mut self.s.v, &mut self.s.a);
+            w.shift(&self.work.track, &mut x[nv..], &mut v[nv..], &mut a[nv..]);
+            self.sys.track_origin += w.bay();
+            moved = true;
+        }
+        if moved {
+            self.update_wheels();
+        }
     }
 
     /// Wheel positions, rail under the wheels and irregularities of the
@@ -159,7 +196,9 @@ impl Newmark {
         for j in 0..sys.n_wheels() {
             let x = sys.wheel_position(j, self.s.t);
             self.wheel_position[j] = x;
-            sys.track.rail.deflection_shapes(x, &mut shapes);
+            sys.track
+                .rail
+                .deflection_shapes(sys.local_position(j, self.s.t), &mut shapes);
             self.rail_under_wheel[j] = dot(&shapes, &self.s.x[nv..nv + nc]);
             self.irregularity[j] = sys.irregularity(j, self.s.t);
         }
@@ -189,6 +228,7 @@ impl Newmark {
         )?;
         self.steps_done += 1;
         self.physical = OnceCell::new();
+        self.shift_if_due();
         Ok(())
     }
 
@@ -235,15 +275,25 @@ impl Newmark {
         let nv = self.sys.vehicle.n_dofs();
         &self.s.x[nv..nv + self.sys.track.n_modes()]
     }
-    /// Displacement, velocity and acceleration of bed layer `layer` of
-    /// sleeper `i` (physical; O(N_s)).
+    /// Displacement, velocity and acceleration of bed layer `layer` of line
+    /// sleeper `i` (the sleeper at `(i + ½) d` on the line; physical,
+    /// O(N_s)). A sleeper outside a moving window is at rest in its static
+    /// gravity position (the window's own far-field assumption).
     pub fn bed_motion(&self, i: usize, layer: usize) -> [f64; 3] {
         let nv = self.sys.vehicle.n_dofs();
         let b = &self.work.track.basis;
+        let d = self.sys.track.rail.length / b.ns as f64;
+        let first = (self.sys.track_origin / d).round() as i64;
+        let local = i as i64 - first;
+        if local < 0 || local >= b.ns as i64 {
+            let g = self.window.as_ref().map_or(0.0, |w| w.gravity_bed(layer));
+            return [g, 0.0, 0.0];
+        }
+        let li = local as usize;
         [
-            b.bed_at(&self.s.x[nv..], i, layer),
-            b.bed_at(&self.s.v[nv..], i, layer),
-            b.bed_at(&self.s.a[nv..], i, layer),
+            b.bed_at(&self.s.x[nv..], li, layer),
+            b.bed_at(&self.s.v[nv..], li, layer),
+            b.bed_at(&self.s.a[nv..], li, layer),
         ]
     }
     /// The system being integrated.
@@ -447,18 +497,19 @@ fn advance(
         *v += c2 * a;
     }
 
-    // Wheel positions and mode shapes at t1.
+    // Wheel positions (line and local) and mode shapes at t1.
     for j in 0..nw {
         xw[j] = sys.wheel_position(j, t1);
-        if !(0.0..=track.rail.length).contains(&xw[j]) {
+        let local = xw[j] - sys.track_origin;
+        if !(0.0..=track.rail.length).contains(&local) {
             return Err(Error::LeftTrack {
                 time: t1,
                 wheel: j + 1,
-                position: xw[j],
+                position: local,
                 length: track.rail.length,
             });
         }
-        track.rail.deflection_shapes(xw[j], &mut w.shapes[j]);
+        track.rail.deflection_shapes(local, &mut w.shapes[j]);
         depth[j] = sys.irregularity_at(j, xw[j]);
     }
 
