@@ -62,7 +62,7 @@ impl Simulation {
             set.monitor_sleeper,
             set.newmark.dt,
         );
-        let mut stats = ContactStats::new(sys.n_wheels());
+        let mut stats = ContactStats::new(sys.n_wheels(), set.record_every);
         let mut nm = Newmark::new(sys.clone(), set.newmark, state)?;
         if let Some(w) = set.window {
             nm = nm.with_window(w)?;
@@ -88,7 +88,7 @@ impl Simulation {
         let k_mid = track_static_stiffness(sys, mid, static_loads[0])?;
         let k_above = track_static_stiffness(sys, mid + d / 2.0, static_loads[0])?;
         let history = hist.finish();
-        let (std, p99) = contact_statistics(&history, sys.n_wheels());
+        let (std, p99) = stats.std_and_p99();
         let steps = outcome.steps;
         let summary = RunSummary {
             title: self.title.clone(),
@@ -146,23 +146,6 @@ impl Simulation {
             final_state,
         })
     }
-}
-
-/// Sample standard deviation and 99th percentile of each wheel's recorded
-/// contact force (statrs).
-fn contact_statistics(h: &History, n_wheels: usize) -> (Vec<f64>, Vec<f64>) {
-    use statrs::statistics::{Data, OrderStatistics, Statistics};
-    (0..n_wheels)
-        .map(|wheel| {
-            let p: Vec<f64> = h
-                .channel(&Channel::ContactForce { wheel })
-                .map(|c| c.to_vec())
-                .unwrap_or_default();
-            let std = p.iter().std_dev();
-            let p99 = Data::new(p).percentile(99);
-            (if std.is_finite() { std } else { 0.0 }, p99)
-        })
-        .unzip()
 }
 
 /// Mid-span point between the two sleepers nearest to x.

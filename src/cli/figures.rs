@@ -24,7 +24,7 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
-        let result = super::simulate(&sim, quiet, name)
+        let result = super::simulate(&sim, quiet, name, None)
             .with_context(|| format!("simulation of {} failed", path.display()))?;
         let mut sub = dir.subdir(name);
         sub.write_json("summary.json", &result.summary)?;

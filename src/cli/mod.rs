@@ -78,6 +78,7 @@ pub fn simulate(
     sim: &trackdyn::simulation::Simulation,
     quiet: bool,
     label: &str,
+    extra: Option<&mut dyn trackdyn::solver::observe::Observer>,
 ) -> Result<trackdyn::simulation::RunOutput> {
     use trackdyn::solver::observe::{Observer, Progress};
     let stop = interrupt_flag(true);
@@ -87,7 +88,10 @@ pub fn simulate(
         report: |k| pb.set_position(k as u64),
     };
     let mut stop_obs = stop.clone();
-    let mut obs: [&mut dyn Observer; 2] = [&mut progress, &mut stop_obs];
+    let mut obs: Vec<&mut dyn Observer> = vec![&mut progress, &mut stop_obs];
+    if let Some(e) = extra {
+        obs.push(e);
+    }
     let out = sim.run(&mut obs);
     pb.finish_and_clear();
     // Outside the time loop a signal ends the process at once.

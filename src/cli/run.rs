@@ -9,12 +9,15 @@ use crate::Common;
 pub fn main(c: &Common) -> Result<()> {
     let (sc, mut dir) = super::open(c)?;
     let sim = sc.build()?;
-    let out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario)).with_context(|| {
-        format!(
-            "simulation of {} failed; no outputs were written",
-            c.scenario.display()
-        )
-    })?;
+    let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
+    let out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario), Some(&mut history))
+        .with_context(|| {
+            format!(
+                "simulation of {} failed; no outputs were written",
+                c.scenario.display()
+            )
+        })?;
+    history.finish()?;
     report::run::write(&out, &mut dir)?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();

@@ -1,25 +1,81 @@
 //! The outputs of a time-domain run: `summary.json`, `history.csv`,
 //! `timing.json` and the counterparts of the paper's Figs. 5–8.
 
-use crate::error::Result;
-use crate::output::{csv_table, Files};
-use crate::plot::{render, Chart};
-use crate::results::{BedLayer, Channel};
-use crate::simulation::RunOutput;
+use std::io::Write;
 
-/// Write the tables and figures of a run into `dir`.
+use crate::error::{Error, Result};
+use crate::output::Files;
+use crate::plot::{render, Chart};
+use crate::results::history::csv_row;
+use crate::results::{BedLayer, Channel};
+use crate::simulation::{RunOutput, Simulation};
+use crate::solver::observe::{Control, Observer, StepView};
+
+/// Write `summary.json`, `timing.json` and the figures of a run into `dir`
+/// (`history.csv` is streamed during the run by a [`HistoryWriter`]).
 pub fn write(out: &RunOutput, dir: &mut dyn Files) -> Result<()> {
     dir.write_json("summary.json", &out.summary)?;
     dir.write_json("timing.json", &out.timing)?;
-    let h = &out.history;
-    dir.write(
-        "history.csv",
-        &csv_table(&h.names(), h.data.rows().into_iter().map(|r| r.to_vec()))?,
-    )?;
     for (name, chart) in charts(out) {
         render(&chart, name, dir)?;
     }
     Ok(())
+}
+
+/// Streams `history.csv` while the run goes: the standard channels every
+/// `output.record_every` steps, so that a long run never holds its full
+/// history in memory. An I/O error stops the run and is returned by
+/// [`HistoryWriter::finish`].
+pub struct HistoryWriter {
+    channels: Vec<Channel>,
+    every: usize,
+    monitor: usize,
+    out: std::io::BufWriter<std::fs::File>,
+    shown: std::path::PathBuf,
+    error: Option<Error>,
+}
+
+impl HistoryWriter {
+    /// Create `history.csv` in `dir` for the run of `sim`.
+    pub fn create(dir: &mut dyn Files, sim: &Simulation) -> Result<Self> {
+        let path = dir.path_for("history.csv")?;
+        let shown = dir.shown("history.csv");
+        let file = std::fs::File::create(&path).map_err(|e| Error::write(&shown, e))?;
+        let channels = Channel::standard(&sim.system);
+        let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
+        let header: Vec<String> = channels.iter().map(|c| c.name()).collect();
+        writeln!(out, "{}", header.join(",")).map_err(|e| Error::write(&shown, e))?;
+        Ok(HistoryWriter {
+            channels,
+            every: sim.settings.record_every.max(1),
+            monitor: sim.settings.monitor_sleeper,
+            out,
+            shown,
+            error: None,
+        })
+    }
+
+    /// Flush and report the first error, if any.
+    pub fn finish(mut self) -> Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.out.flush().map_err(|e| Error::write(&self.shown, e))
+    }
+}
+
+impl Observer for HistoryWriter {
+    fn observe(&mut self, v: &StepView<'_>) -> Control {
+        if self.error.is_some() || !v.step().is_multiple_of(self.every) {
+            return Control::Continue;
+        }
+        let row = csv_row(self.channels.iter().map(|c| c.value(v, self.monitor)));
+        if let Err(e) = self.out.write_all(row.as_bytes()) {
+            self.error = Some(Error::write(&self.shown, e));
+            return Control::Stop;
+        }
+        Control::Continue
+    }
 }
 
 /// Index range of the samples within [t0, t1].

@@ -40,7 +40,13 @@ impl History {
     }
 }
 
-/// Records `channels` every `every` steps (step 0 included).
+/// Rows an in-memory history holds at most: beyond, it keeps every other
+/// row and doubles its sample interval (memory stays bounded on long runs;
+/// the full-rate history goes to disk through a streaming writer).
+pub const MAX_ROWS: usize = 1 << 17;
+
+/// Records `channels` every `every` steps (step 0 included), in memory, at
+/// most `max_rows` rows.
 #[derive(Debug)]
 pub struct HistoryRecorder {
     channels: Vec<Channel>,
@@ -48,11 +54,12 @@ pub struct HistoryRecorder {
     monitor: usize,
     dt: f64,
     rows: Vec<f64>,
+    max_rows: usize,
 }
 
 impl HistoryRecorder {
-    /// `monitor_sleeper` (0-based) is where the bed channels are taken;
-    /// `dt` is the time step (s).
+    /// `monitor_sleeper` (0-based on the line) is where the bed channels are
+    /// taken; `dt` is the time step (s).
     pub fn new(channels: Vec<Channel>, every: usize, monitor_sleeper: usize, dt: f64) -> Self {
         HistoryRecorder {
             channels,
@@ -60,7 +67,29 @@ impl HistoryRecorder {
             monitor: monitor_sleeper,
             dt,
             rows: Vec::new(),
+            max_rows: MAX_ROWS,
         }
+    }
+
+    /// Keep at most `rows` rows (at least 2).
+    pub fn with_max_rows(mut self, rows: usize) -> Self {
+        self.max_rows = rows.max(2);
+        self
+    }
+
+    /// Every other row, at twice the interval.
+    fn halve(&mut self) {
+        let ncol = self.channels.len();
+        let nrow = self.rows.len() / ncol.max(1);
+        let mut w = 0;
+        for r in (0..nrow).step_by(2) {
+            for c in 0..ncol {
+                self.rows[w * ncol + c] = self.rows[r * ncol + c];
+            }
+            w += 1;
+        }
+        self.rows.truncate(w * ncol);
+        self.every *= 2;
     }
 
     pub fn finish(self) -> History {
@@ -79,10 +108,50 @@ impl HistoryRecorder {
 impl Observer for HistoryRecorder {
     fn observe(&mut self, v: &StepView<'_>) -> Control {
         if v.step().is_multiple_of(self.every) {
+            if self.rows.len() >= self.max_rows * self.channels.len() {
+                self.halve();
+                if !v.step().is_multiple_of(self.every) {
+                    return Control::Continue;
+                }
+            }
             for c in &self.channels {
                 self.rows.push(c.value(v, self.monitor));
             }
         }
         Control::Continue
+    }
+}
+
+/// The CSV text of a history row: `{:.9e}` per value, as `history.csv`.
+pub fn csv_row(values: impl Iterator<Item = f64>) -> String {
+    let mut s = String::new();
+    for (k, v) in values.enumerate() {
+        if k > 0 {
+            s.push(',');
+        }
+        s.push_str(&format!("{v:.9e}"));
+    }
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn halving_keeps_every_other_row_and_doubles_the_interval() {
+        let mut h = HistoryRecorder::new(vec![Channel::Time], 1, 0, 0.5).with_max_rows(4);
+        for k in 0..4 {
+            h.rows.push(k as f64);
+        }
+        h.halve();
+        assert_eq!(h.rows, vec![0.0, 2.0]);
+        let hist = h.finish();
+        assert_eq!(hist.sample_interval_s, 1.0);
+        assert_eq!(
+            csv_row([1.0, -2.5].into_iter()),
+            "1.000000000e0,-2.500000000e0\n"
+        );
     }
 }

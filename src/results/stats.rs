@@ -17,10 +17,17 @@ pub struct ContactStats {
     pub first_loss_s: Vec<Option<f64>>,
     #[serde(skip)]
     samples: usize,
+    /// Every `record_every`-th step's forces, per wheel (what is recorded).
+    #[serde(skip)]
+    recorded: Vec<Vec<f64>>,
+    #[serde(skip)]
+    record_every: usize,
 }
 
 impl ContactStats {
-    pub fn new(n_wheels: usize) -> Self {
+    /// Statistics of `n_wheels`; standard deviation and percentiles over
+    /// every `record_every`-th step (the recorded samples).
+    pub fn new(n_wheels: usize, record_every: usize) -> Self {
         ContactStats {
             max_force_n: vec![f64::NEG_INFINITY; n_wheels],
             time_of_max_s: vec![0.0; n_wheels],
@@ -29,12 +36,38 @@ impl ContactStats {
             loss_duration_s: vec![0.0; n_wheels],
             first_loss_s: vec![None; n_wheels],
             samples: 0,
+            recorded: vec![Vec::new(); n_wheels],
+            record_every: record_every.max(1),
         }
+    }
+
+    /// The recorded samples of wheel j (N).
+    pub fn recorded(&self, wheel: usize) -> &[f64] {
+        &self.recorded[wheel]
+    }
+
+    /// Sample standard deviation and 99th percentile of each wheel's
+    /// recorded contact force (statrs), N.
+    pub fn std_and_p99(&self) -> (Vec<f64>, Vec<f64>) {
+        use statrs::statistics::{Data, OrderStatistics, Statistics};
+        self.recorded
+            .iter()
+            .map(|p| {
+                let std = p.iter().std_dev();
+                let p99 = Data::new(p.clone()).percentile(99);
+                (if std.is_finite() { std } else { 0.0 }, p99)
+            })
+            .unzip()
     }
 }
 
 impl Observer for ContactStats {
     fn observe(&mut self, v: &StepView<'_>) -> Control {
+        if v.step().is_multiple_of(self.record_every) {
+            for (r, &p) in self.recorded.iter_mut().zip(v.contact_forces()) {
+                r.push(p);
+            }
+        }
         self.samples += 1;
         let n = self.samples as f64;
         for (j, &p) in v.contact_forces().iter().enumerate() {

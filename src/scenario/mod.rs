@@ -32,15 +32,21 @@ use crate::error::{Error, Result};
 pub const MAX_SCENARIO_BYTES: u64 = 4 << 20;
 
 impl Scenario {
-    /// Read a scenario file, apply `--set key=value` overrides, check it.
+    /// Read a scenario file, apply `--set key=value` overrides, load the
+    /// files its excitations name (relative to the scenario's folder), check it.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self> {
-        let text = read_limited(path)?;
-        Self::from_toml_str(&text, overrides, &path.display().to_string())
+        let text = read_limited(path, MAX_SCENARIO_BYTES)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::parse_in(&text, overrides, &path.display().to_string(), base)
     }
 
     /// Parse TOML text (named `origin` in messages), apply the overrides,
     /// deserialize and validate.
     pub fn from_toml_str(text: &str, overrides: &[String], origin: &str) -> Result<Self> {
+        Self::parse_in(text, overrides, origin, Path::new("."))
+    }
+
+    fn parse_in(text: &str, overrides: &[String], origin: &str, base: &Path) -> Result<Self> {
         let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Parse {
             origin: origin.into(),
             message: e.to_string(),
@@ -50,14 +56,71 @@ impl Scenario {
             apply_override(&mut table, arg)?;
         }
         check_keys_after_overrides(&table, overrides)?;
-        let s = Sections {
+        let mut s = Sections {
             table,
             origin,
             overrides,
         }
         .scenario()?;
+        s.load_files(base)?;
         s.validate()?;
         Ok(s)
+    }
+
+    /// Load the tables and profiles the excitations name; their paths become
+    /// absolute, so that the resolved scenario works from anywhere.
+    pub fn load_files(&mut self, base: &Path) -> Result<()> {
+        use crate::model::excitation::profile::parse_profile;
+        use crate::model::excitation::roughness::parse_table;
+        use crate::model::excitation::{ExcitationSpec, SpectrumNames};
+        let absolute = |f: &str| -> String {
+            let p = Path::new(f);
+            let p = if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                base.join(p)
+            };
+            std::fs::canonicalize(&p).unwrap_or(p).display().to_string()
+        };
+        let load_tables = |names: &mut SpectrumNames| -> Result<Vec<(String, _)>> {
+            let mut out = Vec::new();
+            let entries: Vec<String> = names.entries().iter().map(|e| e.to_string()).collect();
+            let mut fixed = Vec::new();
+            for e in entries {
+                if e.to_ascii_lowercase().ends_with(".csv") {
+                    let abs = absolute(&e);
+                    let text = read_limited(Path::new(&abs), MAX_DATA_BYTES)?;
+                    out.push((abs.clone(), parse_table(&text, &abs)?));
+                    fixed.push(abs);
+                } else {
+                    fixed.push(e);
+                }
+            }
+            *names = if fixed.len() == 1 {
+                SpectrumNames::One(fixed.remove(0))
+            } else {
+                SpectrumNames::Many(fixed)
+            };
+            Ok(out)
+        };
+        for e in &mut self.model.excitations {
+            match e {
+                ExcitationSpec::Roughness {
+                    spectrum, tables, ..
+                }
+                | ExcitationSpec::WheelRoughness {
+                    spectrum, tables, ..
+                } => *tables = load_tables(spectrum)?,
+                ExcitationSpec::Profile { file, points, .. } => {
+                    let abs = absolute(file);
+                    let text = read_limited(Path::new(&abs), MAX_DATA_BYTES)?;
+                    *points = parse_profile(&text, &abs)?;
+                    *file = abs;
+                }
+                _ => {}
+            }
+        }
+        Ok(())
     }
 
     /// The scenario as TOML text (for `scenario.toml` of an output).
@@ -194,8 +257,11 @@ fn check_keys_after_overrides(table: &toml::Table, overrides: &[String]) -> Resu
     Ok(())
 }
 
-/// Read at most [`MAX_SCENARIO_BYTES`] of a text file.
-pub fn read_limited(path: &Path) -> Result<String> {
+/// Largest data file (roughness table, measured profile) read (bytes).
+pub const MAX_DATA_BYTES: u64 = 512 << 20;
+
+/// Read at most `limit` bytes of a text file.
+pub fn read_limited(path: &Path, limit: u64) -> Result<String> {
     use std::io::Read;
     let read_err = |source| Error::Read {
         path: path.display().to_string(),
@@ -203,15 +269,15 @@ pub fn read_limited(path: &Path) -> Result<String> {
     };
     let file = std::fs::File::open(path).map_err(read_err)?;
     let mut buf = Vec::new();
-    file.take(MAX_SCENARIO_BYTES + 1)
+    file.take(limit + 1)
         .read_to_end(&mut buf)
         .map_err(read_err)?;
-    if buf.len() as u64 > MAX_SCENARIO_BYTES {
+    if buf.len() as u64 > limit {
         return Err(Error::Capacity {
-            what: format!("scenario file {}", path.display()),
-            requested: format!("more than {MAX_SCENARIO_BYTES} bytes"),
-            limit: format!("{MAX_SCENARIO_BYTES} bytes"),
-            hint: "; a scenario is a few kB of TOML".into(),
+            what: format!("the file {}", path.display()),
+            requested: format!("more than {limit} bytes"),
+            limit: format!("{limit} bytes"),
+            hint: "; a scenario is a few kB of TOML, a data file at most a few hundred MB".into(),
         });
     }
     String::from_utf8(buf).map_err(|e| Error::Parse {
