@@ -64,6 +64,9 @@ enum Command {
         #[arg(long, default_value_t = 2000)]
         points: usize,
     },
+    /// Generate a random profile from a roughness spectrum: profile.csv,
+    /// summary.json, figures of the profile and its PSD over the target.
+    Roughness(cli::roughness::Args),
     /// Rebuild figures/ from the paper's four examples in analyses/.
     Figures {
         /// Folder to (re)write whole.
@@ -104,6 +107,7 @@ fn main() -> ExitCode {
             f_max_hz,
             points,
         } => cli::receptance::main(&common, (f_min_hz, f_max_hz, points)),
+        Command::Roughness(a) => cli::roughness::main(&a),
         Command::Figures {
             out,
             analyses,

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod figures;
 pub mod modes;
 pub mod receptance;
+pub mod roughness;
 pub mod run;
 
 use std::path::{Path, PathBuf};

@@ -117,6 +117,13 @@ impl ModelSpec {
         self.track.rail_modes(self.wheel_span_m())
     }
 
+    /// Where a discrete defect goes by default (m): the mid-span point
+    /// nearest the centre of the modelled track (`d × round(N_s/2)`; the
+    /// centre itself for an even number of sleepers).
+    pub fn default_defect_position_m(&self) -> f64 {
+        self.track.sleeper_spacing_m * (self.n_sleepers() as f64 / 2.0).round()
+    }
+
     /// What the excitations see of this model in `op`; without an operation
     /// (before the run is planned) the path is the modelled track, or
     /// unbounded for a window.
@@ -136,7 +143,7 @@ impl ModelSpec {
             None if self.track.window => ((f64::NEG_INFINITY, f64::INFINITY), Vec::new()),
             None => ((0.0, length), Vec::new()),
         };
-        let default_position_m = length / 2.0;
+        let default_position_m = self.default_defect_position_m();
         Ok(Context {
             default_position_m,
             path_m,

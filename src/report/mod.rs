@@ -4,6 +4,7 @@
 pub mod modes;
 pub mod provenance;
 pub mod receptance;
+pub mod roughness;
 pub mod run;
 
 pub use provenance::Provenance;

@@ -61,7 +61,7 @@ impl Scenario {
         self.model
             .excitation_context(Some(&op))
             .unwrap_or_else(|_| Context {
-                default_position_m: self.track_length_m() / 2.0,
+                default_position_m: self.model.default_defect_position_m(),
                 path_m: op.path_m,
                 wheels: 1,
                 wheel_radius_m: crate::model::defaults::WHEEL_RADIUS_M,
@@ -71,9 +71,9 @@ impl Scenario {
     }
 
     /// Positions (m) of the discrete excitations (defects), which the run is
-    /// planned around: as given, or the centre of the modelled track.
+    /// planned around: as given, or the mid-span nearest the track centre.
     fn discrete_positions(&self) -> impl Iterator<Item = f64> + '_ {
-        let centre = self.track_length_m() / 2.0;
+        let centre = self.model.default_defect_position_m();
         self.model
             .excitations
             .iter()

@@ -94,9 +94,9 @@ impl SpectrumNames {
 }
 
 /// An excitation as a scenario describes it. For the discrete defects
-/// `position_m` (m along the line) defaults to the track centre, a mid-span
-/// point; it is the start of an indentation, a weld bump or the first contact
-/// of a flat, and the joint itself for a dipped joint.
+/// `position_m` (m along the line) defaults to the mid-span point nearest the
+/// centre of the modelled track; it is the *start* of an indentation, a weld
+/// bump or the first contact of a flat, and the joint itself for a dipped joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ExcitationSpec {
