@@ -47,6 +47,18 @@ pub struct RunOutput {
 }
 
 impl Simulation {
+    /// The integrator of this run, started from the static equilibrium (and
+    /// the window set up, if the track moves with the wagon): the loop that
+    /// [`Simulation::run`], `trackdyn bench` and the benchmarks drive.
+    pub fn integrator(&self) -> Result<Newmark> {
+        let state = static_equilibrium(&self.system)?;
+        let mut nm = Newmark::new(self.system.clone(), self.settings.newmark, state)?;
+        if let Some(w) = self.settings.window {
+            nm = nm.with_window(w)?;
+        }
+        Ok(nm)
+    }
+
     /// Static equilibrium, then the time loop. `observers` see the initial
     /// state and every step, after the built-in recorders (history and
     /// contact statistics); any of them can stop the run early.
@@ -54,8 +66,8 @@ impl Simulation {
         let start = Instant::now();
         let sys = &self.system;
         let set = &self.settings;
-        let state = static_equilibrium(sys)?;
-        let static_loads = state.contact.clone();
+        let mut nm = self.integrator()?;
+        let static_loads = nm.state().contact.clone();
         let mut hist = HistoryRecorder::new(
             Channel::standard(sys),
             set.record_every,
@@ -63,10 +75,6 @@ impl Simulation {
             set.newmark.dt,
         );
         let mut stats = ContactStats::new(sys.n_wheels(), set.record_every);
-        let mut nm = Newmark::new(sys.clone(), set.newmark, state)?;
-        if let Some(w) = set.window {
-            nm = nm.with_window(w)?;
-        }
         let setup = start.elapsed().as_secs_f64();
         let loop_start = Instant::now();
         let outcome = {

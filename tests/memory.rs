@@ -6,9 +6,6 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use trackdyn::solver::newmark::Newmark;
-use trackdyn::solver::statics::static_equilibrium;
-
 struct Counting;
 static CURRENT: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
@@ -44,11 +41,7 @@ fn run(distance: f64) -> (usize, usize, usize) {
     .unwrap();
     let base = CURRENT.load(Ordering::Relaxed);
     PEAK.store(base, Ordering::Relaxed);
-    let state = static_equilibrium(&sim.system).unwrap();
-    let mut nm = Newmark::new(sim.system.clone(), sim.settings.newmark, state)
-        .unwrap()
-        .with_window(sim.settings.window.unwrap())
-        .unwrap();
+    let mut nm = sim.integrator().unwrap();
     let steps = sim.settings.steps;
     nm.run(steps, &mut []).unwrap();
     let shifts = nm.window().unwrap().shifts();

@@ -7,8 +7,6 @@ use std::time::Instant;
 use anyhow::{bail, Result};
 
 use trackdyn::scenario::Scenario;
-use trackdyn::solver::newmark::Newmark;
-use trackdyn::solver::statics::static_equilibrium;
 
 /// Peak resident memory of this process (bytes), from /proc (Linux).
 pub fn peak_rss_bytes() -> Option<u64> {
@@ -28,8 +26,7 @@ pub fn main(scenario: &Path, set: &[String], repeats: usize) -> Result<()> {
     let steps = sim.settings.steps;
     let mut times = Vec::new();
     for _ in 0..repeats {
-        let state = static_equilibrium(sys)?;
-        let mut nm = Newmark::new(sys.clone(), sim.settings.newmark, state)?;
+        let mut nm = sim.integrator()?;
         let t0 = Instant::now();
         nm.run(steps, &mut [])?;
         times.push(t0.elapsed().as_secs_f64());

@@ -296,8 +296,14 @@ impl Generation {
     }
 }
 
-/// Smallest size ≥ n of the form 2^a 3^b 5^c (fast for rustfft), even.
+/// A fast FFT size ≥ n: the next power of two if it is within 25 % of n,
+/// else the smallest even 2^a 3^b 5^c (both fast for rustfft; powers of two
+/// fastest).
 pub fn fast_size(n: usize) -> usize {
+    let p2 = n.next_power_of_two();
+    if (p2 as f64) <= 1.25 * n as f64 {
+        return p2;
+    }
     let mut m = n + (n % 2);
     loop {
         let mut r = m;
