@@ -77,7 +77,7 @@ impl SampledProfile {
     /// contact of length l (cf. Remington 1987; Thompson, *Railway Noise and
     /// Vibration*, 2009, Sec. 5.6, where the 2-D patch filter falls faster).
     pub fn contact_filtered(&self, length_m: f64) -> SampledProfile {
-        let half = ((length_m / self.spacing / 2.0).round() as usize).max(0);
+        let half = (length_m / self.spacing / 2.0).round() as usize;
         if half == 0 || self.depth.is_empty() {
             return self.clone();
         }
@@ -308,7 +308,7 @@ pub fn fast_size(n: usize) -> usize {
     loop {
         let mut r = m;
         for p in [2, 3, 5] {
-            while r % p == 0 {
+            while r.is_multiple_of(p) {
                 r /= p;
             }
         }
@@ -330,7 +330,7 @@ pub fn resample(points: &[(f64, f64)], spacing_m: f64, origin: &str) -> Result<S
     if points.len() < 2 {
         return Err(err("a profile needs at least 2 points".into()));
     }
-    if points.windows(2).any(|w| !(w[1].0 > w[0].0)) {
+    if points.windows(2).any(|w| w[1].0 <= w[0].0 || w[1].0.is_nan()) {
         return Err(err("x_m must increase strictly from row to row".into()));
     }
     if points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
