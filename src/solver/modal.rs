@@ -204,6 +204,10 @@ pub struct ModalTrack {
     pub mass_w: f64,
     pub mass_u: f64,
     pub rail: Vec<ModeStiffness>,
+    /// The rail blocks' entries as vectors (for the internal force loop).
+    kww: Vec<f64>,
+    kwu: Vec<f64>,
+    kuu: Vec<f64>,
     pub pad_stiffness: f64,
     pub pad_damping: f64,
     /// Mass of each bed layer (kg).
@@ -213,6 +217,8 @@ pub struct ModalTrack {
     pub bed_k: Vec<Vec<f64>>,
     pub bed_c: Vec<Vec<f64>>,
     pub ends: Vec<EndCorrection>,
+    /// Each end's row of Ĉ laid out as a bed vector (zero off its layer).
+    end_rows: Vec<Vec<f64>>,
     /// Gravity load in solver coordinates.
     pub gravity: Vec<f64>,
 }
@@ -331,16 +337,30 @@ impl ModalTrack {
         }
         let basis = TrackBasis::new(nc, ns, nl);
         let gravity = basis.to_solver(&track.gravity_load);
+        let end_rows = ends
+            .iter()
+            .map(|e| {
+                let mut r = vec![0.0; ns * nl];
+                for (m, c) in basis.row(e.sleeper).iter().enumerate() {
+                    r[m * nl + e.layer] = *c;
+                }
+                r
+            })
+            .collect();
         Ok(ModalTrack {
             mass_w: track.rail.mass_w,
             mass_u: track.rail.mass_u,
             rail: track.rail.stiffness.clone(),
+            kww: track.rail.stiffness.iter().map(|s| s.k_ww).collect(),
+            kwu: track.rail.stiffness.iter().map(|s| s.k_wu).collect(),
+            kuu: track.rail.stiffness.iter().map(|s| s.k_uu).collect(),
             pad_stiffness: kp,
             pad_damping: cp,
             bed_mass: bed.mass[..nl].to_vec(),
             bed_k,
             bed_c,
             ends,
+            end_rows,
             gravity,
             basis,
         })
@@ -412,11 +432,19 @@ impl ModalTrack {
         let b = &self.basis;
         let (nc, ns, nl) = (b.nc, b.ns, b.layers);
         let off = b.bed_offset();
-        for h in 0..nc {
-            let s = &self.rail[h];
-            let (w, u) = (x[h], x[nc + h]);
-            out[h] = s.k_ww * w + s.k_wu * u;
-            out[nc + h] = s.k_wu * w + s.k_uu * u;
+        {
+            let (xw, xu) = x[..2 * nc].split_at(nc);
+            let (ow, ou) = out[..2 * nc].split_at_mut(nc);
+            for ((((ow, ou), (w, u)), kww), (kwu, kuu)) in ow
+                .iter_mut()
+                .zip(ou.iter_mut())
+                .zip(xw.iter().zip(xu))
+                .zip(&self.kww)
+                .zip(self.kwu.iter().zip(&self.kuu))
+            {
+                *ow = kww * w + kwu * u;
+                *ou = kwu * w + kuu * u;
+            }
         }
         match nl {
             1 => self.bed_force::<1>(&x[off..], &v[off..], &mut out[off..]),
@@ -433,19 +461,14 @@ impl ModalTrack {
             qx[m] *= b.sqrt_c[m];
         }
         b.unfold(qx, g);
-        for (o, gh) in out[..nc].iter_mut().zip(g.iter()) {
+        for (o, gh) in out[..nc].iter_mut().zip(g[..nc].iter()) {
             *o += gh;
         }
-        for e in &self.ends {
-            let row = b.row(e.sleeper);
-            let (mut bx, mut bv) = (0.0, 0.0);
-            for m in 0..ns {
-                bx += row[m] * x[off + m * nl + e.layer];
-                bv += row[m] * v[off + m * nl + e.layer];
-            }
-            let g = e.stiffness * bx + e.damping * bv;
-            for m in 0..ns {
-                out[off + m * nl + e.layer] -= g * row[m];
+        for (e, row) in self.ends.iter().zip(&self.end_rows) {
+            let (xb, vb) = (&x[off..], &v[off..]);
+            let g = e.stiffness * dot(row, xb) + e.damping * dot(row, vb);
+            for (o, r) in out[off..].iter_mut().zip(row) {
+                *o -= g * r;
             }
         }
     }
@@ -468,6 +491,10 @@ pub struct ModalOperator {
     h: Vec<f64>,
     /// Per correction: `Ĉ[i, m] (B_m⁻¹)_{l0}`, so that `Vᵀ A_d⁻¹ b = Σ_m ve_m u_m`.
     ve: Vec<Vec<f64>>,
+    /// Per correction: the bed part of `Y_e` (bed layout) and `√c_m` × its
+    /// pad amplitudes (per class).
+    ye_bed: Vec<Vec<f64>>,
+    ye_pad: Vec<Vec<f64>>,
     basis: TrackBasis,
     n: usize,
 }
@@ -477,6 +504,7 @@ pub struct ModalOperator {
 pub struct Scratch {
     class: Vec<f64>,
     modes: Vec<f64>,
+    unfolded: Vec<f64>,
 }
 
 impl Scratch {
@@ -484,6 +512,7 @@ impl Scratch {
         Scratch {
             class: vec![0.0; basis.ns],
             modes: vec![0.0; basis.nc],
+            unfolded: vec![0.0; basis.nc],
         }
     }
 }
@@ -562,6 +591,8 @@ impl ModalOperator {
             ends: Vec::new(),
             h: Vec::new(),
             ve: Vec::new(),
+            ye_bed: Vec::new(),
+            ye_pad: Vec::new(),
             basis: b.clone(),
             n: t.n_dofs(),
         };
@@ -618,6 +649,26 @@ impl ModalOperator {
                 });
             }
             op.h = (0..r * r).map(|k| hinv[(k / r, k % r)]).collect();
+            for (k, &(l, i)) in op.ends.iter().enumerate() {
+                let row = b.row(i);
+                let mut bed = vec![0.0; ns * nl];
+                let mut pad = vec![0.0; ns];
+                for m in 0..ns {
+                    let inv = &op.bed_inv[m * nl * nl..(m + 1) * nl * nl];
+                    let u = -inv[l] * op.denom_inv[m];
+                    for p in 0..nl {
+                        bed[m * nl + p] = row[m] * (inv[p * nl + l] + u * inv[p * nl]);
+                    }
+                    pad[m] = row[m] * u * b.sqrt_c[m];
+                }
+                // The same as Y_e from the full solve (kept for the check below).
+                debug_assert!(y[k][off..]
+                    .iter()
+                    .zip(&bed)
+                    .all(|(a, c)| (a - c).abs() <= 1e-9 * a.abs().max(1e-300)));
+                op.ye_bed.push(bed);
+                op.ye_pad.push(pad);
+            }
             op.ve = op
                 .ends
                 .iter()
@@ -650,10 +701,14 @@ impl ModalOperator {
         {
             let (w, rest) = x.split_at_mut(nc);
             let u = &mut rest[..nc];
-            for h in 0..nc {
-                let (wh, uh) = (w[h], u[h]);
-                w[h] = self.ra[h] * wh + self.rb[h] * uh;
-                u[h] = self.rb[h] * wh + self.rd[h] * uh;
+            for ((w, u), ((a, bb), d)) in w
+                .iter_mut()
+                .zip(u.iter_mut())
+                .zip(self.ra.iter().zip(&self.rb).zip(&self.rd))
+            {
+                let (wh, uh) = (*w, *u);
+                *w = a * wh + bb * uh;
+                *u = bb * wh + d * uh;
             }
         }
         let t = &mut sc.class;
@@ -667,11 +722,21 @@ impl ModalOperator {
         // t now holds √c_m u_m; W_h −= σ_h √c_m u_m a_h, U_h likewise with b_h.
         let g = &mut sc.modes;
         b.unfold(t, g);
+        self.subtract_pad_part(g, x);
+    }
+
+    /// `W_h −= g_h a_h`, `U_h −= g_h b_h` (the rail response to the pads).
+    fn subtract_pad_part(&self, g: &[f64], x: &mut [f64]) {
+        let nc = self.basis.nc;
         let (w, rest) = x.split_at_mut(nc);
         let u = &mut rest[..nc];
-        for h in 0..nc {
-            w[h] -= g[h] * self.ra[h];
-            u[h] -= g[h] * self.rb[h];
+        for ((w, u), (g, (a, bb))) in w
+            .iter_mut()
+            .zip(u.iter_mut())
+            .zip(g[..nc].iter().zip(self.ra.iter().zip(&self.rb)))
+        {
+            *w -= g * a;
+            *u -= g * bb;
         }
     }
 
@@ -745,48 +810,31 @@ impl ModalOperator {
         z
     }
 
-    /// `x += Y z` for correction amplitudes `z`, class by class without
-    /// forming Y: `Y_e = Σ_m Ĉ[i_e,m] A_d⁻¹ e_{m,l_e}`, and the response to a
-    /// unit bed load of layer l in class m is the bed column `B_m⁻¹ e_l` plus
-    /// the pad amplitude `u = −(B_m⁻¹)_{0l} / denom_m` (bed `u B_m⁻¹ e₀`, rail
-    /// `−σ_h √c_m u [a_h; b_h]`). O(r N_s + N_c).
+    /// `x += Y z` for correction amplitudes `z`, without forming Y:
+    /// `Y_e = Σ_m Ĉ[i_e,m] A_d⁻¹ e_{m,l_e}`, and the response to a unit bed
+    /// load of layer l in class m is the bed column `B_m⁻¹ e_l` plus the pad
+    /// amplitude `u = −(B_m⁻¹)_{0l} / denom_m` (bed `u B_m⁻¹ e₀`, rail
+    /// `−σ_h √c_m u [a_h; b_h]`); the bed and pad parts of each `Y_e` are
+    /// precomputed (`ye_bed`, `ye_pad`). O(r N_s + N_c).
     pub fn add_correction(&self, z: &[f64; MAX_CORRECTIONS], x: &mut [f64], sc: &mut Scratch) {
         if self.ends.is_empty() {
             return;
         }
-        let b = &self.basis;
-        let (nc, ns, nl) = (b.nc, b.ns, b.layers);
-        let off = b.bed_offset();
+        let off = self.basis.bed_offset();
         let ubar = &mut sc.class;
-        let mut kappa = [0.0f64; 3];
-        for m in 0..ns {
-            let inv = &self.bed_inv[m * nl * nl..(m + 1) * nl * nl];
-            kappa.iter_mut().for_each(|k| *k = 0.0);
-            for (e, &(l, i)) in self.ends.iter().enumerate() {
-                kappa[l] += z[e] * self.basis.chat[i * ns + m];
+        ubar.iter_mut().for_each(|v| *v = 0.0);
+        for (e, (bed, pad)) in self.ye_bed.iter().zip(&self.ye_pad).enumerate() {
+            let ze = z[e];
+            for (xi, yi) in x[off..].iter_mut().zip(bed) {
+                *xi += ze * yi;
             }
-            let mut um = 0.0;
-            for l in 0..nl.min(3) {
-                um -= kappa[l] * inv[l] * self.denom_inv[m];
+            for (u, p) in ubar.iter_mut().zip(pad) {
+                *u += ze * p;
             }
-            let xb = &mut x[off + m * nl..off + (m + 1) * nl];
-            for p in 0..nl {
-                let mut add = um * inv[p * nl];
-                for l in 0..nl.min(3) {
-                    add += kappa[l] * inv[p * nl + l];
-                }
-                xb[p] += add;
-            }
-            ubar[m] = um * b.sqrt_c[m];
         }
         let g = &mut sc.modes;
-        b.unfold(ubar, g);
-        let (w, rest) = x.split_at_mut(nc);
-        let u = &mut rest[..nc];
-        for h in 0..nc {
-            w[h] -= g[h] * self.ra[h];
-            u[h] -= g[h] * self.rb[h];
-        }
+        self.basis.unfold(ubar, g);
+        self.subtract_pad_part(g, x);
     }
 
     /// `x ← A⁻¹ x`, in place.
@@ -803,8 +851,8 @@ impl ModalOperator {
     pub fn wheel_load(&self, s: &[f64], out: &mut WheelLoad) {
         let b = &self.basis;
         let (nc, ns) = (b.nc, b.ns);
-        for h in 0..nc {
-            out.as_[h] = self.ra[h] * s[h];
+        for ((o, a), sh) in out.as_.iter_mut().zip(&self.ra).zip(&s[..nc]) {
+            *o = a * sh;
         }
         out.t.iter_mut().for_each(|v| *v = 0.0);
         b.fold(&out.as_, &mut out.t);
@@ -848,8 +896,8 @@ impl ModalOperator {
         v
     }
 
-    /// `out = A_d⁻¹ Σ_k p_k b_k` (the loads summarised in `loads`, mode
-    /// shapes `shapes`), and its correction weights `Σ_k p_k w_k`.
+    /// `out += A_d⁻¹ Σ_k p_k b_k` (the loads summarised in `loads`, mode
+    /// shapes `shapes`); returns its correction weights `Σ_k p_k w_k`.
     pub fn rail_loads_response(
         &self,
         p: &[f64],
@@ -880,18 +928,23 @@ impl ModalOperator {
         // Bed: Σ p_k u_m(k) B_m⁻¹ e₀.
         for m in 0..ns {
             for l in 0..nl {
-                out[off + m * nl + l] = cl[m] * self.bed_inv[m * nl * nl + l * nl];
+                out[off + m * nl + l] += cl[m] * self.bed_inv[m * nl * nl + l * nl];
             }
             cl[m] *= b.sqrt_c[m];
         }
-        // Rail: W_h = a_h (S_h − σ_h √c_m U_m), U_h = b_h (...).
+        // Rail: W_h += a_h (S_h − σ_h √c_m U_m), U_h += b_h (...).
+        let g = &mut sc.unfolded;
+        b.unfold(cl, g);
         let (wpart, rest) = out.split_at_mut(nc);
         let upart = &mut rest[..nc];
-        b.unfold(cl, upart);
-        for h in 0..nc {
-            let f = sum[h] - upart[h];
-            wpart[h] = self.ra[h] * f;
-            upart[h] = self.rb[h] * f;
+        for ((wp, up), ((sv, gv), (a, bb))) in wpart
+            .iter_mut()
+            .zip(upart.iter_mut())
+            .zip(sum[..nc].iter().zip(&g[..nc]).zip(self.ra.iter().zip(&self.rb)))
+        {
+            let f = sv - gv;
+            *wp += a * f;
+            *up += bb * f;
         }
         w
     }
@@ -1151,13 +1204,12 @@ mod tests {
                 op.solve_diagonal(&mut zd, &mut sc);
                 let wz = op.correction_weights(&zd);
                 let zc = op.correction_amplitudes(&wz);
-                let mut acc = vec![0.0; n];
-                let wp = op.rail_loads_response(&p, &shapes, &loads, &mut acc, &mut sc);
+                let mut total = zd.clone();
+                let wp = op.rail_loads_response(&p, &shapes, &loads, &mut total, &mut sc);
                 let mut wt = [0.0; MAX_CORRECTIONS];
                 for q in 0..MAX_CORRECTIONS {
                     wt[q] = wz[q] + wp[q];
                 }
-                let mut total: Vec<f64> = zd.iter().zip(&acc).map(|(a, b)| a + b).collect();
                 op.add_correction(&op.correction_amplitudes(&wt), &mut total, &mut sc);
                 let mut full = r.clone();
                 for h in 0..nc {

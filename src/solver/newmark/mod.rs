@@ -113,10 +113,8 @@ pub(crate) struct Work {
     vehicle_f: Vec<f64>,
     vehicle_k: Vec<f64>,
     vehicle_c: Vec<f64>,
-    /// Track scratch: `z = A_d⁻¹ r₀`, the contact part of the accelerations,
-    /// the internal force.
+    /// Track scratch: `z = A_d⁻¹ r₀`, the internal force.
     z: Vec<f64>,
-    acc: Vec<f64>,
     force: Vec<f64>,
     scratch: Vec<f64>,
     solve_scratch: Scratch,
@@ -419,7 +417,6 @@ impl Work {
             vehicle_k,
             vehicle_c,
             z: vec![0.0; nt],
-            acc: vec![0.0; nt],
             force: vec![0.0; nt],
             scratch: vec![0.0; 2 * ns + nc],
             solve_scratch: Scratch::new(&track.basis),
@@ -543,12 +540,13 @@ fn advance(
     let bdt2 = beta * dt * dt;
     let mut cvec = [0.0f64; 8];
     let mut fmat = [[0.0f64; 8]; 8];
+    let mut rail_acc = [0.0f64; 8];
     for j in 0..nw {
         let wd = veh.wheel_dofs[j];
         let sh = &w.shapes[j];
         rail[j] = dot(sh, &s.x[nv..nv + nc]);
-        let rail_acc = w.op.rail_response(sh, &w.loads[j], &w.z, &zc);
-        cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc);
+        rail_acc[j] = w.op.rail_response(sh, &w.loads[j], &w.z, &zc);
+        cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc[j]);
         for k in j..nw {
             // b_jᵀ A⁻¹ b_k (symmetric in j, k).
             let flex = w.op.flexibility(sh, &w.loads[j], &w.loads[k]);
@@ -556,6 +554,9 @@ fn advance(
             fmat[k][j] = flex;
         }
     }
+    // The rail under each wheel moves by βΔt² s_j·a_W, and
+    // s_j·a_W = s_j·a₀,W + Σ_k p_k b_jᵀA⁻¹b_k: kept to update `rail` after the step.
+    let flex = fmat;
     for j in 0..nw {
         let wd = veh.wheel_dofs[j];
         for k in 0..nw {
@@ -583,8 +584,9 @@ fn advance(
     )?;
 
     // Track accelerations: A⁻¹ (r₀ + Σ p_k b_k) = z + A_d⁻¹ Σ p_k b_k + Y H (w_z + w_p).
+    s.a[nv..].copy_from_slice(&w.z);
     let wp =
-        w.op.rail_loads_response(&p, &w.shapes, &w.loads, &mut w.acc, &mut w.solve_scratch);
+        w.op.rail_loads_response(&p, &w.shapes, &w.loads, &mut s.a[nv..], &mut w.solve_scratch);
     let mut wt = [0.0f64; MAX_CORRECTIONS];
     for q in 0..MAX_CORRECTIONS {
         wt[q] = wz[q] + wp[q];
@@ -599,9 +601,6 @@ fn advance(
         }
         s.a[i] = a;
     }
-    for ((a, z), c) in s.a[nv..].iter_mut().zip(&w.z).zip(&w.acc) {
-        *a = z + c;
-    }
     w.op.add_correction(&zt, &mut s.a[nv..], &mut w.solve_scratch);
     let c3 = gamma * dt;
     for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
@@ -610,7 +609,11 @@ fn advance(
     }
     s.t = t1;
     for j in 0..nw {
-        rail[j] = dot(&w.shapes[j], &s.x[nv..nv + nc]);
+        let mut acc_j = rail_acc[j];
+        for k in 0..nw {
+            acc_j += p[k] * flex[j][k];
+        }
+        rail[j] += bdt2 * acc_j;
         s.contact[j] = p[j];
         let wx = s.x[veh.wheel_dofs[j]];
         if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
