@@ -44,7 +44,7 @@ pub fn example2_model() -> ModelSpec {
             sleepers: Some(100),
             sleeper_spacing_m: 0.79,
             rail_modes: None,
-            modes_per_bay: 4.0,
+            modes_per_bay: 3.0,
             end_margin_m: None,
             window: false,
         },
@@ -111,7 +111,7 @@ pub fn example2_model() -> ModelSpec {
 }
 
 /// The run of `analyses/newton-clark-1979.toml`: 117 km/h, the leading
-/// wheel 0.05 s of travel before the indentation, 0.45 s of Δt = 1e-5 s.
+/// wheel 0.05 s of travel before the indentation, 0.45 s of Δt = 2e-5 s.
 pub fn example2() -> trackdyn::Result<Simulation> {
     let spec = example2_model();
     let speed = 117.0 / 3.6;
@@ -124,7 +124,7 @@ pub fn example2() -> trackdyn::Result<Simulation> {
         path_m: (0.0, spec.track_length_m()),
     };
     let system = spec.build(&op)?;
-    let dt = 1e-5;
+    let dt = 2e-5;
     Ok(Simulation {
         title: "Newton & Clark (1979)".into(),
         subtitle: "117 km/h, rail indentation 150 mm x 2.15 mm".into(),

@@ -27,7 +27,7 @@ fn a_model_built_in_rust_equals_the_scenario_file() {
         from_file.history.sample_interval_s,
         from_code.history.sample_interval_s
     );
-    assert_eq!(from_code.history.sample_interval_s, 5e-5);
+    assert_eq!(from_code.history.sample_interval_s, 1e-4);
 }
 
 #[test]
@@ -35,22 +35,22 @@ fn the_caller_drives_the_loop_and_observers_stop_it() {
     let sim = common::load("dong-1994", &["run.duration_s=0.02"])
         .build()
         .unwrap();
-    // A StopAt observer ends the run at the first step at or after 7 ms.
+    // A StopAt observer ends the run at the step at 7 ms (Δt = 2e-5 s).
     let out = sim.run(&mut [&mut StopAt { time_s: 7e-3 }]).unwrap();
     assert!(out.summary.stopped_early);
-    assert_eq!(out.summary.steps, 700);
+    assert_eq!(out.summary.steps, 350);
     assert!((out.final_state.t - 7e-3).abs() < 1e-12);
     // Progress is an observer too: a closure counting steps.
     let mut seen = Vec::new();
     let mut count = |v: &StepView<'_>| {
-        if v.step().is_multiple_of(500) {
+        if v.step().is_multiple_of(250) {
             seen.push(v.step());
         }
         Control::Continue
     };
     let full = sim.run(&mut [&mut count]).unwrap();
     assert!(!full.summary.stopped_early);
-    assert_eq!(seen, vec![0, 500, 1000, 1500, 2000]);
+    assert_eq!(seen, vec![0, 250, 500, 750, 1000]);
     // The same loop by hand: step() by step() gives the same state as run().
     let sys = &sim.system;
     let mut a = Newmark::new(

@@ -239,14 +239,15 @@ fn a_successful_run_writes_every_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("timing.json")).unwrap()).unwrap();
     assert!(timing["wall_time_s"].as_f64().unwrap() > 0.0);
     assert!(summary.get("wall_time_s").is_none());
-    assert_eq!(summary["steps"], 2000);
+    // 0.02 s at the default Δt = 2e-5 s.
+    assert_eq!(summary["steps"], 1000);
     let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
         header.starts_with("time_s,contact_force_n_w1,wheel_displacement_m_w1"),
         "{header}"
     );
-    assert_eq!(csv.lines().count(), 1 + 201);
+    assert_eq!(csv.lines().count(), 1 + 101);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -270,7 +271,7 @@ fn default_duration_lets_every_wheel_pass_the_defect() {
         "{} vs {expected}",
         sc.duration_s()
     );
-    assert_eq!(sc.steps(), (expected / 1e-5).round() as usize);
+    assert_eq!(sc.steps(), (expected / 2e-5).round() as usize);
     let none = Scenario::from_toml_str(&text, &["excitation=[]".into()], "no-defect").unwrap();
     assert_eq!(none.duration_s(), 0.2);
 }

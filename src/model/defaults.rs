@@ -12,7 +12,7 @@ pub const WHEEL_RADIUS_M: f64 = 0.5;
 /// Number of sleepers of the modelled track (the paper's 100).
 pub const SLEEPERS: usize = 100;
 /// Rail modes per sleeper bay: N_c = modes_per_bay × N_s (README, "Convergence").
-pub const MODES_PER_BAY: f64 = 4.0;
+pub const MODES_PER_BAY: f64 = 3.0;
 /// Smallest distance of a wheel from a rail end, in sleeper bays.
 pub const END_MARGIN_BAYS: f64 = 10.0;
 /// Poisson's ratio of wheel and rail steel, Eq. (6).

@@ -1,8 +1,8 @@
 //! Defaults of `[run]` and `[output]` (the model's are in
 //! [`crate::model::defaults`]).
 
-/// Time step (s): converged (README, "Convergence").
-pub const DT_S: f64 = 1e-5;
+/// Time step (s): converged (README, "Convergence and the defaults").
+pub const DT_S: f64 = crate::solver::newmark::DEFAULT_DT_S;
 /// Gravitational acceleration (m/s²).
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
 /// Newmark average acceleration: β = 1/4, γ = 1/2 (unconditionally stable).

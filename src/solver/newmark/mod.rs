@@ -39,6 +39,10 @@ use crate::numeric::dot;
 /// beyond a flange height (about 30 mm) the wheel would derail.
 pub const MAX_WHEEL_LIFT_M: f64 = 0.05;
 
+/// Default time step (s): the cheapest that meets the accuracy criteria of
+/// README, "Convergence and the defaults".
+pub const DEFAULT_DT_S: f64 = 2e-5;
+
 /// Integration parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewmarkParams {
@@ -54,7 +58,7 @@ pub struct NewmarkParams {
 impl Default for NewmarkParams {
     fn default() -> Self {
         NewmarkParams {
-            dt: 1e-5,
+            dt: DEFAULT_DT_S,
             beta: 0.25,
             gamma: 0.5,
             contact_tolerance: 1e-9,
