@@ -18,18 +18,20 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
     "zhai-1996",
 ];
 
+/// Each figure folder is its own output directory (replaced whole); other
+/// folders under `out` (e.g. `performance/`) are left alone.
 pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
-    let mut dir = OutputDir::create(out)?;
+    let mut files = 0;
     for name in PAPER_EXAMPLES {
+        let mut dir = OutputDir::create(&out.join(name))?;
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
         let result = super::simulate(&sim, quiet, name, None)
             .with_context(|| format!("simulation of {} failed", path.display()))?;
-        let mut sub = dir.subdir(name);
-        sub.write_json("summary.json", &result.summary)?;
+        dir.write_json("summary.json", &result.summary)?;
         for (file, chart) in report::run::charts(&result) {
-            trackdyn::plot::render(&chart, file, &mut sub)?;
+            trackdyn::plot::render(&chart, file, &mut dir)?;
         }
         let heading = report::heading(&sim.title, &sim.subtitle);
         let modal = ModalAnalysis::compute(&sim.system, 2000.0, false)?;
@@ -37,13 +39,13 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
             &sim.system,
             &heading,
             &modal,
-            &mut dir.subdir(&format!("{name}/modes")),
+            &mut dir.subdir("modes"),
         )?;
         let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, 5000.0, 2000))?;
         report::receptance::write(
             &heading,
             &rec,
-            &mut dir.subdir(&format!("{name}/receptance")),
+            &mut dir.subdir("receptance"),
         )?;
         if !quiet {
             let s = &result.summary;
@@ -53,11 +55,24 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
                 s.contact_loss_duration_s
             );
         }
+        files += dir.file_count();
+        dir.publish()?;
     }
-    let files = dir.file_count();
-    let path = dir.publish()?;
+    // The rough-track study: the run's figures, and its profile.
+    let rough = analyses.join("rough-track-fra4.toml");
+    let sc = Scenario::load(&rough, &[])?;
+    let sim = sc.build()?;
+    let result = super::simulate(&sim, quiet, "rough-track-fra4", None)
+        .with_context(|| format!("simulation of {} failed", rough.display()))?;
+    let mut dir = OutputDir::create(&out.join("rough-track-fra4"))?;
+    dir.write_json("summary.json", &result.summary)?;
+    for (file, chart) in report::run::charts(&result) {
+        trackdyn::plot::render(&chart, file, &mut dir)?;
+    }
+    files += dir.file_count();
+    dir.publish()?;
     if !quiet {
-        println!("wrote {files} files to {}", path.display());
+        println!("wrote {files} files to {}", out.display());
     }
     Ok(())
 }
