@@ -1,5 +1,5 @@
 //! Benchmarks of the frequency-domain tools on Example 2 at the default
-//! number of rail modes (1110 DOF): all undamped modes, and a 2000-frequency
+//! number of rail modes (300 modes, 910 DOF): all undamped modes, and a 2000-frequency
 //! track receptance. The state-space (damped) eigenproblem takes several
 //! seconds per call; `trackdyn modes` prints its time.
 use std::path::PathBuf;
@@ -17,7 +17,7 @@ fn modes(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("linearise", |b| b.iter(|| sys.linearise(0.0)));
     let lin = sys.linearise(0.0);
-    g.bench_function("all undamped modes (1110 DOF)", |b| {
+    g.bench_function("all undamped modes (910 DOF)", |b| {
         b.iter(|| undamped_modes(&lin).unwrap())
     });
     let m = undamped_modes(&lin).unwrap();

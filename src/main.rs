@@ -67,12 +67,13 @@ enum Command {
     /// Generate a random profile from a roughness spectrum: profile.csv,
     /// summary.json, figures of the profile and its PSD over the target.
     Roughness(cli::roughness::Args),
-    /// Rebuild figures/ from the paper's four examples in analyses/.
+    /// Rebuild the figure folders of the paper's four examples and of the
+    /// rough-track study in analyses/ (each folder replaced whole).
     Figures {
-        /// Folder to (re)write whole.
+        /// Folder holding the figure folders (others in it are left alone).
         #[arg(long, default_value = "figures")]
         out: PathBuf,
-        /// Folder holding the four example scenarios.
+        /// Folder holding the example scenarios.
         #[arg(long, default_value = "analyses")]
         analyses: PathBuf,
         /// No progress and no console summary.
