@@ -49,14 +49,21 @@ fn main() -> trackdyn::Result<()> {
     let mut by_ns = Vec::new();
     for ns in [25usize, 50, 100, 200, 400, 800] {
         let (dofs, t) = time_per_step(ns, 3 * ns)?;
-        println!("N_s = {ns:4}, N_c = {:5}: {dofs:5} DOF, {:.2} us per step", 3 * ns, t * 1e6);
+        println!(
+            "N_s = {ns:4}, N_c = {:5}: {dofs:5} DOF, {:.2} us per step",
+            3 * ns,
+            t * 1e6
+        );
         rows.push(vec![ns as f64, (3 * ns) as f64, dofs as f64, t * 1e6]);
         by_ns.push((dofs as f64, t * 1e6));
     }
     let mut by_nc = Vec::new();
     for nc in [100usize, 200, 300, 400, 600, 800, 1600] {
         let (dofs, t) = time_per_step(100, nc)?;
-        println!("N_s =  100, N_c = {nc:5}: {dofs:5} DOF, {:.2} us per step", t * 1e6);
+        println!(
+            "N_s =  100, N_c = {nc:5}: {dofs:5} DOF, {:.2} us per step",
+            t * 1e6
+        );
         rows.push(vec![100.0, nc as f64, dofs as f64, t * 1e6]);
         by_nc.push((dofs as f64, t * 1e6));
     }

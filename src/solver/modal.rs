@@ -937,11 +937,12 @@ impl ModalOperator {
         b.unfold(cl, g);
         let (wpart, rest) = out.split_at_mut(nc);
         let upart = &mut rest[..nc];
-        for ((wp, up), ((sv, gv), (a, bb))) in wpart
-            .iter_mut()
-            .zip(upart.iter_mut())
-            .zip(sum[..nc].iter().zip(&g[..nc]).zip(self.ra.iter().zip(&self.rb)))
-        {
+        for ((wp, up), ((sv, gv), (a, bb))) in wpart.iter_mut().zip(upart.iter_mut()).zip(
+            sum[..nc]
+                .iter()
+                .zip(&g[..nc])
+                .zip(self.ra.iter().zip(&self.rb)),
+        ) {
             let f = sv - gv;
             *wp += a * f;
             *up += bb * f;

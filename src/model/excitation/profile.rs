@@ -330,7 +330,10 @@ pub fn resample(points: &[(f64, f64)], spacing_m: f64, origin: &str) -> Result<S
     if points.len() < 2 {
         return Err(err("a profile needs at least 2 points".into()));
     }
-    if points.windows(2).any(|w| w[1].0 <= w[0].0 || w[1].0.is_nan()) {
+    if points
+        .windows(2)
+        .any(|w| w[1].0 <= w[0].0 || w[1].0.is_nan())
+    {
         return Err(err("x_m must increase strictly from row to row".into()));
     }
     if points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {

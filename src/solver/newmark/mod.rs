@@ -589,8 +589,13 @@ fn advance(
 
     // Track accelerations: A⁻¹ (r₀ + Σ p_k b_k) = z + A_d⁻¹ Σ p_k b_k + Y H (w_z + w_p).
     s.a[nv..].copy_from_slice(&w.z);
-    let wp =
-        w.op.rail_loads_response(&p, &w.shapes, &w.loads, &mut s.a[nv..], &mut w.solve_scratch);
+    let wp = w.op.rail_loads_response(
+        &p,
+        &w.shapes,
+        &w.loads,
+        &mut s.a[nv..],
+        &mut w.solve_scratch,
+    );
     let mut wt = [0.0f64; MAX_CORRECTIONS];
     for q in 0..MAX_CORRECTIONS {
         wt[q] = wz[q] + wp[q];
