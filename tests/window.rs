@@ -151,3 +151,43 @@ fn a_measured_sine_gives_a_force_spectrum_at_v_over_lambda() {
     let _ = std::fs::remove_dir_all(&dir);
     let _: PathBuf = file;
 }
+
+#[test]
+fn a_fixed_track_without_a_sleeper_count_is_the_shortest_that_fits() {
+    // Example 2 with `sleepers` left out: the track is sized by the window
+    // criterion (every wheel 10 bays from both rail ends for the whole run).
+    let text = std::fs::read_to_string(common::analysis("newton-clark-1979"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("sleepers ="))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let sc = Scenario::from_toml_str(&text, &[], "example 2 without sleepers").unwrap();
+    let n = sc.n_sleepers();
+    // By hand: wheel span 12.035 m, margin 7.9 m, 0.45 s at 32.5 m/s =
+    // 14.625 m of travel, the leading wheel starting 1.625 m before the
+    // defect at the mid-span c = d·round(N/2) nearest the centre. The rear
+    // wheel keeps the margin if c ≥ 1.625 + 12.035 + 7.9 = 21.56 m, the
+    // leading one if c + 20.9 m ≤ N d: N = 55 (c = 22.12 m, 43.02 ≤ 43.45 m);
+    // N = 54 gives c = 21.33 m.
+    assert_eq!(n, 55);
+    // One sleeper fewer does not fit (the defect, at the centre, moves too).
+    let fewer = format!("track.sleepers={}", n - 1);
+    let err = Scenario::from_toml_str(&text, &[fewer], "fewer").unwrap_err();
+    assert!(err.to_string().contains("track.end_margin_m"), "{err}");
+    // The answer is the 100-sleeper track's: Example 2's peak within 0.1 %,
+    // its contact loss within one recorded step.
+    let short = sc.build().unwrap().run(&mut []).unwrap().summary;
+    let long = common::run("newton-clark-1979", &[]).summary;
+    let dpeak = common::rel(short.max_contact_force_n[3], long.max_contact_force_n[3]);
+    eprintln!(
+        "Example 2 on {n} sleepers: peak {:.2} kN vs {:.2} kN on 100 ({:+.3} %), contact loss {:.2} vs {:.2} ms",
+        short.max_contact_force_n[3] / 1e3,
+        long.max_contact_force_n[3] / 1e3,
+        100.0 * dpeak,
+        short.contact_loss_duration_s[3] * 1e3,
+        long.contact_loss_duration_s[3] * 1e3
+    );
+    assert!(dpeak < 1e-3);
+    assert!((short.contact_loss_duration_s[3] - long.contact_loss_duration_s[3]).abs() <= 2e-5);
+}

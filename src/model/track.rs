@@ -36,8 +36,12 @@ pub struct TrackSpec {
     /// on a spring-damper to ground, `[ballast_support]`). Default four.
     #[serde(default)]
     pub layers: Layers,
-    /// Number of sleepers N_s. Default: [`d::SLEEPERS`] for a fixed track;
-    /// for a window, `ceil((wheel span + 2 × end margin) / d) + 1`.
+    /// Number of sleepers N_s. Default for a window:
+    /// `ceil((wheel span + 2 × end margin) / d) + 1`. For a fixed track a
+    /// scenario file sizes it from the run it plans (the shortest track on
+    /// which every wheel keeps the end margin for the whole run); a model
+    /// built in code without a run to plan takes [`d::SLEEPERS`] (the paper's
+    /// 100).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sleepers: Option<usize>,
     /// Sleeper spacing d (m).

@@ -63,7 +63,9 @@ impl Scenario {
         }
         .scenario()?;
         s.load_files(base)?;
-        s.validate()?;
+        s.validate_values()?;
+        s.size_fixed_track();
+        s.validate_placement()?;
         Ok(s)
     }
 

@@ -109,6 +109,53 @@ impl Scenario {
         })
     }
 
+    /// Size a fixed track that the scenario leaves without `track.sleepers`
+    /// by the window criterion applied to the whole run: the shortest track
+    /// (at least the window of the wheel span, `ceil((span + 2 m)/d) + 1`)
+    /// on which every wheel keeps the end margin `m` from both rail ends for
+    /// the whole run. The start and the default defect positions may move
+    /// with the track (a defect at its centre, a travel centred on it), so
+    /// the size is found by growing the track until the run fits; if it
+    /// cannot (an explicit start too near x = 0, or more than
+    /// [`MAX_SLEEPERS`](crate::model::track::MAX_SLEEPERS) sleepers), the
+    /// last size is kept and the placement check reports the rule broken.
+    pub(super) fn size_fixed_track(&mut self) {
+        use crate::model::track::{window_sleepers, MAX_SLEEPERS};
+        if self.is_window() || self.model.track.sleepers.is_some() {
+            return;
+        }
+        let spacing = self.model.track.sleeper_spacing_m;
+        let margin = self.end_margin_m();
+        let span = self.wheel_span_m();
+        // How far (m) the run overshoots the margin at either end with n sleepers.
+        let deficit = |s: &mut Self, n: usize| {
+            s.model.track.sleepers = Some(n);
+            let x0 = s.start_position_m();
+            let front = x0 + s.speed_m_per_s() * s.duration_s() + margin - s.track_length_m();
+            let rear = margin - (x0 - span);
+            (front, rear)
+        };
+        let mut n = window_sleepers(span, margin, spacing);
+        for _ in 0..64 {
+            let (front, rear) = deficit(self, n);
+            let worst = front.max(rear);
+            if !worst.is_finite() || worst <= 0.0 || n >= MAX_SLEEPERS {
+                break;
+            }
+            // The deficit shrinks by `rate` per metre of added track (1 for
+            // a fixed start, ½ when the run is centred on the track).
+            let (f2, r2) = deficit(self, n + 2);
+            let drop = if front >= rear { front - f2 } else { rear - r2 };
+            let rate = drop / (2.0 * spacing);
+            if !(rate > 1e-6) {
+                break;
+            }
+            let grow = (worst / (rate * spacing) - 1e-9).ceil().max(1.0) as usize;
+            n = (n + grow).min(MAX_SLEEPERS);
+        }
+        self.model.track.sleepers = Some(n);
+    }
+
     /// Smallest wheel distance from a rail end (m).
     pub fn end_margin_m(&self) -> f64 {
         self.model.track.end_margin_m()

@@ -11,9 +11,15 @@ use crate::model::rules::{non_negative, positive, MAX_SPEED_KMH};
 pub const MAX_DT_S: f64 = 1e-2;
 
 impl Scenario {
-    /// Check every value against its rule; the first violation is reported
-    /// with its field, value and rule.
+    /// Check every value against its rule, and the fit of the run on the
+    /// track; the first violation is reported with its field, value and rule.
     pub fn validate(&self) -> Result<()> {
+        self.validate_values()?;
+        self.validate_placement()
+    }
+
+    /// Every value against its rule (what does not depend on the track's size).
+    pub(super) fn validate_values(&self) -> Result<()> {
         let r = &self.run;
         non_negative("run.speed_kmh", r.speed_kmh, MAX_SPEED_KMH)?;
         if let Some(t) = r.duration_s {
@@ -66,6 +72,12 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        Ok(())
+    }
+
+    /// The monitored sleeper on the track, and the wagon on the track for
+    /// the whole run.
+    pub(super) fn validate_placement(&self) -> Result<()> {
         let ns = self.n_sleepers();
         if let Some(m) = self.output.monitor_sleeper {
             if m == 0 || (!self.is_window() && m > ns) {
@@ -108,7 +120,7 @@ impl Scenario {
                 "run.duration_s",
                 format!("{:.4}", self.duration_s()),
                 format!(
-                    "the leading wheel would reach {lead_end:.3} m, beyond {:.3} m (track end minus track.end_margin_m); at most {max_t:.4} s fits: shorten the run or add track.sleepers",
+                    "the leading wheel would reach {lead_end:.3} m, beyond {:.3} m (track end minus track.end_margin_m); at most {max_t:.4} s fits: shorten the run, add track.sleepers or set track.window = true",
                     length - margin
                 ),
             ));
