@@ -147,7 +147,7 @@ impl Scenario {
             let (f2, r2) = deficit(self, n + 2);
             let drop = if front >= rear { front - f2 } else { rear - r2 };
             let rate = drop / (2.0 * spacing);
-            if !(rate > 1e-6) {
+            if rate.is_nan() || rate <= 1e-6 {
                 break;
             }
             let grow = (worst / (rate * spacing) - 1e-9).ceil().max(1.0) as usize;
