@@ -141,3 +141,61 @@ fn the_same_seed_gives_the_same_bytes_on_any_thread_count() {
     assert_eq!(gen_in(1).depth, a.depth);
     assert_eq!(gen_in(2).depth, a.depth);
 }
+
+#[test]
+fn trackdyn_roughness_writes_the_profile_a_run_uses() {
+    // The resolved scenario of a rough-track run names where its profile
+    // starts, how long it is, its spacing, band and seed; `trackdyn
+    // roughness` with those values writes the profile the wheels ran over.
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("analyses/rough-track-fra4.toml");
+    let sc = trackdyn::scenario::Scenario::load(&path, &["run.distance_m=20".into()]).unwrap();
+    let resolved = sc.resolved();
+    let Some(trackdyn::model::excitation::ExcitationSpec::Roughness {
+        start_m: Some(start),
+        length_m: Some(length),
+        spacing_m: Some(dx),
+        band_m: Some(band),
+        seed,
+        ..
+    }) = resolved.model.excitations.first().cloned()
+    else {
+        panic!("the resolved roughness names its stretch, spacing and band");
+    };
+    let sim = sc.build().unwrap();
+    let out = std::env::temp_dir().join(format!("trackdyn-rough-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args(["roughness", "--spectrum", "fra4", "--quiet", "--out"])
+        .arg(&out)
+        .args([
+            "--start-m",
+            &start.to_string(),
+            "--length-m",
+            &length.to_string(),
+        ])
+        .args(["--dx-m", &dx.to_string(), "--seed", &seed.to_string()])
+        .args(["--band-m", &format!("{}:{}", band[0], band[1])])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let text = std::fs::read_to_string(out.join("profile.csv")).unwrap();
+    let mut worst: f64 = 0.0;
+    let mut n = 0;
+    let mut sq = 0.0;
+    for line in text.lines().skip(1) {
+        let (x, z) = line.split_once(',').unwrap();
+        let (x, z): (f64, f64) = (x.parse().unwrap(), z.parse().unwrap());
+        // Inside the stretch (the last sample is where the profile ends).
+        if x < start + length - dx {
+            worst = worst.max((sim.system.irregularity_at(0, x) - z).abs());
+            sq += z * z;
+            n += 1;
+        }
+    }
+    let rms = (sq / n as f64).sqrt();
+    eprintln!("{n} samples from {start} m: largest difference {worst:.3e} m, rms {rms:.3e} m");
+    assert!(n > 100);
+    assert!(worst < 1e-8 * rms, "{worst} vs rms {rms}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -60,6 +60,14 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     for (file, chart) in report::run::charts(&result) {
         trackdyn::plot::render(&chart, file, &mut dir)?;
     }
+    // The profile the wheels ran over, and its PSD over the target.
+    let ctx = sc.excitation_context();
+    for e in &sc.model.excitations {
+        if let Some(gen) = e.rail_generation(&ctx)? {
+            let profile = gen.generate();
+            report::roughness::write(&e.describe(), &gen, &profile, &mut dir.subdir("profile"))?;
+        }
+    }
     files += dir.file_count();
     dir.publish()?;
     if !quiet {

@@ -19,6 +19,11 @@ pub struct Args {
     /// Length of the profile (m).
     #[arg(long, default_value_t = 1000.0)]
     pub length_m: f64,
+    /// Where the profile starts on the line (m). With the `start_m`,
+    /// `length_m`, `spacing_m`, `band_m` and `seed` of a run's resolved
+    /// `scenario.toml` this writes the very profile that run used.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub start_m: f64,
     /// Sample spacing (m); default a tenth of the shortest wavelength, at most 5 cm.
     #[arg(long)]
     pub dx_m: Option<f64>,
@@ -101,7 +106,7 @@ pub fn main(a: &Args) -> Result<()> {
         max_wavelength_m: hi,
         spacing_m: a.dx_m.unwrap_or((lo / 10.0).min(0.05)),
         length_m: a.length_m,
-        start_m: 0.0,
+        start_m: a.start_m,
         seed: a.seed,
         stream: 0,
         method,

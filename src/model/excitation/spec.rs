@@ -410,6 +410,21 @@ impl ExcitationSpec {
         Ok(())
     }
 
+    /// The generation of a rail roughness as a run in `ctx` makes it (what
+    /// `trackdyn roughness` and reports need to show the very profile);
+    /// `None` for the other kinds.
+    pub fn rail_generation(&self, ctx: &Context) -> Result<Option<Generation>> {
+        match self {
+            ExcitationSpec::Roughness {
+                spectrum, tables, ..
+            } => {
+                let s = spectrum.spectrum(tables, "spectrum")?;
+                Ok(Some(self.generation(&s, ctx, 0)?))
+            }
+            _ => Ok(None),
+        }
+    }
+
     /// The generation of a roughness (rail, or wheel j's for stream j).
     fn generation(&self, spectrum: &Spectrum, ctx: &Context, stream: u64) -> Result<Generation> {
         match self {
