@@ -112,6 +112,7 @@ pub mod numeric;
 pub mod output;
 pub mod plot;
 pub mod report;
+pub mod resources;
 pub mod results;
 pub mod scenario;
 pub mod simulation;

@@ -33,6 +33,24 @@ pub struct Common {
     /// No progress bar and no summary on the console.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// Resource limits, checked against the job's estimate before any work.
+#[derive(Args, Debug, Clone, Default)]
+pub struct LimitArgs {
+    /// Largest peak memory allowed, e.g. 8GiB, 500MB [default: half the
+    /// physical memory].
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
+    /// Most time steps of a run (of all repetitions for bench) [default: 2e8].
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
+    /// Most floating-point operations of a dense analysis (modes,
+    /// receptance), in 1e9 [default: 20000].
+    #[arg(long, value_name = "GFLOP")]
+    pub max_gflop: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -90,6 +108,8 @@ enum Command {
         /// Timed repetitions (the median is reported); at least 1.
         #[arg(long, default_value_t = 3)]
         repeats: usize,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
 }
 
@@ -118,7 +138,8 @@ fn main() -> ExitCode {
             scenario,
             set,
             repeats,
-        } => cli::bench::main(&scenario, &set, repeats),
+            limits,
+        } => cli::bench::main(&scenario, &set, repeats, &limits),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -8,6 +8,8 @@ use anyhow::{bail, Result};
 
 use trackdyn::scenario::Scenario;
 
+use crate::LimitArgs;
+
 /// Peak resident memory of this process (bytes), from /proc (Linux).
 pub fn peak_rss_bytes() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -16,11 +18,13 @@ pub fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-pub fn main(scenario: &Path, set: &[String], repeats: usize) -> Result<()> {
+pub fn main(scenario: &Path, set: &[String], repeats: usize, limits: &LimitArgs) -> Result<()> {
     if repeats == 0 {
         bail!("--repeats 0: at least one timed repetition is needed");
     }
     let sc = Scenario::load(scenario, set)?;
+    sc.estimate_bench(repeats)
+        .check(&super::limits(limits)?, None)?;
     let sim = sc.build()?;
     let sys = &sim.system;
     let steps = sim.settings.steps;

@@ -19,7 +19,9 @@ use trackdyn::report::Provenance;
 use trackdyn::scenario::Scenario;
 use trackdyn::solver::observe::StopFlag;
 
-use crate::Common;
+use trackdyn::resources::{free_disk_bytes, Limits};
+
+use crate::{Common, LimitArgs};
 
 /// A progress bar over `total` steps, hidden when `quiet`.
 pub fn progress(total: usize, quiet: bool, label: &str) -> ProgressBar {
@@ -108,10 +110,55 @@ pub fn simulate(
     Ok(out)
 }
 
-/// Load the scenario and open its output directory (checked before any work).
-pub fn open(c: &Common) -> Result<(Scenario, OutputDir)> {
+/// The job a scenario command runs, for its resource estimate.
+#[derive(Debug, Clone, Copy)]
+pub enum Job {
+    Run,
+    Modes { damped: bool },
+    Receptance { points: usize },
+}
+
+/// The limits given on the command line, over the defaults.
+pub fn limits(a: &LimitArgs) -> Result<Limits> {
+    let mut l = Limits::default();
+    if let Some(m) = &a.max_memory {
+        l.max_memory_bytes = trackdyn::resources::parse_bytes(m)
+            .map_err(|e| trackdyn::Error::invalid("--max-memory", m, e))?;
+    }
+    if let Some(n) = a.max_steps {
+        if !(n.is_finite() && n >= 1.0) {
+            return Err(trackdyn::Error::invalid(
+                "--max-steps",
+                n,
+                "must be a finite count of at least 1",
+            )
+            .into());
+        }
+        l.max_steps = n;
+    }
+    if let Some(g) = a.max_gflop {
+        if !(g.is_finite() && g > 0.0) {
+            return Err(
+                trackdyn::Error::invalid("--max-gflop", g, "must be positive and finite").into(),
+            );
+        }
+        l.max_flops = g * 1e9;
+    }
+    Ok(l)
+}
+
+/// Load the scenario, check the job's estimate against the limits and open
+/// the output directory: all before any work.
+pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
     let sc = Scenario::load(&c.scenario, &c.set)?;
-    let dir = OutputDir::create(&c.out.clone().unwrap_or_else(|| default_out(&c.scenario)))?;
+    let target = c.out.clone().unwrap_or_else(|| default_out(&c.scenario));
+    let estimate = match job {
+        Job::Run => sc.estimate_run(),
+        Job::Modes { damped } => sc.estimate_modes(damped),
+        Job::Receptance { points } => sc.estimate_receptance(points),
+    };
+    estimate.check(&limits(&c.limits)?, free_disk_bytes(&target))?;
+    let dir = OutputDir::create(&target)?;
     Ok((sc, dir))
 }
 

@@ -8,7 +8,7 @@ use trackdyn::report;
 use crate::Common;
 
 pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
-    let (sc, mut dir) = super::open(c)?;
+    let (sc, mut dir) = super::open(c, super::Job::Modes { damped })?;
     let sim = sc.build()?;
     let _ = super::interrupt_flag(false);
     let sys = &sim.system;

@@ -9,7 +9,7 @@ use trackdyn::report;
 use crate::Common;
 
 pub fn main(c: &Common, grid: (f64, f64, usize)) -> Result<()> {
-    let (sc, mut dir) = super::open(c)?;
+    let (sc, mut dir) = super::open(c, super::Job::Receptance { points: grid.2 })?;
     let sim = sc.build()?;
     let _ = super::interrupt_flag(false);
     let res = ReceptanceAnalysis::compute(&sim.system, grid)?;

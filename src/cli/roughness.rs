@@ -48,6 +48,8 @@ pub struct Args {
     /// No console summary.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub limits: crate::LimitArgs,
 }
 
 fn spectrum(arg: &str) -> Result<Spectrum> {
@@ -124,6 +126,11 @@ pub fn main(a: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("roughness-{safe}-seed{}", a.seed)));
+    let samples = (gen.length_m / gen.spacing_m).ceil() as usize + 1;
+    trackdyn::resources::profile(samples).check(
+        &super::limits(&a.limits)?,
+        trackdyn::resources::free_disk_bytes(&target),
+    )?;
     let mut dir = OutputDir::create(&target)?;
     let _ = super::interrupt_flag(false);
     let profile = gen.generate();

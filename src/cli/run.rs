@@ -7,7 +7,7 @@ use trackdyn::report;
 use crate::Common;
 
 pub fn main(c: &Common) -> Result<()> {
-    let (sc, mut dir) = super::open(c)?;
+    let (sc, mut dir) = super::open(c, super::Job::Run)?;
     let sim = sc.build()?;
     let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
     let out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario), Some(&mut history))

@@ -7,6 +7,7 @@
 //! | [`overrides`] | `--set key.path=value` |
 //! | `validate` | every rule, and the fit of the run on the track |
 //! | `plan` | start position, duration, steps, monitored sleeper |
+//! | `estimate` | memory, work and output of the planned jobs, before any of it is spent |
 //! | `build` | the [`Simulation`](crate::simulation::Simulation) and the resolved scenario |
 //!
 //! Every key is in SI with its unit in the name; unknown keys are errors.
@@ -14,6 +15,7 @@
 
 mod build;
 pub mod defaults;
+mod estimate;
 pub mod overrides;
 mod plan;
 pub mod schema;

@@ -175,7 +175,11 @@ impl Generation {
         let n = self.length_m / self.spacing_m;
         if n > MAX_PROFILE_SAMPLES as f64 {
             return Err(Error::Capacity {
-                what: format!("the profile of {}", prefix),
+                what: if prefix.starts_with('-') {
+                    "the profile".to_string()
+                } else {
+                    format!("the profile of {prefix}")
+                },
                 requested: format!("{n:.0} samples"),
                 limit: MAX_PROFILE_SAMPLES.to_string(),
                 hint: "; use a coarser spacing_m or a shorter run".into(),

@@ -410,6 +410,50 @@ impl ExcitationSpec {
         Ok(())
     }
 
+    /// Samples this excitation holds in a run in `ctx` (profiles; 0 for the
+    /// discrete defects), for the memory estimate; before validation, so
+    /// absurd values give a huge count rather than an error.
+    pub fn samples(&self, ctx: &Context) -> f64 {
+        let count = |len: f64, dx: f64| {
+            let n = len / dx;
+            if n.is_finite() {
+                n.max(0.0) + 1.0
+            } else {
+                f64::INFINITY
+            }
+        };
+        match self {
+            ExcitationSpec::Roughness {
+                tables, spectrum, ..
+            } => {
+                let Ok(s) = spectrum.spectrum(tables, "spectrum") else {
+                    return 0.0;
+                };
+                match self.generation(&s, ctx, 0) {
+                    Ok(g) => count(g.length_m, g.spacing_m),
+                    Err(_) => 0.0,
+                }
+            }
+            ExcitationSpec::Profile {
+                points, spacing_m, ..
+            } => {
+                let n = points.len() as f64;
+                match (spacing_m, points.first(), points.last()) {
+                    (Some(dx), Some(a), Some(b)) => n + count(b.0 - a.0, *dx),
+                    _ => 2.0 * n,
+                }
+            }
+            ExcitationSpec::WheelRoughness {
+                spacing_m, band_m, ..
+            } => {
+                let circ = 2.0 * PI * ctx.wheel_radius_m;
+                let dx = spacing_m.unwrap_or(band_m.map_or(0.005, |b| (b[0] / 10.0).min(0.05)));
+                ctx.wheels as f64 * count(circ, dx)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// The generation of a rail roughness as a run in `ctx` makes it (what
     /// `trackdyn roughness` and reports need to show the very profile);
     /// `None` for the other kinds.

@@ -1,0 +1,436 @@
+//! Memory, work and disk estimated before they are spent, and the limits
+//! they are checked against.
+//!
+//! Every command estimates, from the sizes of the planned job alone (before
+//! anything of system size is allocated), its peak memory, its work (time
+//! steps of a run; floating-point operations of a dense eigen or frequency
+//! analysis) and the bytes it will write, and fails at once with the
+//! estimate if a limit is exceeded. The limits have defaults ([`Limits`])
+//! that a user raises (`--max-memory`, `--max-steps`, `--max-gflop`).
+//!
+//! **The memory model** (bytes; n DOFs, N_c rail modes, N_s sleepers), fitted
+//! to the peak resident memory of `trackdyn` on this project's reference
+//! machine and rounded up; `tests/resources.rs` checks each estimate against
+//! the measured peak of the real command (within a factor of two, and never
+//! below it by more than 20 %):
+//!
+//! | job | memory |
+//! |---|---|
+//! | any | 16 MB (program, figure rendering) |
+//! | run | `20 N_c N_s + 32 N_s² + 64 n` (track, shapes at the sleepers, modal operator, state), `+ 16 N_c²` for a moving window (the two shift matrices), `+ 8 R C` for the in-memory history (R ≤ 2¹⁷ rows of C columns), `+ 8 W S` for the kept contact samples (S ≤ 2²⁰ per wheel), `+ 40 P` per generated profile of P samples (the profile and its FFT buffers) |
+//! | modes | `72 n²` undamped (M, C, K dense, the normalised matrix, its eigenvectors and faer's workspace); `+ 240 n²` with the state-space problem (2n states, complex vectors) |
+//! | receptance | `64 n²` (the linearised matrices) `+ threads × (100 N_s² + 130 MB)` (per-frequency capacitance matrices and the dense kernels' thread-local workspace) `+ 48 F R` (F frequencies, R responses) |
+//!
+//! **Work**: a run's time steps are counted exactly; its wall time is
+//! estimated as `steps × (1 µs + 9 ns × n)` (one core; measured 3 µs at 235
+//! DOF, 8.4 µs at 910, 64 µs at 7210), plus for a moving window
+//! `200 N_c² + 4 N_c²` per shift flops (its shift matrices and their
+//! products), counted against the flop limit. A dense symmetric eigenproblem with
+//! vectors costs about `9 n³` flops, a non-symmetric one `25 N³` (N = 2n
+//! states); a receptance `≈ 2000 n` flops per frequency and response.
+
+use crate::error::{Error, Result};
+
+/// One gibibyte (bytes).
+pub const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
+/// Limits a job must fit in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Peak memory (bytes). Default: half the machine's physical memory
+    /// (at least 1 GiB), 8 GiB where it cannot be read.
+    pub max_memory_bytes: f64,
+    /// Time steps of one run (or of all repetitions of a benchmark).
+    /// Default 2·10⁸ (an hour of simulated time at the default Δt).
+    pub max_steps: f64,
+    /// Floating-point operations of a dense analysis (modes, receptance).
+    /// Default 2·10¹³ (a few minutes on two cores).
+    pub max_flops: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        let mem = physical_memory_bytes()
+            .map(|m| (m / 2.0).max(GIB))
+            .unwrap_or(8.0 * GIB);
+        Limits {
+            max_memory_bytes: mem,
+            max_steps: 2e8,
+            max_flops: 2e13,
+        }
+    }
+}
+
+/// What a job will need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// What the job is (for messages), e.g. "trackdyn run of 910 DOF".
+    pub job: String,
+    /// Peak memory (bytes).
+    pub memory_bytes: f64,
+    /// Time steps (runs).
+    pub steps: f64,
+    /// Floating-point operations (dense analyses).
+    pub flops: f64,
+    /// Bytes written to the output directory.
+    pub output_bytes: f64,
+    /// Wall time (s) on one core of the reference machine, for messages.
+    pub seconds: f64,
+}
+
+impl Estimate {
+    /// Nothing yet, for `job`.
+    pub fn new(job: impl Into<String>) -> Self {
+        Estimate {
+            job: job.into(),
+            memory_bytes: BASE_BYTES,
+            steps: 0.0,
+            flops: 0.0,
+            output_bytes: 0.0,
+            seconds: 0.0,
+        }
+    }
+
+    /// Fail with the estimate if a limit is exceeded; `free_disk_bytes` is
+    /// the space left where the outputs go, if known.
+    pub fn check(&self, limits: &Limits, free_disk_bytes: Option<f64>) -> Result<()> {
+        // `within` is false for NaN: an estimate that is not a number fails.
+        let within = |v: f64, limit: f64| v.partial_cmp(&limit).is_some_and(|o| o.is_le());
+        let time = if self.seconds > 0.0 {
+            format!(" (about {} on one core)", duration(self.seconds))
+        } else {
+            String::new()
+        };
+        if !within(self.memory_bytes, limits.max_memory_bytes) {
+            return Err(Error::Capacity {
+                what: self.job.clone(),
+                requested: format!("about {} of memory", bytes(self.memory_bytes)),
+                limit: bytes(limits.max_memory_bytes),
+                hint: "; reduce the model (track.sleepers, track.modes_per_bay, the points or the run) or raise --max-memory".into(),
+            });
+        }
+        if !within(self.steps, limits.max_steps) {
+            return Err(Error::Capacity {
+                what: self.job.clone(),
+                requested: format!("{:.3e} time steps{time}", self.steps),
+                limit: format!("{:.3e}", limits.max_steps),
+                hint: "; lengthen run.dt_s, shorten the run (run.duration_s, run.distance_m) or raise --max-steps".into(),
+            });
+        }
+        if !within(self.flops, limits.max_flops) {
+            return Err(Error::Capacity {
+                what: self.job.clone(),
+                requested: format!("about {:.3e} floating-point operations{time}", self.flops),
+                limit: format!("{:.3e} (--max-gflop {})", limits.max_flops, limits.max_flops / 1e9),
+                hint: "; reduce the model (track.sleepers, track.modes_per_bay), skip the state-space problem (--no-damped), use fewer points, or raise --max-gflop".into(),
+            });
+        }
+        if let Some(free) = free_disk_bytes {
+            if !within(self.output_bytes, free) {
+                return Err(Error::Capacity {
+                    what: self.job.clone(),
+                    requested: format!("about {} of output", bytes(self.output_bytes)),
+                    limit: format!("{} free on the output's file system", bytes(free)),
+                    hint: "; record fewer rows (output.record_every) or write elsewhere (--out)"
+                        .into(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Memory of the program itself and of figure rendering (bytes).
+pub const BASE_BYTES: f64 = 16e6;
+
+/// Sizes of a time-domain run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSizes {
+    pub dofs: usize,
+    pub rail_modes: usize,
+    pub sleepers: usize,
+    pub window: bool,
+    pub wheels: usize,
+    pub steps: usize,
+    pub record_every: usize,
+    /// Columns of the history.
+    pub channels: usize,
+    /// Samples of the generated or resampled profiles.
+    pub profile_samples: usize,
+    /// Bays the window moves over the run (0 for a fixed track).
+    pub window_shifts: usize,
+}
+
+/// Memory of a run's model, state and bounded records (bytes).
+pub fn run_memory(s: &RunSizes) -> f64 {
+    let (n, nc, ns) = (s.dofs as f64, s.rail_modes as f64, s.sleepers as f64);
+    let mut m = 20.0 * nc * ns + 32.0 * ns * ns + 64.0 * n;
+    if s.window {
+        m += 16.0 * nc * nc;
+    }
+    let rows = (s.steps / s.record_every.max(1) + 1) as f64;
+    m += 8.0 * rows.min(crate::results::history::MAX_ROWS as f64) * s.channels as f64;
+    m += 8.0 * s.wheels as f64 * rows.min(crate::results::stats::MAX_SAMPLES as f64);
+    m += 40.0 * s.profile_samples as f64;
+    m
+}
+
+/// The estimate of `trackdyn run` (with its history written).
+pub fn run(s: &RunSizes) -> Estimate {
+    let mut e = Estimate::new(format!("the run of {} DOF over {} steps", s.dofs, s.steps));
+    e.memory_bytes += run_memory(s);
+    e.steps = s.steps as f64;
+    e.seconds = step_seconds(s.dofs) * s.steps as f64;
+    if s.window {
+        // Set-up: two N_c × N_c shift matrices, four sines an entry (about
+        // 100 flops); each shift: two N_c × N_c products.
+        let nc2 = (s.rail_modes as f64).powi(2);
+        e.flops = 200.0 * nc2 + 4.0 * nc2 * s.window_shifts as f64;
+        e.seconds += e.flops / 1e9;
+    }
+    let rows = (s.steps / s.record_every.max(1) + 1) as f64;
+    // history.csv: `{:.9e}` values, 16 characters and a separator each.
+    e.output_bytes = rows * 17.0 * s.channels as f64 + 4e6;
+    e
+}
+
+/// The estimate of `trackdyn bench` (no outputs, `repeats` runs).
+pub fn bench(s: &RunSizes, repeats: usize) -> Estimate {
+    let mut e = run(s);
+    e.job = format!(
+        "the benchmark of {} DOF over {} x {} steps",
+        s.dofs, repeats, s.steps
+    );
+    e.steps *= repeats as f64;
+    e.seconds *= repeats as f64;
+    e.output_bytes = 0.0;
+    e
+}
+
+/// Wall time of one time step (s) of a model of `dofs` DOFs, one core.
+pub fn step_seconds(dofs: usize) -> f64 {
+    1e-6 + 9e-9 * dofs as f64
+}
+
+/// The estimate of `trackdyn modes`.
+pub fn modes(dofs: usize, damped: bool) -> Estimate {
+    let n = dofs as f64;
+    let mut e = Estimate::new(format!(
+        "the eigenanalysis of {dofs} DOF{}",
+        if damped {
+            " (with the state-space problem)"
+        } else {
+            ""
+        }
+    ));
+    e.memory_bytes += 72.0 * n * n;
+    e.flops = 9.0 * n.powi(3);
+    if damped {
+        e.memory_bytes += 240.0 * n * n;
+        e.flops += 25.0 * (2.0 * n).powi(3);
+    }
+    // About 1 GFLOP/s effective for these dense kernels on one core.
+    e.seconds = e.flops / 1e9;
+    e.output_bytes = 20e6 + 400.0 * n;
+    e
+}
+
+/// The estimate of `trackdyn receptance` over `frequencies` points and
+/// `responses` responses, on `threads` threads.
+pub fn receptance(
+    dofs: usize,
+    sleepers: usize,
+    frequencies: usize,
+    responses: usize,
+    threads: usize,
+) -> Estimate {
+    let (n, ns, f, r) = (
+        dofs as f64,
+        sleepers as f64,
+        frequencies as f64,
+        responses as f64,
+    );
+    let mut e = Estimate::new(format!(
+        "the receptance of {dofs} DOF at {frequencies} frequencies"
+    ));
+    // Each worker thread's dense products touch about 130 MB of the gemm
+    // kernels' thread-local workspace (private-gemm-x86, measured).
+    e.memory_bytes +=
+        64.0 * n * n + threads.max(1) as f64 * (100.0 * ns * ns + 130e6) + 48.0 * f * r;
+    e.flops = 2000.0 * n * f * r + 2.0 * ns.powi(3) * f;
+    e.seconds = e.flops / 1e9;
+    e.output_bytes = 10e6 + f * r * 40.0;
+    e
+}
+
+/// The estimate of `trackdyn roughness` for a profile of `samples` samples.
+pub fn profile(samples: usize) -> Estimate {
+    let mut e = Estimate::new(format!("the profile of {samples} samples"));
+    e.memory_bytes += 40.0 * samples as f64 + 36.0 * samples as f64;
+    e.output_bytes = 36.0 * samples as f64 + 4e6;
+    e
+}
+
+/// Physical memory of the machine (bytes), from `/proc/meminfo` (Linux).
+pub fn physical_memory_bytes() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = s.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Space left for an unprivileged writer on the file system holding `path`
+/// (or its nearest existing ancestor), bytes; `None` where unknown.
+pub fn free_disk_bytes(path: &std::path::Path) -> Option<f64> {
+    let mut p = path.to_path_buf();
+    while !p.exists() {
+        if !p.pop() {
+            p = std::path::PathBuf::from(".");
+            break;
+        }
+    }
+    if p.as_os_str().is_empty() {
+        p = std::path::PathBuf::from(".");
+    }
+    statvfs_free(&p)
+}
+
+#[cfg(unix)]
+fn statvfs_free(p: &std::path::Path) -> Option<f64> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let c = CString::new(p.as_os_str().as_bytes()).ok()?;
+    // SAFETY: `c` is a valid NUL-terminated path and `st` a plain struct the
+    // call fills in; nothing is kept beyond the call.
+    unsafe {
+        let mut st: libc::statvfs = std::mem::zeroed();
+        if libc::statvfs(c.as_ptr(), &mut st) == 0 {
+            Some(st.f_bavail as f64 * st.f_frsize as f64)
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(not(unix))]
+fn statvfs_free(_: &std::path::Path) -> Option<f64> {
+    None
+}
+
+/// A byte count in words: "1.5 GiB".
+pub fn bytes(b: f64) -> String {
+    if !b.is_finite() {
+        return format!("{b}");
+    }
+    const UNITS: [&str; 6] = ["B", "KiB", "MiB", "GiB", "TiB", "PiB"];
+    let mut v = b;
+    let mut u = 0;
+    while v >= 1024.0 && u < UNITS.len() - 1 {
+        v /= 1024.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{v:.0} B")
+    } else {
+        format!("{v:.1} {}", UNITS[u])
+    }
+}
+
+/// A duration in words: "3.2 s", "4.1 min", "2.5 h", "12 days".
+pub fn duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.1} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.0} days", s / 86_400.0)
+    }
+}
+
+/// Parse a byte count: `8GiB`, `500MB`, `2.5G`, `1e9` (bytes).
+pub fn parse_bytes(text: &str) -> std::result::Result<f64, String> {
+    let t = text.trim();
+    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let v: f64 = num
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{text}\": not a number of bytes (e.g. 8GiB, 500MB)"))?;
+    let k = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1.0,
+        "k" | "kb" => 1e3,
+        "kib" => 1024.0,
+        "m" | "mb" => 1e6,
+        "mib" => 1024.0 * 1024.0,
+        "g" | "gb" => 1e9,
+        "gib" => GIB,
+        "t" | "tb" => 1e12,
+        "tib" => GIB * 1024.0,
+        u => {
+            return Err(format!(
+                "\"{text}\": unknown unit \"{u}\" (B, kB, MB, GB, TB, KiB, MiB, GiB, TiB)"
+            ))
+        }
+    };
+    let b = v * k;
+    if b.is_finite() && b > 0.0 {
+        Ok(b)
+    } else {
+        Err(format!("\"{text}\": must be a positive size"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_print() {
+        assert_eq!(parse_bytes("8GiB").unwrap(), 8.0 * GIB);
+        assert_eq!(parse_bytes("500 MB").unwrap(), 5e8);
+        assert_eq!(parse_bytes("1e9").unwrap(), 1e9);
+        assert!(parse_bytes("-1G").is_err());
+        assert!(parse_bytes("nanG").is_err());
+        assert!(parse_bytes("3 parsecs").is_err());
+        assert_eq!(bytes(1.5 * GIB), "1.5 GiB");
+        assert_eq!(duration(7.0 * 86_400.0), "7 days");
+    }
+
+    #[test]
+    fn limits_name_the_estimate_and_the_flag() {
+        let l = Limits {
+            max_memory_bytes: GIB,
+            max_steps: 1e6,
+            max_flops: 1e12,
+        };
+        let mut e = Estimate::new("job");
+        e.steps = 4.5e11;
+        e.seconds = 4.5e11 * 9e-6;
+        let msg = e.check(&l, None).unwrap_err().to_string();
+        assert!(
+            msg.contains("4.500e11 time steps") && msg.contains("--max-steps"),
+            "{msg}"
+        );
+        assert!(msg.contains("days"), "{msg}");
+        let mut e = Estimate::new("job");
+        e.memory_bytes = 3.0 * GIB;
+        let msg = e.check(&l, None).unwrap_err().to_string();
+        assert!(
+            msg.contains("3.0 GiB") && msg.contains("--max-memory"),
+            "{msg}"
+        );
+        let mut e = Estimate::new("job");
+        e.output_bytes = 2e9;
+        assert!(e
+            .check(&l, Some(1e9))
+            .unwrap_err()
+            .to_string()
+            .contains("free"));
+        // NaN never passes.
+        let mut e = Estimate::new("job");
+        e.flops = f64::NAN;
+        assert!(e.check(&l, None).is_err());
+    }
+}
