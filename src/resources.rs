@@ -352,7 +352,8 @@ pub fn duration(s: f64) -> String {
 /// Parse a byte count: `8GiB`, `500MB`, `2.5G`, `1e9` (bytes).
 pub fn parse_bytes(text: &str) -> std::result::Result<f64, String> {
     let t = text.trim();
-    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+    // The unit is the trailing run of letters ("1e9" has none).
+    let split = t.trim_end_matches(|c: char| c.is_ascii_alphabetic()).len();
     let (num, unit) = t.split_at(split);
     let v: f64 = num
         .trim()
