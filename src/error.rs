@@ -103,6 +103,15 @@ pub enum Error {
     Interrupted { time: f64, reason: String },
 }
 
+/// A value as messages show it: a number written out in hundreds of digits
+/// (`1e-300` through `Display`) in its short round-trip form instead.
+fn short_number(v: String) -> String {
+    match v.parse::<f64>() {
+        Ok(x) if v.len() > 24 => format!("{x:?}"),
+        _ => v,
+    }
+}
+
 impl Error {
     /// An [`Error::Invalid`] from a field path, the offending value and the rule.
     pub fn invalid(
@@ -112,7 +121,7 @@ impl Error {
     ) -> Self {
         Error::Invalid {
             field: field.into(),
-            value: value.to_string(),
+            value: short_number(value.to_string()),
             rule: rule.into(),
         }
     }
@@ -123,5 +132,23 @@ impl Error {
             path: path.display().to_string(),
             message: message.to_string(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_numbers_are_shown_short() {
+        let e = Error::invalid("wagon.wheelset_base_m", 1e-300, "rule");
+        assert_eq!(
+            e.to_string(),
+            "invalid wagon.wheelset_base_m = 1e-300: rule"
+        );
+        let e = Error::invalid("x", 0.1 + 0.2, "rule");
+        assert_eq!(e.to_string(), "invalid x = 0.30000000000000004: rule");
+        let e = Error::invalid("x", "\"fra9\"", "rule");
+        assert_eq!(e.to_string(), "invalid x = \"fra9\": rule");
     }
 }

@@ -41,13 +41,24 @@ fn active() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
     ACTIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Remove every staging directory of this process (for a signal handler
-/// that is about to exit). Waits for a publish in progress to finish.
+/// Remove every staging directory of this process and its lock file (for a
+/// signal handler that is about to exit). Waits for a publish in progress
+/// to finish.
 pub fn abandon_all() {
     let mut a = active();
     for p in a.drain(..) {
-        let _ = fs::remove_dir_all(p);
+        let _ = fs::remove_dir_all(&p);
+        if let Some(lock) = lock_of_staging(&p) {
+            let _ = fs::remove_file(lock);
+        }
     }
+}
+
+/// The lock file beside a staging directory `.<name>.staging-<pid>-<n>`.
+fn lock_of_staging(staging: &Path) -> Option<PathBuf> {
+    let f = staging.file_name()?.to_string_lossy().to_string();
+    let name = f.strip_prefix('.')?.rsplit_once(".staging-")?.0.to_string();
+    Some(staging.parent()?.join(format!(".{name}.lock")))
 }
 
 /// An output directory being written.
@@ -57,6 +68,96 @@ pub struct OutputDir {
     staging: PathBuf,
     files: Vec<PathBuf>,
     published: bool,
+    /// Held from creation to publishing or abandoning.
+    _lock: Lock,
+    fault: Option<Fault>,
+}
+
+/// A failure injected into publishing, for the fault tests: each stage of
+/// writing and publishing a directory can be made to fail.
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fault {
+    /// The n-th file (0-based, after the marker) cannot be created.
+    File(usize),
+    /// Syncing the staged files fails.
+    Sync,
+    /// The rename or exchange into place fails.
+    Publish,
+    /// The process "dies" right after the exchange: the old directory is
+    /// left at the staging path, nothing is cleaned up.
+    DieAfterExchange,
+}
+
+/// An exclusive advisory lock (`flock`) on `.<name>.lock` beside the
+/// target: a second process writing the same target fails at once with a
+/// clear message instead of racing. The lock file is removed when the lock is
+/// released (a process killed outright leaves it, unlocked, to be reused).
+#[derive(Debug)]
+struct Lock {
+    path: PathBuf,
+    /// The open lock file: the lock lives as long as it.
+    _file: fs::File,
+}
+
+impl Lock {
+    fn acquire(parent: &Path, name: &str, target: &Path) -> Result<Self> {
+        let path = parent.join(format!(".{name}.lock"));
+        for _ in 0..8 {
+            let file = fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)
+                .map_err(|e| io_err(&path, e))?;
+            if !try_lock(&file) {
+                return Err(io_err(
+                    target,
+                    "another trackdyn process is writing this directory; wait for it to finish or choose another --out",
+                ));
+            }
+            // The holder before us may have removed the file after we
+            // opened it: then our lock is on a stale inode; try again.
+            if same_file(&file, &path) {
+                return Ok(Lock { path, _file: file });
+            }
+        }
+        Err(io_err(&path, "the lock file keeps changing"))
+    }
+}
+
+impl Drop for Lock {
+    fn drop(&mut self) {
+        // Removed while still held, so that no other process can lock the
+        // same inode and believe it is alone.
+        let _ = fs::remove_file(&self.path);
+    }
+}
+
+#[cfg(unix)]
+fn try_lock(f: &fs::File) -> bool {
+    use std::os::unix::io::AsRawFd;
+    // SAFETY: flock on a valid open descriptor; no memory is involved.
+    unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) == 0 }
+}
+
+#[cfg(not(unix))]
+fn try_lock(_: &fs::File) -> bool {
+    true
+}
+
+#[cfg(unix)]
+fn same_file(f: &fs::File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (f.metadata(), fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.ino() == b.ino() && a.dev() == b.dev(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &fs::File, _: &Path) -> bool {
+    true
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -77,7 +178,15 @@ impl OutputDir {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        fs::create_dir_all(&parent).map_err(|e| io_err(&parent, e))?;
+        fs::create_dir_all(&parent).map_err(|e| {
+            match parent.ancestors().find(|a| a.exists() && !a.is_dir()) {
+                Some(file) => io_err(
+                    target,
+                    format!("{} is a file, not a directory", file.display()),
+                ),
+                None => io_err(&parent, e),
+            }
+        })?;
         if target.exists() {
             if !target.is_dir() {
                 return Err(io_err(target, "exists and is not a directory"));
@@ -91,6 +200,7 @@ impl OutputDir {
                 ));
             }
         }
+        let lock = Lock::acquire(&parent, &name, target)?;
         remove_stale_staging(&parent, &name);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let staging = parent.join(format!(".{name}.staging-{}-{n}", std::process::id()));
@@ -101,6 +211,8 @@ impl OutputDir {
             staging,
             files: Vec::new(),
             published: false,
+            _lock: lock,
+            fault: None,
         };
         dir.write(
             MARKER,
@@ -127,8 +239,18 @@ impl OutputDir {
         }
     }
 
+    /// Make a later stage fail (fault tests only).
+    #[doc(hidden)]
+    pub fn inject(&mut self, fault: Fault) {
+        self.fault = Some(fault);
+    }
+
     /// Publish the staged directory as the target, atomically.
     pub fn publish(mut self) -> Result<PathBuf> {
+        let injected = |f: Fault| io_err(&self.target, format!("injected failure ({f:?})"));
+        if self.fault == Some(Fault::Sync) {
+            return Err(injected(Fault::Sync));
+        }
         sync_tree(&self.staging).map_err(|e| io_err(&self.target, e))?;
         let mut a = active();
         if !a.contains(&self.staging) {
@@ -137,7 +259,11 @@ impl OutputDir {
                 "abandoned (interrupted) before publishing",
             ));
         }
-        publish_dir(&self.staging, &self.target)?;
+        if self.fault == Some(Fault::Publish) {
+            return Err(injected(Fault::Publish));
+        }
+        let die = self.fault == Some(Fault::DieAfterExchange);
+        publish_dir(&self.staging, &self.target, die)?;
         a.retain(|p| p != &self.staging);
         self.published = true;
         Ok(self.target.clone())
@@ -156,6 +282,12 @@ impl Drop for OutputDir {
 
 impl Files for OutputDir {
     fn path_for(&mut self, rel: &str) -> Result<PathBuf> {
+        if let Some(Fault::File(n)) = self.fault {
+            // The marker is file 0 of the list; user files count from 1.
+            if self.files.len() == n + 1 {
+                return Err(io_err(&self.target.join(rel), "injected failure (File)"));
+            }
+        }
         let p = self.staging.join(rel);
         if let Some(d) = p.parent() {
             fs::create_dir_all(d).map_err(|e| io_err(d, e))?;
@@ -257,14 +389,20 @@ fn remove_stale_staging(parent: &Path, name: &str) {
         };
         let pid = rest.split('-').next().and_then(|p| p.parse::<u32>().ok());
         if let Some(pid) = pid {
-            if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            // Stale: its process is gone, or it is ours and not in progress.
+            let stale = if pid == std::process::id() {
+                !active().contains(&e.path())
+            } else {
+                !Path::new(&format!("/proc/{pid}")).exists()
+            };
+            if stale {
                 let _ = fs::remove_dir_all(e.path());
             }
         }
     }
 }
 
-fn publish_dir(staging: &Path, target: &Path) -> Result<()> {
+fn publish_dir(staging: &Path, target: &Path, die_after_exchange: bool) -> Result<()> {
     for _attempt in 0..3 {
         if !target.exists() {
             match fs::rename(staging, target) {
@@ -287,7 +425,9 @@ fn publish_dir(staging: &Path, target: &Path) -> Result<()> {
         match exchange(staging, target) {
             Ok(()) => {
                 // `staging` now holds the previous output.
-                let _ = fs::remove_dir_all(staging);
+                if !die_after_exchange {
+                    let _ = fs::remove_dir_all(staging);
+                }
                 return Ok(());
             }
             Err(e) if e.raw_os_error() == Some(libc::ENOENT) => continue,

@@ -136,6 +136,47 @@ impl Scenario {
     }
 }
 
+/// The key of the table at `path` in `value` whose value makes the
+/// deserialization of `value` as `T` fail: the one whose removal leaves only
+/// a "missing field" error about itself, or none at all.
+fn culprit<T: serde::de::DeserializeOwned>(
+    value: &toml::Value,
+    path: &serde_path_to_error::Path,
+) -> Option<String> {
+    use serde_path_to_error::Segment;
+    // The table the error stopped at.
+    let mut at = value;
+    for seg in path.iter() {
+        at = match (seg, at) {
+            (Segment::Seq { index }, toml::Value::Array(a)) => a.get(*index)?,
+            (Segment::Map { key }, toml::Value::Table(t)) => t.get(key)?,
+            _ => return None,
+        };
+    }
+    let toml::Value::Table(table) = at else {
+        return None;
+    };
+    table.keys().filter(|k| *k != "kind").find_map(|k| {
+        let mut probe = value.clone();
+        let mut t = &mut probe;
+        for seg in path.iter() {
+            t = match (seg, t) {
+                (Segment::Seq { index }, toml::Value::Array(a)) => a.get_mut(*index)?,
+                (Segment::Map { key }, toml::Value::Table(t)) => t.get_mut(key)?,
+                _ => return None,
+            };
+        }
+        if let toml::Value::Table(t) = t {
+            t.remove(k);
+        }
+        match probe.try_into::<T>() {
+            Ok(_) => Some(k.clone()),
+            Err(e) if e.to_string().contains(&format!("missing field `{k}`")) => Some(k.clone()),
+            Err(_) => None,
+        }
+    })
+}
+
 /// The sections of a parsed file, deserialized one by one so that every
 /// error names its full key path (serde loses it through flattened structs).
 struct Sections<'a> {
@@ -166,9 +207,20 @@ impl Sections<'_> {
         let Some(v) = self.table.remove(key) else {
             return Ok(None);
         };
+        let original = v.clone();
         serde_path_to_error::deserialize(v).map(Some).map_err(
             |e: serde_path_to_error::Error<toml::de::Error>| {
-                let inner = e.path().to_string();
+                let mut inner = e.path().to_string();
+                let message = e.inner().to_string().trim_end().to_string();
+                // Inside a tagged table (an excitation) serde loses the key:
+                // find the one whose removal cures the error.
+                if let Some(k) = culprit::<T>(&original, e.path()) {
+                    inner = if inner == "." {
+                        k
+                    } else {
+                        format!("{inner}.{k}")
+                    };
+                }
                 let path = if inner == "." {
                     key.to_string()
                 } else if inner.starts_with('[') {
@@ -176,7 +228,6 @@ impl Sections<'_> {
                 } else {
                     format!("{key}.{inner}")
                 };
-                let message = e.inner().to_string().trim_end().to_string();
                 self.error(&path, message)
             },
         )
