@@ -20,3 +20,17 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     }
     s
 }
+
+/// Run `f` with faer's global parallelism sequential, then restore it.
+/// faer's parallel kernels (eigensolvers, factorisations) split their
+/// reductions by the thread count, so their last bits depend on it; results
+/// must be the same bytes on every thread count (measured: eigenfrequencies
+/// differed by 5e-9 between 1 and 2 threads). Parallelism stays where
+/// trackdyn splits the work itself (over frequencies).
+pub fn sequential<R>(f: impl FnOnce() -> R) -> R {
+    let old = faer::get_global_parallelism();
+    faer::set_global_parallelism(faer::Par::Seq);
+    let r = f();
+    faer::set_global_parallelism(old);
+    r
+}

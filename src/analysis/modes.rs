@@ -84,8 +84,7 @@ pub fn undamped_modes(lin: &LinearSystem) -> Result<UndampedModes> {
     }
     let scale = if scale > 0.0 { scale } else { 1.0 };
     let a = Mat::from_fn(n, n, |i, j| s[i] * lin.stiffness[(i, j)] * s[j] / scale);
-    let evd = a
-        .self_adjoint_eigen(Side::Lower)
+    let evd = crate::numeric::sequential(|| a.self_adjoint_eigen(Side::Lower))
         .map_err(|e| Error::Eigen(format!("symmetric eigensolver: {e:?}")))?;
     let omega2: Vec<f64> = (0..n).map(|i| evd.S()[i] * scale).collect();
     let u = evd.U();
@@ -164,8 +163,7 @@ pub fn damped_roots(
         });
     };
     if with_shapes {
-        let evd = a
-            .eigen()
+        let evd = crate::numeric::sequential(|| a.eigen())
             .map_err(|e| Error::Eigen(format!("state-space eigensolver: {e:?}")))?;
         let s = evd.S();
         let u = evd.U();

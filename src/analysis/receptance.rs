@@ -414,6 +414,10 @@ pub struct ReceptanceAnalysis {
 impl ReceptanceAnalysis {
     /// `grid` = (f_min, f_max, points) of a log-spaced grid (Hz).
     pub fn compute(sys: &System, grid: (f64, f64, usize)) -> Result<Self> {
+        crate::numeric::sequential(|| Self::compute_imp(sys, grid))
+    }
+
+    fn compute_imp(sys: &System, grid: (f64, f64, usize)) -> Result<Self> {
         let (f0, f1, n) = grid;
         if !(f0.is_finite() && f1.is_finite() && f0 > 0.0 && f1 > f0 && n >= 2) {
             return Err(Error::invalid(
