@@ -106,10 +106,29 @@ pub enum Error {
 /// A value as messages show it: a number written out in hundreds of digits
 /// (`1e-300` through `Display`) in its short round-trip form instead.
 fn short_number(v: String) -> String {
-    match v.parse::<f64>() {
-        Ok(x) if v.len() > 24 => format!("{x:?}"),
-        _ => v,
+    if v.len() <= 24 {
+        return v;
     }
+    // Every run of number characters longer than 24 that parses as a float.
+    let mut out = String::with_capacity(v.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        match run.parse::<f64>() {
+            Ok(x) if run.len() > 24 => out.push_str(&format!("{x:?}")),
+            _ => out.push_str(run),
+        }
+        run.clear();
+    };
+    for c in v.chars() {
+        if c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E') {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
 }
 
 impl Error {
@@ -148,6 +167,8 @@ mod tests {
         );
         let e = Error::invalid("x", 0.1 + 0.2, "rule");
         assert_eq!(e.to_string(), "invalid x = 0.30000000000000004: rule");
+        let e = Error::invalid("x", format!("[{}, 30]", 1e300), "rule");
+        assert_eq!(e.to_string(), "invalid x = [1e300, 30]: rule");
         let e = Error::invalid("x", "\"fra9\"", "rule");
         assert_eq!(e.to_string(), "invalid x = \"fra9\": rule");
     }

@@ -335,9 +335,19 @@ pub trait Files {
         f.write_all(bytes).map_err(|e| io_err(&shown, e))
     }
 
-    /// Pretty JSON of `value`, with a final newline.
+    /// Pretty JSON of `value`, with a final newline. Every number in it
+    /// must be finite (JSON would write NaN and ±∞ as `null`, silently).
     fn write_json(&mut self, rel: &str, value: &dyn erased::Json) -> Result<()> {
-        let text = value.to_json().map_err(|e| io_err(&self.shown(rel), e))?;
+        let shown = self.shown(rel);
+        if let Some((path, v)) = value.first_non_finite() {
+            return Err(Error::Derived {
+                quantity: format!("{}: {path}", shown.display()),
+                value: format!("{v}"),
+                inputs: "the results of this command".into(),
+                rule: "every number written must be finite; nothing was written".into(),
+            });
+        }
+        let text = value.to_json().map_err(|e| io_err(&shown, e))?;
         self.write(rel, format!("{text}\n").as_bytes())
     }
 }
@@ -347,10 +357,46 @@ pub mod erased {
     /// Anything serde can write as pretty JSON.
     pub trait Json {
         fn to_json(&self) -> serde_json::Result<String>;
+        /// The path and value of the first non-finite number, if any.
+        fn first_non_finite(&self) -> Option<(String, f64)>;
     }
     impl<T: serde::Serialize> Json for T {
         fn to_json(&self) -> serde_json::Result<String> {
             serde_json::to_string_pretty(self)
+        }
+        fn first_non_finite(&self) -> Option<(String, f64)> {
+            // serde-value keeps floats as they are (serde_json's own Value
+            // would already have turned NaN into null).
+            let v = serde_value::to_value(self).ok()?;
+            find(&v, String::new())
+        }
+    }
+
+    fn find(v: &serde_value::Value, path: String) -> Option<(String, f64)> {
+        use serde_value::Value as V;
+        let join = |k: &str| {
+            if path.is_empty() {
+                k.to_string()
+            } else {
+                format!("{path}.{k}")
+            }
+        };
+        match v {
+            V::F64(x) if !x.is_finite() => Some((path, *x)),
+            V::F32(x) if !x.is_finite() => Some((path, *x as f64)),
+            V::Option(Some(b)) | V::Newtype(b) => find(b, path),
+            V::Seq(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| find(x, format!("{path}[{i}]"))),
+            V::Map(m) => m.iter().find_map(|(k, x)| {
+                let key = match k {
+                    V::String(s) => s.clone(),
+                    other => format!("{other:?}"),
+                };
+                find(x, join(&key))
+            }),
+            _ => None,
         }
     }
 }
@@ -495,7 +541,19 @@ pub fn csv_table(names: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Resu
         message: e.to_string(),
     };
     w.write_record(names).map_err(err)?;
-    for r in rows {
+    for (i, r) in rows.enumerate() {
+        if let Some(k) = r.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Derived {
+                quantity: format!(
+                    "column {} of row {}",
+                    names.get(k).map_or("?", |s| s.as_str()),
+                    i + 1
+                ),
+                value: format!("{}", r[k]),
+                inputs: "the results of this command".into(),
+                rule: "every number written must be finite; nothing was written".into(),
+            });
+        }
         w.write_record(r.iter().map(|v| format!("{v:.9e}")))
             .map_err(err)?;
     }

@@ -422,7 +422,7 @@ impl ReceptanceAnalysis {
         if !(f0.is_finite() && f1.is_finite() && f0 > 0.0 && f1 > f0 && n >= 2) {
             return Err(Error::invalid(
                 "--f-min-hz, --f-max-hz, --points",
-                format!("{f0}, {f1}, {n}"),
+                format!("{f0:?}, {f1:?}, {n}"),
                 "need 0 < f_min < f_max (finite) and at least 2 points",
             ));
         }

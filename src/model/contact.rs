@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::rail::RailSpec;
-use super::rules::{field, positive, MAX_HERTZ_N_PER_M1_5};
+use super::rules::{between, field, MAX_HERTZ_N_PER_M1_5};
 use crate::error::{Error, Result};
 
 /// How the contact constant is obtained: given (the tables), or Eq. (6).
@@ -24,9 +24,10 @@ impl ContactSpec {
     /// Check every value (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         if let Some(c) = self.hertz_constant_n_per_m1_5 {
-            positive(
+            between(
                 &field(prefix, "hertz_constant_n_per_m1_5"),
                 c,
+                1e6,
                 MAX_HERTZ_N_PER_M1_5,
             )?;
         }

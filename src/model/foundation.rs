@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use super::defaults as d;
 use super::rules::{
-    field, non_negative, open_interval, positive, MAX_DAMPING_N_S_PER_M, MAX_LENGTH_M, MAX_MASS_KG,
-    MAX_MODULUS_PA, MAX_STIFFNESS_N_PER_M, MAX_SUBGRADE_MODULUS_N_PER_M3,
+    between, field, non_negative, open_interval, positive, MAX_DAMPING_N_S_PER_M, MAX_LENGTH_M,
+    MAX_MASS_KG, MAX_MODULUS_PA, MAX_STIFFNESS_N_PER_M, MAX_SUBGRADE_MODULUS_N_PER_M3, MIN_MASS_KG,
 };
 use crate::error::{Error, Result};
 
@@ -187,9 +187,9 @@ fn angle(field: &str, v: f64) -> Result<()> {
 /// Rules of a ballast or subballast layer: `[E, H, ρ]` and `[θ, ζ, shear factor]`.
 fn granular_layer(name: &str, [e, h, rho]: [f64; 3], [theta, zeta, shear]: [f64; 3]) -> Result<()> {
     let f = |n: &str| field(name, n);
-    positive(&f("youngs_modulus_pa"), e, MAX_MODULUS_PA)?;
-    positive(&f("height_m"), h, 100.0)?;
-    positive(&f("density_kg_per_m3"), rho, 1e5)?;
+    between(&f("youngs_modulus_pa"), e, 1e3, MAX_MODULUS_PA)?;
+    between(&f("height_m"), h, 1e-3, 100.0)?;
+    between(&f("density_kg_per_m3"), rho, 1.0, 1e5)?;
     angle(&f("friction_angle_deg"), theta)?;
     non_negative(&f("damping_ratio"), zeta, 100.0)?;
     non_negative(&f("shear_factor"), shear, 100.0)
@@ -215,7 +215,12 @@ impl SupportSpec {
             self.pad.stiffness_n_per_m + self.fastener.stiffness_n_per_m,
             MAX_STIFFNESS_N_PER_M,
         )?;
-        positive("sleeper.mass_kg", self.sleeper.mass_kg, MAX_MASS_KG)?;
+        between(
+            "sleeper.mass_kg",
+            self.sleeper.mass_kg,
+            MIN_MASS_KG,
+            MAX_MASS_KG,
+        )?;
         match layers {
             Layers::Four => {
                 for (name, present) in [

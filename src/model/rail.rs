@@ -27,7 +27,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::defaults as d;
-use super::rules::{field, open_interval, positive, MAX_MODULUS_PA, MAX_SECTION};
+use super::rules::{between, field, open_interval, positive, MAX_MODULUS_PA, MAX_SECTION};
 use crate::error::Result;
 
 /// The rail as a scenario gives it (Tables 3–6), SI units in the names.
@@ -58,23 +58,31 @@ impl RailSpec {
     /// Check every value (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| field(prefix, n);
-        positive(
+        between(
             &f("mass_per_length_kg_per_m"),
             self.mass_per_length_kg_per_m,
+            0.1,
             1e4,
         )?;
-        positive(&f("area_m2"), self.area_m2, MAX_SECTION)?;
-        positive(
+        between(&f("area_m2"), self.area_m2, 1e-6, MAX_SECTION)?;
+        between(
             &f("youngs_modulus_pa"),
             self.youngs_modulus_pa,
+            1e6,
             MAX_MODULUS_PA,
         )?;
-        positive(
+        between(
             &f("shear_modulus_pa"),
             self.shear_modulus_pa,
+            1e6,
             MAX_MODULUS_PA,
         )?;
-        positive(&f("second_moment_m4"), self.second_moment_m4, MAX_SECTION)?;
+        between(
+            &f("second_moment_m4"),
+            self.second_moment_m4,
+            1e-10,
+            MAX_SECTION,
+        )?;
         positive(&f("shear_coefficient"), self.shear_coefficient, 10.0)?;
         open_interval(
             &f("poisson_ratio"),
@@ -83,7 +91,7 @@ impl RailSpec {
             0.5,
             "a Poisson ratio",
         )?;
-        positive(&f("profile_radius_m"), self.profile_radius_m, 1e3)
+        between(&f("profile_radius_m"), self.profile_radius_m, 1e-3, 1e3)
     }
 
     /// The section of Eqs. (1)–(4).

@@ -53,6 +53,34 @@ pub fn positive(field: &str, v: f64, max: f64) -> Result<()> {
     at_most(field, v, max)
 }
 
+/// Finite, at least `min` (a floor below any physical value) and at most
+/// `max`. Floors keep the model's scales within what double precision and
+/// the contact solution resolve: a 1e-300 kg bogie passes "positive" but
+/// gives NaN at the first step.
+pub fn between(field: &str, v: f64, min: f64, max: f64) -> Result<()> {
+    finite(field, v)?;
+    if v <= 0.0 && min > 0.0 {
+        return Err(Error::invalid(
+            field,
+            num(v),
+            format!("must be positive (at least {min:e})"),
+        ));
+    }
+    if v < min {
+        return Err(Error::invalid(
+            field,
+            num(v),
+            format!("must be at least {min:e} (less is below any physical value)"),
+        ));
+    }
+    at_most(field, v, max)
+}
+
+/// Smallest mass (kg) of a body of the model (wagon parts, wheel, sleeper).
+pub const MIN_MASS_KG: f64 = 0.1;
+/// Smallest pitch inertia (kg·m²).
+pub const MIN_INERTIA_KG_M2: f64 = 0.1;
+
 /// Finite and `>= 0`, at most `max`.
 pub fn non_negative(field: &str, v: f64, max: f64) -> Result<()> {
     finite(field, v)?;

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::defaults as d;
 use super::foundation::{Layers, TrackBed};
 use super::rail::ModalRail;
-use super::rules::{count, field, non_negative, positive, MAX_LENGTH_M};
+use super::rules::{between, count, field, non_negative, positive, MAX_LENGTH_M};
 use crate::error::{Error, Result};
 use crate::numeric::dot;
 
@@ -103,7 +103,7 @@ impl TrackSpec {
     /// wheels span `span_m`.
     pub fn validate(&self, prefix: &str, span_m: f64) -> Result<()> {
         let f = |n: &str| field(prefix, n);
-        positive(&f("sleeper_spacing_m"), self.sleeper_spacing_m, 100.0)?;
+        between(&f("sleeper_spacing_m"), self.sleeper_spacing_m, 0.01, 100.0)?;
         if let Some(m) = self.end_margin_m {
             non_negative(&f("end_margin_m"), m, MAX_LENGTH_M)?;
         }

@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 
 use super::defaults as d;
 use super::rules::{
-    field, non_negative, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2, MAX_LENGTH_M,
-    MAX_MASS_KG, MAX_STIFFNESS_N_PER_M,
+    between, field, non_negative, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2, MAX_LENGTH_M,
+    MAX_MASS_KG, MAX_STIFFNESS_N_PER_M, MIN_INERTIA_KG_M2, MIN_MASS_KG,
 };
 use crate::error::{Error, Result};
 
@@ -65,19 +65,36 @@ impl WagonSpec {
     /// Check every value (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| field(prefix, n);
-        positive(&f("body_mass_kg"), self.body_mass_kg, MAX_MASS_KG)?;
-        positive(
+        between(
+            &f("body_mass_kg"),
+            self.body_mass_kg,
+            MIN_MASS_KG,
+            MAX_MASS_KG,
+        )?;
+        between(
             &f("body_pitch_inertia_kg_m2"),
             self.body_pitch_inertia_kg_m2,
+            MIN_INERTIA_KG_M2,
             MAX_INERTIA_KG_M2,
         )?;
-        positive(&f("bogie_mass_kg"), self.bogie_mass_kg, MAX_MASS_KG)?;
-        positive(
+        between(
+            &f("bogie_mass_kg"),
+            self.bogie_mass_kg,
+            MIN_MASS_KG,
+            MAX_MASS_KG,
+        )?;
+        between(
             &f("bogie_pitch_inertia_kg_m2"),
             self.bogie_pitch_inertia_kg_m2,
+            MIN_INERTIA_KG_M2,
             MAX_INERTIA_KG_M2,
         )?;
-        positive(&f("wheelset_mass_kg"), self.wheelset_mass_kg, MAX_MASS_KG)?;
+        between(
+            &f("wheelset_mass_kg"),
+            self.wheelset_mass_kg,
+            MIN_MASS_KG,
+            MAX_MASS_KG,
+        )?;
         positive(
             &f("secondary_stiffness_n_per_m"),
             self.secondary_stiffness_n_per_m,
@@ -98,9 +115,10 @@ impl WagonSpec {
             self.primary_damping_n_s_per_m,
             MAX_DAMPING_N_S_PER_M,
         )?;
-        positive(
+        between(
             &f("bogie_centre_distance_m"),
             self.bogie_centre_distance_m,
+            0.1,
             MAX_LENGTH_M,
         )?;
         positive(&f("wheelset_base_m"), self.wheelset_base_m, MAX_LENGTH_M)?;
@@ -123,8 +141,8 @@ impl WagonSpec {
                 ),
             ));
         }
-        positive(&f("wheel_radius_m"), self.wheel_radius_m, 10.0)?;
-        positive(&f("rail_share"), self.rail_share, 1.0)?;
+        between(&f("wheel_radius_m"), self.wheel_radius_m, 0.05, 10.0)?;
+        between(&f("rail_share"), self.rail_share, 0.01, 1.0)?;
         Ok(())
     }
 
@@ -175,13 +193,19 @@ impl SingleWheelSpec {
     /// Check every value (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| field(prefix, n);
-        positive(&f("wheel_mass_kg"), self.wheel_mass_kg, MAX_MASS_KG)?;
-        positive(
+        between(
+            &f("wheel_mass_kg"),
+            self.wheel_mass_kg,
+            MIN_MASS_KG,
+            MAX_MASS_KG,
+        )?;
+        between(
             &f("static_wheel_load_n"),
             self.static_wheel_load_n,
+            1.0,
             MAX_MASS_KG * 100.0,
         )?;
-        positive(&f("wheel_radius_m"), self.wheel_radius_m, 10.0)
+        between(&f("wheel_radius_m"), self.wheel_radius_m, 0.05, 10.0)
     }
 }
 

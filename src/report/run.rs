@@ -69,7 +69,20 @@ impl Observer for HistoryWriter {
         if self.error.is_some() || !v.step().is_multiple_of(self.every) {
             return Control::Continue;
         }
-        let row = csv_row(self.channels.iter().map(|c| c.value(v, self.monitor)));
+        let values: Vec<f64> = self
+            .channels
+            .iter()
+            .map(|c| c.value(v, self.monitor))
+            .collect();
+        if let Some(k) = values.iter().position(|x| !x.is_finite()) {
+            self.error = Some(Error::Unstable {
+                time: v.time(),
+                quantity: self.channels[k].name(),
+                value: values[k],
+            });
+            return Control::Stop;
+        }
+        let row = csv_row(values.into_iter());
         if let Err(e) = self.out.write_all(row.as_bytes()) {
             self.error = Some(Error::write(&self.shown, e));
             return Control::Stop;

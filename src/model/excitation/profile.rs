@@ -151,7 +151,7 @@ impl Generation {
         {
             return Err(Error::invalid(
                 f("band_m"),
-                format!("[{}, {}]", self.min_wavelength_m, self.max_wavelength_m),
+                format!("[{:?}, {:?}]", self.min_wavelength_m, self.max_wavelength_m),
                 "needs 0 < shortest < longest wavelength",
             ));
         }

@@ -1,0 +1,339 @@
+//! Hostile scenarios (proptest): the example scenarios mutated — values set
+//! to 0, negative, NaN, ±∞, ±1e300, 1e-300, scaled, strings, arrays, tables,
+//! booleans; keys deleted or added; whole tables replaced; the text
+//! truncated; the same mutations given as `--set` overrides — must never
+//! panic. Each case ends in a clean error, or passes parsing, validation,
+//! the resource estimate and the model build; a sample of the accepted
+//! ones also runs a few hundred steps and every number it reports is finite.
+mod common;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+use trackdyn::resources::{Limits, GIB};
+use trackdyn::scenario::Scenario;
+
+const EXAMPLES: [&str; 5] = [
+    "dong-1994",
+    "newton-clark-1979",
+    "fermer-nielsen-1995",
+    "zhai-1996",
+    "rough-track-fra4",
+];
+
+/// Dotted paths (array elements by index) of every value in a table.
+fn leaves(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                out.push(p.clone());
+                leaves(&p, x, out);
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                let p = format!("{prefix}.{i}");
+                out.push(p.clone());
+                leaves(&p, x, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The hostile values, as TOML text (for `--set`) and as values.
+const HOSTILE: [&str; 22] = [
+    "0",
+    "-1",
+    "nan",
+    "inf",
+    "-inf",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "0.5",
+    "3",
+    "1000000",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "\"x\"",
+    "\"\"",
+    "[1, 2]",
+    "[]",
+    "true",
+    "{}",
+    "{ kind = \"roughness\", spectrum = \"fra4\" }",
+    "[{ kind = \"rail_indentation\", length_m = 0.1, depth_m = 1e-3 }]",
+    "2e-5",
+];
+
+#[derive(Debug, Clone)]
+enum Mutation {
+    /// Set the leaf (index into the leaf list) to a hostile value.
+    Set(usize, usize),
+    /// Scale a numeric leaf (keeps it physical more often, so that builds
+    /// and runs are exercised too).
+    Scale(usize, f64),
+    /// Delete a key.
+    Delete(usize),
+    /// Add an unknown key below a leaf's table.
+    Add(usize),
+}
+
+#[derive(Debug, Clone)]
+struct Case {
+    example: usize,
+    mutations: Vec<Mutation>,
+    /// Give the mutations as `--set` overrides instead of editing the file.
+    as_overrides: bool,
+    /// Truncate the text at this fraction of its length (1 = whole).
+    truncate: f64,
+    /// Run a few hundred steps if accepted.
+    run: bool,
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    let mutation = prop_oneof![
+        4 => (any::<usize>(), 0..HOSTILE.len()).prop_map(|(p, v)| Mutation::Set(p, v)),
+        3 => (any::<usize>(), prop_oneof![Just(0.1), Just(0.5), Just(2.0), Just(10.0), Just(1e3), Just(-1.0)])
+            .prop_map(|(p, f)| Mutation::Scale(p, f)),
+        2 => any::<usize>().prop_map(Mutation::Delete),
+        1 => any::<usize>().prop_map(Mutation::Add),
+    ];
+    (
+        0..EXAMPLES.len(),
+        prop::collection::vec(mutation, 1..4),
+        any::<bool>(),
+        prop_oneof![8 => Just(1.0), 1 => 0.0f64..1.0],
+        prop::bool::weighted(0.3),
+    )
+        .prop_map(|(example, mutations, as_overrides, truncate, run)| Case {
+            example,
+            mutations,
+            as_overrides,
+            truncate,
+            run,
+        })
+}
+
+fn get_mut<'a>(root: &'a mut toml::Value, path: &str) -> Option<&'a mut toml::Value> {
+    let mut v = root;
+    for seg in path.split('.') {
+        v = match v {
+            toml::Value::Table(t) => t.get_mut(seg)?,
+            toml::Value::Array(a) => a.get_mut(seg.parse::<usize>().ok()?)?,
+            _ => return None,
+        };
+    }
+    Some(v)
+}
+
+fn parse_value(text: &str) -> toml::Value {
+    let t: toml::Table = format!("v = {text}").parse().unwrap();
+    t["v"].clone()
+}
+
+/// The case as scenario text and overrides.
+fn materialise(c: &Case, texts: &[String]) -> (String, Vec<String>) {
+    let mut root = toml::Value::Table(texts[c.example].parse::<toml::Table>().unwrap());
+    let mut paths = Vec::new();
+    leaves("", &root, &mut paths);
+    let mut overrides = Vec::new();
+    for m in &c.mutations {
+        let pick = |i: usize| paths[i % paths.len()].clone();
+        match m {
+            Mutation::Set(p, v) => {
+                let path = pick(*p);
+                if c.as_overrides {
+                    overrides.push(format!("{path}={}", HOSTILE[*v]));
+                } else if let Some(x) = get_mut(&mut root, &path) {
+                    *x = parse_value(HOSTILE[*v]);
+                }
+            }
+            Mutation::Scale(p, f) => {
+                let path = pick(*p);
+                if let Some(x) = get_mut(&mut root, &path) {
+                    let scaled = match x {
+                        toml::Value::Float(v) => Some(toml::Value::Float(*v * f)),
+                        toml::Value::Integer(v) => Some(toml::Value::Integer(
+                            (*v as f64 * f).round().clamp(-1e18, 1e18) as i64,
+                        )),
+                        _ => None,
+                    };
+                    if let Some(s) = scaled {
+                        if c.as_overrides {
+                            overrides.push(format!("{path}={s}"));
+                        } else {
+                            *x = s;
+                        }
+                    }
+                }
+            }
+            Mutation::Delete(p) => {
+                let path = pick(*p);
+                let (parent, key) = path.rsplit_once('.').unwrap_or(("", &path));
+                let target = if parent.is_empty() {
+                    Some(&mut root)
+                } else {
+                    get_mut(&mut root, parent)
+                };
+                match target {
+                    Some(toml::Value::Table(t)) => {
+                        t.remove(key);
+                    }
+                    Some(toml::Value::Array(a)) => {
+                        if let Ok(i) = key.parse::<usize>() {
+                            if i < a.len() {
+                                a.remove(i);
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Mutation::Add(p) => {
+                let path = pick(*p);
+                if c.as_overrides {
+                    overrides.push(format!("{path}.bogus_key=1"));
+                } else if let Some(toml::Value::Table(t)) = get_mut(&mut root, &path) {
+                    t.insert("bogus_key".into(), toml::Value::Integer(1));
+                }
+            }
+        }
+    }
+    let mut text = toml::to_string(&root).unwrap();
+    if c.truncate < 1.0 {
+        let mut cut = (text.len() as f64 * c.truncate) as usize;
+        while !text.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        text.truncate(cut);
+    }
+    (text, overrides)
+}
+
+static PARSE_ERRORS: AtomicUsize = AtomicUsize::new(0);
+static ACCEPTED: AtomicUsize = AtomicUsize::new(0);
+static REFUSED_BY_ESTIMATE: AtomicUsize = AtomicUsize::new(0);
+static BUILD_ERRORS: AtomicUsize = AtomicUsize::new(0);
+static BUILT: AtomicUsize = AtomicUsize::new(0);
+static RUN_ERRORS: AtomicUsize = AtomicUsize::new(0);
+static RUN_FINITE: AtomicUsize = AtomicUsize::new(0);
+
+fn all_finite(s: &trackdyn::results::summary::RunSummary) -> Result<(), String> {
+    let v = serde_value::to_value(s).map_err(|e| e.to_string())?;
+    fn walk(v: &serde_value::Value, path: &str) -> Result<(), String> {
+        use serde_value::Value as V;
+        match v {
+            V::F64(x) if !x.is_finite() => Err(format!("{path} = {x}")),
+            V::Option(Some(b)) | V::Newtype(b) => walk(b, path),
+            V::Seq(a) => a
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, x)| walk(x, &format!("{path}[{i}]"))),
+            V::Map(m) => m
+                .iter()
+                .try_for_each(|(k, x)| walk(x, &format!("{path}.{k:?}"))),
+            _ => Ok(()),
+        }
+    }
+    walk(&v, "summary")
+}
+
+fn check(c: &Case, texts: &[String]) -> Result<(), TestCaseError> {
+    let (text, overrides) = materialise(c, texts);
+    let sc = match Scenario::from_toml_str(&text, &overrides, "fuzzed scenario") {
+        Ok(sc) => sc,
+        Err(e) => {
+            // A clean error: one line naming something.
+            let msg = e.to_string();
+            prop_assert!(!msg.is_empty() && msg.len() < 2000, "message: {msg}");
+            PARSE_ERRORS.fetch_add(1, Ordering::Relaxed);
+            return Ok(());
+        }
+    };
+    ACCEPTED.fetch_add(1, Ordering::Relaxed);
+    // Tests run with tight limits, so that an accepted case builds quickly.
+    let limits = Limits {
+        max_memory_bytes: 0.25 * GIB,
+        max_steps: 5e7,
+        max_flops: 1e12,
+    };
+    if sc.estimate_run().check(&limits, None).is_err() {
+        REFUSED_BY_ESTIMATE.fetch_add(1, Ordering::Relaxed);
+        return Ok(());
+    }
+    let mut sim = match sc.build() {
+        Ok(sim) => sim,
+        Err(e) => {
+            if std::env::var("TRACKDYN_FUZZ_VERBOSE").is_ok() {
+                eprintln!("build error: {e}");
+            }
+            BUILD_ERRORS.fetch_add(1, Ordering::Relaxed);
+            return Ok(());
+        }
+    };
+    BUILT.fetch_add(1, Ordering::Relaxed);
+    if c.run && sim.system.n_dofs() < 4000 {
+        sim.settings.steps = sim.settings.steps.min(300);
+        match sim.run(&mut []) {
+            Ok(out) => {
+                prop_assert!(
+                    all_finite(&out.summary).is_ok(),
+                    "{:?}",
+                    all_finite(&out.summary)
+                );
+                prop_assert!(out.history.data.iter().all(|x| x.is_finite()));
+                RUN_FINITE.fetch_add(1, Ordering::Relaxed);
+            }
+            Err(e) => {
+                if std::env::var("TRACKDYN_FUZZ_VERBOSE").is_ok() {
+                    eprintln!("run error: {e}\n    {:?} {overrides:?}", c.mutations);
+                    if std::env::var("TRACKDYN_FUZZ_VERBOSE").as_deref() == Ok("2") {
+                        eprintln!("{}", sc.resolved().to_toml().unwrap_or_default());
+                    }
+                }
+                RUN_ERRORS.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn mutated_scenarios_never_panic_and_never_give_a_non_finite_result() {
+    let texts: Vec<String> = EXAMPLES
+        .iter()
+        .map(|n| std::fs::read_to_string(common::analysis(n)).unwrap())
+        .collect();
+    let cases: u32 = std::env::var("TRACKDYN_FUZZ_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10_000);
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let result = runner.run(&case(), |c| check(&c, &texts));
+    let n = |a: &AtomicUsize| a.load(Ordering::Relaxed);
+    eprintln!(
+        "{cases} cases: {} clean errors in parsing or validation, {} accepted; of these {} refused by the resource estimate, {} failed to build with a clean error, {} built; runs: {} finite results, {} clean errors",
+        n(&PARSE_ERRORS),
+        n(&ACCEPTED),
+        n(&REFUSED_BY_ESTIMATE),
+        n(&BUILD_ERRORS),
+        n(&BUILT),
+        n(&RUN_FINITE),
+        n(&RUN_ERRORS)
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}
