@@ -48,7 +48,7 @@ pub struct LimitArgs {
     #[arg(long, value_name = "N")]
     pub max_steps: Option<f64>,
     /// Most floating-point operations of a dense analysis (modes,
-    /// receptance), in 1e9 [default: 20000].
+    /// receptance), in 1e9 [default: 5000].
     #[arg(long, value_name = "GFLOP")]
     pub max_gflop: Option<f64>,
 }

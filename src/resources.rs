@@ -44,7 +44,8 @@ pub struct Limits {
     /// Default 2·10⁸ (an hour of simulated time at the default Δt).
     pub max_steps: f64,
     /// Floating-point operations of a dense analysis (modes, receptance).
-    /// Default 2·10¹³ (a few minutes on two cores).
+    /// Default 5·10¹² (about two minutes on this machine: the eigenanalysis
+    /// of 910 DOF with the state-space problem is 1.6·10¹¹ in 3 s).
     pub max_flops: f64,
 }
 
@@ -56,7 +57,7 @@ impl Default for Limits {
         Limits {
             max_memory_bytes: mem,
             max_steps: 2e8,
-            max_flops: 2e13,
+            max_flops: 5e12,
         }
     }
 }
