@@ -244,7 +244,9 @@ fn a_successful_run_writes_every_output() {
     let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.starts_with("time_s,contact_force_n_w1,wheel_displacement_m_w1"),
+        header.starts_with(
+            "time_s,wheel_position_m_w1,contact_force_n_w1,wheel_displacement_m_w1,wheel_acceleration_m_per_s2_w1"
+        ),
         "{header}"
     );
     assert_eq!(csv.lines().count(), 1 + 101);

@@ -712,6 +712,14 @@ impl TrackBed {
         }
     }
 
+    /// Stiffness and damping of the element below each sleeper (sleeper
+    /// element and ballast in series, Eq. 12; or the two-layer support).
+    pub fn sleeper_element(&self) -> (f64, f64) {
+        self.elements
+            .first()
+            .map_or((0.0, 0.0), |e| (e.stiffness, e.damping))
+    }
+
     pub fn n_dofs(&self) -> usize {
         self.mass.len()
     }

@@ -30,71 +30,236 @@ impl BedLayer {
     }
 }
 
+/// The physical kind of a signal: its SI unit, the tag of the unit in column
+/// names, and the reference of its band levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Quantity {
+    Time,
+    Force,
+    Displacement,
+    Acceleration,
+}
+
+impl Quantity {
+    /// SI unit, e.g. "m/s²".
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Time => "s",
+            Quantity::Force => "N",
+            Quantity::Displacement => "m",
+            Quantity::Acceleration => "m/s²",
+        }
+    }
+    /// The unit in column names: `s`, `n`, `m`, `m_per_s2`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            Quantity::Time => "s",
+            Quantity::Force => "n",
+            Quantity::Displacement => "m",
+            Quantity::Acceleration => "m_per_s2",
+        }
+    }
+    /// The unit squared per hertz of a PSD, in column names.
+    pub fn psd_tag(self) -> &'static str {
+        match self {
+            Quantity::Time => "s2_per_hz",
+            Quantity::Force => "n2_per_hz",
+            Quantity::Displacement => "m2_per_hz",
+            Quantity::Acceleration => "m2_per_s4_per_hz",
+        }
+    }
+    /// The PSD unit in words, e.g. "N²/Hz".
+    pub fn psd_unit(self) -> &'static str {
+        match self {
+            Quantity::Time => "s²/Hz",
+            Quantity::Force => "N²/Hz",
+            Quantity::Displacement => "m²/Hz",
+            Quantity::Acceleration => "(m/s²)²/Hz",
+        }
+    }
+    /// Reference of band levels in dB (ISO 1683:2015): force 1 µN,
+    /// displacement 1 pm, acceleration 1 µm/s².
+    pub fn reference(self) -> f64 {
+        match self {
+            Quantity::Time => 1.0,
+            Quantity::Force => 1e-6,
+            Quantity::Displacement => 1e-12,
+            Quantity::Acceleration => 1e-6,
+        }
+    }
+    /// The reference in words, e.g. "1 µN".
+    pub fn reference_words(self) -> &'static str {
+        match self {
+            Quantity::Time => "1 s",
+            Quantity::Force => "1 µN",
+            Quantity::Displacement => "1 pm",
+            Quantity::Acceleration => "1 µm/s²",
+        }
+    }
+}
+
 /// One recorded signal. Wheels are 0-based here and 1-based in names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Channel {
     /// Time (s).
     Time,
+    /// Position of the wheel on the line (m).
+    WheelPosition { wheel: usize },
     /// Wheel–rail contact force (N), Eq. (5).
     ContactForce { wheel: usize },
     /// Wheel displacement, downward (m).
     WheelDisplacement { wheel: usize },
+    /// Wheel acceleration, downward (m/s²).
+    WheelAcceleration { wheel: usize },
     /// Rail deflection under the wheel, downward (m).
     RailDisplacement { wheel: usize },
+    /// Acceleration of the rail section under the wheel, downward (m/s²).
+    RailAcceleration { wheel: usize },
     /// Irregularity under the wheel (m, positive = surface lower).
     Irregularity { wheel: usize },
+    /// Rail deflection above the monitored sleeper (a fixed section), m.
+    RailAboveSleeperDisplacement,
+    /// Rail acceleration above the monitored sleeper, m/s².
+    RailAboveSleeperAcceleration,
     /// Displacement of a bed layer at the monitored sleeper, downward (m).
     BedDisplacement { layer: BedLayer },
+    /// Acceleration of a bed layer at the monitored sleeper, downward (m/s²).
+    BedAcceleration { layer: BedLayer },
+    /// Rail-seat force at the monitored sleeper: pad and fastener, Eq. (4),
+    /// compression positive (N).
+    PadForce,
+    /// Force in the element below the monitored sleeper (sleeper element
+    /// and ballast in series, Eq. 12; the support of a two-layer track),
+    /// compression positive (N).
+    SleeperSupportForce,
     /// Force in a suspension element (N, compression positive).
     SuspensionForce { name: &'static str },
 }
 
 impl Channel {
-    /// The CSV column name.
-    pub fn name(&self) -> String {
+    /// What is measured, without unit or wheel: e.g. `contact_force`.
+    pub fn base(&self) -> String {
         match self {
-            Channel::Time => "time_s".into(),
-            Channel::ContactForce { wheel } => format!("contact_force_n_w{}", wheel + 1),
-            Channel::WheelDisplacement { wheel } => format!("wheel_displacement_m_w{}", wheel + 1),
-            Channel::RailDisplacement { wheel } => format!("rail_displacement_m_w{}", wheel + 1),
-            Channel::Irregularity { wheel } => format!("irregularity_m_w{}", wheel + 1),
-            Channel::BedDisplacement { layer } => format!("{}_displacement_m", layer.name()),
-            Channel::SuspensionForce { name } => format!("{name}_force_n"),
+            Channel::Time => "time".into(),
+            Channel::WheelPosition { .. } => "wheel_position".into(),
+            Channel::ContactForce { .. } => "contact_force".into(),
+            Channel::WheelDisplacement { .. } => "wheel_displacement".into(),
+            Channel::WheelAcceleration { .. } => "wheel_acceleration".into(),
+            Channel::RailDisplacement { .. } => "rail_displacement".into(),
+            Channel::RailAcceleration { .. } => "rail_acceleration".into(),
+            Channel::Irregularity { .. } => "irregularity".into(),
+            Channel::RailAboveSleeperDisplacement => "rail_above_sleeper_displacement".into(),
+            Channel::RailAboveSleeperAcceleration => "rail_above_sleeper_acceleration".into(),
+            Channel::BedDisplacement { layer } => format!("{}_displacement", layer.name()),
+            Channel::BedAcceleration { layer } => format!("{}_acceleration", layer.name()),
+            Channel::PadForce => "pad_force".into(),
+            Channel::SleeperSupportForce => "sleeper_support_force".into(),
+            Channel::SuspensionForce { name } => format!("{name}_force"),
         }
+    }
+
+    /// The physical kind of the values.
+    pub fn quantity(&self) -> Quantity {
+        match self {
+            Channel::Time => Quantity::Time,
+            Channel::ContactForce { .. }
+            | Channel::SuspensionForce { .. }
+            | Channel::PadForce
+            | Channel::SleeperSupportForce => Quantity::Force,
+            Channel::WheelAcceleration { .. }
+            | Channel::RailAcceleration { .. }
+            | Channel::RailAboveSleeperAcceleration
+            | Channel::BedAcceleration { .. } => Quantity::Acceleration,
+            _ => Quantity::Displacement,
+        }
+    }
+
+    fn suffix(&self) -> String {
+        self.wheel()
+            .map(|w| format!("_w{}", w + 1))
+            .unwrap_or_default()
+    }
+
+    /// The CSV column name `<base>_<unit>[_w<j>]`.
+    pub fn name(&self) -> String {
+        format!("{}_{}{}", self.base(), self.quantity().tag(), self.suffix())
+    }
+
+    /// The column name of its PSD, `<base>_psd_<unit²>_per_hz[_w<j>]`.
+    pub fn psd_name(&self) -> String {
+        format!(
+            "{}_psd_{}{}",
+            self.base(),
+            self.quantity().psd_tag(),
+            self.suffix()
+        )
     }
 
     /// SI unit of the values.
     pub fn unit(&self) -> &'static str {
-        match self {
-            Channel::Time => "s",
-            Channel::ContactForce { .. } | Channel::SuspensionForce { .. } => "N",
-            _ => "m",
-        }
+        self.quantity().unit()
+    }
+
+    /// The channel whose column is `name`, among the standard ones of
+    /// `system`.
+    pub fn parse(name: &str, system: &crate::model::system::System) -> Option<Channel> {
+        Channel::standard(system)
+            .into_iter()
+            .find(|c| c.name() == name)
     }
 
     /// The wheel this channel belongs to, if any (0-based).
     pub fn wheel(&self) -> Option<usize> {
         match self {
-            Channel::ContactForce { wheel }
+            Channel::WheelPosition { wheel }
+            | Channel::ContactForce { wheel }
             | Channel::WheelDisplacement { wheel }
+            | Channel::WheelAcceleration { wheel }
             | Channel::RailDisplacement { wheel }
+            | Channel::RailAcceleration { wheel }
             | Channel::Irregularity { wheel } => Some(*wheel),
             _ => None,
         }
     }
 
     /// The value of this channel in `view`; `monitor` is the monitored
-    /// sleeper (0-based).
+    /// sleeper (0-based, on the line).
     pub fn value(&self, view: &StepView<'_>, monitor: usize) -> f64 {
         let sys = view.system();
-        let (xv, vv, _) = view.vehicle_motion();
+        let (xv, vv, av) = view.vehicle_motion();
+        let d = sys.track.rail.length / sys.track.n_sleepers() as f64;
+        let sleeper_x = (monitor as f64 + 0.5) * d;
         match *self {
             Channel::Time => view.time(),
+            Channel::WheelPosition { wheel } => view.wheel_positions()[wheel],
             Channel::ContactForce { wheel } => view.contact_forces()[wheel],
             Channel::WheelDisplacement { wheel } => xv[sys.vehicle.wheel_dofs[wheel]],
+            Channel::WheelAcceleration { wheel } => av[sys.vehicle.wheel_dofs[wheel]],
             Channel::RailDisplacement { wheel } => view.rail_under_wheels()[wheel],
+            Channel::RailAcceleration { wheel } => {
+                view.rail_motion(view.wheel_positions()[wheel])[2]
+            }
             Channel::Irregularity { wheel } => view.irregularities()[wheel],
+            Channel::RailAboveSleeperDisplacement => view.rail_motion(sleeper_x)[0],
+            Channel::RailAboveSleeperAcceleration => view.rail_motion(sleeper_x)[2],
             Channel::BedDisplacement { layer } => view.bed_motion(monitor, layer.index())[0],
+            Channel::BedAcceleration { layer } => view.bed_motion(monitor, layer.index())[2],
+            Channel::PadForce => {
+                let r = view.rail_motion(sleeper_x);
+                let s = view.bed_motion(monitor, 0);
+                let (k, c) = (sys.track.pad_stiffness[0], sys.track.pad_damping[0]);
+                k * (r[0] - s[0]) + c * (r[1] - s[1])
+            }
+            Channel::SleeperSupportForce => {
+                let s = view.bed_motion(monitor, 0);
+                let b = if sys.track.bed.layers > 1 {
+                    view.bed_motion(monitor, 1)
+                } else {
+                    [0.0; 3]
+                };
+                let (k, c) = sys.track.bed.sleeper_element();
+                k * (s[0] - b[0]) + c * (s[1] - b[1])
+            }
             Channel::SuspensionForce { name } => sys
                 .vehicle
                 .suspensions
@@ -105,22 +270,35 @@ impl Channel {
         }
     }
 
-    /// The standard channels of a run of `system`: per wheel contact force,
-    /// wheel and rail displacement, irregularity; the bed layers at the
-    /// monitored sleeper; every suspension force.
+    /// The standard channels of a run of `system`: per wheel position,
+    /// contact force, wheel and rail displacement and acceleration,
+    /// irregularity; the rail above the monitored sleeper, the bed layers
+    /// there (displacement, acceleration), the rail-seat and sleeper-support
+    /// forces; every suspension force.
     pub fn standard(system: &crate::model::system::System) -> Vec<Channel> {
         let mut c = vec![Channel::Time];
         for wheel in 0..system.n_wheels() {
             c.extend([
+                Channel::WheelPosition { wheel },
                 Channel::ContactForce { wheel },
                 Channel::WheelDisplacement { wheel },
+                Channel::WheelAcceleration { wheel },
                 Channel::RailDisplacement { wheel },
+                Channel::RailAcceleration { wheel },
                 Channel::Irregularity { wheel },
             ]);
         }
+        c.extend([
+            Channel::RailAboveSleeperDisplacement,
+            Channel::RailAboveSleeperAcceleration,
+        ]);
         for layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
             c.push(Channel::BedDisplacement { layer: *layer });
         }
+        for layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
+            c.push(Channel::BedAcceleration { layer: *layer });
+        }
+        c.extend([Channel::PadForce, Channel::SleeperSupportForce]);
         for s in &system.vehicle.suspensions {
             c.push(Channel::SuspensionForce { name: s.name });
         }
@@ -160,6 +338,15 @@ mod tests {
             "primary_2_force_n"
         );
         assert_eq!(Channel::Time.unit(), "s");
+        assert_eq!(
+            Channel::RailAcceleration { wheel: 3 }.name(),
+            "rail_acceleration_m_per_s2_w4"
+        );
+        assert_eq!(
+            Channel::ContactForce { wheel: 3 }.psd_name(),
+            "contact_force_psd_n2_per_hz_w4"
+        );
+        assert_eq!(Channel::PadForce.name(), "pad_force_n");
         assert_eq!(Channel::Irregularity { wheel: 1 }.wheel(), Some(1));
     }
 }

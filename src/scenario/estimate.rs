@@ -27,7 +27,8 @@ impl Scenario {
             wheels,
             steps: self.steps(),
             record_every: self.output.record_every,
-            channels: 1 + 4 * wheels + layers + if wagon { 2 + wheels } else { 0 },
+            // As `Channel::standard`.
+            channels: 1 + 7 * wheels + 2 + 2 * layers + 2 + if wagon { 2 + wheels } else { 0 },
             window_shifts: if self.is_window() {
                 let d = self.model.track.sleeper_spacing_m;
                 (self.speed_m_per_s() * self.duration_s() / d)

@@ -80,6 +80,11 @@ impl<'a> StepView<'a> {
     pub fn rail_modes(&self) -> &'a [f64] {
         self.nm.rail_modes()
     }
+    /// Deflection, velocity and acceleration of the rail section at `x` on
+    /// the line (m, m/s, m/s²), O(N_c).
+    pub fn rail_motion(&self, x: f64) -> [f64; 3] {
+        self.nm.rail_motion(x)
+    }
     /// Displacement, velocity and acceleration of bed layer `layer`
     /// (0 = sleeper) of sleeper `i` (0-based), O(N_s).
     pub fn bed_motion(&self, i: usize, layer: usize) -> [f64; 3] {

@@ -56,6 +56,9 @@ pub struct Window {
     /// Physical static gravity displacement of each layer of a sleeper at
     /// the window's centre (what a monitored sleeper outside the window shows).
     gravity_bed: [f64; 3],
+    /// Static gravity deflection of the rail above a sleeper at the
+    /// window's centre (m).
+    gravity_rail: f64,
     shifts: usize,
 }
 
@@ -106,6 +109,10 @@ impl Window {
         for (l, g) in gravity_bed.iter_mut().enumerate().take(b.layers.min(3)) {
             *g = b.bed_at(&gravity, mid, l);
         }
+        let xs = (mid as f64 + 0.5) * length / b.ns as f64;
+        let gravity_rail: f64 = (0..b.nc)
+            .map(|h| ((h + 1) as f64 * PI * xs / length).sin() * gravity[h])
+            .sum();
         Ok(Window {
             settings,
             length,
@@ -115,6 +122,7 @@ impl Window {
             tu: shift_matrix(b.nc, length, bay, true),
             gravity,
             gravity_bed,
+            gravity_rail,
             shifts: 0,
         })
     }
@@ -132,6 +140,11 @@ impl Window {
     /// Shifts done.
     pub fn shifts(&self) -> usize {
         self.shifts
+    }
+
+    /// Static gravity deflection of the rail above a sleeper (m).
+    pub fn gravity_rail(&self) -> f64 {
+        self.gravity_rail
     }
 
     /// Static gravity displacement of bed layer `l` of a sleeper (m).

@@ -277,6 +277,27 @@ impl Newmark {
         let nv = self.sys.vehicle.n_dofs();
         &self.s.x[nv..nv + self.sys.track.n_modes()]
     }
+    /// Rail deflection, velocity and acceleration (m, m/s, m/s²) of the rail
+    /// section at `x` on the line (a material section, not a moving point):
+    /// `Σ sin(k_h x) (W_h, Ẇ_h, Ẅ_h)`, O(N_c). A section outside a moving
+    /// window is at rest in its static gravity deflection.
+    pub fn rail_motion(&self, x: f64) -> [f64; 3] {
+        let nv = self.sys.vehicle.n_dofs();
+        let nc = self.sys.track.n_modes();
+        let local = x - self.sys.track_origin;
+        if !(0.0..=self.sys.track.rail.length).contains(&local) {
+            let g = self.window.as_ref().map_or(0.0, |w| w.gravity_rail());
+            return [g, 0.0, 0.0];
+        }
+        let mut shapes = vec![0.0; nc];
+        self.sys.track.rail.deflection_shapes(local, &mut shapes);
+        let range = nv..nv + nc;
+        [
+            crate::numeric::dot(&shapes, &self.s.x[range.clone()]),
+            crate::numeric::dot(&shapes, &self.s.v[range.clone()]),
+            crate::numeric::dot(&shapes, &self.s.a[range]),
+        ]
+    }
     /// Displacement, velocity and acceleration of bed layer `layer` of line
     /// sleeper `i` (the sleeper at `(i + ½) d` on the line; physical,
     /// O(N_s)). A sleeper outside a moving window is at rest in its static
