@@ -1,7 +1,32 @@
-//! FFT-based spectra of steady-state responses (realfft over rustfft).
+//! Spectra of recorded signals (realfft over rustfft): Welch power spectral
+//! densities with the conventions of `scipy.signal.welch`, a streaming
+//! accumulator that computes them while a run goes, one-sided amplitude
+//! spectra, one-third-octave band levels and spectral peaks.
+//!
+//! **Welch, as scipy** (`scipy.signal.welch` 1.17, checked against stored
+//! scipy output to 1e-10 in `tests/spectrum.rs`): segments of `nperseg`
+//! samples starting every `nperseg − noverlap` samples (default overlap
+//! `nperseg/2`), samples that do not fill a last segment dropped; each
+//! segment detrended (default: its mean removed), multiplied by the periodic
+//! Hann window `w[i] = ½ − ½cos(2πi/nperseg)`, transformed; the squared
+//! magnitudes averaged over segments and scaled by `1/(fs Σw²)` (density,
+//! units²/Hz) or `1/(Σw)²` (spectrum, units²); one-sided: every bin doubled
+//! but DC and, for even `nperseg`, the Nyquist bin. So `∫ PSD df` over
+//! 0..fs/2 is the mean square of the detrended signal (Parseval).
+//!
+//! **Bands**: one-third-octave bands of base ten (IEC 61260-1:2014): exact
+//! centres `f_m = 1000 · 10^{n/10}` Hz, edges `f_m 10^{±1/20}`, named by the
+//! nominal (preferred) frequencies 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8
+//! × 10^k. Band power is the PSD integrated over the band, each bin taken
+//! as the rectangle `[f_k − Δf/2, f_k + Δf/2]` and split where a band edge
+//! cuts it, so that adjacent bands' powers add up to the total.
+
+use std::f64::consts::PI;
 
 use realfft::RealFftPlanner;
-use std::f64::consts::PI;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
 
 /// Periodic Hann window of length n (as scipy.signal.get_window("hann", n)).
 pub fn hann(n: usize) -> Vec<f64> {
@@ -44,50 +69,457 @@ pub fn dominant_frequency(signal: &[f64], fs: f64, min_hz: f64) -> Option<f64> {
     Some((k as f64 + shift) * df)
 }
 
-/// One-sided power spectral density by Welch's method with the conventions of
-/// `scipy.signal.welch` defaults: periodic Hann window, `nperseg` samples per
-/// segment, 50 % overlap, constant detrend per segment, density scaling
-/// `1/(fs Σw²)`, every bin doubled except DC and (even nperseg) Nyquist.
+/// What is removed from each segment before the window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Detrend {
+    /// Nothing (scipy `detrend=False`).
+    None,
+    /// The segment's mean (scipy's default, `'constant'`).
+    Constant,
+    /// The segment's least-squares straight line (`'linear'`).
+    Linear,
+}
+
+/// Scaling of the averaged periodogram.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scaling {
+    /// Power spectral density, units²/Hz (scipy's default, `'density'`).
+    Density,
+    /// Power spectrum, units² (`'spectrum'`).
+    Spectrum,
+}
+
+/// Parameters of a Welch estimate (scipy's names and defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WelchParams {
+    /// Samples per segment.
+    pub nperseg: usize,
+    /// Samples shared by consecutive segments; default `nperseg / 2`.
+    pub noverlap: Option<usize>,
+    pub detrend: Detrend,
+    pub scaling: Scaling,
+}
+
+impl WelchParams {
+    /// scipy's defaults with `nperseg` samples per segment.
+    pub fn new(nperseg: usize) -> Self {
+        WelchParams {
+            nperseg,
+            noverlap: None,
+            detrend: Detrend::Constant,
+            scaling: Scaling::Density,
+        }
+    }
+
+    fn overlap(&self) -> usize {
+        self.noverlap.unwrap_or(self.nperseg / 2)
+    }
+
+    /// Check the parameters (fields named `prefix.<name>`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        if !(2..=1 << 24).contains(&self.nperseg) {
+            return Err(Error::invalid(
+                format!("{prefix}nperseg"),
+                self.nperseg,
+                "a segment needs 2 ..= 16777216 samples",
+            ));
+        }
+        if self.overlap() >= self.nperseg {
+            return Err(Error::invalid(
+                format!("{prefix}noverlap"),
+                self.overlap(),
+                format!("must be less than nperseg = {}", self.nperseg),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A one-sided spectrum estimate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Psd {
+    /// Bin frequencies (Hz), `k fs / nperseg`.
+    pub frequency_hz: Vec<f64>,
+    /// Density (units²/Hz) or spectrum (units²) per bin.
+    pub psd: Vec<f64>,
+    /// Segments averaged.
+    pub segments: usize,
+    /// Sampling rate (Hz).
+    pub fs: f64,
+    pub params: WelchParams,
+}
+
+impl Psd {
+    /// Bin width (Hz).
+    pub fn df(&self) -> f64 {
+        self.fs / self.params.nperseg as f64
+    }
+
+    /// `∫ PSD df` between `f_lo` and `f_hi` (Hz), bins as rectangles of
+    /// width Δf split at the limits (units²; density scaling).
+    pub fn power_between(&self, f_lo: f64, f_hi: f64) -> f64 {
+        let df = self.df();
+        let nyq = self.fs / 2.0;
+        self.frequency_hz
+            .iter()
+            .zip(&self.psd)
+            .map(|(&f, &p)| {
+                let a = (f - df / 2.0).max(0.0);
+                let b = (f + df / 2.0).min(nyq);
+                let overlap = (b.min(f_hi) - a.max(f_lo)).max(0.0);
+                p * overlap
+            })
+            .sum()
+    }
+}
+
+/// Welch's estimate of `x` sampled at `fs` (Hz), as `scipy.signal.welch`.
+pub fn welch(x: &[f64], fs: f64, params: &WelchParams) -> Result<Psd> {
+    let mut acc = WelchAccumulator::new(fs, *params)?;
+    for &v in x {
+        acc.push(v);
+    }
+    Ok(acc.finish())
+}
+
+/// The one-sided PSD of `x` by Welch with scipy's defaults and `nperseg`
+/// samples per segment (shorter signals: one segment of all of it).
 /// Returns (frequencies in Hz, PSD in units²/Hz).
-pub fn welch_psd(signal: &[f64], fs: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>) {
-    let nperseg = nperseg.min(signal.len()).max(2);
-    let step = nperseg - nperseg / 2;
-    let w = hann(nperseg);
-    let scale = 1.0 / (fs * w.iter().map(|v| v * v).sum::<f64>());
+pub fn welch_psd(x: &[f64], fs: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = nperseg.min(x.len()).max(2);
+    match welch(x, fs, &WelchParams::new(n)) {
+        Ok(p) => (p.frequency_hz, p.psd),
+        Err(_) => (Vec::new(), Vec::new()),
+    }
+}
+
+/// Welch's estimate computed while the samples arrive: each full segment is
+/// transformed and added at once, so memory is one segment whatever the
+/// length of the record. Identical to [`welch`] on the same samples.
+pub struct WelchAccumulator {
+    fs: f64,
+    params: WelchParams,
+    window: Vec<f64>,
+    buf: Vec<f64>,
+    work: Vec<f64>,
+    spec: Vec<realfft::num_complex::Complex<f64>>,
+    fft: std::sync::Arc<dyn realfft::RealToComplex<f64>>,
+    sum: Vec<f64>,
+    segments: usize,
+}
+
+impl std::fmt::Debug for WelchAccumulator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WelchAccumulator")
+            .field("fs", &self.fs)
+            .field("params", &self.params)
+            .field("segments", &self.segments)
+            .finish()
+    }
+}
+
+impl WelchAccumulator {
+    pub fn new(fs: f64, params: WelchParams) -> Result<Self> {
+        params.validate("")?;
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(Error::invalid("fs", fs, "a sampling rate must be positive"));
+        }
+        let n = params.nperseg;
+        let mut planner = RealFftPlanner::<f64>::new();
+        let fft = planner.plan_fft_forward(n);
+        let spec = fft.make_output_vec();
+        Ok(WelchAccumulator {
+            fs,
+            params,
+            window: hann(n),
+            buf: Vec::with_capacity(2 * n),
+            work: vec![0.0; n],
+            sum: vec![0.0; n / 2 + 1],
+            spec,
+            fft,
+            segments: 0,
+        })
+    }
+
+    /// Add one sample.
+    pub fn push(&mut self, v: f64) {
+        self.buf.push(v);
+        if self.buf.len() == self.params.nperseg {
+            self.segment();
+            let step = self.params.nperseg - self.params.overlap();
+            self.buf.drain(..step);
+        }
+    }
+
+    /// Segments complete so far.
+    pub fn segments(&self) -> usize {
+        self.segments
+    }
+
+    fn segment(&mut self) {
+        let n = self.params.nperseg;
+        let seg = &self.buf[..n];
+        match self.params.detrend {
+            Detrend::None => self.work.copy_from_slice(seg),
+            Detrend::Constant => {
+                let m = seg.iter().sum::<f64>() / n as f64;
+                for (w, s) in self.work.iter_mut().zip(seg) {
+                    *w = s - m;
+                }
+            }
+            Detrend::Linear => {
+                // Least squares a + b i over i = 0..n−1.
+                let nf = n as f64;
+                let im = (nf - 1.0) / 2.0;
+                let sm = seg.iter().sum::<f64>() / nf;
+                let (mut sxy, mut sxx) = (0.0, 0.0);
+                for (i, s) in seg.iter().enumerate() {
+                    let di = i as f64 - im;
+                    sxy += di * (s - sm);
+                    sxx += di * di;
+                }
+                let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+                for (i, (w, s)) in self.work.iter_mut().zip(seg).enumerate() {
+                    *w = s - sm - b * (i as f64 - im);
+                }
+            }
+        }
+        for (w, h) in self.work.iter_mut().zip(&self.window) {
+            *w *= h;
+        }
+        // The lengths match the plan by construction.
+        if self.fft.process(&mut self.work, &mut self.spec).is_ok() {
+            for (s, c) in self.sum.iter_mut().zip(&self.spec) {
+                *s += c.norm_sqr();
+            }
+            self.segments += 1;
+        }
+    }
+
+    /// The estimate (zeros if no segment was complete).
+    pub fn finish(self) -> Psd {
+        let n = self.params.nperseg;
+        let scale = match self.params.scaling {
+            Scaling::Density => 1.0 / (self.fs * self.window.iter().map(|w| w * w).sum::<f64>()),
+            Scaling::Spectrum => 1.0 / self.window.iter().sum::<f64>().powi(2),
+        };
+        let nbins = n / 2 + 1;
+        let last = if n.is_multiple_of(2) { nbins - 1 } else { nbins };
+        let psd = self
+            .sum
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let one_sided = if k > 0 && k < last { 2.0 } else { 1.0 };
+                one_sided * s * scale / self.segments.max(1) as f64
+            })
+            .collect();
+        Psd {
+            frequency_hz: (0..nbins).map(|k| k as f64 * self.fs / n as f64).collect(),
+            psd,
+            segments: self.segments,
+            fs: self.fs,
+            params: self.params,
+        }
+    }
+}
+
+/// One-sided amplitude spectrum of `x` sampled at `fs`: mean removed, the
+/// whole record under a periodic Hann window, `A_k = 2|X_k|/Σw` (k > 0) so
+/// that a sinusoid of amplitude A centred on a bin reads A there.
+/// Returns (frequencies in Hz, amplitudes in units).
+pub fn amplitude_spectrum(x: &[f64], fs: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len();
+    if n < 2 {
+        return (Vec::new(), Vec::new());
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let w = hann(n);
+    let sw: f64 = w.iter().sum();
+    let mut buf: Vec<f64> = x.iter().zip(&w).map(|(v, h)| (v - mean) * h).collect();
     let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(nperseg);
+    let fft = planner.plan_fft_forward(n);
     let mut spec = fft.make_output_vec();
-    let nbins = nperseg / 2 + 1;
-    let mut psd = vec![0.0; nbins];
-    let mut count = 0usize;
-    let mut buf = vec![0.0; nperseg];
-    let mut start = 0;
-    while start + nperseg <= signal.len() {
-        let seg = &signal[start..start + nperseg];
-        let mean = seg.iter().sum::<f64>() / nperseg as f64;
-        for i in 0..nperseg {
-            buf[i] = (seg[i] - mean) * w[i];
-        }
-        fft.process(&mut buf, &mut spec).expect("fft length");
-        for (p, c) in psd.iter_mut().zip(&spec) {
-            *p += c.norm_sqr();
-        }
-        count += 1;
-        start += step;
+    if fft.process(&mut buf, &mut spec).is_err() {
+        return (Vec::new(), Vec::new());
     }
-    let last = if nperseg.is_multiple_of(2) {
-        nbins - 1
-    } else {
-        nbins
+    let freqs = (0..spec.len()).map(|k| k as f64 * fs / n as f64).collect();
+    let amp = spec
+        .iter()
+        .enumerate()
+        .map(|(k, c)| if k == 0 { c.norm() / sw } else { 2.0 * c.norm() / sw })
+        .collect();
+    (freqs, amp)
+}
+
+/// One one-third-octave band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Band {
+    /// Nominal centre frequency (Hz), e.g. 31.5.
+    pub nominal_hz: f64,
+    /// Exact centre `1000 · 10^{n/10}` (Hz).
+    pub centre_hz: f64,
+    pub lower_hz: f64,
+    pub upper_hz: f64,
+    /// PSD integrated over the band (units²).
+    pub power: f64,
+    /// `10 log10(power / reference²)` (dB).
+    pub level_db: f64,
+}
+
+/// Nominal (preferred) frequencies of a decade of one-third-octave bands.
+const NOMINAL: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
+
+/// Band `n` (centre `1000 · 10^{n/10}` Hz): (nominal, centre, lower, upper).
+pub fn third_octave(n: i32) -> (f64, f64, f64, f64) {
+    let centre = 1000.0 * 10f64.powf(n as f64 / 10.0);
+    let decade = (n + 30).div_euclid(10) - 3;
+    let nominal = NOMINAL[(n + 30).rem_euclid(10) as usize] * 10f64.powi(decade + 3);
+    (
+        nominal,
+        centre,
+        centre * 10f64.powf(-0.05),
+        centre * 10f64.powf(0.05),
+    )
+}
+
+/// The one-third-octave bands whose centres lie in `[f_min, f_max]` (Hz),
+/// with the power of `psd` in each and its level re `reference`.
+pub fn third_octave_bands(psd: &Psd, f_min: f64, f_max: f64, reference: f64) -> Vec<Band> {
+    if !(f_min > 0.0 && f_max >= f_min) {
+        return Vec::new();
+    }
+    let n0 = (10.0 * (f_min / 1000.0).log10()).ceil() as i32;
+    let n1 = (10.0 * (f_max / 1000.0).log10()).floor() as i32;
+    (n0..=n1)
+        .map(|n| {
+            let (nominal, centre, lo, hi) = third_octave(n);
+            let power = psd.power_between(lo, hi);
+            Band {
+                nominal_hz: nominal,
+                centre_hz: centre,
+                lower_hz: lo,
+                upper_hz: hi,
+                power,
+                level_db: 10.0 * (power / (reference * reference)).log10(),
+            }
+        })
+        .collect()
+}
+
+/// Local maxima of `values` with their prominence in dB (`10 log10` of the
+/// values), the definition of `scipy.signal.peak_prominences`: the peak's
+/// height above the higher of the two lowest points between it and the
+/// nearest higher value on either side (or the end). Only indices in
+/// `range` are candidates; peaks are returned by index.
+pub fn peaks_db(
+    values: &[f64],
+    range: std::ops::Range<usize>,
+    min_prominence_db: f64,
+) -> Vec<(usize, f64)> {
+    let db: Vec<f64> = values
+        .iter()
+        .map(|v| 10.0 * v.max(1e-300).log10())
+        .collect();
+    let n = db.len();
+    let (lo, hi) = (range.start.max(1), range.end.min(n.saturating_sub(1)));
+    (lo..hi)
+        .filter(|&k| db[k] > db[k - 1] && db[k] >= db[k + 1])
+        .filter_map(|k| {
+            let base = |it: &mut dyn Iterator<Item = usize>| {
+                let mut m = db[k];
+                for i in it {
+                    if db[i] > db[k] {
+                        break;
+                    }
+                    m = m.min(db[i]);
+                }
+                m
+            };
+            let left = base(&mut (0..k).rev());
+            let right = base(&mut (k + 1..n));
+            let prom = db[k] - left.max(right);
+            (prom >= min_prominence_db).then_some((k, prom))
+        })
+        .collect()
+}
+
+/// A frequency a spectral peak may be named after.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Reference {
+    pub frequency_hz: f64,
+    pub name: String,
+    /// Relative tolerance of the match (kinematic frequencies are exact,
+    /// resonances broad and shifted by damping).
+    pub tolerance: f64,
+}
+
+/// The name of the nearest reference within `max(1.5 Δf, tolerance f_ref)`
+/// of `f`, if any.
+pub fn name_for(f: f64, df: f64, refs: &[Reference]) -> Option<String> {
+    refs.iter()
+        .filter(|r| (f - r.frequency_hz).abs() <= (1.5 * df).max(r.tolerance * r.frequency_hz))
+        .min_by(|a, b| {
+            (f - a.frequency_hz)
+                .abs()
+                .total_cmp(&(f - b.frequency_hz).abs())
+        })
+        .map(|r| r.name.clone())
+}
+
+/// The kinematic references of a run at speed `v` (m/s): sleeper passing
+/// `k V/d` and wheel revolution `k V/(2πr)` for k = 1..=`harmonics`, and
+/// `V/λ` of each `(λ, label)` wavelength, below `f_max`.
+pub fn kinematic_references(
+    v: f64,
+    sleeper_spacing_m: f64,
+    wheel_radius_m: f64,
+    wavelengths: &[(f64, String)],
+    harmonics: usize,
+    f_max: f64,
+) -> Vec<Reference> {
+    let mut refs = Vec::new();
+    if v <= 0.0 {
+        return refs;
+    }
+    let ord = |k: usize| {
+        if k == 1 {
+            String::new()
+        } else {
+            format!("{k} × ")
+        }
     };
-    for (k, p) in psd.iter_mut().enumerate() {
-        *p *= scale / count.max(1) as f64;
-        if k > 0 && k < last {
-            *p *= 2.0;
+    for k in 1..=harmonics {
+        let f = k as f64 * v / sleeper_spacing_m;
+        if f <= f_max {
+            refs.push(Reference {
+                frequency_hz: f,
+                name: format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)),
+                tolerance: 0.01,
+            });
+        }
+        let f = k as f64 * v / (2.0 * PI * wheel_radius_m);
+        if f <= f_max {
+            refs.push(Reference {
+                frequency_hz: f,
+                name: format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
+                tolerance: 0.01,
+            });
         }
     }
-    let freqs = (0..nbins).map(|k| k as f64 * fs / nperseg as f64).collect();
-    (freqs, psd)
+    for (lambda, label) in wavelengths {
+        let f = v / lambda;
+        if f <= f_max {
+            refs.push(Reference {
+                frequency_hz: f,
+                name: format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"),
+                tolerance: 0.01,
+            });
+        }
+    }
+    refs
 }
 
 #[cfg(test)]
@@ -121,5 +553,30 @@ mod tests {
         // The peak sits in the bin of 62.5 Hz (bin width 3.90625 Hz, exact bin 16).
         let k = (0..p.len()).max_by(|&i, &j| p[i].total_cmp(&p[j])).unwrap();
         assert_eq!(k, 16);
+    }
+
+    #[test]
+    fn band_centres_and_names() {
+        let (nom, c, lo, hi) = third_octave(0);
+        assert_eq!((nom, c), (1000.0, 1000.0));
+        assert!((lo - 891.25).abs() < 0.01 && (hi - 1122.02).abs() < 0.01);
+        assert_eq!(third_octave(-15).0, 31.5);
+        assert!((third_octave(-15).1 - 31.62).abs() < 0.01);
+        assert_eq!(third_octave(-13).0, 50.0);
+        assert_eq!(third_octave(3).0, 2000.0);
+        assert_eq!(third_octave(-30).0, 1.0);
+        assert_eq!(third_octave(-29).0, 1.25);
+    }
+
+    #[test]
+    fn peaks_are_found_by_prominence() {
+        // Two peaks of 20 dB and 3 dB on a flat floor.
+        let mut v = vec![1.0; 100];
+        v[30] = 100.0;
+        v[60] = 2.0;
+        let p = peaks_db(&v, 0..100, 6.0);
+        assert_eq!(p.len(), 1);
+        assert_eq!(p[0].0, 30);
+        assert!((p[0].1 - 20.0).abs() < 1e-9);
     }
 }
