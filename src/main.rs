@@ -85,6 +85,10 @@ enum Command {
     /// Generate a random profile from a roughness spectrum: profile.csv,
     /// summary.json, figures of the profile and its PSD over the target.
     Roughness(cli::roughness::Args),
+    /// Spectra of a run's responses: PSDs with named peaks, one-third-octave
+    /// bands, and with --predict the frequency-domain prediction from the
+    /// roughness spectrum; report.md.
+    Spectrum(cli::spectrum::Args),
     /// Rebuild the figure folders of the paper's four examples and of the
     /// rough-track study in analyses/ (each folder replaced whole).
     Figures {
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
             points,
         } => cli::receptance::main(&common, (f_min_hz, f_max_hz, points)),
         Command::Roughness(a) => cli::roughness::main(&a),
+        Command::Spectrum(a) => cli::spectrum::main(&a),
         Command::Figures {
             out,
             analyses,

@@ -62,7 +62,11 @@ fn welch_equals_scipy() {
             let scale = want[k].abs().max(1e-6 * peak);
             worst = worst.max((got.psd[k] - want[k]).abs() / scale);
         }
-        eprintln!("{}: {} bins, largest relative difference {worst:.2e}", case["name"], want.len());
+        eprintln!(
+            "{}: {} bins, largest relative difference {worst:.2e}",
+            case["name"],
+            want.len()
+        );
         assert!(worst < 1e-10, "{}: {worst}", case["name"]);
     }
 }
@@ -75,7 +79,9 @@ fn a_sine_reads_its_amplitude_at_its_frequency() {
         .map(|i| 0.5 + a * (2.0 * PI * f0 * i as f64 / fs + 0.4).sin())
         .collect();
     let (f, amp) = amplitude_spectrum(&x, fs);
-    let k = (0..amp.len()).max_by(|&i, &j| amp[i].total_cmp(&amp[j])).unwrap();
+    let k = (0..amp.len())
+        .max_by(|&i, &j| amp[i].total_cmp(&amp[j]))
+        .unwrap();
     assert!((f[k] - f0).abs() < 1e-9, "{}", f[k]);
     assert!((amp[k] / a - 1.0).abs() < 1e-9, "{}", amp[k]);
 }
@@ -118,7 +124,12 @@ fn white_noise_integrates_to_its_variance_and_bands_add_up() {
     // White noise: power proportional to bandwidth (23.1 % of the centre).
     for b in &bands {
         let want = var / (fs / 2.0) * (b.upper_hz - b.lower_hz);
-        assert!((b.power / want - 1.0).abs() < 0.15, "{} Hz: {} vs {want}", b.nominal_hz, b.power);
+        assert!(
+            (b.power / want - 1.0).abs() < 0.15,
+            "{} Hz: {} vs {want}",
+            b.nominal_hz,
+            b.power
+        );
     }
 }
 
@@ -138,7 +149,10 @@ fn a_pure_tone_lands_in_its_band_with_its_level() {
     assert_eq!(loudest.nominal_hz, 250.0);
     // Mean square a²/2 = 2 N² → 10 log10(2 / 1e-12) = 123.01 dB re 1 µN.
     let want = 10.0 * (a * a / 2.0 / 1e-12f64).log10();
-    eprintln!("tone: {} dB in the {} Hz band, expected {want:.2}", loudest.level_db, loudest.nominal_hz);
+    eprintln!(
+        "tone: {} dB in the {} Hz band, expected {want:.2}",
+        loudest.level_db, loudest.nominal_hz
+    );
     assert!((loudest.level_db - want).abs() < 0.01);
     // Parseval over all bins.
     assert!((psd.power_between(0.0, fs / 2.0) / (a * a / 2.0) - 1.0).abs() < 1e-9);

@@ -1,5 +1,7 @@
 //! Analysis of results: spectra and impact forces.
 pub mod impact;
 pub mod modes;
+pub mod prediction;
 pub mod receptance;
+pub mod response_spectra;
 pub mod spectrum;

@@ -79,7 +79,7 @@ impl ComplexBand {
 }
 
 /// The track operator at one frequency.
-struct TrackAt<'a> {
+pub(crate) struct TrackAt<'a> {
     track: &'a Track,
     /// Inverse 2×2 rail blocks `[a, b, d]` (real: the rail is undamped).
     rail: Vec<[f64; 3]>,
@@ -275,6 +275,173 @@ pub fn track_receptance(track: &Track, points: &[TrackPoint], freqs: &[f64]) -> 
         .collect()
 }
 
+/// The coupled wagon–track system at one frequency, in the form the wheel
+/// receptance and the roughness response both need (the Hertz springs as a
+/// rank-n_w term on the uncoupled vehicle and track `A₀`): the uncoupled
+/// responses `A₀⁻¹ g_b` to each contact's relative-displacement vector
+/// `g_b = e_{w_b} − s_b` and the contact capacitance
+/// `K_c⁻¹ + Gᵀ A₀⁻¹ G` (n_w × n_w), factored.
+pub(crate) struct CoupledAt<'a> {
+    contacts: &'a [crate::model::linear::ContactSpring],
+    nc: usize,
+    vehicle: faer::linalg::solvers::PartialPivLu<C64>,
+    nv: usize,
+    /// `A₀⁻¹ g_b`: vehicle part and track part.
+    cols_v: Vec<Vec<C64>>,
+    cols_t: Vec<Vec<C64>>,
+    cap: faer::linalg::solvers::PartialPivLu<C64>,
+}
+
+impl<'a> CoupledAt<'a> {
+    pub(crate) fn new(
+        sys: &System,
+        contacts: &'a [crate::model::linear::ContactSpring],
+        op: &TrackAt<'_>,
+        omega: f64,
+    ) -> Self {
+        let veh = &sys.vehicle;
+        let nv = veh.n_dofs();
+        let nc = sys.track.n_modes();
+        let av = Mat::<C64>::from_fn(nv, nv, |i, j| {
+            let m = if i == j { veh.mass[i] } else { 0.0 };
+            C64::new(
+                veh.stiffness[(i, j)] - omega * omega * m,
+                omega * veh.damping[(i, j)],
+            )
+        });
+        let vehicle = av.partial_piv_lu();
+        let mut at = CoupledAt {
+            contacts,
+            nc,
+            vehicle,
+            nv,
+            cols_v: Vec::with_capacity(contacts.len()),
+            cols_t: Vec::with_capacity(contacts.len()),
+            cap: Mat::<C64>::identity(1, 1).partial_piv_lu(),
+        };
+        for c in contacts {
+            let mut e = vec![C64::new(0.0, 0.0); nv];
+            e[c.wheel_dof] = C64::new(1.0, 0.0);
+            let v = at.vsolve(&e);
+            at.cols_v.push(v);
+            let neg: Vec<f64> = c.shapes.iter().map(|s| -s).collect();
+            at.cols_t.push(op.solve_rail_load(&neg));
+        }
+        let nw = contacts.len();
+        let cap = Mat::<C64>::from_fn(nw, nw, |a, b| {
+            let g = at.gdot(a, &at.cols_v[b], &at.cols_t[b]);
+            if a == b {
+                g + C64::new(1.0 / contacts[a].stiffness, 0.0)
+            } else {
+                g
+            }
+        });
+        at.cap = cap.partial_piv_lu();
+        at
+    }
+
+    fn vsolve(&self, rhs: &[C64]) -> Vec<C64> {
+        let mut m = Mat::<C64>::from_fn(self.nv, 1, |i, _| rhs[i]);
+        self.vehicle.solve_in_place(m.as_mut());
+        (0..self.nv).map(|i| m[(i, 0)]).collect()
+    }
+
+    /// `g_aᵀ x`: wheel a's displacement minus the rail's under it.
+    fn gdot(&self, a: usize, xv: &[C64], xt: &[C64]) -> C64 {
+        let c = &self.contacts[a];
+        xv[c.wheel_dof] - self.rail_under(a, xt)
+    }
+
+    /// The rail deflection under wheel a of the track part `xt`.
+    fn rail_under(&self, a: usize, xt: &[C64]) -> C64 {
+        let s = &self.contacts[a].shapes;
+        (0..self.nc).map(|h| xt[h] * s[h]).sum()
+    }
+
+    fn cap_solve(&self, rhs: &[C64]) -> Vec<C64> {
+        let nw = rhs.len();
+        let mut m = Mat::<C64>::from_fn(nw, 1, |i, _| rhs[i]);
+        self.cap.solve_in_place(m.as_mut());
+        (0..nw).map(|i| m[(i, 0)]).collect()
+    }
+
+    /// Wheel and rail displacement under wheel `j` for a unit vertical
+    /// force on wheel `wheel`: `z = A₀⁻¹ f`, `y = cap⁻¹ Gᵀ z`,
+    /// `x = z − A₀⁻¹ G y`.
+    fn wheel_force_response(&self, wheel: usize, j: usize, track_dofs: usize) -> (C64, C64) {
+        let mut fv = vec![C64::new(0.0, 0.0); self.nv];
+        fv[self.contacts[wheel].wheel_dof] = C64::new(1.0, 0.0);
+        let zv = self.vsolve(&fv);
+        let zt = vec![C64::new(0.0, 0.0); track_dofs];
+        let rhs: Vec<C64> = (0..self.contacts.len())
+            .map(|a| self.gdot(a, &zv, &zt))
+            .collect();
+        let y = self.cap_solve(&rhs);
+        let wd = self.contacts[j].wheel_dof;
+        let mut wheel_x = zv[wd];
+        let mut rail_x = C64::new(0.0, 0.0);
+        for (b, yb) in y.iter().enumerate() {
+            wheel_x -= self.cols_v[b][wd] * yb;
+            rail_x -= self.rail_under(j, &self.cols_t[b]) * yb;
+        }
+        (wheel_x, rail_x)
+    }
+
+    /// The response to a prescribed irregularity `r_b` under each wheel
+    /// (m, complex amplitudes): contact forces `P = −cap⁻¹ r` (N, from
+    /// `P = K_c (Gᵀx − r)` and `A₀ x = −G P`), and per wheel the wheel and
+    /// rail displacements `x = −A₀⁻¹ G P` (m).
+    pub(crate) fn irregularity_response(&self, r: &[C64]) -> IrregularityResponse {
+        let minus: Vec<C64> = r.iter().map(|v| -v).collect();
+        let p = self.cap_solve(&minus);
+        let nw = self.contacts.len();
+        let mut wheel = vec![C64::new(0.0, 0.0); nw];
+        let mut rail = vec![C64::new(0.0, 0.0); nw];
+        for j in 0..nw {
+            let wd = self.contacts[j].wheel_dof;
+            for (b, pb) in p.iter().enumerate() {
+                wheel[j] -= self.cols_v[b][wd] * pb;
+                rail[j] -= self.rail_under(j, &self.cols_t[b]) * pb;
+            }
+        }
+        IrregularityResponse {
+            force: p,
+            wheel,
+            rail,
+        }
+    }
+}
+
+/// Complex amplitudes of the response to an irregularity (per wheel).
+#[derive(Debug, Clone)]
+pub(crate) struct IrregularityResponse {
+    /// Contact force (N, compression positive).
+    pub force: Vec<C64>,
+    /// Wheel displacement (m, downward).
+    pub wheel: Vec<C64>,
+    /// Rail displacement under the wheel (m, downward).
+    pub rail: Vec<C64>,
+}
+
+/// The track operator at angular frequency `omega` (rad/s), for the
+/// roughness prediction.
+pub(crate) fn track_at<'a>(track: &'a Track, shapes: &ShapeMatrix, omega: f64) -> TrackAt<'a> {
+    TrackAt::new(track, shapes, omega)
+}
+
+/// The mode shapes at the sleepers of `track`, folded where they alias.
+pub(crate) fn sleeper_shapes(track: &Track) -> ShapeMatrix {
+    ShapeMatrix::new(
+        MatRef::from_column_major_slice(
+            &track.shapes_at_sleepers,
+            track.n_modes(),
+            track.n_sleepers(),
+        ),
+        &track.sleeper_positions,
+        track.rail.length,
+    )
+}
+
 /// Receptances of the coupled system for a unit vertical force on wheel
 /// `wheel` (0-based): (wheel displacement, rail displacement under that
 /// wheel), m/N, at `freqs` (Hz).
@@ -285,73 +452,17 @@ pub fn coupled_receptance(
     freqs: &[f64],
 ) -> (Vec<C64>, Vec<C64>) {
     let track = &sys.track;
-    let veh = &sys.vehicle;
-    let nv = veh.n_dofs();
-    let nc = track.n_modes();
-    let nw = lin.contacts.len();
-    let shapes = ShapeMatrix::new(
-        MatRef::from_column_major_slice(&track.shapes_at_sleepers, nc, track.n_sleepers()),
-        &track.sleeper_positions,
-        track.rail.length,
-    );
+    let shapes = sleeper_shapes(track);
     let res: Vec<(C64, C64)> = freqs
         .par_iter()
         .map(|&f| {
             let omega = 2.0 * std::f64::consts::PI * f;
             let op = TrackAt::new(track, &shapes, omega);
-            // Vehicle block, complex.
-            let av = Mat::<C64>::from_fn(nv, nv, |i, j| {
-                let m = if i == j { veh.mass[i] } else { 0.0 };
-                C64::new(
-                    veh.stiffness[(i, j)] - omega * omega * m,
-                    omega * veh.damping[(i, j)],
-                )
-            });
-            let lu = av.partial_piv_lu();
-            let vsolve = |rhs: &[C64]| -> Vec<C64> {
-                let mut m = Mat::<C64>::from_fn(nv, 1, |i, _| rhs[i]);
-                lu.solve_in_place(m.as_mut());
-                (0..nv).map(|i| m[(i, 0)]).collect()
-            };
-            // Columns A₀⁻¹ g_j, g_j = e_wj − s_j (relative-displacement vector).
-            let mut cols_v = Vec::with_capacity(nw);
-            let mut cols_t = Vec::with_capacity(nw);
-            for c in &lin.contacts {
-                let mut e = vec![C64::new(0.0, 0.0); nv];
-                e[c.wheel_dof] = C64::new(1.0, 0.0);
-                cols_v.push(vsolve(&e));
-                let neg: Vec<f64> = c.shapes.iter().map(|s| -s).collect();
-                cols_t.push(op.solve_rail_load(&neg));
-            }
-            let gdot = |c: &crate::model::linear::ContactSpring, xv: &[C64], xt: &[C64]| -> C64 {
-                xv[c.wheel_dof] - (0..nc).map(|h| xt[h] * c.shapes[h]).sum::<C64>()
-            };
-            // Force on the wheel: z = A₀⁻¹ f.
-            let mut fv = vec![C64::new(0.0, 0.0); nv];
-            fv[veh.wheel_dofs[wheel]] = C64::new(1.0, 0.0);
-            let zv = vsolve(&fv);
-            let zt = vec![C64::new(0.0, 0.0); track.n_dofs()];
-            // (K_c⁻¹ + Gᵀ A₀⁻¹ G) y = Gᵀ z; x = z − A₀⁻¹ G y.
-            let mut cap = Mat::<C64>::zeros(nw, nw);
-            let mut rhs = Mat::<C64>::zeros(nw, 1);
-            for (a, ca) in lin.contacts.iter().enumerate() {
-                for b in 0..nw {
-                    cap[(a, b)] = gdot(ca, &cols_v[b], &cols_t[b]);
-                }
-                cap[(a, a)] += C64::new(1.0 / ca.stiffness, 0.0);
-                rhs[(a, 0)] = gdot(ca, &zv, &zt);
-            }
-            cap.partial_piv_lu().solve_in_place(rhs.as_mut());
-            let wd = veh.wheel_dofs[wheel];
-            let mut wheel_x = zv[wd];
-            let mut rail_x = C64::new(0.0, 0.0);
-            let sj = &lin.contacts[wheel].shapes;
-            for b in 0..nw {
-                wheel_x -= cols_v[b][wd] * rhs[(b, 0)];
-                let r: C64 = (0..nc).map(|h| cols_t[b][h] * sj[h]).sum();
-                rail_x -= r * rhs[(b, 0)];
-            }
-            (wheel_x, rail_x)
+            CoupledAt::new(sys, &lin.contacts, &op, omega).wheel_force_response(
+                wheel,
+                wheel,
+                track.n_dofs(),
+            )
         })
         .collect();
     (

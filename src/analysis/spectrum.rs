@@ -162,9 +162,16 @@ impl Psd {
     pub fn power_between(&self, f_lo: f64, f_hi: f64) -> f64 {
         let df = self.df();
         let nyq = self.fs / 2.0;
-        self.frequency_hz
+        if f_hi.partial_cmp(&f_lo) != Some(std::cmp::Ordering::Greater) || self.psd.is_empty() {
+            return 0.0;
+        }
+        // Bins are uniformly spaced: only those that can overlap.
+        let n = self.psd.len();
+        let k0 = ((f_lo / df).floor() as usize).saturating_sub(1).min(n);
+        let k1 = (((f_hi / df).ceil() as usize) + 2).min(n);
+        self.frequency_hz[k0..k1]
             .iter()
-            .zip(&self.psd)
+            .zip(&self.psd[k0..k1])
             .map(|(&f, &p)| {
                 let a = (f - df / 2.0).max(0.0);
                 let b = (f + df / 2.0).min(nyq);
@@ -306,7 +313,11 @@ impl WelchAccumulator {
             Scaling::Spectrum => 1.0 / self.window.iter().sum::<f64>().powi(2),
         };
         let nbins = n / 2 + 1;
-        let last = if n.is_multiple_of(2) { nbins - 1 } else { nbins };
+        let last = if n.is_multiple_of(2) {
+            nbins - 1
+        } else {
+            nbins
+        };
         let psd = self
             .sum
             .iter()
@@ -349,7 +360,13 @@ pub fn amplitude_spectrum(x: &[f64], fs: f64) -> (Vec<f64>, Vec<f64>) {
     let amp = spec
         .iter()
         .enumerate()
-        .map(|(k, c)| if k == 0 { c.norm() / sw } else { 2.0 * c.norm() / sw })
+        .map(|(k, c)| {
+            if k == 0 {
+                c.norm() / sw
+            } else {
+                2.0 * c.norm() / sw
+            }
+        })
         .collect();
     (freqs, amp)
 }
@@ -470,12 +487,13 @@ pub fn name_for(f: f64, df: f64, refs: &[Reference]) -> Option<String> {
 }
 
 /// The kinematic references of a run at speed `v` (m/s): sleeper passing
-/// `k V/d` and wheel revolution `k V/(2πr)` for k = 1..=`harmonics`, and
-/// `V/λ` of each `(λ, label)` wavelength, below `f_max`.
+/// `k V/d` and, with a wheel excitation (a radius given), wheel revolution
+/// `k V/(2πr)` for k = 1..=`harmonics`, and `V/λ` of each `(λ, label)`
+/// wavelength, below `f_max`.
 pub fn kinematic_references(
     v: f64,
     sleeper_spacing_m: f64,
-    wheel_radius_m: f64,
+    wheel_radius_m: Option<f64>,
     wavelengths: &[(f64, String)],
     harmonics: usize,
     f_max: f64,
@@ -500,13 +518,15 @@ pub fn kinematic_references(
                 tolerance: 0.01,
             });
         }
-        let f = k as f64 * v / (2.0 * PI * wheel_radius_m);
-        if f <= f_max {
-            refs.push(Reference {
-                frequency_hz: f,
-                name: format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
-                tolerance: 0.01,
-            });
+        if let Some(r) = wheel_radius_m {
+            let f = k as f64 * v / (2.0 * PI * r);
+            if f <= f_max {
+                refs.push(Reference {
+                    frequency_hz: f,
+                    name: format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
+                    tolerance: 0.01,
+                });
+            }
         }
     }
     for (lambda, label) in wavelengths {

@@ -6,6 +6,7 @@ pub mod modes;
 pub mod receptance;
 pub mod roughness;
 pub mod run;
+pub mod spectrum;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -41,6 +41,28 @@ impl LinearSystem {
 }
 
 impl System {
+    /// The linearised Hertz springs with the wheels at their positions at
+    /// time `t`: tangent `k_H = 1.5 C_H^{2/3} P₀^{1/3}` at the static wheel
+    /// loads P₀ (Eq. 5 differentiated), rail mode shapes at the wheels.
+    pub fn contact_springs(&self, t: f64) -> Vec<ContactSpring> {
+        let loads = self.vehicle.static_wheel_loads();
+        let nc = self.track.n_modes();
+        (0..self.n_wheels())
+            .map(|j| {
+                let x = self.local_position(j, t);
+                let mut shapes = vec![0.0; nc];
+                self.track.rail.deflection_shapes(x, &mut shapes);
+                ContactSpring {
+                    wheel: j,
+                    wheel_dof: self.vehicle.wheel_dofs[j],
+                    position: x,
+                    shapes,
+                    stiffness: self.hertz.tangent_at_force(loads[j]),
+                }
+            })
+            .collect()
+    }
+
     /// Linearise about the static equilibrium with the wheels at their
     /// positions at time `t` (contact tangent at the static wheel loads).
     pub fn linearise(&self, t: f64) -> LinearSystem {
@@ -76,21 +98,16 @@ impl System {
             }
             unit[j] = 0.0;
         }
-        let loads = veh.static_wheel_loads();
         let nc = track.n_modes();
-        let mut contacts = Vec::new();
-        for j in 0..self.n_wheels() {
-            let x = self.local_position(j, t);
-            let mut shapes = vec![0.0; nc];
-            track.rail.deflection_shapes(x, &mut shapes);
-            let kh = self.hertz.tangent_at_force(loads[j]);
+        let contacts = self.contact_springs(t);
+        for c in &contacts {
             // Relative displacement g·x = w_w − Σ s_h W_h: K += k_H g gᵀ.
-            let wd = veh.wheel_dofs[j];
+            let wd = c.wheel_dof;
             let g = |i: usize| -> f64 {
                 if i == wd {
                     1.0
                 } else if i >= nv && i < nv + nc {
-                    -shapes[i - nv]
+                    -c.shapes[i - nv]
                 } else {
                     0.0
                 }
@@ -98,16 +115,9 @@ impl System {
             let support: Vec<usize> = std::iter::once(wd).chain(nv..nv + nc).collect();
             for &a in &support {
                 for &b in &support {
-                    k[(a, b)] += kh * g(a) * g(b);
+                    k[(a, b)] += c.stiffness * g(a) * g(b);
                 }
             }
-            contacts.push(ContactSpring {
-                wheel: j,
-                wheel_dof: wd,
-                position: x,
-                shapes,
-                stiffness: kh,
-            });
         }
         LinearSystem {
             mass,

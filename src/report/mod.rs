@@ -6,6 +6,7 @@ pub mod provenance;
 pub mod receptance;
 pub mod roughness;
 pub mod run;
+pub mod spectrum;
 
 pub use provenance::Provenance;
 

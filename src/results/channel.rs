@@ -208,6 +208,43 @@ impl Channel {
             .find(|c| c.name() == name)
     }
 
+    /// The channel whose column is `name`, for every channel but the
+    /// suspension forces (whose names belong to a vehicle: see [`Channel::parse`]).
+    pub fn parse_name(name: &str) -> Option<Channel> {
+        let fixed = [
+            Channel::Time,
+            Channel::RailAboveSleeperDisplacement,
+            Channel::RailAboveSleeperAcceleration,
+            Channel::PadForce,
+            Channel::SleeperSupportForce,
+        ];
+        let beds = BedLayer::ALL.iter().flat_map(|&layer| {
+            [
+                Channel::BedDisplacement { layer },
+                Channel::BedAcceleration { layer },
+            ]
+        });
+        let wheel: usize = name
+            .rsplit_once("_w")
+            .and_then(|(_, w)| w.parse::<usize>().ok())
+            .filter(|w| *w >= 1)
+            .map_or(0, |w| w - 1);
+        let wheeled = [
+            Channel::WheelPosition { wheel },
+            Channel::ContactForce { wheel },
+            Channel::WheelDisplacement { wheel },
+            Channel::WheelAcceleration { wheel },
+            Channel::RailDisplacement { wheel },
+            Channel::RailAcceleration { wheel },
+            Channel::Irregularity { wheel },
+        ];
+        fixed
+            .into_iter()
+            .chain(beds)
+            .chain(wheeled)
+            .find(|c| c.name() == name)
+    }
+
     /// The wheel this channel belongs to, if any (0-based).
     pub fn wheel(&self) -> Option<usize> {
         match self {

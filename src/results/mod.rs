@@ -1,9 +1,11 @@
 //! Recorded results: typed channels ([`channel`]), time histories with their
-//! sample interval ([`history`]), per-wheel contact statistics ([`stats`])
+//! sample interval ([`history`]), streaming spectra ([`spectra`]), per-wheel
+//! contact statistics ([`stats`])
 //! and the summary of a run ([`summary`]). Recorders are
 //! [`Observer`](crate::solver::observe::Observer)s of the time loop.
 pub mod channel;
 pub mod history;
+pub mod spectra;
 pub mod stats;
 pub mod summary;
 

@@ -19,12 +19,14 @@ mod estimate;
 pub mod overrides;
 mod plan;
 pub mod schema;
+mod spectral;
 mod validate;
 
 use std::path::Path;
 
 pub use overrides::apply_override;
 pub use schema::{OutputSpec, RunSpec, Scenario, TOP_LEVEL_KEYS};
+pub use spectral::SpectralInputs;
 pub use validate::MAX_DT_S;
 
 use crate::error::{Error, Result};

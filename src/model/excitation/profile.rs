@@ -36,8 +36,7 @@ use crate::error::{Error, Result};
 /// Largest number of samples of one generated or measured profile.
 pub const MAX_PROFILE_SAMPLES: usize = 20_000_000;
 
-/// Irregularity samples `depth[k]` at `start + k·spacing` (m), linearly
-/// interpolated, zero outside the sampled stretch.
+/// Irregularity samples `depth[k]` at `start + k·spacing` (m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledProfile {
     pub start: f64,
@@ -45,18 +44,178 @@ pub struct SampledProfile {
     pub depth: Vec<f64>,
 }
 
-impl Excitation for SampledProfile {
+/// The rail excitation of a sampled profile: the cubic B-spline through the
+/// samples (zero outside the sampled stretch).
+///
+/// **Why cubic.** A wheel rolling over a *linearly* interpolated profile
+/// meets a slope discontinuity at every sample: at speed V that is an
+/// excitation at `V/Δx` and its harmonics which the profile does not
+/// contain. On the FRA class 4 study (Δx = 5 cm, 80 km/h) it put lines of
+/// about 45 N rms at 444, 889, 1333 Hz into the contact force. The images of
+/// a sampled signal reconstructed with a kernel H sit at `2πm/Δx ± Ω`; a
+/// linear kernel (`sinc²`) leaves them at O((ΩΔx)²), the interpolating cubic
+/// B-spline (`sinc⁴` with its prefilter; Unser, IEEE Signal Processing
+/// Magazine 16(6), 1999) at O((ΩΔx)⁴), far below the roughness itself. The
+/// spline passes through every sample and is C², so the wheel's
+/// acceleration is continuous.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplineProfile {
+    start: f64,
+    spacing: f64,
+    /// B-spline coefficients, one per sample.
+    coef: Vec<f64>,
+    periodic: bool,
+}
+
+/// Pole of the cubic B-spline prefilter, `√3 − 2`.
+const SPLINE_POLE: f64 = -0.267_949_192_431_122_7;
+
+impl SplineProfile {
+    /// The interpolating spline of `depth` at `start + k·spacing`, with
+    /// mirror-symmetric ends.
+    pub fn new(start: f64, spacing: f64, depth: &[f64]) -> Self {
+        SplineProfile {
+            start,
+            spacing,
+            coef: bspline_coefficients(depth, false),
+            periodic: false,
+        }
+    }
+
+    /// The periodic spline of `depth` sampled over one period of
+    /// `depth.len() · spacing` (a wheel's circumference).
+    pub fn periodic(spacing: f64, depth: &[f64]) -> Self {
+        SplineProfile {
+            start: 0.0,
+            spacing,
+            coef: bspline_coefficients(depth, true),
+            periodic: true,
+        }
+    }
+
+    /// The spline at `x` (m); zero outside an open profile.
+    pub fn at(&self, x: f64) -> f64 {
+        let n = self.coef.len();
+        if n < 2 {
+            return 0.0;
+        }
+        let mut u = (x - self.start) / self.spacing;
+        if !u.is_finite() {
+            return 0.0;
+        }
+        if self.periodic {
+            u = u.rem_euclid(n as f64);
+        } else if u < 0.0 || u > (n - 1) as f64 {
+            return 0.0;
+        }
+        let i = (u.floor() as i64).min(n as i64 - 1);
+        let t = u - i as f64;
+        let (t2, t3) = (t * t, t * t * t);
+        let w = [
+            (1.0 - t).powi(3) / 6.0,
+            (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+            (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+            t3 / 6.0,
+        ];
+        let idx = |k: i64| -> usize {
+            let n = n as i64;
+            if self.periodic {
+                k.rem_euclid(n) as usize
+            } else {
+                // Mirror-symmetric extension: c[−1] = c[1], c[n] = c[n−2].
+                let m = if k < 0 {
+                    -k
+                } else if k >= n {
+                    2 * (n - 1) - k
+                } else {
+                    k
+                };
+                m.clamp(0, n - 1) as usize
+            }
+        };
+        (0..4)
+            .map(|j| w[j] * self.coef[idx(i - 1 + j as i64)])
+            .sum()
+    }
+}
+
+impl Excitation for SplineProfile {
     fn irregularity(&self, _wheel: usize, x: f64) -> f64 {
-        let u = (x - self.start) / self.spacing;
-        if u.is_nan() || u < 0.0 || self.depth.len() < 2 {
-            return 0.0;
+        self.at(x)
+    }
+}
+
+/// Coefficients `c` of the cubic B-spline that interpolates `s`
+/// (`(c[k−1] + 4c[k] + c[k+1])/6 = s[k]`): the recursive prefilter with the
+/// pole `z = √3 − 2`, causal then anti-causal, with mirror-symmetric or
+/// periodic boundaries.
+pub fn bspline_coefficients(s: &[f64], periodic: bool) -> Vec<f64> {
+    let n = s.len();
+    if n < 2 {
+        return s.to_vec();
+    }
+    let z = SPLINE_POLE;
+    let mut c: Vec<f64> = s.iter().map(|v| 6.0 * v).collect();
+    // Terms of z^k below 1e-17 do not matter (|z|^30 < 1e-17).
+    let horizon = n.min(32);
+    if periodic {
+        let zn = z.powi(n as i32);
+        let mut sum = c[0];
+        let mut zk = z;
+        for k in 1..horizon {
+            sum += zk * c[n - k];
+            zk *= z;
         }
-        let i = u.floor() as usize;
-        if i + 1 >= self.depth.len() {
-            return 0.0;
+        let c0 = sum / (1.0 - zn);
+        let mut plus = vec![0.0; n];
+        plus[0] = c0;
+        for k in 1..n {
+            plus[k] = c[k] + z * plus[k - 1];
         }
-        let f = u - i as f64;
-        self.depth[i] * (1.0 - f) + self.depth[i + 1] * f
+        let mut sum = plus[n - 1];
+        let mut zk = z;
+        for k in 0..horizon.min(n - 1) {
+            sum += zk * plus[k];
+            zk *= z;
+        }
+        // c−[n−1] = −z/(1 − zⁿ) (c+[n−1] + z c+[0] + z² c+[1] + …).
+        let mut minus = vec![0.0; n];
+        minus[n - 1] = -z * sum / (1.0 - zn);
+        for k in (0..n - 1).rev() {
+            minus[k] = z * (minus[k + 1] - plus[k]);
+        }
+        return minus;
+    }
+    // Mirror-symmetric causal initialisation: the signal extended as
+    // s[0..n−1], s[n−2..1] with period 2n − 2.
+    let period = 2 * n - 2;
+    let terms = period.min(40);
+    let mirror = |k: usize| if k < n { k } else { period - k };
+    let mut sum = 0.0;
+    let mut zk = 1.0;
+    for k in 0..terms {
+        sum += zk * c[mirror(k)];
+        zk *= z;
+    }
+    c[0] = if terms == period {
+        sum / (1.0 - z.powi(period as i32))
+    } else {
+        sum
+    };
+    for k in 1..n {
+        c[k] += z * c[k - 1];
+    }
+    c[n - 1] = z / (z * z - 1.0) * (c[n - 1] + z * c[n - 2]);
+    for k in (0..n - 1).rev() {
+        c[k] = z * (c[k + 1] - c[k]);
+    }
+    c
+}
+
+impl SampledProfile {
+    /// The excitation: the interpolating cubic spline of the samples.
+    pub fn excitation(&self) -> SplineProfile {
+        SplineProfile::new(self.start, self.spacing, &self.depth)
     }
 }
 
@@ -411,25 +570,32 @@ pub fn parse_profile(text: &str, origin: &str) -> Result<Vec<(f64, f64)>> {
 /// t = 0), and one revolution later again.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelProfile {
-    /// 0-based wheels carrying a profile, with their own samples.
-    pub wheels: Vec<(usize, f64, Vec<f64>)>,
-    pub spacing: f64,
+    /// 0-based wheels carrying a profile, with their rail position at the
+    /// profile's sample 0 and its periodic spline.
+    pub wheels: Vec<(usize, f64, SplineProfile)>,
     pub circumference: f64,
+}
+
+impl WheelProfile {
+    /// The wheel profiles of `(wheel, start, samples)`, each sampled at
+    /// `spacing` over one circumference.
+    pub fn new(wheels: Vec<(usize, f64, Vec<f64>)>, spacing: f64, circumference: f64) -> Self {
+        WheelProfile {
+            wheels: wheels
+                .into_iter()
+                .map(|(j, start, z)| (j, start, SplineProfile::periodic(spacing, &z)))
+                .collect(),
+            circumference,
+        }
+    }
 }
 
 impl Excitation for WheelProfile {
     fn irregularity(&self, wheel: usize, x: f64) -> f64 {
-        let Some((_, start, z)) = self.wheels.iter().find(|w| w.0 == wheel) else {
+        let Some((_, start, spline)) = self.wheels.iter().find(|w| w.0 == wheel) else {
             return 0.0;
         };
-        let u = (x - start).rem_euclid(self.circumference) / self.spacing;
-        if !u.is_finite() || z.is_empty() {
-            return 0.0;
-        }
-        let n = z.len();
-        let i = (u.floor() as usize).min(n - 1);
-        let f = u - i as f64;
-        z[i] * (1.0 - f) + z[(i + 1) % n] * f
+        spline.at((x - start).rem_euclid(self.circumference))
     }
 }
 
@@ -438,16 +604,49 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sampled_profile_interpolates() {
-        let p = SampledProfile {
-            start: 1.0,
-            spacing: 0.5,
-            depth: vec![0.0, 1.0, 3.0],
-        };
-        assert_eq!(p.irregularity(0, 1.25), 0.5);
-        assert_eq!(p.irregularity(0, 1.75), 2.0);
-        assert_eq!(p.irregularity(0, 0.5), 0.0);
-        assert_eq!(p.irregularity(0, 2.5), 0.0);
-        assert_eq!(p.irregularity(0, f64::NAN), 0.0);
+    fn the_spline_passes_through_the_samples_and_is_zero_outside() {
+        let depth = [0.0, 1.0, 3.0, -2.0, 0.5, 4.0];
+        let p = SplineProfile::new(1.0, 0.5, &depth);
+        for (k, z) in depth.iter().enumerate() {
+            assert!((p.at(1.0 + 0.5 * k as f64) - z).abs() < 1e-12, "node {k}");
+        }
+        assert_eq!(p.at(0.99), 0.0);
+        assert_eq!(p.at(3.51), 0.0);
+        assert_eq!(p.at(f64::NAN), 0.0);
+        let w = SplineProfile::periodic(0.25, &depth);
+        for (k, z) in depth.iter().enumerate() {
+            assert!(
+                (w.at(0.25 * k as f64) - z).abs() < 1e-12,
+                "periodic node {k}"
+            );
+            assert!(
+                (w.at(1.5 + 0.25 * k as f64) - z).abs() < 1e-12,
+                "one period on"
+            );
+        }
+        // Continuous across the period: just below 1.5 m and just above 0.
+        assert!((w.at(1.5 - 1e-9) - w.at(1e-9)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_spline_is_far_more_accurate_than_linear_between_samples() {
+        // A sine of wavelength 1 m at Δx = 5 cm: at the midpoints linear
+        // interpolation errs by A(1 − cos(πΔx/λ)) = 1.2e-2 A, the cubic
+        // spline by O((ΩΔx)⁴).
+        let (dx, lambda) = (0.05, 1.0);
+        let depth: Vec<f64> = (0..400)
+            .map(|k| (2.0 * PI * k as f64 * dx / lambda).sin())
+            .collect();
+        let p = SplineProfile::new(0.0, dx, &depth);
+        let mut worst: f64 = 0.0;
+        for k in 50..350 {
+            let x = (k as f64 + 0.5) * dx;
+            worst = worst.max((p.at(x) - (2.0 * PI * x / lambda).sin()).abs());
+        }
+        let linear = 1.0 - (PI * dx / lambda).cos();
+        assert!(
+            worst < 1e-2 * linear,
+            "spline {worst:.2e} vs linear {linear:.2e}"
+        );
     }
 }

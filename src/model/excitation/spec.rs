@@ -454,6 +454,33 @@ impl ExcitationSpec {
         }
     }
 
+    /// The one-sided PSD (m²/(rad/m)) a rail roughness is generated from,
+    /// kept over its band, and its contact-filter length (m) if any; `None`
+    /// for the other kinds.
+    pub fn rail_spectrum(&self, ctx: &Context) -> Result<Option<(Spectrum, Option<f64>)>> {
+        match self {
+            ExcitationSpec::Roughness {
+                spectrum,
+                tables,
+                band_m,
+                contact_filter_m,
+                ..
+            } => {
+                let s = spectrum.spectrum(tables, "spectrum")?;
+                let (a, b) = self.band(&s, band_m, ctx);
+                Ok(Some((
+                    Spectrum::Band {
+                        spectrum: Box::new(s),
+                        min_wavelength_m: a,
+                        max_wavelength_m: b,
+                    },
+                    *contact_filter_m,
+                )))
+            }
+            _ => Ok(None),
+        }
+    }
+
     /// The generation of a rail roughness as a run in `ctx` makes it (what
     /// `trackdyn roughness` and reports need to show the very profile);
     /// `None` for the other kinds.
@@ -599,10 +626,13 @@ impl ExcitationSpec {
             } => {
                 let s = spectrum.spectrum(tables, "roughness spectrum")?;
                 let prof = self.generation(&s, ctx, 0)?.generate();
-                Arc::new(match contact_filter_m {
-                    Some(l) => prof.contact_filtered(*l),
-                    None => prof,
-                })
+                Arc::new(
+                    match contact_filter_m {
+                        Some(l) => prof.contact_filtered(*l),
+                        None => prof,
+                    }
+                    .excitation(),
+                )
             }
             ExcitationSpec::Profile {
                 file,
@@ -615,10 +645,13 @@ impl ExcitationSpec {
                 let shifted: Vec<(f64, f64)> =
                     points.iter().map(|&(x, z)| (x + offset_m, z)).collect();
                 let prof = profile::resample(&shifted, dx, file)?;
-                Arc::new(match contact_filter_m {
-                    Some(l) => prof.contact_filtered(*l),
-                    None => prof,
-                })
+                Arc::new(
+                    match contact_filter_m {
+                        Some(l) => prof.contact_filtered(*l),
+                        None => prof,
+                    }
+                    .excitation(),
+                )
             }
             ExcitationSpec::WheelRoughness {
                 spectrum,
@@ -639,11 +672,11 @@ impl ExcitationSpec {
                     let start = ctx.wheel_starts_m.get(j).copied().unwrap_or(0.0);
                     per_wheel.push((j, start, g.generate().depth));
                 }
-                Arc::new(WheelProfile {
-                    wheels: per_wheel,
+                Arc::new(WheelProfile::new(
+                    per_wheel,
                     spacing,
-                    circumference: 2.0 * PI * ctx.wheel_radius_m,
-                })
+                    2.0 * PI * ctx.wheel_radius_m,
+                ))
             }
         })
     }

@@ -1,0 +1,350 @@
+//! Spectral analysis of a run's steady-state responses: the PSD of each
+//! signal over the analysis range, its one-third-octave band levels, its
+//! prominent peaks named after what makes them (sleeper passing, wheel
+//! revolution, a wavelength, a natural frequency of the coupled system),
+//! and, against a frequency-domain prediction, the comparison band by band
+//! and in rms.
+
+use serde::Serialize;
+
+use super::prediction::Prediction;
+use super::spectrum::{name_for, peaks_db, third_octave_bands, Band, Psd, Reference};
+use crate::error::{Error, Result};
+use crate::model::system::System;
+use crate::results::channel::{BedLayer, Channel};
+
+/// What is analysed and how.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectralSettings {
+    /// Column names of the signals.
+    pub signals: Vec<String>,
+    /// Time skipped at the start (s).
+    pub settle_s: f64,
+    /// Welch segment (samples) and its length (s).
+    pub nperseg: usize,
+    pub segment_s: f64,
+    /// Analysis range (Hz): tables, bands, peaks, prediction.
+    pub f_min_hz: f64,
+    pub f_max_hz: f64,
+    /// Smallest prominence of a reported peak (dB) and most peaks per signal.
+    pub prominence_db: f64,
+    pub max_peaks: usize,
+}
+
+impl SpectralSettings {
+    /// Defaults for a run of `duration_s` sampled every `dt_s`, whose
+    /// slowest excitation has frequency `f_low_hz` (`V/λ_max` of a
+    /// roughness), on a model whose highest rail mode is `f_rail_hz`:
+    ///
+    /// * settle `min(0.5 s, duration/10)`: the run starts from the moving
+    ///   quasi-static equilibrium; 0.5 s is 15 periods of a 30 Hz P2
+    ///   resonance, while the car-body modes (1–3 Hz) stay below the range;
+    /// * segment: the power of two of samples nearest below 1 s or
+    ///   (duration − settle)/8 if shorter (at least 15 averages with 50 %
+    ///   overlap); with a roughness, max(1 s, 4/f_low) (four periods of the
+    ///   longest wavelength) or (duration − settle)/4 if shorter (7
+    ///   averages); at least 256 samples;
+    /// * range: from max(2 Δf, 0.5 Hz) to min(2 kHz, 0.8 f_rail, fs/2).
+    pub fn defaults(
+        signals: Vec<String>,
+        duration_s: f64,
+        dt_s: f64,
+        f_low_hz: Option<f64>,
+        f_rail_hz: f64,
+    ) -> Self {
+        let settle = (0.5f64).min(duration_s / 10.0);
+        let steady = (duration_s - settle).max(dt_s);
+        let want = match f_low_hz.filter(|f| *f > 0.0) {
+            // Resolve the longest wavelength, with at least 7 averages.
+            Some(f) => (4.0 / f).max(1.0).min(steady / 4.0),
+            None => (1.0f64).min(steady / 8.0),
+        };
+        let samples = (want / dt_s).max(256.0);
+        let nperseg = 1usize << (samples.log2().floor() as u32).min(24);
+        let df = 1.0 / (nperseg as f64 * dt_s);
+        SpectralSettings {
+            signals,
+            settle_s: settle,
+            nperseg,
+            segment_s: nperseg as f64 * dt_s,
+            f_min_hz: (2.0 * df).max(0.5),
+            f_max_hz: 2000f64.min(0.8 * f_rail_hz).min(0.5 / dt_s),
+            prominence_db: 6.0,
+            max_peaks: 12,
+        }
+    }
+
+    /// Check the settings against the run (fields named as CLI options).
+    pub fn validate(&self, duration_s: f64, dt_s: f64) -> Result<()> {
+        if !(self.settle_s >= 0.0 && self.settle_s < duration_s) {
+            return Err(Error::invalid(
+                "--settle-s",
+                self.settle_s,
+                format!("must be in [0, {duration_s}) s, the run's duration"),
+            ));
+        }
+        let samples = ((duration_s - self.settle_s) / dt_s) as usize;
+        if self.nperseg < 16 || self.nperseg > samples {
+            return Err(Error::invalid(
+                "--segment-s",
+                format!("{:.6}", self.segment_s),
+                format!(
+                    "a segment needs 16 samples to {samples} (the {:.4} s after settling)",
+                    duration_s - self.settle_s
+                ),
+            ));
+        }
+        if !(self.f_min_hz > 0.0 && self.f_max_hz > self.f_min_hz && self.f_max_hz <= 0.5 / dt_s) {
+            return Err(Error::invalid(
+                "--f-min-hz, --f-max-hz",
+                format!("{}, {}", self.f_min_hz, self.f_max_hz),
+                format!(
+                    "need 0 < f_min < f_max <= {} Hz (half the sampling rate)",
+                    0.5 / dt_s
+                ),
+            ));
+        }
+        if self.signals.is_empty() {
+            return Err(Error::invalid(
+                "--signal",
+                "none",
+                "give at least one signal",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The signals analysed by default: at the leading wheel the contact force,
+/// the wheel acceleration, the rail displacement and acceleration; at the monitored sleeper the rail,
+/// sleeper and (four layers) ballast accelerations, the rail-seat and
+/// sleeper-support forces.
+pub fn default_signals(sys: &System) -> Vec<Channel> {
+    let lead = sys.n_wheels() - 1;
+    let mut c = vec![
+        Channel::ContactForce { wheel: lead },
+        Channel::WheelAcceleration { wheel: lead },
+        Channel::RailDisplacement { wheel: lead },
+        Channel::RailAcceleration { wheel: lead },
+        Channel::RailAboveSleeperAcceleration,
+        Channel::BedAcceleration {
+            layer: BedLayer::Sleeper,
+        },
+    ];
+    if sys.track.bed.layers > 1 {
+        c.push(Channel::BedAcceleration {
+            layer: BedLayer::Ballast,
+        });
+    }
+    c.extend([Channel::PadForce, Channel::SleeperSupportForce]);
+    c
+}
+
+/// A spectral peak.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NamedPeak {
+    pub frequency_hz: f64,
+    /// PSD value (units²/Hz).
+    pub psd: f64,
+    /// `10 log10(PSD / ref²)` per hertz (dB).
+    pub level_db: f64,
+    pub prominence_db: f64,
+    /// What makes it, if a reference lies within tolerance.
+    pub name: Option<String>,
+}
+
+/// The spectrum of one signal.
+#[derive(Debug, Clone, Serialize)]
+pub struct SignalSpectrum {
+    /// Column name of the signal.
+    pub signal: String,
+    /// Column name of its PSD.
+    pub psd_name: String,
+    pub unit: String,
+    pub psd_unit: String,
+    /// Reference of the dB levels.
+    pub reference: f64,
+    pub reference_words: String,
+    #[serde(skip)]
+    pub psd: Psd,
+    pub bands: Vec<Band>,
+    pub peaks: Vec<NamedPeak>,
+    /// rms over the analysis range (units).
+    pub rms: f64,
+}
+
+/// Time domain against the prediction in one band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BandComparison {
+    pub nominal_hz: f64,
+    /// Band powers (units²).
+    pub time_domain: f64,
+    pub predicted: f64,
+    /// time / predicted.
+    pub ratio: f64,
+    /// The band holds a sleeper-passing harmonic `k V/d` (parametric
+    /// excitation the prediction leaves out).
+    pub sleeper_passing_harmonic: bool,
+}
+
+/// Time domain against the prediction for one signal.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SignalComparison {
+    pub signal: String,
+    /// The range compared (Hz): the roughness band within the analysis range.
+    pub f_lo_hz: f64,
+    pub f_hi_hz: f64,
+    pub rms_time_domain: f64,
+    pub rms_predicted: f64,
+    pub bands: Vec<BandComparison>,
+}
+
+/// The whole spectral analysis of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResponseSpectra {
+    pub settings: SpectralSettings,
+    /// The frequencies peaks are named after.
+    pub references: Vec<Reference>,
+    pub signals: Vec<SignalSpectrum>,
+    #[serde(skip)]
+    pub prediction: Option<Prediction>,
+    pub comparisons: Vec<SignalComparison>,
+}
+
+/// The predicted PSD for a channel, if the prediction covers it.
+pub fn predicted_for<'a>(p: &'a Prediction, c: &Channel) -> Option<&'a [f64]> {
+    let rows = match c {
+        Channel::ContactForce { wheel } => (&p.contact_force, *wheel),
+        Channel::WheelDisplacement { wheel } => (&p.wheel_displacement, *wheel),
+        Channel::WheelAcceleration { wheel } => (&p.wheel_acceleration, *wheel),
+        Channel::RailDisplacement { wheel } => (&p.rail_displacement, *wheel),
+        // The recorded rail acceleration is that of the material section
+        // under the wheel (∂²w/∂t²); the prediction's is the second
+        // derivative along the wheel's path (it includes the convective
+        // terms 2V ∂²w/∂x∂t + V² ∂²w/∂x²): not the same quantity.
+        _ => return None,
+    };
+    rows.0.get(rows.1).map(|v| v.as_slice())
+}
+
+/// Analyse the recorded PSDs. `sleeper_passing_hz` marks the bands the
+/// comparison flags; `roughness_band_hz` is the frequency range of the
+/// roughness at the run's speed.
+pub fn analyse(
+    recorded: Vec<(Channel, Psd)>,
+    settings: SpectralSettings,
+    references: Vec<Reference>,
+    prediction: Option<Prediction>,
+    sleeper_passing_hz: f64,
+    roughness_band_hz: Option<(f64, f64)>,
+) -> ResponseSpectra {
+    let (f0, f1) = (settings.f_min_hz, settings.f_max_hz);
+    let mut signals = Vec::new();
+    let mut comparisons = Vec::new();
+    for (c, psd) in recorded {
+        let q = c.quantity();
+        let reference = q.reference();
+        let df = psd.df();
+        let range = psd.frequency_hz.partition_point(|&f| f < f0)
+            ..psd.frequency_hz.partition_point(|&f| f <= f1);
+        let mut peaks: Vec<NamedPeak> = peaks_db(&psd.psd, range, settings.prominence_db)
+            .into_iter()
+            .map(|(k, prom)| NamedPeak {
+                frequency_hz: psd.frequency_hz[k],
+                psd: psd.psd[k],
+                level_db: 10.0 * (psd.psd[k] / (reference * reference)).log10(),
+                prominence_db: prom,
+                name: name_for(psd.frequency_hz[k], df, &references),
+            })
+            .collect();
+        peaks.sort_by(|a, b| b.prominence_db.total_cmp(&a.prominence_db));
+        peaks.truncate(settings.max_peaks);
+        peaks.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        let bands = third_octave_bands(&psd, f0, f1, reference);
+        let rms = psd.power_between(f0, f1).sqrt();
+        if let (Some(p), Some((lo, hi))) = (&prediction, roughness_band_hz) {
+            if let Some(pred) = predicted_for(p, &c) {
+                let (lo, hi) = (lo.max(f0), hi.min(f1));
+                if hi > lo {
+                    let band_rows = bands
+                        .iter()
+                        .filter(|b| b.lower_hz >= lo && b.upper_hz <= hi)
+                        .map(|b| {
+                            let predicted = p.rms(pred, b.lower_hz, b.upper_hz).powi(2);
+                            let k0 = (b.lower_hz / sleeper_passing_hz).ceil();
+                            BandComparison {
+                                nominal_hz: b.nominal_hz,
+                                time_domain: b.power,
+                                predicted,
+                                ratio: b.power / predicted,
+                                sleeper_passing_harmonic: sleeper_passing_hz > 0.0
+                                    && k0 * sleeper_passing_hz <= b.upper_hz,
+                            }
+                        })
+                        .collect();
+                    comparisons.push(SignalComparison {
+                        signal: c.name(),
+                        f_lo_hz: lo,
+                        f_hi_hz: hi,
+                        rms_time_domain: psd.power_between(lo, hi).sqrt(),
+                        rms_predicted: p.rms(pred, lo, hi),
+                        bands: band_rows,
+                    });
+                }
+            }
+        }
+        signals.push(SignalSpectrum {
+            signal: c.name(),
+            psd_name: c.psd_name(),
+            unit: q.unit().into(),
+            psd_unit: q.psd_unit().into(),
+            reference,
+            reference_words: q.reference_words().into(),
+            psd,
+            bands,
+            peaks,
+            rms,
+        });
+    }
+    ResponseSpectra {
+        settings,
+        references,
+        signals,
+        prediction,
+        comparisons,
+    }
+}
+
+/// Everything peaks are named after, below `f_max`: the kinematic
+/// frequencies of [`kinematic_references`](super::spectrum::kinematic_references)
+/// (20 harmonics; the wheel revolution only with a wheel excitation) and
+/// the named natural frequencies of the coupled system `(frequency, label)`
+/// (tolerance 5 %).
+pub fn references(
+    speed_m_per_s: f64,
+    sleeper_spacing_m: f64,
+    wheel_radius_m: Option<f64>,
+    wavelengths: &[(f64, String)],
+    modes: &[(f64, String)],
+    f_max: f64,
+) -> Vec<Reference> {
+    let mut r = super::spectrum::kinematic_references(
+        speed_m_per_s,
+        sleeper_spacing_m,
+        wheel_radius_m,
+        wavelengths,
+        20,
+        f_max,
+    );
+    r.extend(
+        modes
+            .iter()
+            .filter(|(f, _)| *f <= f_max)
+            .map(|(f, label)| Reference {
+                frequency_hz: *f,
+                name: format!("{label} ({f:.1} Hz)"),
+                tolerance: 0.05,
+            }),
+    );
+    r
+}

@@ -1,0 +1,337 @@
+//! `trackdyn spectrum`: spectra of a run's responses (the run done here, or
+//! read back from a finished run's directory), named peaks, band levels,
+//! and the frequency-domain prediction.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+
+use trackdyn::analysis::modes::ModalAnalysis;
+use trackdyn::analysis::prediction::predict;
+use trackdyn::analysis::receptance::log_grid;
+use trackdyn::analysis::response_spectra::{
+    analyse, default_signals, references, SpectralSettings,
+};
+use trackdyn::analysis::spectrum::{WelchAccumulator, WelchParams};
+use trackdyn::output::{Files, OutputDir};
+use trackdyn::report;
+use trackdyn::results::channel::Channel;
+use trackdyn::results::spectra::SpectrumRecorder;
+use trackdyn::scenario::Scenario;
+
+use crate::LimitArgs;
+
+/// Arguments of `spectrum`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML); not needed with --from.
+    pub scenario: Option<PathBuf>,
+    /// Read a finished run's directory (its scenario.toml and history.csv,
+    /// sampled at the run's output.record_every) instead of running.
+    #[arg(long, value_name = "DIR")]
+    pub from: Option<PathBuf>,
+    /// Output folder (default out/<scenario-stem>-spectrum/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scenario value (as for `run`). Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// A signal to analyse, by its history column name (e.g.
+    /// contact_force_n_w4, rail_acceleration_m_per_s2_w4, pad_force_n).
+    /// Repeatable; default: contact force and wheel and rail accelerations
+    /// of the leading wheel, the rail, sleeper and ballast accelerations and
+    /// the rail-seat and sleeper-support forces at the monitored sleeper.
+    #[arg(long = "signal", value_name = "NAME")]
+    pub signals: Vec<String>,
+    /// Also predict the response spectra from the roughness spectrum through
+    /// the linearised model, and compare.
+    #[arg(long)]
+    pub predict: bool,
+    /// Time skipped at the start (s) [default: min(0.5 s, duration/10)].
+    #[arg(long)]
+    pub settle_s: Option<f64>,
+    /// Welch segment length (s), rounded down to a power of two of samples
+    /// [default: see README "Spectra"].
+    #[arg(long)]
+    pub segment_s: Option<f64>,
+    /// Lowest frequency of the analysis range (Hz) [default: max(2 Δf, 0.5)].
+    #[arg(long)]
+    pub f_min_hz: Option<f64>,
+    /// Highest frequency (Hz) [default: min(2000, 0.8 × the highest rail mode)].
+    #[arg(long)]
+    pub f_max_hz: Option<f64>,
+    /// Smallest prominence of a reported peak (dB).
+    #[arg(long, default_value_t = 6.0)]
+    pub prominence_db: f64,
+    /// Frequencies of the prediction (log-spaced).
+    #[arg(long, default_value_t = 2000)]
+    pub points: usize,
+    /// No progress bar and no summary on the console.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+pub fn main(a: &Args) -> Result<()> {
+    let (scenario_path, history) = match (&a.from, &a.scenario) {
+        (Some(d), _) => (d.join("scenario.toml"), Some(d.join("history.csv"))),
+        (None, Some(s)) => (s.clone(), None),
+        (None, None) => bail!("give a scenario file, or --from DIR of a finished run"),
+    };
+    let sc = Scenario::load(&scenario_path, &a.set)?;
+    let stem = match &a.from {
+        Some(d) => super::stem(d),
+        None => super::stem(&scenario_path),
+    };
+    let target = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}-spectrum")));
+    let limits = super::limits(&a.limits)?;
+    if history.is_none() {
+        let mut e = sc.estimate_run();
+        e.output_bytes = 20e6;
+        e.check(&limits, trackdyn::resources::free_disk_bytes(&target))?;
+    }
+    if a.predict {
+        sc.estimate_receptance(a.points)
+            .check(&limits, None)
+            .context("the prediction")?;
+    }
+    let mut dir = OutputDir::create(&target)?;
+    let sim = sc.build()?;
+    let sys = &sim.system;
+    let inputs = sc.spectral_inputs()?;
+    if a.predict && inputs.roughness.is_none() {
+        bail!("--predict needs a rail roughness (an [[excitation]] of kind \"roughness\") in the scenario");
+    }
+    let channels: Vec<Channel> = if a.signals.is_empty() {
+        default_signals(sys)
+    } else {
+        a.signals
+            .iter()
+            .map(|n| {
+                Channel::parse(n, sys).ok_or_else(|| {
+                    let all: Vec<String> =
+                        Channel::standard(sys).iter().map(|c| c.name()).collect();
+                    trackdyn::Error::invalid(
+                        "--signal",
+                        n,
+                        format!("must be one of {}", all.join(", ")),
+                    )
+                })
+            })
+            .collect::<std::result::Result<_, _>>()?
+    };
+    let clock = std::time::Instant::now();
+    let dt_run = sim.settings.newmark.dt;
+    let duration = sim.settings.steps as f64 * dt_run;
+    // Samples: every step of a run done here; the history's rows when read.
+    let dt = if history.is_some() {
+        dt_run * sim.settings.record_every as f64
+    } else {
+        dt_run
+    };
+    let f_low = inputs.roughness_band_hz.map(|b| b.0);
+    let mut settings = SpectralSettings::defaults(
+        channels.iter().map(|c| c.name()).collect(),
+        duration,
+        dt,
+        f_low,
+        sys.track.rail.highest_bending_frequency_hz(),
+    );
+    if let Some(s) = a.settle_s {
+        settings.settle_s = s;
+    }
+    if let Some(seg) = a.segment_s {
+        if !(seg.is_finite() && seg > 0.0) {
+            return Err(trackdyn::Error::invalid("--segment-s", seg, "must be positive").into());
+        }
+        let n = ((seg / dt).max(16.0).log2().floor() as u32).min(24);
+        settings.nperseg = 1 << n;
+        settings.segment_s = settings.nperseg as f64 * dt;
+    }
+    if let Some(f) = a.f_min_hz {
+        settings.f_min_hz = f;
+    }
+    if let Some(f) = a.f_max_hz {
+        settings.f_max_hz = f;
+    }
+    settings.prominence_db = a.prominence_db;
+    settings.validate(duration, dt)?;
+    let params = WelchParams::new(settings.nperseg);
+    let recorded = match &history {
+        Some(h) => read_history(h, &channels, settings.settle_s, dt, params)?,
+        None => {
+            let mut rec = SpectrumRecorder::new(
+                channels.clone(),
+                sim.settings.monitor_sleeper,
+                settings.settle_s,
+                dt_run,
+                1,
+                params,
+            )?;
+            super::simulate(&sim, a.quiet, &stem, Some(&mut rec))
+                .with_context(|| format!("simulation of {} failed", scenario_path.display()))?;
+            rec.finish()
+        }
+    };
+    let run_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    // Names from the natural frequencies of the same model.
+    let modal = ModalAnalysis::compute(sys, settings.f_max_hz, false)?;
+    let modes: Vec<(f64, String)> = modal
+        .named()
+        .into_iter()
+        .map(|m| (m.frequency_hz, m.label))
+        .collect();
+    let refs = references(
+        inputs.speed_m_per_s,
+        inputs.sleeper_spacing_m,
+        inputs.wheel_excitation.then_some(inputs.wheel_radius_m),
+        &inputs.wavelengths,
+        &modes,
+        settings.f_max_hz,
+    );
+    let analysis_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    let prediction = match (&inputs.roughness, a.predict) {
+        (Some(r), true) => {
+            let (lo, hi) = inputs
+                .roughness_band_hz
+                .unwrap_or((settings.f_min_hz, settings.f_max_hz));
+            let freqs = log_grid(
+                lo.max(settings.f_min_hz),
+                hi.min(settings.f_max_hz),
+                a.points.max(2),
+            );
+            Some(predict(sys, r, inputs.speed_m_per_s, &freqs, 8)?)
+        }
+        _ => None,
+    };
+    let prediction_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    let spectra = analyse(
+        recorded,
+        settings,
+        refs,
+        prediction,
+        inputs.speed_m_per_s / inputs.sleeper_spacing_m,
+        inputs.roughness_band_hz,
+    );
+    let bands_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &mut dir)?;
+    dir.write_json(
+        "timing.json",
+        &serde_json::json!({
+            "run_or_read_s": run_s,
+            "natural_frequencies_s": analysis_s,
+            "prediction_s": prediction_s,
+            "bands_and_peaks_s": bands_s,
+            "tables_and_figures_s": clock.elapsed().as_secs_f64(),
+        }),
+    )?;
+    let common = crate::Common {
+        scenario: scenario_path.clone(),
+        out: Some(target.clone()),
+        set: a.set.clone(),
+        quiet: a.quiet,
+        limits: a.limits.clone(),
+    };
+    super::write_provenance(&mut dir, &sc, &common)?;
+    let files = dir.file_count();
+    let path = dir.publish()?;
+    if !a.quiet {
+        println!("{}", report::heading(&sim.title, &sim.subtitle));
+        let s0 = &spectra.signals[0];
+        println!(
+            "  Welch: {} segments of {:.4} s (Δf {:.3} Hz), {:.2}–{:.0} Hz",
+            s0.psd.segments,
+            spectra.settings.segment_s,
+            s0.psd.df(),
+            spectra.settings.f_min_hz,
+            spectra.settings.f_max_hz
+        );
+        for x in &spectra.signals {
+            let named: Vec<String> = x
+                .peaks
+                .iter()
+                .filter_map(|p| {
+                    p.name.as_ref().map(|n| {
+                        format!(
+                            "{:.1} Hz {}",
+                            p.frequency_hz,
+                            n.split(" (").next().unwrap_or(n)
+                        )
+                    })
+                })
+                .take(3)
+                .collect();
+            println!(
+                "  {}: rms {:.4e} {}; {}",
+                x.signal,
+                x.rms,
+                x.unit,
+                named.join(", ")
+            );
+        }
+        for c in &spectra.comparisons {
+            println!(
+                "  {}: rms {:.4e} (time) vs {:.4e} (prediction), ratio {:.3}",
+                c.signal,
+                c.rms_time_domain,
+                c.rms_predicted,
+                c.rms_time_domain / c.rms_predicted
+            );
+        }
+        println!("  wrote {files} files to {}", path.display());
+    }
+    Ok(())
+}
+
+/// The PSDs of `channels` from a finished run's `history.csv` (rows every
+/// `dt` s), after `settle_s`.
+fn read_history(
+    path: &std::path::Path,
+    channels: &[Channel],
+    settle_s: f64,
+    dt: f64,
+    params: WelchParams,
+) -> Result<Vec<(Channel, trackdyn::analysis::spectrum::Psd)>> {
+    let text = trackdyn::scenario::read_limited(path, 64 << 30)?;
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = rdr.headers()?.iter().map(|s| s.to_string()).collect();
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let t_col = col("time_s").context("history.csv has no time_s column")?;
+    let cols: Vec<usize> = channels
+        .iter()
+        .map(|c| col(&c.name()).with_context(|| format!("history.csv has no column {}", c.name())))
+        .collect::<Result<_>>()?;
+    let mut acc = channels
+        .iter()
+        .map(|_| WelchAccumulator::new(1.0 / dt, params))
+        .collect::<trackdyn::Result<Vec<_>>>()?;
+    for (row, rec) in rdr.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: row {}", path.display(), row + 2))?;
+        let num = |k: usize| -> Result<f64> {
+            rec.get(k)
+                .and_then(|s| s.parse::<f64>().ok())
+                .with_context(|| {
+                    format!("{}: row {}, column {}", path.display(), row + 2, header[k])
+                })
+        };
+        if num(t_col)? + 0.5 * dt < settle_s {
+            continue;
+        }
+        for (a, &k) in acc.iter_mut().zip(&cols) {
+            a.push(num(k)?);
+        }
+    }
+    Ok(channels
+        .iter()
+        .copied()
+        .zip(acc.into_iter().map(|a| a.finish()))
+        .collect())
+}

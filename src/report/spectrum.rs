@@ -1,0 +1,386 @@
+//! What `trackdyn spectrum` writes: `spectrum.csv` (PSD of every signal),
+//! `bands.csv` (one-third-octave levels), `peaks.json` (named peaks),
+//! `spectrum.json` (settings, references, rms, the comparison),
+//! `prediction.csv` and `comparison.csv` with a prediction, figures (each
+//! PSD with its named peaks, time domain over prediction, band levels) and
+//! `report.md` tying them together.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
+use crate::analysis::spectrum::Reference;
+use crate::error::Result;
+use crate::output::{csv_records, csv_table, Files};
+use crate::plot::{render, Chart};
+use crate::results::channel::Channel;
+
+/// The numbers of `spectrum.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpectrumSummary<'a> {
+    pub title: &'a str,
+    pub subtitle: &'a str,
+    pub settings: &'a crate::analysis::response_spectra::SpectralSettings,
+    pub sampling_rate_hz: f64,
+    pub frequency_resolution_hz: f64,
+    pub segments_averaged: usize,
+    pub references: &'a [Reference],
+    pub signals: Vec<SignalNumbers>,
+    pub comparisons: &'a [SignalComparison],
+    /// Wheel positions within a bay the prediction averages over.
+    pub prediction_positions: Option<usize>,
+}
+
+/// Per signal: its rms over the analysis range and its unit.
+#[derive(Debug, Clone, Serialize)]
+pub struct SignalNumbers {
+    pub signal: String,
+    pub unit: String,
+    pub rms: f64,
+    pub band_level_reference: String,
+}
+
+fn short(name: &str) -> String {
+    name.replace("_m_per_s2", "")
+        .replace("_n", "")
+        .replace("_m", "")
+}
+
+/// Write every output of a spectral analysis into `dir`; `heading` titles
+/// the figures and the report.
+pub fn write(
+    spectra: &ResponseSpectra,
+    title: &str,
+    subtitle: &str,
+    dir: &mut dyn Files,
+) -> Result<()> {
+    let heading = super::heading(title, subtitle);
+    let s = &spectra.signals;
+    let Some(first) = s.first() else {
+        return Ok(());
+    };
+    let (f0, f1) = (spectra.settings.f_min_hz, spectra.settings.f_max_hz);
+    // spectrum.csv: the bins in the analysis range.
+    let f = &first.psd.frequency_hz;
+    let ks: Vec<usize> = (0..f.len()).filter(|&k| f[k] >= f0 && f[k] <= f1).collect();
+    let mut names = vec!["frequency_hz".to_string()];
+    names.extend(s.iter().map(|x| x.psd_name.clone()));
+    dir.write(
+        "spectrum.csv",
+        &csv_table(
+            &names,
+            ks.iter().map(|&k| {
+                let mut row = vec![f[k]];
+                row.extend(s.iter().map(|x| x.psd.psd[k]));
+                row
+            }),
+        )?,
+    )?;
+    // bands.csv: one row per band, one level column per signal.
+    let mut bnames = vec![
+        "nominal_hz".to_string(),
+        "centre_hz".into(),
+        "lower_hz".into(),
+        "upper_hz".into(),
+    ];
+    bnames.extend(s.iter().map(|x| {
+        format!(
+            "{}_level_db_re_{}",
+            x.signal,
+            x.reference_words
+                .replace(' ', "_")
+                .replace('µ', "u")
+                .replace("/s²", "_per_s2")
+        )
+    }));
+    dir.write(
+        "bands.csv",
+        &csv_table(
+            &bnames,
+            first.bands.iter().enumerate().map(|(i, b)| {
+                let mut row = vec![b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz];
+                row.extend(s.iter().map(|x| x.bands[i].level_db));
+                row
+            }),
+        )?,
+    )?;
+    #[derive(Serialize)]
+    struct PeaksOf<'a> {
+        signal: &'a str,
+        psd_unit: &'a str,
+        level_reference: &'a str,
+        peaks: &'a [crate::analysis::response_spectra::NamedPeak],
+    }
+    let peaks: Vec<PeaksOf> = s
+        .iter()
+        .map(|x| PeaksOf {
+            signal: &x.signal,
+            psd_unit: &x.psd_unit,
+            level_reference: &x.reference_words,
+            peaks: &x.peaks,
+        })
+        .collect();
+    dir.write_json("peaks.json", &peaks)?;
+    let summary = SpectrumSummary {
+        title,
+        subtitle,
+        settings: &spectra.settings,
+        sampling_rate_hz: first.psd.fs,
+        frequency_resolution_hz: first.psd.df(),
+        segments_averaged: first.psd.segments,
+        references: &spectra.references,
+        signals: s
+            .iter()
+            .map(|x| SignalNumbers {
+                signal: x.signal.clone(),
+                unit: x.unit.clone(),
+                rms: x.rms,
+                band_level_reference: x.reference_words.clone(),
+            })
+            .collect(),
+        comparisons: &spectra.comparisons,
+        prediction_positions: spectra.prediction.as_ref().map(|p| p.positions),
+    };
+    dir.write_json("spectrum.json", &summary)?;
+
+    // Figures: each PSD with its named peaks; band levels.
+    for x in s {
+        let y: Vec<f64> = ks.iter().map(|&k| x.psd.psd[k]).collect();
+        let xs: Vec<f64> = ks.iter().map(|&k| f[k]).collect();
+        let mut chart = Chart::new(
+            &format!("{heading}: PSD of {}", x.signal),
+            "Frequency (Hz)",
+            &format!("PSD ({})", x.psd_unit),
+        )
+        .log(true, true)
+        .with("time domain (Welch)", &xs, &y);
+        let (pf, pv): (Vec<f64>, Vec<f64>) =
+            x.peaks.iter().map(|p| (p.frequency_hz, p.psd)).unzip();
+        if !pf.is_empty() {
+            chart = chart.with_points("peaks", &pf, &pv);
+        }
+        for p in x.peaks.iter().filter(|p| p.name.is_some()) {
+            let label = p.name.as_deref().unwrap_or("");
+            let label = label.split(" (").next().unwrap_or(label);
+            chart = chart.annotate(p.frequency_hz, p.psd, label);
+        }
+        render(&chart, &format!("psd_{}", short(&x.signal)), dir)?;
+        let (bx, by): (Vec<f64>, Vec<f64>) = x
+            .bands
+            .iter()
+            .flat_map(|b| [(b.lower_hz, b.level_db), (b.upper_hz, b.level_db)])
+            .unzip();
+        let bands = Chart::new(
+            &format!("{heading}: one-third-octave bands of {}", x.signal),
+            "Frequency (Hz)",
+            &format!("Band level (dB re {})", x.reference_words),
+        )
+        .log(true, false)
+        .with("band level", &bx, &by);
+        render(&bands, &format!("bands_{}", short(&x.signal)), dir)?;
+    }
+
+    // Prediction: the table, and each compared signal over it.
+    if let Some(p) = &spectra.prediction {
+        let nw = p.contact_force.len();
+        let mut names = vec!["frequency_hz".to_string(), "roughness_psd_m2_per_hz".into()];
+        for j in 0..nw {
+            for c in [
+                Channel::ContactForce { wheel: j },
+                Channel::WheelDisplacement { wheel: j },
+                Channel::WheelAcceleration { wheel: j },
+                Channel::RailDisplacement { wheel: j },
+            ] {
+                names.push(c.psd_name());
+            }
+            names.push(format!(
+                "rail_contact_point_acceleration_psd_m2_per_s4_per_hz_w{}",
+                j + 1
+            ));
+        }
+        dir.write(
+            "prediction.csv",
+            &csv_table(
+                &names,
+                (0..p.frequency_hz.len()).map(|k| {
+                    let mut row = vec![p.frequency_hz[k], p.roughness_m2_per_hz[k]];
+                    for j in 0..nw {
+                        row.extend([
+                            p.contact_force[j][k],
+                            p.wheel_displacement[j][k],
+                            p.wheel_acceleration[j][k],
+                            p.rail_displacement[j][k],
+                            p.rail_acceleration[j][k],
+                        ]);
+                    }
+                    row
+                }),
+            )?,
+        )?;
+        let mut rows = Vec::new();
+        for c in &spectra.comparisons {
+            for b in &c.bands {
+                rows.push(vec![
+                    c.signal.clone(),
+                    format!("{}", b.nominal_hz),
+                    format!("{:.6e}", b.time_domain),
+                    format!("{:.6e}", b.predicted),
+                    format!("{:.4}", b.ratio),
+                    b.sleeper_passing_harmonic.to_string(),
+                ]);
+            }
+        }
+        dir.write(
+            "comparison.csv",
+            &csv_records(
+                &[
+                    "signal",
+                    "band_nominal_hz",
+                    "time_domain_band_power",
+                    "predicted_band_power",
+                    "ratio",
+                    "holds_sleeper_passing_harmonic",
+                ],
+                &rows,
+            )?,
+        )?;
+        for x in s {
+            let Some(c) = Channel::parse_name(&x.signal) else {
+                continue;
+            };
+            let Some(pred) = predicted_for(p, &c) else {
+                continue;
+            };
+            let xs: Vec<f64> = ks.iter().map(|&k| f[k]).collect();
+            let y: Vec<f64> = ks.iter().map(|&k| x.psd.psd[k]).collect();
+            let (pf, pp): (Vec<f64>, Vec<f64>) = p
+                .frequency_hz
+                .iter()
+                .zip(pred)
+                .filter(|(_, v)| **v > 0.0)
+                .map(|(a, b)| (*a, *b))
+                .unzip();
+            let chart = Chart::new(
+                &format!("{heading}: {} in time and frequency domain", x.signal),
+                "Frequency (Hz)",
+                &format!("PSD ({})", x.psd_unit),
+            )
+            .log(true, true)
+            .with("time domain (Welch)", &xs, &y)
+            .with("frequency-domain prediction", &pf, &pp);
+            render(&chart, &format!("prediction_{}", short(&x.signal)), dir)?;
+        }
+    }
+    dir.write("report.md", report_md(spectra, title, subtitle).as_bytes())
+}
+
+fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str) -> String {
+    let st = &r.settings;
+    let mut m = String::new();
+    let first = &r.signals[0];
+    let _ = writeln!(m, "# Spectral report: {title}\n");
+    let _ = writeln!(m, "{subtitle}\n");
+    let _ = writeln!(
+        m,
+        "Steady state from t = {:.3} s; Welch (Hann, 50 % overlap, mean removed, one-sided density, as `scipy.signal.welch`) with segments of {} samples ({:.4} s, Δf = {:.4} Hz), {} averaged, sampled at {:.0} Hz. Analysis range {:.2}–{:.0} Hz. Peaks: prominence ≥ {} dB, the {} most prominent per signal, named within max(1.5 Δf, 1 %) of a kinematic frequency or 5 % of a natural frequency.\n",
+        st.settle_s,
+        st.nperseg,
+        st.segment_s,
+        first.psd.df(),
+        first.psd.segments,
+        first.psd.fs,
+        st.f_min_hz,
+        st.f_max_hz,
+        st.prominence_db,
+        st.max_peaks
+    );
+    let _ = writeln!(m, "## Signals\n");
+    let _ = writeln!(m, "| signal | rms | largest named peaks |");
+    let _ = writeln!(m, "|---|---|---|");
+    for x in &r.signals {
+        let mut named: Vec<_> = x.peaks.iter().filter(|p| p.name.is_some()).collect();
+        named.sort_by(|a, b| b.psd.total_cmp(&a.psd));
+        let names: Vec<String> = named
+            .iter()
+            .take(3)
+            .map(|p| {
+                format!(
+                    "{:.1} Hz: {}",
+                    p.frequency_hz,
+                    p.name.as_deref().unwrap_or("")
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            m,
+            "| `{}` | {:.4e} {} | {} |",
+            x.signal,
+            x.rms,
+            x.unit,
+            if names.is_empty() {
+                "–".to_string()
+            } else {
+                names.join("; ")
+            }
+        );
+    }
+    let _ = writeln!(m, "\nTables: `spectrum.csv` (PSD per bin), `bands.csv` (one-third-octave levels, dB re the ISO 1683 references: force 1 µN, displacement 1 pm, acceleration 1 µm/s²), `peaks.json`, `spectrum.json`.\n");
+    for x in &r.signals {
+        let s = short(&x.signal);
+        let _ = writeln!(m, "![PSD of {0}](psd_{1}.png)\n", x.signal, s);
+    }
+    if !r.comparisons.is_empty() {
+        let _ = writeln!(
+            m,
+            "## Time domain against the frequency-domain prediction\n"
+        );
+        let _ = writeln!(
+            m,
+            "The prediction (`prediction.csv`) takes the roughness spectrum at the run's speed through the linearised coupled model (moving irregularity, Hertz springs linearised at the static loads, receptances averaged over {} wheel positions in a sleeper bay). It leaves out the parametric excitation of the discrete supports, so bands holding a sleeper-passing harmonic k·V/d are marked *.\n",
+            r.prediction.as_ref().map_or(1, |p| p.positions)
+        );
+        let _ = writeln!(
+            m,
+            "| signal | range (Hz) | rms, time domain | rms, prediction | ratio |"
+        );
+        let _ = writeln!(m, "|---|---|---|---|---|");
+        for c in &r.comparisons {
+            let _ = writeln!(
+                m,
+                "| `{}` | {:.2}–{:.1} | {:.4e} | {:.4e} | {:.3} |",
+                c.signal,
+                c.f_lo_hz,
+                c.f_hi_hz,
+                c.rms_time_domain,
+                c.rms_predicted,
+                c.rms_time_domain / c.rms_predicted
+            );
+        }
+        for c in &r.comparisons {
+            let _ = writeln!(
+                m,
+                "\nBand by band, `{}` (time / predicted band power):\n",
+                c.signal
+            );
+            let _ = writeln!(m, "| band (Hz) | ratio |");
+            let _ = writeln!(m, "|---|---|");
+            for b in &c.bands {
+                let _ = writeln!(
+                    m,
+                    "| {}{} | {:.3} |",
+                    b.nominal_hz,
+                    if b.sleeper_passing_harmonic { " *" } else { "" },
+                    b.ratio
+                );
+            }
+            let _ = writeln!(
+                m,
+                "\n![{0} in time and frequency domain](prediction_{1}.png)",
+                c.signal,
+                short(&c.signal)
+            );
+        }
+    }
+    m
+}
