@@ -56,6 +56,43 @@ fn the_window_reproduces_a_long_fixed_track_on_a_rough_profile() {
     }
 }
 
+/// On a perfect track the only dynamics is sleeper passing (about 200 N
+/// rms on a 112 kN wheel), so what the window's shifts do shows plainly.
+/// Before the end correction (`solver::window::EndCorrection`) and the
+/// quasi-static re-equilibration at the shift, the window's contact force
+/// differed from a long fixed track's by a 358 N sawtooth at V/d (68 N rms,
+/// 34 % of the dynamics); now the difference is 37 N at most and 10 N rms,
+/// what the end reflections of a 10-bay margin leave.
+#[test]
+fn shifts_leave_no_sawtooth_on_a_perfect_track() {
+    let set = |extra: &[&'static str]| {
+        let mut v = vec![
+            "excitation=[]",
+            "run.distance_m=5",
+            "run.start_position_m=42.12",
+            "output.record_every=1",
+        ];
+        v.extend_from_slice(extra);
+        common::run("rough-track-fra4", &v)
+    };
+    let win = set(&[]);
+    let fixed = set(&["track.window=false", "track.end_margin_m=30"]);
+    let t = win.history.column("time_s").unwrap();
+    let (a, b) = (forces(&win, 3), forces(&fixed, 3));
+    let steady: Vec<usize> = (0..t.len()).filter(|&k| t[k] > 0.1).collect();
+    let diff: Vec<f64> = steady.iter().map(|&k| a[k] - b[k]).collect();
+    let dynamics: Vec<f64> = steady.iter().map(|&k| b[k]).collect();
+    let worst = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let rms = (diff.iter().map(|v| v * v).sum::<f64>() / diff.len() as f64).sqrt();
+    let dyn_rms = dynamic_rms(&dynamics);
+    eprintln!(
+        "window − fixed: largest {worst:.1} N, rms {rms:.2} N; fixed track dynamic rms {dyn_rms:.1} N"
+    );
+    assert!(dyn_rms > 150.0 && dyn_rms < 250.0, "{dyn_rms}");
+    assert!(worst < 80.0, "{worst}");
+    assert!(rms < 0.1 * dyn_rms, "{rms}");
+}
+
 #[test]
 fn window_length_convergence() {
     // Example 2's impact peak (the indentation at the mid-span 39.5 m) with

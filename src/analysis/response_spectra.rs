@@ -257,7 +257,9 @@ pub fn analyse(
                 name: name_for(psd.frequency_hz[k], df, &references),
             })
             .collect();
-        peaks.sort_by(|a, b| b.prominence_db.total_cmp(&a.prominence_db));
+        // The loudest of the prominent peaks: a report lists what dominates
+        // the spectrum; prominence only decides what counts as a peak.
+        peaks.sort_by(|a, b| b.psd.total_cmp(&a.psd));
         peaks.truncate(settings.max_peaks);
         peaks.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
         let bands = third_octave_bands(&psd, f0, f1, reference);
@@ -317,7 +319,8 @@ pub fn analyse(
 
 /// Everything peaks are named after, below `f_max`: the kinematic
 /// frequencies of [`kinematic_references`](super::spectrum::kinematic_references)
-/// (20 harmonics; the wheel revolution only with a wheel excitation) and
+/// (every harmonic below `f_max`; the wheel revolution only with a wheel
+/// excitation) and
 /// the named natural frequencies of the coupled system `(frequency, label)`
 /// (tolerance 5 %).
 pub fn references(
@@ -333,7 +336,7 @@ pub fn references(
         sleeper_spacing_m,
         wheel_radius_m,
         wavelengths,
-        20,
+        None,
         f_max,
     );
     r.extend(
@@ -344,6 +347,7 @@ pub fn references(
                 frequency_hz: *f,
                 name: format!("{label} ({f:.1} Hz)"),
                 tolerance: 0.05,
+                resonance: true,
             }),
     );
     r

@@ -471,37 +471,58 @@ pub struct Reference {
     /// Relative tolerance of the match (kinematic frequencies are exact,
     /// resonances broad and shifted by damping).
     pub tolerance: f64,
+    /// A natural frequency of the system (rather than a kinematic
+    /// frequency of the excitation).
+    pub resonance: bool,
 }
 
-/// The name of the nearest reference within `max(1.5 Δf, tolerance f_ref)`
-/// of `f`, if any.
+/// The name of a peak at `f` (Hz) in a spectrum of resolution `df` (Hz):
+/// the nearest kinematic reference within `max(1.5 Δf, tolerance f_ref)`,
+/// and the nearest resonance within its tolerance. A peak at a kinematic
+/// frequency close to a resonance gets both (`"24 × sleeper passing …, near
+/// pinned-pinned …"`): the excitation line amplified by the resonance is the
+/// mechanism a report has to state. `None` when nothing matches.
 pub fn name_for(f: f64, df: f64, refs: &[Reference]) -> Option<String> {
-    refs.iter()
-        .filter(|r| (f - r.frequency_hz).abs() <= (1.5 * df).max(r.tolerance * r.frequency_hz))
-        .min_by(|a, b| {
-            (f - a.frequency_hz)
-                .abs()
-                .total_cmp(&(f - b.frequency_hz).abs())
-        })
-        .map(|r| r.name.clone())
+    let nearest = |resonance: bool| {
+        refs.iter()
+            .filter(|r| r.resonance == resonance)
+            .filter(|r| (f - r.frequency_hz).abs() <= (1.5 * df).max(r.tolerance * r.frequency_hz))
+            .min_by(|a, b| {
+                (f - a.frequency_hz)
+                    .abs()
+                    .total_cmp(&(f - b.frequency_hz).abs())
+            })
+    };
+    match (nearest(false), nearest(true)) {
+        (Some(k), Some(r)) => Some(format!("{}, near {}", k.name, r.name)),
+        (Some(one), None) | (None, Some(one)) => Some(one.name.clone()),
+        (None, None) => None,
+    }
 }
 
 /// The kinematic references of a run at speed `v` (m/s): sleeper passing
 /// `k V/d` and, with a wheel excitation (a radius given), wheel revolution
-/// `k V/(2πr)` for k = 1..=`harmonics`, and `V/λ` of each `(λ, label)`
-/// wavelength, below `f_max`.
+/// `k V/(2πr)` for k = 1..=`harmonics` (`None`: every harmonic below
+/// `f_max`), and `V/λ` of each `(λ, label)` wavelength, below `f_max`.
 pub fn kinematic_references(
     v: f64,
     sleeper_spacing_m: f64,
     wheel_radius_m: Option<f64>,
     wavelengths: &[(f64, String)],
-    harmonics: usize,
+    harmonics: Option<usize>,
     f_max: f64,
 ) -> Vec<Reference> {
     let mut refs = Vec::new();
-    if v <= 0.0 {
+    if v <= 0.0 || f_max.is_nan() {
         return refs;
     }
+    // Every harmonic of the lower of the two base frequencies below f_max,
+    // bounded so that a nonsensical f_max cannot ask for unbounded work.
+    let lowest = wheel_radius_m.map_or(v / sleeper_spacing_m, |r| {
+        (v / sleeper_spacing_m).min(v / (2.0 * PI * r))
+    });
+    let harmonics =
+        harmonics.unwrap_or_else(|| (f_max / lowest).floor().clamp(0.0, 10_000.0) as usize);
     let ord = |k: usize| {
         if k == 1 {
             String::new()
@@ -516,6 +537,7 @@ pub fn kinematic_references(
                 frequency_hz: f,
                 name: format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)),
                 tolerance: 0.01,
+                resonance: false,
             });
         }
         if let Some(r) = wheel_radius_m {
@@ -525,6 +547,7 @@ pub fn kinematic_references(
                     frequency_hz: f,
                     name: format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
                     tolerance: 0.01,
+                    resonance: false,
                 });
             }
         }
@@ -536,6 +559,7 @@ pub fn kinematic_references(
                 frequency_hz: f,
                 name: format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"),
                 tolerance: 0.01,
+                resonance: false,
             });
         }
     }

@@ -624,6 +624,8 @@ pub struct TrackBed {
     /// Lumped mass of each bed DOF (kg).
     pub mass: Vec<f64>,
     pub elements: Vec<BedElement>,
+    /// The support the bed was built from (the same at every sleeper).
+    pub properties: SupportProperties,
 }
 
 impl TrackBed {
@@ -645,6 +647,7 @@ impl TrackBed {
                         damping,
                     })
                     .collect(),
+                properties: *p,
             },
             LayerProperties::Four {
                 sleeper_stiffness,
@@ -707,6 +710,7 @@ impl TrackBed {
                     layers: 3,
                     mass,
                     elements,
+                    properties: *p,
                 }
             }
         }

@@ -194,6 +194,29 @@ impl Track {
         }
     }
 
+    /// The same track with `extra` more sleeper bays at each end: the same
+    /// spacing, modes per unit length and support, under `gravity` (m/s²). The long-track
+    /// reference of what the simply supported ends of a finite track do to
+    /// its static flexibility ([`crate::solver::window::EndFlexibility`]);
+    /// a point at x on this track is at `x + extra d` on the longer one.
+    pub fn extended(&self, extra: usize, gravity: f64) -> Track {
+        let ns = self.n_sleepers();
+        let d = self.rail.length / ns as f64;
+        let n = ns + 2 * extra;
+        let modes = (self.n_modes() as f64 * n as f64 / ns as f64).round() as usize;
+        let rail = ModalRail::new(self.rail.section, n as f64 * d, modes);
+        let bed = TrackBed::new(n, &self.bed.properties);
+        let positions = (0..n).map(|i| (i as f64 + 0.5) * d).collect();
+        Track::new(
+            rail,
+            bed,
+            positions,
+            self.pad_stiffness[0],
+            self.pad_damping[0],
+            gravity,
+        )
+    }
+
     pub fn n_modes(&self) -> usize {
         self.rail.n_modes()
     }

@@ -1043,12 +1043,12 @@ impl WheelLoad {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::foundation::{LayerProperties, SupportProperties, TrackBed};
     use crate::model::rail::{ModalRail, RailSection};
 
-    fn track(ns: usize, nc: usize, four: bool) -> Track {
+    pub(crate) fn track(ns: usize, nc: usize, four: bool) -> Track {
         let section = RailSection {
             mass_per_length: 56.0,
             area: 7.17e-3,

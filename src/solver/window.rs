@@ -24,13 +24,23 @@
 //!   decrease, by what stood in the dropped bay and beyond the N_c modes
 //!   (measured in the tests: relative changes of 1e-6 and below).
 //!
+//! **The quasi-static part** of the track state — the response
+//! `K⁻¹ Σ p_k b(s_k)` to the current contact forces, and its rate — is
+//! treated like the gravity state: taken out at the wheels' old places and
+//! put back at the new ones, so the track is in the new window's
+//! equilibrium after the shift.
+//!
 //! The contact forces are kept; the wheels keep their line positions and
-//! move back by d on the window (the track origin advances by d).
+//! move back by d on the window (the track origin advances by d). What the
+//! window's ends do to the static state under the wheels (a drift over a
+//! bay that the shift would turn into a sawtooth at V/d) is corrected by
+//! [`EndCorrection`].
 
 use std::f64::consts::PI;
 
 use super::modal::{Combination, ModalOperator, ModalTrack, Scratch};
 use crate::error::{Error, Result};
+use crate::model::system::System;
 
 /// How a moving window is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,12 +63,8 @@ pub struct Window {
     tu: Vec<f64>,
     /// Static gravity state of the track in solver coordinates.
     gravity: Vec<f64>,
-    /// Physical static gravity displacement of each layer of a sleeper at
-    /// the window's centre (what a monitored sleeper outside the window shows).
-    gravity_bed: [f64; 3],
-    /// Static gravity deflection of the rail above a sleeper at the
-    /// window's centre (m).
-    gravity_rail: f64,
+    /// The static operator `K⁻¹` (the quasi-static response to the wheels).
+    statics: ModalOperator,
     shifts: usize,
 }
 
@@ -104,15 +110,6 @@ impl Window {
         let op = ModalOperator::new(track, Combination::STIFFNESS)?;
         let mut gravity = track.gravity.clone();
         op.solve(&mut gravity, &mut Scratch::new(b));
-        let mid = b.ns / 2;
-        let mut gravity_bed = [0.0; 3];
-        for (l, g) in gravity_bed.iter_mut().enumerate().take(b.layers.min(3)) {
-            *g = b.bed_at(&gravity, mid, l);
-        }
-        let xs = (mid as f64 + 0.5) * length / b.ns as f64;
-        let gravity_rail: f64 = (0..b.nc)
-            .map(|h| ((h + 1) as f64 * PI * xs / length).sin() * gravity[h])
-            .sum();
         Ok(Window {
             settings,
             length,
@@ -121,8 +118,7 @@ impl Window {
             tw: shift_matrix(b.nc, length, bay, false),
             tu: shift_matrix(b.nc, length, bay, true),
             gravity,
-            gravity_bed,
-            gravity_rail,
+            statics: op,
             shifts: 0,
         })
     }
@@ -142,32 +138,64 @@ impl Window {
         self.shifts
     }
 
-    /// Static gravity deflection of the rail above a sleeper (m).
-    pub fn gravity_rail(&self) -> f64 {
-        self.gravity_rail
-    }
-
-    /// Static gravity displacement of bed layer `l` of a sleeper (m).
-    pub fn gravity_bed(&self, l: usize) -> f64 {
-        self.gravity_bed.get(l).copied().unwrap_or(0.0)
-    }
-
     /// Move the track state (solver coordinates) back by one bay: `x` the
-    /// displacements (the gravity state kept), `v`, `a` the rates.
-    pub fn shift(&mut self, track: &ModalTrack, x: &mut [f64], v: &mut [f64], a: &mut [f64]) {
-        for (k, vec) in [x, v, a].into_iter().enumerate() {
-            let with_gravity = k == 0;
-            if with_gravity {
-                for (xi, g) in vec.iter_mut().zip(&self.gravity) {
-                    *xi -= g;
+    /// displacements, `v`, `a` the rates. The static gravity state and the
+    /// quasi-static response to the contact forces `p` (N) of wheels at
+    /// local positions `s` (m, before the shift) moving at `speed` (m/s) —
+    /// `K⁻¹ Σ p_k b(s_k)` and its rate `V K⁻¹ Σ p_k b'(s_k)` — are taken out
+    /// at the old positions and put back at the new ones (`s_k − d`), so the
+    /// track is in the new window's equilibrium; only the rest is moved by
+    /// projection. (Carrying the old equilibrium over left the track out of
+    /// equilibrium by what the window's ends change over one bay: about
+    /// 2e-12 m/N, a 300 N step in the contact force at every shift.)
+    #[allow(clippy::too_many_arguments)]
+    pub fn shift(
+        &mut self,
+        track: &ModalTrack,
+        rail: &crate::model::rail::ModalRail,
+        p: &[f64],
+        s: &[f64],
+        speed: f64,
+        x: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+    ) {
+        let nc = self.nc;
+        let n = x.len();
+        let mut sc = Scratch::new(&track.basis);
+        // Quasi-static displacement and rate for the wheels at `s + offset`.
+        let quasi_static = |offset: f64, sc: &mut Scratch| {
+            let (mut load, mut rate) = (vec![0.0; nc], vec![0.0; nc]);
+            let (mut sh, mut sl) = (vec![0.0; nc], vec![0.0; nc]);
+            for (pk, sk) in p.iter().zip(s) {
+                rail.deflection_shapes(sk + offset, &mut sh);
+                rail.deflection_slopes(sk + offset, &mut sl);
+                for h in 0..nc {
+                    load[h] += pk * sh[h];
+                    rate[h] += speed * pk * sl[h];
                 }
             }
+            let (mut xq, mut vq) = (vec![0.0; n], vec![0.0; n]);
+            self.statics.solve_rail_load(&load, &mut xq, sc);
+            self.statics.solve_rail_load(&rate, &mut vq, sc);
+            (xq, vq)
+        };
+        let (x_old, v_old) = quasi_static(0.0, &mut sc);
+        let (x_new, v_new) = quasi_static(-self.bay, &mut sc);
+        for (xi, (g, q)) in x.iter_mut().zip(self.gravity.iter().zip(&x_old)) {
+            *xi -= g + q;
+        }
+        for (vi, q) in v.iter_mut().zip(&v_old) {
+            *vi -= q;
+        }
+        for vec in [&mut *x, &mut *v, &mut *a] {
             self.shift_dynamic(track, vec);
-            if with_gravity {
-                for (xi, g) in vec.iter_mut().zip(&self.gravity) {
-                    *xi += g;
-                }
-            }
+        }
+        for (xi, (g, q)) in x.iter_mut().zip(self.gravity.iter().zip(&x_new)) {
+            *xi += g + q;
+        }
+        for (vi, q) in v.iter_mut().zip(&v_new) {
+            *vi += q;
         }
         self.shifts += 1;
     }
@@ -197,6 +225,308 @@ impl Window {
         }
         let back = b.to_solver(&phys);
         t[off..].copy_from_slice(&back[off..]);
+    }
+}
+
+/// Points of the [`EndCorrection`] table per sleeper bay.
+const END_NODES_PER_BAY: usize = 16;
+
+/// Length added at each end of the long reference track (m), at least:
+/// beyond it the static deflection of any railway track has decayed by
+/// e^{-β·20 m} (β ≥ 0.5 /m: below 5e-5).
+const END_REFERENCE_EXTRA_M: f64 = 20.0;
+
+/// What the window's ends do to the static state under the wheels as the
+/// wagon crosses a bay — and its correction.
+///
+/// **Why.** The window's rail is simply supported at its ends and its end
+/// bed blocks have one shear neighbour. A static deflection near an end is
+/// therefore not that of the line: the self-weight deflection of the track
+/// (0.33 mm on the rough-track study) has a boundary layer decaying as
+/// `e^{−βx}` (`β = (k/4EI)^{1/4}` ≈ 1 /m), and the wheels' own basins feel
+/// the ends too. As the wagon crosses a bay the leading wheel approaches
+/// the front end and the static rail level under it drifts (2.5e-7 m per
+/// bay 10 bays from the end); the shift moves it a bay back and the drift
+/// jumps back. On the Table 5 wagon with 10-bay margins this was a
+/// sawtooth of about 340 N at V/d in the contact force (0.35 % of the wheel
+/// load), whose harmonics stood up to 90 dB above a long fixed track's
+/// force spectrum above 200 Hz; wider margins shrink it only slowly (8 N
+/// at 14 m).
+///
+/// **Correction.** Against a reference track [`END_REFERENCE_EXTRA_M`]
+/// longer at each end (the same support, spacing and modes per metre) with
+/// the wheels at the same places, the differences of
+/// * the static flexibility at the wheels, `E(s) = G_∞(s) − G_W(s)` (m/N;
+///   `G_jk` the rail deflection under wheel j per newton at wheel k), and
+/// * the gravity deflection of the rail under each wheel,
+///   `γ_j(s) = g_∞ − g_W` (m),
+///
+/// are added to the rail under each wheel as a massless series term:
+/// `u_j ← u_j + γ_j + Σ_k E_jk p_k`. The static wheel–rail coupling is then
+/// that of the long track at every position, and it is d-periodic, so
+/// continuous across a shift (the shift itself puts the track into the new
+/// window's quasi-static equilibrium, see [`Window::shift`]). Both are
+/// tabulated against the leading wheel's local position `s` at
+/// [`END_NODES_PER_BAY`] points per bay over the positions a run visits and
+/// interpolated by cubic (Catmull–Rom) splines. Displacements of rail
+/// sections and sleepers are reported with the long track's gravity state
+/// in place of the window's ([`EndCorrection::rail_offset`],
+/// [`EndCorrection::bed_offset`]). Left out: the dynamic part of the end
+/// effect (waves reflected at the ends), which the margins and the track's
+/// damping keep small.
+#[derive(Debug, Clone)]
+pub struct EndCorrection {
+    nw: usize,
+    lead: usize,
+    /// Leading wheel's local position at the first node (m), node spacing.
+    s0: f64,
+    h: f64,
+    /// Per node: `E` row-major (n_w²), then `γ` (n_w).
+    nodes: Vec<f64>,
+    /// Window rail and its gravity modes; the reference rail, its gravity
+    /// modes, and the window's origin on it (m).
+    rail: crate::model::rail::ModalRail,
+    gravity_w: Vec<f64>,
+    long_rail: crate::model::rail::ModalRail,
+    gravity_long: Vec<f64>,
+    origin: f64,
+    /// `g_∞ − g_W` of each bed DOF (cell-major), and the reference's
+    /// interior value per layer (a sleeper outside the window).
+    bed_offsets: Vec<f64>,
+    layers: usize,
+    far_bed: [f64; 3],
+    far_rail: f64,
+}
+
+impl EndCorrection {
+    /// The table for `sys` on a window run with `settings`: the leading
+    /// wheel's local positions from its place at t = 0 (or one bay behind
+    /// the shift limit, if that is lower) to the shift limit.
+    pub fn new(sys: &System, settings: WindowSettings) -> Result<Self> {
+        let track = &sys.track;
+        let nw = sys.n_wheels();
+        let xs: Vec<f64> = (0..nw).map(|j| sys.local_position(j, 0.0)).collect();
+        let lead = (0..nw)
+            .max_by(|&a, &b| xs[a].total_cmp(&xs[b]))
+            .unwrap_or(0);
+        let offsets: Vec<f64> = xs.iter().map(|x| x - xs[lead]).collect();
+        let length = track.rail.length;
+        let ns = track.n_sleepers();
+        let d = length / ns as f64;
+        let h = d / END_NODES_PER_BAY as f64;
+        let limit = length - settings.front_margin_m;
+        let lo = xs[lead].min(limit - d) - 2.0 * h;
+        let hi = xs[lead].max(limit) + 2.0 * h;
+        let n = ((hi - lo) / h).ceil() as usize + 1;
+        let extra = (END_REFERENCE_EXTRA_M / d).ceil().max(2.0) as usize;
+        let origin = extra as f64 * d;
+        let long = track.extended(extra, sys.gravity);
+        let window = StaticTrack::new(track)?;
+        let reference = StaticTrack::new(&long)?;
+        let per = nw * nw + nw;
+        let mut nodes = vec![0.0; n * per];
+        let (mut gw, mut gl) = (vec![0.0; nw * nw], vec![0.0; nw * nw]);
+        for (i, e) in nodes.chunks_exact_mut(per).enumerate() {
+            let s = lo + i as f64 * h;
+            let local: Vec<f64> = offsets.iter().map(|o| (s + o).clamp(0.0, length)).collect();
+            let shifted: Vec<f64> = local.iter().map(|x| x + origin).collect();
+            window.flexibility(&local, &mut gw);
+            reference.flexibility(&shifted, &mut gl);
+            for ((ek, a), b) in e[..nw * nw].iter_mut().zip(&gl).zip(&gw) {
+                *ek = a - b;
+            }
+            for j in 0..nw {
+                e[nw * nw + j] = reference.rail_gravity(shifted[j]) - window.rail_gravity(local[j]);
+            }
+        }
+        let nl = track.bed.layers;
+        let mut bed_offsets = vec![0.0; ns * nl];
+        for i in 0..ns {
+            for l in 0..nl {
+                bed_offsets[i * nl + l] =
+                    reference.bed_gravity(i + extra, l) - window.bed_gravity(i, l);
+            }
+        }
+        let mid = long.n_sleepers() / 2;
+        let mut far_bed = [0.0; 3];
+        for (l, f) in far_bed.iter_mut().enumerate().take(nl.min(3)) {
+            *f = reference.bed_gravity(mid, l);
+        }
+        let far_rail = reference.rail_gravity((mid as f64 + 0.5) * d);
+        let all = nodes.iter().chain(&bed_offsets).chain(&far_bed);
+        if let Some(v) = all.chain([&far_rail]).find(|v| !v.is_finite()) {
+            return Err(Error::Derived {
+                quantity: "end correction of the track window".into(),
+                value: format!("{v}"),
+                inputs: "[track], [rail] and the support".into(),
+                rule: "must be finite".into(),
+            });
+        }
+        Ok(EndCorrection {
+            nw,
+            lead,
+            s0: lo,
+            h,
+            nodes,
+            rail: track.rail.clone(),
+            gravity_w: window.gravity[..track.n_modes()].to_vec(),
+            long_rail: long.rail.clone(),
+            gravity_long: reference.gravity[..long.n_modes()].to_vec(),
+            origin,
+            bed_offsets,
+            layers: nl,
+            far_bed,
+            far_rail,
+        })
+    }
+
+    /// The leading wheel (whose local position is the table's argument).
+    pub fn lead(&self) -> usize {
+        self.lead
+    }
+
+    /// With the leading wheel at local position `s` (m; clamped to the
+    /// table): `E` (m/N) into `e[j][k]` and `γ` (m) into `g[j]`, and their
+    /// derivatives in s into `de`, `dg`.
+    pub fn at(
+        &self,
+        s: f64,
+        e: &mut [[f64; 8]; 8],
+        g: &mut [f64; 8],
+        de: &mut [[f64; 8]; 8],
+        dg: &mut [f64; 8],
+    ) {
+        let nw = self.nw;
+        let per = nw * nw + nw;
+        let n = self.nodes.len() / per;
+        let u = ((s - self.s0) / self.h).clamp(1.0, (n - 3) as f64);
+        let i = (u.floor() as usize).min(n - 3);
+        let t = u - i as f64;
+        // Catmull–Rom weights of nodes i−1..=i+2 and their derivatives.
+        let (t2, t3) = (t * t, t * t * t);
+        let w = [
+            0.5 * (-t3 + 2.0 * t2 - t),
+            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+            0.5 * (t3 - t2),
+        ];
+        let dw = [
+            0.5 * (-3.0 * t2 + 4.0 * t - 1.0) / self.h,
+            0.5 * (9.0 * t2 - 10.0 * t) / self.h,
+            0.5 * (-9.0 * t2 + 8.0 * t + 1.0) / self.h,
+            0.5 * (3.0 * t2 - 2.0 * t) / self.h,
+        ];
+        let value = |idx: usize| -> (f64, f64) {
+            let (mut v, mut dv) = (0.0, 0.0);
+            for q in 0..4 {
+                let node = self.nodes[(i - 1 + q) * per + idx];
+                v += w[q] * node;
+                dv += dw[q] * node;
+            }
+            (v, dv)
+        };
+        for j in 0..nw {
+            for k in 0..nw {
+                (e[j][k], de[j][k]) = value(j * nw + k);
+            }
+            (g[j], dg[j]) = value(nw * nw + j);
+        }
+    }
+
+    /// The series term under each wheel (m) with the leading wheel at `s`
+    /// and contact forces `p` (N): `γ_j + Σ_k E_jk p_k`, and `e` = `E`.
+    pub fn under_wheels(&self, s: f64, p: &[f64], e: &mut [[f64; 8]; 8], out: &mut [f64]) {
+        let (mut g, mut de, mut dg) = ([0.0; 8], [[0.0; 8]; 8], [0.0; 8]);
+        self.at(s, e, &mut g, &mut de, &mut dg);
+        for j in 0..self.nw {
+            out[j] = g[j] + crate::numeric::dot(&e[j][..self.nw], &p[..self.nw]);
+        }
+    }
+
+    /// `g_∞ − g_W` of the rail section at local position `x` (m).
+    pub fn rail_offset(&self, x: f64) -> f64 {
+        let mut sh = vec![0.0; self.gravity_w.len()];
+        self.rail.deflection_shapes(x, &mut sh);
+        let gw = crate::numeric::dot(&sh, &self.gravity_w);
+        let mut sl = vec![0.0; self.gravity_long.len()];
+        self.long_rail.deflection_shapes(x + self.origin, &mut sl);
+        crate::numeric::dot(&sl, &self.gravity_long) - gw
+    }
+
+    /// `g_∞ − g_W` of bed layer `l` of window cell `i` (m).
+    pub fn bed_offset(&self, i: usize, l: usize) -> f64 {
+        self.bed_offsets
+            .get(i * self.layers + l)
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// Static gravity deflection of a rail section and of bed layer `l` of a
+    /// sleeper outside the window (the reference track's interior) (m).
+    pub fn far_rail(&self) -> f64 {
+        self.far_rail
+    }
+    pub fn far_bed(&self, l: usize) -> f64 {
+        self.far_bed.get(l).copied().unwrap_or(0.0)
+    }
+}
+
+/// Static responses of a track: flexibility at points, gravity state.
+struct StaticTrack {
+    rail: crate::model::rail::ModalRail,
+    modal: ModalTrack,
+    op: ModalOperator,
+    /// Gravity state, solver coordinates (rail modes first).
+    gravity: Vec<f64>,
+}
+
+impl StaticTrack {
+    fn new(track: &crate::model::track::Track) -> Result<Self> {
+        let modal = ModalTrack::new(track)?;
+        let op = ModalOperator::new(&modal, Combination::STIFFNESS)?;
+        let mut gravity = modal.gravity.clone();
+        op.solve(&mut gravity, &mut Scratch::new(&modal.basis));
+        Ok(StaticTrack {
+            rail: track.rail.clone(),
+            modal,
+            op,
+            gravity,
+        })
+    }
+
+    /// `g[j n + k]` = rail deflection at `x[j]` per newton at `x[k]` (m/N).
+    fn flexibility(&self, x: &[f64], g: &mut [f64]) {
+        let n = x.len();
+        let nc = self.rail.n_modes();
+        let shapes: Vec<Vec<f64>> = x
+            .iter()
+            .map(|&xi| {
+                let mut s = vec![0.0; nc];
+                self.rail.deflection_shapes(xi, &mut s);
+                s
+            })
+            .collect();
+        let mut r = vec![0.0; self.modal.n_dofs()];
+        let mut sc = Scratch::new(&self.modal.basis);
+        for k in 0..n {
+            self.op.solve_rail_load(&shapes[k], &mut r, &mut sc);
+            for j in 0..n {
+                g[j * n + k] = crate::numeric::dot(&shapes[j], &r[..nc]);
+            }
+        }
+    }
+
+    /// Gravity deflection of the rail at `x` (m).
+    fn rail_gravity(&self, x: f64) -> f64 {
+        let nc = self.rail.n_modes();
+        let mut s = vec![0.0; nc];
+        self.rail.deflection_shapes(x, &mut s);
+        crate::numeric::dot(&s, &self.gravity[..nc])
+    }
+
+    /// Gravity displacement of bed layer `l` of cell `i` (m).
+    fn bed_gravity(&self, i: usize, l: usize) -> f64 {
+        self.modal.basis.bed_at(&self.gravity, i, l)
     }
 }
 

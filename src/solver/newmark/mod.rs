@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::modal::{Combination, ModalOperator, ModalTrack, Scratch, WheelLoad, MAX_CORRECTIONS};
 use super::observe::{notify, Control, Observer, StepView};
-use super::window::{Window, WindowSettings};
+use super::window::{EndCorrection, Window, WindowSettings};
 use super::State;
 use crate::error::{Error, Result};
 use crate::model::system::System;
@@ -128,6 +128,8 @@ pub(crate) struct Work {
     tangent_ref: f64,
     pending_impulses: Vec<(usize, f64, f64)>,
     steps_done: u64,
+    /// The end correction of a moving window (see [`EndCorrection`]).
+    end: Option<EndCorrection>,
 }
 
 impl Newmark {
@@ -157,10 +159,40 @@ impl Newmark {
 
     /// Make the modelled track a window that moves with the wagon (see
     /// [`crate::solver::window`]); the wagon must be on the window.
+    ///
+    /// The window's end correction ([`EndCorrection`]) adds a series term
+    /// `γ + E p` to the rail under the wheels; the wheels (and with them the
+    /// bogies and the body, as a rigid-body motion that leaves every
+    /// suspension force unchanged) move down by it and take its rate
+    /// `V d(γ + E p)/ds`, so a static equilibrium stays one.
     pub fn with_window(mut self, settings: WindowSettings) -> Result<Self> {
         let w = Window::new(&self.work.track, self.sys.track.rail.length, settings)?;
+        let end = EndCorrection::new(&self.sys, settings)?;
+        let nw = self.sys.n_wheels();
+        let (mut e, mut g, mut de, mut dg) = ([[0.0; 8]; 8], [0.0; 8], [[0.0; 8]; 8], [0.0; 8]);
+        end.at(
+            self.sys.local_position(end.lead(), self.s.t),
+            &mut e,
+            &mut g,
+            &mut de,
+            &mut dg,
+        );
+        let p = &self.s.contact;
+        let dx: Vec<f64> = (0..nw).map(|j| g[j] + dot(&e[j][..nw], p)).collect();
+        let dv: Vec<f64> = (0..nw)
+            .map(|j| self.sys.speed * (dg[j] + dot(&de[j][..nw], p)))
+            .collect();
+        let veh = &self.sys.vehicle;
+        let mx = veh.assemble(&veh.sprung_static(&dx, false), &dx);
+        let mv = veh.assemble(&veh.sprung_static(&dv, false), &dv);
+        for i in 0..veh.n_dofs() {
+            self.s.x[i] += mx[i];
+            self.s.v[i] += mv[i];
+        }
+        self.work.end = Some(end);
         self.window = Some(w);
         self.shift_if_due();
+        self.update_wheels();
         Ok(self)
     }
 
@@ -178,8 +210,20 @@ impl Newmark {
         let lead = self.sys.n_wheels() - 1;
         let mut moved = false;
         while w.due(self.sys.local_position(lead, self.s.t)) {
+            let local: Vec<f64> = (0..self.sys.n_wheels())
+                .map(|j| self.sys.local_position(j, self.s.t))
+                .collect();
             let (x, v, a) = (&mut self.s.x, &mut self.s.v, &mut self.s.a);
-            w.shift(&self.work.track, &mut x[nv..], &mut v[nv..], &mut a[nv..]);
+            w.shift(
+                &self.work.track,
+                &self.sys.track.rail,
+                &self.s.contact,
+                &local,
+                self.sys.speed,
+                &mut x[nv..],
+                &mut v[nv..],
+                &mut a[nv..],
+            );
             self.sys.track_origin += w.bay();
             moved = true;
         }
@@ -203,6 +247,15 @@ impl Newmark {
                 .deflection_shapes(sys.local_position(j, self.s.t), &mut shapes);
             self.rail_under_wheel[j] = dot(&shapes, &self.s.x[nv..nv + nc]);
             self.irregularity[j] = sys.irregularity(j, self.s.t);
+        }
+        if let Some(end) = &self.work.end {
+            let mut e = [[0.0; 8]; 8];
+            let mut term = [0.0; 8];
+            let s = sys.local_position(end.lead(), self.s.t);
+            end.under_wheels(s, &self.s.contact, &mut e, &mut term);
+            for (r, t) in self.rail_under_wheel.iter_mut().zip(&term) {
+                *r += t;
+            }
         }
         self.physical = OnceCell::new();
     }
@@ -279,21 +332,25 @@ impl Newmark {
     }
     /// Rail deflection, velocity and acceleration (m, m/s, m/s²) of the rail
     /// section at `x` on the line (a material section, not a moving point):
-    /// `Σ sin(k_h x) (W_h, Ẇ_h, Ẅ_h)`, O(N_c). A section outside a moving
-    /// window is at rest in its static gravity deflection.
+    /// `Σ sin(k_h x) (W_h, Ẇ_h, Ẅ_h)`, O(N_c). On a moving window the
+    /// displacement carries the long track's gravity deflection in place of
+    /// the window's ([`EndCorrection::rail_offset`]); a section outside it
+    /// is at rest in that deflection.
     pub fn rail_motion(&self, x: f64) -> [f64; 3] {
         let nv = self.sys.vehicle.n_dofs();
         let nc = self.sys.track.n_modes();
         let local = x - self.sys.track_origin;
         if !(0.0..=self.sys.track.rail.length).contains(&local) {
-            let g = self.window.as_ref().map_or(0.0, |w| w.gravity_rail());
+            let g = self.work.end.as_ref().map_or(0.0, |e| e.far_rail());
             return [g, 0.0, 0.0];
         }
         let mut shapes = vec![0.0; nc];
         self.sys.track.rail.deflection_shapes(local, &mut shapes);
         let range = nv..nv + nc;
+        // A window's gravity state replaced by the long track's.
+        let offset = self.work.end.as_ref().map_or(0.0, |e| e.rail_offset(local));
         [
-            crate::numeric::dot(&shapes, &self.s.x[range.clone()]),
+            crate::numeric::dot(&shapes, &self.s.x[range.clone()]) + offset,
             crate::numeric::dot(&shapes, &self.s.v[range.clone()]),
             crate::numeric::dot(&shapes, &self.s.a[range]),
         ]
@@ -309,12 +366,17 @@ impl Newmark {
         let first = (self.sys.track_origin / d).round() as i64;
         let local = i as i64 - first;
         if local < 0 || local >= b.ns as i64 {
-            let g = self.window.as_ref().map_or(0.0, |w| w.gravity_bed(layer));
+            let g = self.work.end.as_ref().map_or(0.0, |e| e.far_bed(layer));
             return [g, 0.0, 0.0];
         }
         let li = local as usize;
+        let offset = self
+            .work
+            .end
+            .as_ref()
+            .map_or(0.0, |e| e.bed_offset(li, layer));
         [
-            b.bed_at(&self.s.x[nv..], li, layer),
+            b.bed_at(&self.s.x[nv..], li, layer) + offset,
             b.bed_at(&self.s.v[nv..], li, layer),
             b.bed_at(&self.s.a[nv..], li, layer),
         ]
@@ -451,6 +513,7 @@ impl Work {
             tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
             pending_impulses: pending,
             steps_done: 0,
+            end: None,
             track,
         })
     }
@@ -588,6 +651,21 @@ fn advance(
             fmat[j][k] = -bdt2 * (w.vehicle_g[k][wd] - fmat[j][k]);
         }
     }
+    // The window's end correction: u_j + γ_j + Σ_k E_jk p_k under the
+    // wheels (δ = c − γ − (F + E) p).
+    let mut end_e = [[0.0f64; 8]; 8];
+    let mut end_g = [0.0f64; 8];
+    if let Some(end) = &w.end {
+        let (mut de, mut dg) = ([[0.0f64; 8]; 8], [0.0f64; 8]);
+        let s_lead = xw[end.lead()] - sys.track_origin;
+        end.at(s_lead, &mut end_e, &mut end_g, &mut de, &mut dg);
+        for j in 0..nw {
+            cvec[j] -= end_g[j];
+            for k in 0..nw {
+                fmat[j][k] += end_e[j][k];
+            }
+        }
+    }
     for j in 0..nw {
         if !cvec[j].is_finite() || !fmat[j][..nw].iter().all(|v| v.is_finite()) {
             return Err(Error::Unstable {
@@ -643,7 +721,7 @@ fn advance(
         for k in 0..nw {
             acc_j += p[k] * flex[j][k];
         }
-        rail[j] += bdt2 * acc_j;
+        rail[j] += bdt2 * acc_j + end_g[j] + dot(&end_e[j][..nw], &p[..nw]);
         s.contact[j] = p[j];
         let wx = s.x[veh.wheel_dofs[j]];
         if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
