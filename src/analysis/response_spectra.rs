@@ -7,7 +7,9 @@
 
 use serde::Serialize;
 
-use super::prediction::Prediction;
+use super::modes::ModalAnalysis;
+use super::prediction::{predict, Prediction, RoughnessInput};
+use super::receptance::log_grid;
 use super::spectrum::{name_for, peaks_db, third_octave_bands, Band, Psd, Reference};
 use crate::error::{Error, Result};
 use crate::model::system::System;
@@ -185,7 +187,16 @@ pub struct BandComparison {
     /// The band holds a sleeper-passing harmonic `k V/d` (parametric
     /// excitation the prediction leaves out).
     pub sleeper_passing_harmonic: bool,
+    /// The same ratio over the band's Welch bins farther than
+    /// [`LINE_HALF_WIDTH_BINS`] bins from every `k V/d` (the predicted PSD
+    /// interpolated at those bins); `None` when no bin is left.
+    pub ratio_off_lines: Option<f64>,
 }
+
+/// Bins on either side of a sleeper-passing harmonic `k V/d` left out of
+/// the comparisons "off the lines": a Hann-windowed line spreads over
+/// ±2 bins (its main lobe).
+pub const LINE_HALF_WIDTH_BINS: f64 = 2.0;
 
 /// Time domain against the prediction for one signal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -196,6 +207,10 @@ pub struct SignalComparison {
     pub f_hi_hz: f64,
     pub rms_time_domain: f64,
     pub rms_predicted: f64,
+    /// Both over the bins off the sleeper-passing lines (see
+    /// [`BandComparison::ratio_off_lines`]): what the prediction describes.
+    pub rms_time_domain_off_lines: f64,
+    pub rms_predicted_off_lines: f64,
     pub bands: Vec<BandComparison>,
 }
 
@@ -225,6 +240,193 @@ pub fn predicted_for<'a>(p: &'a Prediction, c: &Channel) -> Option<&'a [f64]> {
         _ => return None,
     };
     rows.0.get(rows.1).map(|v| v.as_slice())
+}
+
+/// Scenario facts for the spectral analysis.
+#[derive(Debug, Clone)]
+pub struct SpectralInputs {
+    pub speed_m_per_s: f64,
+    pub sleeper_spacing_m: f64,
+    pub wheel_radius_m: f64,
+    /// A wheel excitation (flat, wheel roughness) makes the wheel-revolution
+    /// harmonics meaningful.
+    pub wheel_excitation: bool,
+    /// `(λ, label)` of excitations with one wavelength (measured profiles:
+    /// their dominant wavelength).
+    pub wavelengths: Vec<(f64, String)>,
+    /// The rail roughness (the sum of every `roughness` excitation).
+    pub roughness: Option<RoughnessInput>,
+    /// Its frequency range at the run's speed, `V/λ_max .. V/λ_min` (Hz).
+    pub roughness_band_hz: Option<(f64, f64)>,
+}
+
+/// What a user asks of a spectral analysis (the `trackdyn spectrum`
+/// options); `None` takes the default of [`SpectralSettings::defaults`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralOptions {
+    /// Signals (empty: [`default_signals`]).
+    pub signals: Vec<Channel>,
+    pub settle_s: Option<f64>,
+    /// Welch segment (s), rounded down to a power of two of samples.
+    pub segment_s: Option<f64>,
+    pub f_min_hz: Option<f64>,
+    pub f_max_hz: Option<f64>,
+    /// Smallest prominence of a reported peak (dB).
+    pub prominence_db: f64,
+    /// Predict from the roughness spectrum at this many log-spaced
+    /// frequencies (`None`: no prediction).
+    pub predict_points: Option<usize>,
+}
+
+impl Default for SpectralOptions {
+    fn default() -> Self {
+        SpectralOptions {
+            signals: Vec::new(),
+            settle_s: None,
+            segment_s: None,
+            f_min_hz: None,
+            f_max_hz: None,
+            prominence_db: 6.0,
+            predict_points: None,
+        }
+    }
+}
+
+impl SpectralOptions {
+    /// The signals analysed for `sys`.
+    pub fn channels(&self, sys: &System) -> Vec<Channel> {
+        if self.signals.is_empty() {
+            default_signals(sys)
+        } else {
+            self.signals.clone()
+        }
+    }
+
+    /// The settings for a run of `duration_s` sampled every `dt_s`, with the
+    /// defaults resolved and everything checked (errors name the option).
+    pub fn settings(
+        &self,
+        sys: &System,
+        inputs: &SpectralInputs,
+        duration_s: f64,
+        dt_s: f64,
+    ) -> Result<SpectralSettings> {
+        let mut st = SpectralSettings::defaults(
+            self.channels(sys).iter().map(|c| c.name()).collect(),
+            duration_s,
+            dt_s,
+            inputs.roughness_band_hz.map(|b| b.0),
+            sys.track.rail.highest_bending_frequency_hz(),
+        );
+        if let Some(s) = self.settle_s {
+            st.settle_s = s;
+        }
+        if let Some(seg) = self.segment_s {
+            if !(seg.is_finite() && seg > 0.0) {
+                return Err(Error::invalid("--segment-s", seg, "must be positive"));
+            }
+            let n = ((seg / dt_s).max(16.0).log2().floor() as u32).min(24);
+            st.nperseg = 1 << n;
+            st.segment_s = st.nperseg as f64 * dt_s;
+        }
+        if let Some(f) = self.f_min_hz {
+            st.f_min_hz = f;
+        }
+        if let Some(f) = self.f_max_hz {
+            st.f_max_hz = f;
+        }
+        st.prominence_db = self.prominence_db;
+        if !self.prominence_db.is_finite() || self.prominence_db < 0.0 {
+            return Err(Error::invalid(
+                "--prominence-db",
+                self.prominence_db,
+                "must be a finite value of 0 dB or more",
+            ));
+        }
+        if let Some(n) = self.predict_points {
+            if inputs.roughness.is_none() {
+                return Err(Error::invalid(
+                    "--predict",
+                    "set",
+                    "needs a rail roughness (an [[excitation]] of kind \"roughness\") in the scenario",
+                ));
+            }
+            if n < 2 {
+                return Err(Error::invalid("--points", n, "must be at least 2"));
+            }
+        }
+        st.validate(duration_s, dt_s)?;
+        Ok(st)
+    }
+}
+
+/// Wall times of the parts of [`complete`] (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct SpectralTiming {
+    pub natural_frequencies_s: f64,
+    pub prediction_s: f64,
+    pub bands_and_peaks_s: f64,
+}
+
+/// Everything after the PSDs: the natural frequencies of the same model
+/// (for names), the kinematic references, the prediction if asked, and
+/// the analysis of each recorded PSD.
+pub fn complete(
+    sys: &System,
+    inputs: &SpectralInputs,
+    options: &SpectralOptions,
+    settings: SpectralSettings,
+    recorded: Vec<(Channel, Psd)>,
+) -> Result<(ResponseSpectra, SpectralTiming)> {
+    let clock = std::time::Instant::now();
+    let modal = ModalAnalysis::compute(sys, settings.f_max_hz, false)?;
+    let modes: Vec<(f64, String)> = modal
+        .named()
+        .into_iter()
+        .map(|m| (m.frequency_hz, m.label))
+        .collect();
+    let refs = references(
+        inputs.speed_m_per_s,
+        inputs.sleeper_spacing_m,
+        inputs.wheel_excitation.then_some(inputs.wheel_radius_m),
+        &inputs.wavelengths,
+        &modes,
+        settings.f_max_hz,
+    );
+    let natural_frequencies_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    let prediction = match (&inputs.roughness, options.predict_points) {
+        (Some(r), Some(points)) => {
+            let (lo, hi) = inputs
+                .roughness_band_hz
+                .unwrap_or((settings.f_min_hz, settings.f_max_hz));
+            let freqs = log_grid(
+                lo.max(settings.f_min_hz),
+                hi.min(settings.f_max_hz),
+                points.max(2),
+            );
+            Some(predict(sys, r, inputs.speed_m_per_s, &freqs, 8)?)
+        }
+        _ => None,
+    };
+    let prediction_s = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    let spectra = analyse(
+        recorded,
+        settings,
+        refs,
+        prediction,
+        inputs.speed_m_per_s / inputs.sleeper_spacing_m,
+        inputs.roughness_band_hz,
+    );
+    Ok((
+        spectra,
+        SpectralTiming {
+            natural_frequencies_s,
+            prediction_s,
+            bands_and_peaks_s: clock.elapsed().as_secs_f64(),
+        },
+    ))
 }
 
 /// Analyse the recorded PSDs. `sleeper_passing_hz` marks the bands the
@@ -274,6 +476,14 @@ pub fn analyse(
                         .map(|b| {
                             let predicted = p.rms(pred, b.lower_hz, b.upper_hz).powi(2);
                             let k0 = (b.lower_hz / sleeper_passing_hz).ceil();
+                            let (t, q) = off_lines(
+                                &psd,
+                                p,
+                                pred,
+                                b.lower_hz,
+                                b.upper_hz,
+                                sleeper_passing_hz,
+                            );
                             BandComparison {
                                 nominal_hz: b.nominal_hz,
                                 time_domain: b.power,
@@ -281,15 +491,19 @@ pub fn analyse(
                                 ratio: b.power / predicted,
                                 sleeper_passing_harmonic: sleeper_passing_hz > 0.0
                                     && k0 * sleeper_passing_hz <= b.upper_hz,
+                                ratio_off_lines: (q > 0.0).then_some(t / q),
                             }
                         })
                         .collect();
+                    let (t_off, q_off) = off_lines(&psd, p, pred, lo, hi, sleeper_passing_hz);
                     comparisons.push(SignalComparison {
                         signal: c.name(),
                         f_lo_hz: lo,
                         f_hi_hz: hi,
                         rms_time_domain: psd.power_between(lo, hi).sqrt(),
                         rms_predicted: p.rms(pred, lo, hi),
+                        rms_time_domain_off_lines: t_off.sqrt(),
+                        rms_predicted_off_lines: q_off.sqrt(),
                         bands: band_rows,
                     });
                 }
@@ -315,6 +529,30 @@ pub fn analyse(
         prediction,
         comparisons,
     }
+}
+
+/// Time-domain and predicted power (units²) over the Welch bins in
+/// `[lo, hi)` Hz farther than [`LINE_HALF_WIDTH_BINS`] bins from every
+/// `k f_line`: `Σ S_k Δf` both, the prediction interpolated at the bins.
+fn off_lines(psd: &Psd, p: &Prediction, pred: &[f64], lo: f64, hi: f64, f_line: f64) -> (f64, f64) {
+    let df = psd.df();
+    let bins: Vec<usize> = (0..psd.frequency_hz.len())
+        .filter(|&k| {
+            let f = psd.frequency_hz[k];
+            let near = f_line > 0.0 && {
+                let m = (f / f_line).round();
+                m >= 1.0 && (f - m * f_line).abs() <= LINE_HALF_WIDTH_BINS * df
+            };
+            f >= lo && f < hi && !near
+        })
+        .collect();
+    if bins.is_empty() {
+        return (0.0, 0.0);
+    }
+    let time: f64 = bins.iter().map(|&k| psd.psd[k]).sum::<f64>() * df;
+    let at: Vec<f64> = bins.iter().map(|&k| psd.frequency_hz[k]).collect();
+    let predicted = p.mean_at(pred, &at) * at.len() as f64 * df;
+    (time, predicted)
 }
 
 /// Everything peaks are named after, below `f_max`: the kinematic

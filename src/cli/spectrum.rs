@@ -6,12 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use trackdyn::analysis::modes::ModalAnalysis;
-use trackdyn::analysis::prediction::predict;
-use trackdyn::analysis::receptance::log_grid;
-use trackdyn::analysis::response_spectra::{
-    analyse, default_signals, references, SpectralSettings,
-};
+use trackdyn::analysis::response_spectra::{complete, SpectralOptions};
 use trackdyn::analysis::spectrum::{WelchAccumulator, WelchParams};
 use trackdyn::output::{Files, OutputDir};
 use trackdyn::report;
@@ -103,27 +98,30 @@ pub fn main(a: &Args) -> Result<()> {
     let sim = sc.build()?;
     let sys = &sim.system;
     let inputs = sc.spectral_inputs()?;
-    if a.predict && inputs.roughness.is_none() {
-        bail!("--predict needs a rail roughness (an [[excitation]] of kind \"roughness\") in the scenario");
-    }
-    let channels: Vec<Channel> = if a.signals.is_empty() {
-        default_signals(sys)
-    } else {
-        a.signals
-            .iter()
-            .map(|n| {
-                Channel::parse(n, sys).ok_or_else(|| {
-                    let all: Vec<String> =
-                        Channel::standard(sys).iter().map(|c| c.name()).collect();
-                    trackdyn::Error::invalid(
-                        "--signal",
-                        n,
-                        format!("must be one of {}", all.join(", ")),
-                    )
-                })
+    let signals = a
+        .signals
+        .iter()
+        .map(|n| {
+            Channel::parse(n, sys).ok_or_else(|| {
+                let all: Vec<String> = Channel::standard(sys).iter().map(|c| c.name()).collect();
+                trackdyn::Error::invalid(
+                    "--signal",
+                    n,
+                    format!("must be one of {}", all.join(", ")),
+                )
             })
-            .collect::<std::result::Result<_, _>>()?
+        })
+        .collect::<std::result::Result<_, _>>()?;
+    let options = SpectralOptions {
+        signals,
+        settle_s: a.settle_s,
+        segment_s: a.segment_s,
+        f_min_hz: a.f_min_hz,
+        f_max_hz: a.f_max_hz,
+        prominence_db: a.prominence_db,
+        predict_points: a.predict.then_some(a.points),
     };
+    let channels = options.channels(sys);
     let clock = std::time::Instant::now();
     let dt_run = sim.settings.newmark.dt;
     let duration = sim.settings.steps as f64 * dt_run;
@@ -133,33 +131,7 @@ pub fn main(a: &Args) -> Result<()> {
     } else {
         dt_run
     };
-    let f_low = inputs.roughness_band_hz.map(|b| b.0);
-    let mut settings = SpectralSettings::defaults(
-        channels.iter().map(|c| c.name()).collect(),
-        duration,
-        dt,
-        f_low,
-        sys.track.rail.highest_bending_frequency_hz(),
-    );
-    if let Some(s) = a.settle_s {
-        settings.settle_s = s;
-    }
-    if let Some(seg) = a.segment_s {
-        if !(seg.is_finite() && seg > 0.0) {
-            return Err(trackdyn::Error::invalid("--segment-s", seg, "must be positive").into());
-        }
-        let n = ((seg / dt).max(16.0).log2().floor() as u32).min(24);
-        settings.nperseg = 1 << n;
-        settings.segment_s = settings.nperseg as f64 * dt;
-    }
-    if let Some(f) = a.f_min_hz {
-        settings.f_min_hz = f;
-    }
-    if let Some(f) = a.f_max_hz {
-        settings.f_max_hz = f;
-    }
-    settings.prominence_db = a.prominence_db;
-    settings.validate(duration, dt)?;
+    let settings = options.settings(sys, &inputs, duration, dt)?;
     let params = WelchParams::new(settings.nperseg);
     let recorded = match &history {
         Some(h) => read_history(h, &channels, settings.settle_s, dt, params)?,
@@ -178,58 +150,16 @@ pub fn main(a: &Args) -> Result<()> {
         }
     };
     let run_s = clock.elapsed().as_secs_f64();
-    let clock = std::time::Instant::now();
-    // Names from the natural frequencies of the same model.
-    let modal = ModalAnalysis::compute(sys, settings.f_max_hz, false)?;
-    let modes: Vec<(f64, String)> = modal
-        .named()
-        .into_iter()
-        .map(|m| (m.frequency_hz, m.label))
-        .collect();
-    let refs = references(
-        inputs.speed_m_per_s,
-        inputs.sleeper_spacing_m,
-        inputs.wheel_excitation.then_some(inputs.wheel_radius_m),
-        &inputs.wavelengths,
-        &modes,
-        settings.f_max_hz,
-    );
-    let analysis_s = clock.elapsed().as_secs_f64();
-    let clock = std::time::Instant::now();
-    let prediction = match (&inputs.roughness, a.predict) {
-        (Some(r), true) => {
-            let (lo, hi) = inputs
-                .roughness_band_hz
-                .unwrap_or((settings.f_min_hz, settings.f_max_hz));
-            let freqs = log_grid(
-                lo.max(settings.f_min_hz),
-                hi.min(settings.f_max_hz),
-                a.points.max(2),
-            );
-            Some(predict(sys, r, inputs.speed_m_per_s, &freqs, 8)?)
-        }
-        _ => None,
-    };
-    let prediction_s = clock.elapsed().as_secs_f64();
-    let clock = std::time::Instant::now();
-    let spectra = analyse(
-        recorded,
-        settings,
-        refs,
-        prediction,
-        inputs.speed_m_per_s / inputs.sleeper_spacing_m,
-        inputs.roughness_band_hz,
-    );
-    let bands_s = clock.elapsed().as_secs_f64();
+    let (spectra, timing) = complete(sys, &inputs, &options, settings, recorded)?;
     let clock = std::time::Instant::now();
     report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &mut dir)?;
     dir.write_json(
         "timing.json",
         &serde_json::json!({
             "run_or_read_s": run_s,
-            "natural_frequencies_s": analysis_s,
-            "prediction_s": prediction_s,
-            "bands_and_peaks_s": bands_s,
+            "natural_frequencies_s": timing.natural_frequencies_s,
+            "prediction_s": timing.prediction_s,
+            "bands_and_peaks_s": timing.bands_and_peaks_s,
             "tables_and_figures_s": clock.elapsed().as_secs_f64(),
         }),
     )?;

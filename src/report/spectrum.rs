@@ -228,6 +228,8 @@ pub fn write(
                     format!("{:.6e}", b.predicted),
                     format!("{:.4}", b.ratio),
                     b.sleeper_passing_harmonic.to_string(),
+                    b.ratio_off_lines
+                        .map_or(String::new(), |r| format!("{r:.4}")),
                 ]);
             }
         }
@@ -241,6 +243,7 @@ pub fn write(
                     "predicted_band_power",
                     "ratio",
                     "holds_sleeper_passing_harmonic",
+                    "ratio_off_sleeper_passing_lines",
                 ],
                 &rows,
             )?,
@@ -337,24 +340,28 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str) -> String {
         );
         let _ = writeln!(
             m,
-            "The prediction (`prediction.csv`) takes the roughness spectrum at the run's speed through the linearised coupled model (moving irregularity, Hertz springs linearised at the static loads, receptances averaged over {} wheel positions in a sleeper bay). It leaves out the parametric excitation of the discrete supports, so bands holding a sleeper-passing harmonic k·V/d are marked *.\n",
-            r.prediction.as_ref().map_or(1, |p| p.positions)
+            "The prediction (`prediction.csv`) takes the roughness spectrum at the run's speed through the linearised coupled model (moving irregularity, Hertz springs linearised at the static loads, receptances averaged over {} wheel positions in a sleeper bay). It leaves out the parametric excitation of the discrete supports: bands holding a sleeper-passing harmonic k·V/d are marked *, and the comparison is also given over the Welch bins farther than {} bins from every k·V/d (\"off the lines\").\n",
+            r.prediction.as_ref().map_or(1, |p| p.positions),
+            crate::analysis::response_spectra::LINE_HALF_WIDTH_BINS
         );
         let _ = writeln!(
             m,
-            "| signal | range (Hz) | rms, time domain | rms, prediction | ratio |"
+            "| signal | range (Hz) | rms, time domain | rms, prediction | ratio | off the lines: time | prediction | ratio |"
         );
-        let _ = writeln!(m, "|---|---|---|---|---|");
+        let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
         for c in &r.comparisons {
             let _ = writeln!(
                 m,
-                "| `{}` | {:.2}–{:.1} | {:.4e} | {:.4e} | {:.3} |",
+                "| `{}` | {:.2}–{:.1} | {:.4e} | {:.4e} | {:.3} | {:.4e} | {:.4e} | {:.3} |",
                 c.signal,
                 c.f_lo_hz,
                 c.f_hi_hz,
                 c.rms_time_domain,
                 c.rms_predicted,
-                c.rms_time_domain / c.rms_predicted
+                c.rms_time_domain / c.rms_predicted,
+                c.rms_time_domain_off_lines,
+                c.rms_predicted_off_lines,
+                c.rms_time_domain_off_lines / c.rms_predicted_off_lines
             );
         }
         for c in &r.comparisons {
@@ -363,15 +370,16 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str) -> String {
                 "\nBand by band, `{}` (time / predicted band power):\n",
                 c.signal
             );
-            let _ = writeln!(m, "| band (Hz) | ratio |");
-            let _ = writeln!(m, "|---|---|");
+            let _ = writeln!(m, "| band (Hz) | ratio | off the lines |");
+            let _ = writeln!(m, "|---|---|---|");
             for b in &c.bands {
                 let _ = writeln!(
                     m,
-                    "| {}{} | {:.3} |",
+                    "| {}{} | {:.3} | {} |",
                     b.nominal_hz,
                     if b.sleeper_passing_harmonic { " *" } else { "" },
-                    b.ratio
+                    b.ratio,
+                    b.ratio_off_lines.map_or("–".into(), |r| format!("{r:.3}"))
                 );
             }
             let _ = writeln!(

@@ -213,8 +213,10 @@ impl Scenario {
     }
 
     /// Monitored sleeper (0-based on the line): `output.monitor_sleeper − 1`,
-    /// or the one nearest the first defect, else the one under the leading
-    /// wheel at t = 0.
+    /// or the one nearest the first defect, else the one the leading wheel
+    /// passes at mid-run (a sleeper whose passage lies in the steady state,
+    /// which spectra and the layer histories need; on a window run any
+    /// other sleeper is at rest outside the window most of the time).
     pub fn monitor_sleeper(&self) -> usize {
         let spacing = self.model.track.sleeper_spacing_m;
         let last = if self.is_window() {
@@ -226,10 +228,9 @@ impl Scenario {
             .monitor_sleeper
             .map(|m| m - 1)
             .unwrap_or_else(|| {
-                let x = self
-                    .discrete_positions()
-                    .next()
-                    .unwrap_or_else(|| self.start_position_m());
+                let x = self.discrete_positions().next().unwrap_or_else(|| {
+                    self.start_position_m() + 0.5 * self.speed_m_per_s() * self.duration_s()
+                });
                 (((x / spacing) - 0.5).round().max(0.0) as usize).min(last)
             })
     }

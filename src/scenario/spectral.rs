@@ -5,29 +5,12 @@
 
 use super::Scenario;
 use crate::analysis::prediction::RoughnessInput;
+pub use crate::analysis::response_spectra::SpectralInputs;
 use crate::analysis::spectrum::dominant_frequency;
 use crate::error::Result;
 use crate::model::excitation::roughness::Spectrum;
 use crate::model::excitation::ExcitationSpec;
 use crate::model::wagon::VehicleSpec;
-
-/// Scenario facts for the spectral analysis.
-#[derive(Debug, Clone)]
-pub struct SpectralInputs {
-    pub speed_m_per_s: f64,
-    pub sleeper_spacing_m: f64,
-    pub wheel_radius_m: f64,
-    /// A wheel excitation (flat, wheel roughness) makes the wheel-revolution
-    /// harmonics meaningful.
-    pub wheel_excitation: bool,
-    /// `(λ, label)` of excitations with one wavelength (measured profiles:
-    /// their dominant wavelength).
-    pub wavelengths: Vec<(f64, String)>,
-    /// The rail roughness (the sum of every `roughness` excitation).
-    pub roughness: Option<RoughnessInput>,
-    /// Its frequency range at the run's speed, `V/λ_max .. V/λ_min` (Hz).
-    pub roughness_band_hz: Option<(f64, f64)>,
-}
 
 impl Scenario {
     /// The spectral inputs of this scenario.
