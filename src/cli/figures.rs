@@ -6,8 +6,11 @@ use anyhow::{Context, Result};
 
 use trackdyn::analysis::modes::ModalAnalysis;
 use trackdyn::analysis::receptance::ReceptanceAnalysis;
+use trackdyn::analysis::response_spectra::{complete, SpectralOptions};
+use trackdyn::analysis::spectrum::WelchParams;
 use trackdyn::output::{Files, OutputDir};
 use trackdyn::report;
+use trackdyn::results::spectra::SpectrumRecorder;
 use trackdyn::scenario::Scenario;
 
 /// The paper's examples, in order.
@@ -49,12 +52,30 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         files += dir.file_count();
         dir.publish()?;
     }
-    // The rough-track study: the run's figures, and its profile.
+    // The rough-track study: the run's figures, its profile, and its
+    // spectral report with the frequency-domain prediction (as `trackdyn
+    // spectrum --predict`, from the same run).
     let rough = analyses.join("rough-track-fra4.toml");
     let sc = Scenario::load(&rough, &[])?;
     let sim = sc.build()?;
-    let result = super::simulate(&sim, quiet, "rough-track-fra4", None)
+    let inputs = sc.spectral_inputs()?;
+    let options = SpectralOptions {
+        predict_points: Some(2000),
+        ..Default::default()
+    };
+    let dt = sim.settings.newmark.dt;
+    let settings = options.settings(&sim.system, &inputs, sim.settings.steps as f64 * dt, dt)?;
+    let mut rec = SpectrumRecorder::new(
+        options.channels(&sim.system),
+        sim.settings.monitor_sleeper,
+        settings.settle_s,
+        dt,
+        1,
+        WelchParams::new(settings.nperseg),
+    )?;
+    let result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec))
         .with_context(|| format!("simulation of {} failed", rough.display()))?;
+    let (spectra, _) = complete(&sim.system, &inputs, &options, settings, rec.finish())?;
     let mut dir = OutputDir::create(&out.join("rough-track-fra4"))?;
     dir.write_json("summary.json", &result.summary)?;
     for (file, chart) in report::run::charts(&result) {
@@ -68,6 +89,12 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
             report::roughness::write(&e.describe(), &gen, &profile, &mut dir.subdir("profile"))?;
         }
     }
+    report::spectrum::write(
+        &spectra,
+        &sim.title,
+        &sim.subtitle,
+        &mut dir.subdir("spectrum"),
+    )?;
     files += dir.file_count();
     dir.publish()?;
     if !quiet {
