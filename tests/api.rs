@@ -6,8 +6,6 @@ mod common;
 #[path = "../examples/example2.rs"]
 mod example2;
 
-use std::process::Command;
-
 use trackdyn::solver::newmark::Newmark;
 use trackdyn::solver::observe::{Control, StepView, StopAt};
 use trackdyn::solver::statics::static_equilibrium;
@@ -74,18 +72,7 @@ fn the_caller_drives_the_loop_and_observers_stop_it() {
     assert_eq!(a.steps_done(), 300);
 }
 
-fn trackdyn(args: &[&str]) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use common::trackdyn;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("trackdyn-api-{name}-{}", std::process::id()));

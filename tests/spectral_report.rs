@@ -57,21 +57,22 @@ fn spectra(sc: &Scenario, options: SpectralOptions) -> ResponseSpectra {
         .0
 }
 
-fn contact_force() -> Vec<Channel> {
-    vec![Channel::ContactForce { wheel: 0 }]
+/// The contact-force spectrum with 0.6 s segments (Δf 1.5–1.8 Hz).
+fn force_spectrum(sc: &Scenario) -> ResponseSpectra {
+    spectra(
+        sc,
+        SpectralOptions {
+            signals: vec![Channel::ContactForce { wheel: 0 }],
+            segment_s: Some(0.6),
+            ..Default::default()
+        },
+    )
 }
 
 #[test]
 fn a_perfect_track_puts_the_loudest_force_peak_at_the_sleeper_passing_frequency() {
     let sc = example1(200.0, "");
-    let r = spectra(
-        &sc,
-        SpectralOptions {
-            signals: contact_force(),
-            segment_s: Some(0.6),
-            ..Default::default()
-        },
-    );
+    let r = force_spectrum(&sc);
     let s = &r.signals[0];
     let loudest = s
         .peaks
@@ -115,14 +116,7 @@ fn a_sinusoidal_profile_gives_a_peak_named_v_over_lambda() {
             file.display().to_string()
         ),
     );
-    let r = spectra(
-        &sc,
-        SpectralOptions {
-            signals: contact_force(),
-            segment_s: Some(0.6),
-            ..Default::default()
-        },
-    );
+    let r = force_spectrum(&sc);
     let _ = std::fs::remove_dir_all(&dir);
     let s = &r.signals[0];
     let f = (148.0 / 3.6) / 0.5;
@@ -233,18 +227,7 @@ fn the_prediction_matches_the_time_domain_band_by_band() {
     );
 }
 
-fn trackdyn(args: &[&str]) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "trackdyn {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use common::trackdyn;
 
 fn column(dir: &Path, file: &str, name: &str) -> Vec<f64> {
     let text = std::fs::read_to_string(dir.join(file)).unwrap();

@@ -229,15 +229,7 @@ impl Channel {
             .and_then(|(_, w)| w.parse::<usize>().ok())
             .filter(|w| *w >= 1)
             .map_or(0, |w| w - 1);
-        let wheeled = [
-            Channel::WheelPosition { wheel },
-            Channel::ContactForce { wheel },
-            Channel::WheelDisplacement { wheel },
-            Channel::WheelAcceleration { wheel },
-            Channel::RailDisplacement { wheel },
-            Channel::RailAcceleration { wheel },
-            Channel::Irregularity { wheel },
-        ];
+        let wheeled = Channel::of_wheel(wheel);
         fixed
             .into_iter()
             .chain(beds)
@@ -312,18 +304,23 @@ impl Channel {
     /// irregularity; the rail above the monitored sleeper, the bed layers
     /// there (displacement, acceleration), the rail-seat and sleeper-support
     /// forces; every suspension force.
+    /// The channels of one wheel (0-based), in history order.
+    pub fn of_wheel(wheel: usize) -> [Channel; 7] {
+        [
+            Channel::WheelPosition { wheel },
+            Channel::ContactForce { wheel },
+            Channel::WheelDisplacement { wheel },
+            Channel::WheelAcceleration { wheel },
+            Channel::RailDisplacement { wheel },
+            Channel::RailAcceleration { wheel },
+            Channel::Irregularity { wheel },
+        ]
+    }
+
     pub fn standard(system: &crate::model::system::System) -> Vec<Channel> {
         let mut c = vec![Channel::Time];
         for wheel in 0..system.n_wheels() {
-            c.extend([
-                Channel::WheelPosition { wheel },
-                Channel::ContactForce { wheel },
-                Channel::WheelDisplacement { wheel },
-                Channel::WheelAcceleration { wheel },
-                Channel::RailDisplacement { wheel },
-                Channel::RailAcceleration { wheel },
-                Channel::Irregularity { wheel },
-            ]);
+            c.extend(Channel::of_wheel(wheel));
         }
         c.extend([
             Channel::RailAboveSleeperDisplacement,

@@ -283,13 +283,9 @@ pub struct EndCorrection {
     h: f64,
     /// Per node: `E` row-major (n_w²), then `γ` (n_w).
     nodes: Vec<f64>,
-    /// Window rail and its gravity modes; the reference rail, its gravity
-    /// modes, and the window's origin on it (m).
-    rail: crate::model::rail::ModalRail,
-    gravity_w: Vec<f64>,
-    long_rail: crate::model::rail::ModalRail,
-    gravity_long: Vec<f64>,
-    origin: f64,
+    /// `g_∞ − g_W` of the rail at `x = i h` on the window (m), i = 0..; its
+    /// last node is at or beyond the window's end.
+    rail_offsets: Vec<f64>,
     /// `g_∞ − g_W` of each bed DOF (cell-major), and the reference's
     /// interior value per layer (a sleeper outside the window).
     bed_offsets: Vec<f64>,
@@ -353,7 +349,18 @@ impl EndCorrection {
             *f = reference.bed_gravity(mid, l);
         }
         let far_rail = reference.rail_gravity((mid as f64 + 0.5) * d);
-        let all = nodes.iter().chain(&bed_offsets).chain(&far_bed);
+        // Padded by a node at each end for the 4-point interpolation.
+        let rail_offsets: Vec<f64> = (0..((length / h).ceil() as usize + 3))
+            .map(|i| {
+                let x = ((i as f64 - 1.0) * h).clamp(0.0, length);
+                reference.rail_gravity(x + origin) - window.rail_gravity(x)
+            })
+            .collect();
+        let all = nodes
+            .iter()
+            .chain(&bed_offsets)
+            .chain(&far_bed)
+            .chain(&rail_offsets);
         if let Some(v) = all.chain([&far_rail]).find(|v| !v.is_finite()) {
             return Err(Error::Derived {
                 quantity: "end correction of the track window".into(),
@@ -368,11 +375,7 @@ impl EndCorrection {
             s0: lo,
             h,
             nodes,
-            rail: track.rail.clone(),
-            gravity_w: window.gravity[..track.n_modes()].to_vec(),
-            long_rail: long.rail.clone(),
-            gravity_long: reference.gravity[..long.n_modes()].to_vec(),
-            origin,
+            rail_offsets,
             bed_offsets,
             layers: nl,
             far_bed,
@@ -401,21 +404,7 @@ impl EndCorrection {
         let n = self.nodes.len() / per;
         let u = ((s - self.s0) / self.h).clamp(1.0, (n - 3) as f64);
         let i = (u.floor() as usize).min(n - 3);
-        let t = u - i as f64;
-        // Catmull–Rom weights of nodes i−1..=i+2 and their derivatives.
-        let (t2, t3) = (t * t, t * t * t);
-        let w = [
-            0.5 * (-t3 + 2.0 * t2 - t),
-            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
-            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
-            0.5 * (t3 - t2),
-        ];
-        let dw = [
-            0.5 * (-3.0 * t2 + 4.0 * t - 1.0) / self.h,
-            0.5 * (9.0 * t2 - 10.0 * t) / self.h,
-            0.5 * (-9.0 * t2 + 8.0 * t + 1.0) / self.h,
-            0.5 * (3.0 * t2 - 2.0 * t) / self.h,
-        ];
+        let (w, dw) = catmull_rom(u - i as f64, self.h);
         let value = |idx: usize| -> (f64, f64) {
             let (mut v, mut dv) = (0.0, 0.0);
             for q in 0..4 {
@@ -443,14 +432,15 @@ impl EndCorrection {
         }
     }
 
-    /// `g_∞ − g_W` of the rail section at local position `x` (m).
+    /// `g_∞ − g_W` of the rail section at local position `x` (m; tabulated
+    /// at the table's spacing, cubic interpolation).
     pub fn rail_offset(&self, x: f64) -> f64 {
-        let mut sh = vec![0.0; self.gravity_w.len()];
-        self.rail.deflection_shapes(x, &mut sh);
-        let gw = crate::numeric::dot(&sh, &self.gravity_w);
-        let mut sl = vec![0.0; self.gravity_long.len()];
-        self.long_rail.deflection_shapes(x + self.origin, &mut sl);
-        crate::numeric::dot(&sl, &self.gravity_long) - gw
+        let n = self.rail_offsets.len();
+        // Node k holds x = (k − 1) h.
+        let u = (x / self.h + 1.0).clamp(1.0, (n - 3) as f64);
+        let i = (u.floor() as usize).min(n - 3);
+        let (w, _) = catmull_rom(u - i as f64, self.h);
+        (0..4).map(|q| w[q] * self.rail_offsets[i - 1 + q]).sum()
     }
 
     /// `g_∞ − g_W` of bed layer `l` of window cell `i` (m).
@@ -469,6 +459,26 @@ impl EndCorrection {
     pub fn far_bed(&self, l: usize) -> f64 {
         self.far_bed.get(l).copied().unwrap_or(0.0)
     }
+}
+
+/// Catmull–Rom weights of nodes i−1..=i+2 at fraction `t` ∈ [0, 1] between
+/// nodes i and i+1, and of the derivative for node spacing `h`.
+fn catmull_rom(t: f64, h: f64) -> ([f64; 4], [f64; 4]) {
+    let (t2, t3) = (t * t, t * t * t);
+    (
+        [
+            0.5 * (-t3 + 2.0 * t2 - t),
+            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+            0.5 * (t3 - t2),
+        ],
+        [
+            0.5 * (-3.0 * t2 + 4.0 * t - 1.0) / h,
+            0.5 * (9.0 * t2 - 10.0 * t) / h,
+            0.5 * (-9.0 * t2 + 8.0 * t + 1.0) / h,
+            0.5 * (3.0 * t2 - 2.0 * t) / h,
+        ],
+    )
 }
 
 /// Static responses of a track: flexibility at points, gravity state.

@@ -77,3 +77,17 @@ pub fn rigid_track_omega2(w: &trackdyn::model::wagon::WagonSpec) -> [f64; 6] {
     e.sort_by(f64::total_cmp);
     e
 }
+
+/// Run the `trackdyn` binary; panics with its stderr unless it succeeds.
+pub fn trackdyn(args: &[&str]) -> std::process::Output {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "trackdyn {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}

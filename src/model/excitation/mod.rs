@@ -103,3 +103,23 @@ pub struct Context {
 pub fn irregularity(items: &[Arc<dyn Excitation>], wheel: usize, x: f64) -> f64 {
     items.iter().map(|e| e.irregularity(wheel, x)).sum()
 }
+
+/// A CSV reader of scenario input text (fields trimmed, `#` comments) and
+/// the parse error naming `origin`, for profiles and spectrum tables.
+pub(crate) fn csv_input<'a>(
+    text: &'a str,
+    origin: &str,
+) -> (
+    csv::Reader<&'a [u8]>,
+    impl Fn(String) -> crate::error::Error + use<>,
+) {
+    let rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let origin = origin.to_string();
+    (rdr, move |m: String| crate::error::Error::Parse {
+        origin: origin.clone(),
+        message: m,
+    })
+}

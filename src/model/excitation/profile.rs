@@ -531,14 +531,7 @@ pub fn resample(points: &[(f64, f64)], spacing_m: f64, origin: &str) -> Result<S
 /// positive = the running surface lower, as Eq. (5)'s w_d) or
 /// `x_m, height_m` (positive up; stored negated).
 pub fn parse_profile(text: &str, origin: &str) -> Result<Vec<(f64, f64)>> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let err = |m: String| Error::Parse {
-        origin: origin.into(),
-        message: m,
-    };
+    let (mut rdr, err) = super::csv_input(text, origin);
     let h = rdr.headers().map_err(|e| err(e.to_string()))?.clone();
     let sign =
         match (h.get(0), h.get(1)) {

@@ -445,14 +445,7 @@ pub fn time_psd(spectrum: &Spectrum, frequency_hz: f64, speed_m_per_s: f64) -> f
 /// `level_db_re_1um`), then one row per point. `origin` names the text in
 /// messages.
 pub fn parse_table(text: &str, origin: &str) -> Result<TablePsd> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let err = |m: String| Error::Parse {
-        origin: origin.into(),
-        message: m,
-    };
+    let (mut rdr, err) = super::csv_input(text, origin);
     let headers = rdr.headers().map_err(|e| err(e.to_string()))?.clone();
     if headers.len() < 2 {
         return Err(err("needs two columns with units in their names".into()));
