@@ -139,6 +139,8 @@ pub fn example2() -> trackdyn::Result<Simulation> {
             // Nearest the indentation (1-based 51).
             monitor_sleeper: 50,
             window: None,
+            // P1/P2 windows and filter from the model's P2 mode.
+            impacts: Default::default(),
         },
     })
 }

@@ -95,6 +95,8 @@
 //!         record_every: 10,
 //!         monitor_sleeper: 12,
 //!         window: None,
+//!         // P1/P2 windows and filter from the model's P2 mode.
+//!         impacts: Default::default(),
 //!     },
 //! };
 //! let out = sim.run(&mut [])?;

@@ -3,8 +3,10 @@
 
 use std::time::Instant;
 
+use crate::analysis::impact::{first_positive_peak, jenkins_reference, p2_mode, ImpactOptions};
 use crate::error::Result;
 use crate::model::system::System;
+use crate::results::impacts::ImpactRecorder;
 use crate::results::{Channel, ContactStats, History, HistoryRecorder, RunSummary, Timing};
 use crate::solver::newmark::{Newmark, NewmarkParams};
 use crate::solver::observe::{notify, Control, Observer};
@@ -25,6 +27,8 @@ pub struct RunSettings {
     pub monitor_sleeper: usize,
     /// The track is a window moving with the wagon.
     pub window: Option<WindowSettings>,
+    /// How P1 and P2 are read from the contact forces.
+    pub impacts: ImpactOptions,
 }
 
 /// A system ready to run.
@@ -75,10 +79,21 @@ impl Simulation {
             set.newmark.dt,
         );
         let mut stats = ContactStats::new(sys.n_wheels(), set.record_every);
+        let duration = set.steps as f64 * set.newmark.dt;
+        // The P2 mode (for the P2 filter's defaults and the Jenkins
+        // reference) only where there is an impact to read.
+        let defects = ImpactRecorder::has_spans(sys, duration);
+        let p2 = if defects && (set.impacts.needs_p2_mode() || has_dipped_joint(sys)) {
+            p2_mode(sys)?
+        } else {
+            None
+        };
+        let impact_settings = set.impacts.resolve(p2.as_ref().map(|m| m.frequency_hz));
+        let mut impacts = ImpactRecorder::new(sys, duration, impact_settings);
         let setup = start.elapsed().as_secs_f64();
         let loop_start = Instant::now();
         let outcome = {
-            let mut all: Vec<&mut dyn Observer> = vec![&mut hist, &mut stats];
+            let mut all: Vec<&mut dyn Observer> = vec![&mut hist, &mut stats, &mut impacts];
             all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
             if notify(&mut all, &nm.view()) == Control::Stop {
                 crate::solver::newmark::Outcome {
@@ -96,6 +111,18 @@ impl Simulation {
         let k_mid = track_static_stiffness(sys, mid, static_loads[0])?;
         let k_above = track_static_stiffness(sys, mid + d / 2.0, static_loads[0])?;
         let history = hist.finish();
+        let end = nm.state().t;
+        let impacts = impacts.finish(end);
+        let t_hist = history.column("time_s").unwrap_or_default();
+        let first_positive_peak = (0..sys.n_wheels())
+            .map(|j| {
+                let f = history
+                    .column(&Channel::ContactForce { wheel: j }.name())
+                    .unwrap_or_default();
+                first_positive_peak(&t_hist, &f, static_loads[j], 0.05)
+            })
+            .collect();
+        let jenkins = jenkins_reference(sys, &static_loads, p2.as_ref())?;
         let (std, p99) = stats.std_and_p99();
         let steps = outcome.steps;
         let summary = RunSummary {
@@ -118,6 +145,10 @@ impl Simulation {
             min_contact_force_n: stats.min_force_n.clone(),
             mean_contact_force_n: stats.mean_force_n.clone(),
             contact_loss_duration_s: stats.loss_duration_s.clone(),
+            impacts,
+            impact_settings,
+            first_positive_peak,
+            jenkins,
             first_contact_loss_s: stats.first_loss_s.clone(),
             hertz_constant_n_per_m1_5: sys.hertz.constant,
             rail_modes: sys.track.n_modes(),
@@ -154,6 +185,10 @@ impl Simulation {
             final_state,
         })
     }
+}
+
+fn has_dipped_joint(sys: &System) -> bool {
+    sys.excitations.iter().any(|e| e.dipped_joint().is_some())
 }
 
 /// Mid-span point between the two sleepers nearest to x.

@@ -165,6 +165,65 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
         );
         charts.push(("contact_force_impact", cfi));
     }
+    // P1/P2: the first impact of the wheel with the most, the raw force,
+    // the force low-passed for P2 (the same filter, on the history's
+    // samples) and the picked points.
+    if let Some(w) = s
+        .impacts
+        .iter()
+        .filter(|w| !w.impacts.is_empty())
+        .max_by_key(|w| w.impacts.len())
+    {
+        let i = &w.impacts[0];
+        let raw = col(Channel::ContactForce { wheel: w.wheel - 1 });
+        let set = &s.impact_settings;
+        let fs = if t.len() > 1 {
+            1.0 / (t[1] - t[0])
+        } else {
+            1.0
+        };
+        let low = crate::analysis::impact::low_pass_zero_phase(&raw, fs, set.cutoff_hz);
+        let (a, b) = (
+            i.impact_s - 0.25 * set.p2_window_s,
+            i.impact_s + 1.5 * set.p2_window_s,
+        );
+        let k: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= a && t[k] <= b).collect();
+        let ms = |k: &usize| (t[*k] - i.impact_s) * 1e3;
+        let xs: Vec<f64> = k.iter().map(ms).collect();
+        let kn = |v: &[f64]| -> Vec<f64> { k.iter().map(|&k| v[k] / 1e3).collect() };
+        let chart = Chart::new(
+            &format!(
+                "{}: P1 and P2, wheel {} ({})",
+                super::heading(&s.title, &s.subtitle),
+                w.wheel,
+                i.cause
+            ),
+            "Time after the impact (ms)",
+            "Contact force (kN)",
+        )
+        .with("contact force", &xs, &kn(&raw))
+        .with(
+            &format!("low-passed at {:.0} Hz (zero phase)", set.cutoff_hz),
+            &xs,
+            &kn(&low),
+        )
+        .with_points(
+            "P1, P2",
+            &[i.p1_after_s * 1e3, i.p2_after_s * 1e3],
+            &[i.p1_n / 1e3, i.p2_n / 1e3],
+        )
+        .annotate(
+            i.p1_after_s * 1e3,
+            i.p1_n / 1e3,
+            &format!(" P1 {:.1} kN", i.p1_n / 1e3),
+        )
+        .annotate(
+            i.p2_after_s * 1e3,
+            i.p2_n / 1e3,
+            &format!(" P2 {:.1} kN", i.p2_n / 1e3),
+        );
+        charts.push(("impact_p1_p2", chart));
+    }
     let disp = Chart::new(
         &format!("Displacements at the contact point{suffix}"),
         "Time (s)",

@@ -5,6 +5,7 @@
 //! [`Observer`](crate::solver::observe::Observer)s of the time loop.
 pub mod channel;
 pub mod history;
+pub mod impacts;
 pub mod spectra;
 pub mod stats;
 pub mod summary;

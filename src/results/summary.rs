@@ -25,6 +25,16 @@ pub struct RunSummary {
     pub min_contact_force_n: Vec<f64>,
     pub mean_contact_force_n: Vec<f64>,
     pub contact_loss_duration_s: Vec<f64>,
+    /// Per wheel: every impact (P1, P2 and their times) and every contact
+    /// loss (start, duration) (see [`crate::analysis::impact`]).
+    pub impacts: Vec<crate::results::impacts::WheelImpacts>,
+    /// How the impacts were read.
+    pub impact_settings: crate::analysis::impact::ImpactSettings,
+    /// Per wheel: the first positive peak after the first unloading below
+    /// 95 % of the static load, `(time s, force N)`.
+    pub first_positive_peak: Vec<Option<(f64, f64)>>,
+    /// The Jenkins et al. (1974) P2 of a dipped joint, from the model.
+    pub jenkins: Option<crate::analysis::impact::JenkinsReference>,
     pub first_contact_loss_s: Vec<Option<f64>>,
     /// max contact force / static wheel load.
     pub peak_factor: Vec<f64>,

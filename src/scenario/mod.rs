@@ -265,6 +265,7 @@ impl Sections<'_> {
                 excitations: self.take("excitation")?.unwrap_or_default(),
             },
             output: self.take("output")?.unwrap_or_default(),
+            impact: self.take("impact")?.unwrap_or_default(),
         })
     }
 }

@@ -258,6 +258,11 @@ impl Scenario {
             },
             steps: self.steps(),
             record_every: self.output.record_every,
+            impacts: crate::analysis::impact::ImpactOptions {
+                p1_window_s: self.impact.p1_window_s,
+                p2_window_s: self.impact.p2_window_s,
+                cutoff_hz: self.impact.cutoff_hz,
+            },
             monitor_sleeper: self.monitor_sleeper(),
             window: self.is_window().then(|| WindowSettings {
                 front_margin_m: self.end_margin_m(),

@@ -22,13 +22,34 @@ pub struct Scenario {
     pub model: ModelSpec,
     #[serde(default)]
     pub output: OutputSpec,
+    /// How P1 and P2 are read (`[impact]`; see
+    /// [`crate::analysis::impact`]).
+    #[serde(default)]
+    pub impact: ImpactSpec,
+}
+
+/// `[impact]`: windows and cut-off of the P1/P2 extraction (see
+/// [`crate::analysis::impact`]; each left out takes its default).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpactSpec {
+    /// P1 search window after the impact (s), default 2e-3.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p1_window_s: Option<f64>,
+    /// P2 search window (s), default one period of the model's P2 mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p2_window_s: Option<f64>,
+    /// Low-pass cut-off of the P2 force (Hz), default twice the P2 mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cutoff_hz: Option<f64>,
 }
 
 /// Every top-level key a scenario file may hold.
-pub const TOP_LEVEL_KEYS: [&str; 17] = [
+pub const TOP_LEVEL_KEYS: [&str; 18] = [
     "title",
     "run",
     "output",
+    "impact",
     "wagon",
     "single_wheel",
     "track",

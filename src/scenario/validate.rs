@@ -72,6 +72,17 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        let im = &self.impact;
+        if let Some(v) = im.p1_window_s {
+            crate::model::rules::between("impact.p1_window_s", v, 1e-5, 1.0)?;
+        }
+        if let Some(v) = im.p2_window_s {
+            crate::model::rules::between("impact.p2_window_s", v, 1e-5, 10.0)?;
+        }
+        if let Some(v) = im.cutoff_hz {
+            // Below half the Nyquist frequency of the time step.
+            crate::model::rules::between("impact.cutoff_hz", v, 1.0, 0.25 / r.dt_s)?;
+        }
         Ok(())
     }
 

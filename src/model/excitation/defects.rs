@@ -32,6 +32,9 @@ impl Excitation for RailIndentation {
     fn irregularity(&self, _wheel: usize, x: f64) -> f64 {
         cosine_dip(x - self.start, self.length, self.depth)
     }
+    fn impact_spans(&self, _wheel: usize, from: f64, to: f64) -> Vec<(f64, f64)> {
+        super::span_within(self.start, self.start + self.length, from, to)
+    }
 }
 
 /// Table 1, out-of-round or (rounded) flat wheel: a cosine dip of `depth` over
@@ -54,6 +57,23 @@ impl Excitation for WheelFlat {
         }
         let u = (x - self.first_contact).rem_euclid(self.circumference);
         cosine_dip(u, self.length, self.depth)
+    }
+    /// Every revolution's strike within the path, on the flat's wheel.
+    fn impact_spans(&self, wheel: usize, from: f64, to: f64) -> Vec<(f64, f64)> {
+        if wheel != self.wheel || self.circumference.is_nan() || self.circumference <= 0.0 {
+            return Vec::new();
+        }
+        let k0 = ((from - self.first_contact - self.length) / self.circumference).ceil();
+        let k1 = ((to - self.first_contact) / self.circumference).floor();
+        if !(k0.is_finite() && k1.is_finite()) || k1 - k0 > 1e5 {
+            return Vec::new();
+        }
+        (k0 as i64..=k1 as i64)
+            .map(|k| {
+                let a = self.first_contact + k as f64 * self.circumference;
+                (a, a + self.length)
+            })
+            .collect()
     }
 }
 
@@ -88,6 +108,14 @@ impl Excitation for DippedJoint {
             self.depth_max() - self.angle_out * u
         }
     }
+    /// From the joint (the bottom of the dip, where the wheel lands on the
+    /// rising rail) to the end of the rising ramp.
+    fn impact_spans(&self, _wheel: usize, from: f64, to: f64) -> Vec<(f64, f64)> {
+        super::span_within(self.position, self.position + self.out_length(), from, to)
+    }
+    fn dipped_joint(&self) -> Option<(f64, f64)> {
+        Some((self.position, self.angle_in + self.angle_out))
+    }
 }
 
 /// A raised weld as geometry: a cosine bump of `height` over `length`
@@ -103,6 +131,9 @@ impl Excitation for WeldRaise {
     fn irregularity(&self, _wheel: usize, x: f64) -> f64 {
         -cosine_dip(x - self.start, self.length, self.height)
     }
+    fn impact_spans(&self, _wheel: usize, from: f64, to: f64) -> Vec<(f64, f64)> {
+        super::span_within(self.start, self.start + self.length, from, to)
+    }
 }
 
 /// Table 2 impulse sources: a closing velocity at a rail position.
@@ -111,6 +142,8 @@ impl Excitation for WeldRaise {
 pub struct ImpactVelocity {
     pub position: f64,
     pub velocity: f64,
+    /// Total angle 2α (rad) when the impulse models a dipped joint.
+    pub joint_angle: Option<f64>,
 }
 
 impl ImpactVelocity {
@@ -119,6 +152,7 @@ impl ImpactVelocity {
         ImpactVelocity {
             position,
             velocity: total_angle * speed,
+            joint_angle: Some(total_angle),
         }
     }
     /// Raised weld of height H (m), wheel radius r (m), speed V (m/s).
@@ -126,6 +160,7 @@ impl ImpactVelocity {
         ImpactVelocity {
             position,
             velocity: speed * (2.0 * height / wheel_radius).sqrt(),
+            joint_angle: None,
         }
     }
 }
@@ -133,6 +168,12 @@ impl ImpactVelocity {
 impl Excitation for ImpactVelocity {
     fn irregularity(&self, _wheel: usize, _x: f64) -> f64 {
         0.0
+    }
+    fn impact_spans(&self, _wheel: usize, from: f64, to: f64) -> Vec<(f64, f64)> {
+        super::span_within(self.position, self.position, from, to)
+    }
+    fn dipped_joint(&self) -> Option<(f64, f64)> {
+        self.joint_angle.map(|a| (self.position, a))
     }
     fn impulse(&self) -> Option<Impulse> {
         Some(Impulse {

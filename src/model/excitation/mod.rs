@@ -34,6 +34,27 @@ pub trait Excitation: Debug + Send + Sync {
     fn impulse(&self) -> Option<Impulse> {
         None
     }
+    /// Where wheel `wheel` meets and leaves this defect (m on the line),
+    /// for every meeting within `[from, to]` of its path: the spans the
+    /// P1/P2 extraction reads impacts from. None for a distributed
+    /// excitation (roughness).
+    fn impact_spans(&self, _wheel: usize, _from: f64, _to: f64) -> Vec<(f64, f64)> {
+        Vec::new()
+    }
+    /// A dipped joint's position (m) and total angle 2α (rad), for the
+    /// Jenkins P2 reference.
+    fn dipped_joint(&self) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+/// The span `[a, b]` if it meets `[from, to]`.
+fn span_within(a: f64, b: f64, from: f64, to: f64) -> Vec<(f64, f64)> {
+    if b >= from && a <= to {
+        vec![(a, b)]
+    } else {
+        Vec::new()
+    }
 }
 
 /// Impact velocity applied at a rail position.

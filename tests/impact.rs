@@ -1,0 +1,174 @@
+//! P1/P2 extraction: synthetic signals with known peaks, the paper's impact
+//! examples, and the model against the Jenkins P2 formula over speed.
+mod common;
+
+use std::f64::consts::PI;
+
+use trackdyn::analysis::impact::{impacts, ImpactOptions, Span};
+
+/// `A e^{−ζωτ} sin(ω_d τ)` for τ ≥ 0 (ω = 2πf, ω_d = ω√(1−ζ²)).
+fn damped(a: f64, f: f64, zeta: f64, tau: f64) -> f64 {
+    if tau < 0.0 {
+        return 0.0;
+    }
+    let w = 2.0 * PI * f;
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    a * (-zeta * w * tau).exp() * (wd * tau).sin()
+}
+
+/// Two damped sines after an impact at 50 ms on a 100 kN static load: P1
+/// an 80 kN, 1 kHz one, P2 a 40 kN, 40 Hz one (ζ = 0.2 both), sampled at
+/// 50 kHz. P1 is the peak of the sum (closed form sampled at 1 MHz), P2
+/// that of the 40 Hz sine alone: `τ* = atan(ω_d/σ)/ω_d`, the filter
+/// (cut-off 2 × 40 Hz, the default rule) must remove the 1 kHz one without
+/// moving the peak.
+#[test]
+fn p1_and_p2_of_two_damped_sines() {
+    let (p0, t0, fs) = (100e3, 0.05, 50e3);
+    let signal = |t: f64| p0 + damped(80e3, 1000.0, 0.2, t - t0) + damped(40e3, 40.0, 0.2, t - t0);
+    let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
+    let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
+    let settings = ImpactOptions::default().resolve(Some(40.0));
+    let spans = [Span {
+        from_s: t0,
+        to_s: t0,
+        cause: "synthetic".into(),
+    }];
+    let found = impacts(&t, &f, &spans, &settings);
+    assert_eq!(found.len(), 1);
+    let i = &found[0];
+    // Closed-form references.
+    let (p1_t, p1) = (0..2000)
+        .map(|k| {
+            let tau = k as f64 * 1e-6;
+            (tau, signal(t0 + tau))
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let w = 2.0 * PI * 40.0;
+    let (sigma, wd) = (0.2 * w, w * (1.0f64 - 0.04).sqrt());
+    let p2_t = (wd / sigma).atan() / wd;
+    let p2 = p0 + damped(40e3, 40.0, 0.2, p2_t);
+    eprintln!(
+        "P1 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms); P2 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms)",
+        i.p1_n / 1e3,
+        i.p1_after_s * 1e3,
+        p1 / 1e3,
+        p1_t * 1e3,
+        i.p2_n / 1e3,
+        i.p2_after_s * 1e3,
+        p2 / 1e3,
+        p2_t * 1e3
+    );
+    assert!(common::rel(i.p1_n, p1) < 0.02);
+    assert!(common::rel(i.p1_after_s, p1_t) < 0.02 + 1.0 / (fs * p1_t));
+    assert!(common::rel(i.p2_n, p2) < 0.02);
+    // The P2 time: the zero-phase filter smooths the transient's abrupt
+    // onset and moves its peak 0.34 ms late (6 % of τ*, 1.4 % of the P2
+    // period). A 2 % time needs a cut-off of 4 f_P2, which on Example 4
+    // lets a 150 Hz response 1.4 ms after the impact pass for P2 (135 kN
+    // instead of 118 kN): the default keeps 2 f_P2 and the time is held to
+    // 2 % of the P2 period.
+    assert!(
+        (i.p2_after_s - p2_t).abs() < 0.02 / 40.0,
+        "{}",
+        i.p2_after_s
+    );
+}
+
+fn impacts_of(
+    o: &trackdyn::simulation::RunOutput,
+    wheel: usize,
+) -> &[trackdyn::analysis::impact::Impact] {
+    &o.summary.impacts[wheel].impacts
+}
+
+/// Example 2 (rail indentation): the leading wheel drops into the dip,
+/// lands, and the landing's P1 is the run's peak (362.6 kN, the paper's
+/// 1st-wheel value); every wheel's P1 lies within 2 % of it. Example 3
+/// (wheel flat): P1 of the first strike is the first positive peak the
+/// paper's Fig. 7 compares (1.507 × static). The loss intervals add up
+/// to the total loss time.
+#[test]
+fn the_paper_impact_examples() {
+    let ex2 = common::run("newton-clark-1979", &[]);
+    let s = &ex2.summary;
+    let lead = &impacts_of(&ex2, 3)[0];
+    eprintln!(
+        "Example 2, wheel 4: P1 {:.1} kN at +{:.2} ms, P2 {:.1} kN at +{:.2} ms; run maximum {:.1} kN",
+        lead.p1_n / 1e3,
+        lead.p1_after_s * 1e3,
+        lead.p2_n / 1e3,
+        lead.p2_after_s * 1e3,
+        s.max_contact_force_n[3] / 1e3
+    );
+    assert!(common::rel(lead.p1_n, s.max_contact_force_n[3]) < 1e-9);
+    for j in 0..4 {
+        let ev: Vec<_> = impacts_of(&ex2, j)
+            .iter()
+            .filter(|i| i.cause == "excitation 1")
+            .collect();
+        assert_eq!(ev.len(), 1, "wheel {}", j + 1);
+        assert!(common::rel(ev[0].p1_n, lead.p1_n) < 0.02);
+        assert!(ev[0].p2_n < ev[0].p1_n);
+        let losses = &s.impacts[j].contact_losses;
+        let total: f64 = losses.iter().map(|(_, d)| d).sum();
+        let dt = ex2.history.sample_interval_s;
+        assert!((total - s.contact_loss_duration_s[j]).abs() <= 2.0 * dt * losses.len() as f64);
+    }
+    let ex3 = common::run("fermer-nielsen-1995", &[]);
+    let first = &impacts_of(&ex3, 3)[0];
+    let fpp = ex3.summary.first_positive_peak[3].unwrap().1;
+    let ratio = first.p1_n / ex3.summary.static_wheel_load_n[3];
+    eprintln!(
+        "Example 3, first strike: P1 {:.1} kN = {ratio:.3} × static; first positive peak {:.1} kN",
+        first.p1_n / 1e3,
+        fpp / 1e3
+    );
+    assert!(common::rel(first.p1_n, fpp) < 0.005);
+    assert!((ratio - 1.507).abs() < 0.02);
+    // The flat strikes once per revolution: 2π × 0.475 m at 70 km/h.
+    let strikes = impacts_of(&ex3, 3);
+    assert!(strikes.len() >= 2);
+    let period = strikes[1].meets_defect_s - strikes[0].meets_defect_s;
+    assert!(
+        common::rel(period, 2.0 * PI * 0.475 / (70.0 / 3.6)) < 1e-3,
+        "{period}"
+    );
+}
+
+/// The dipped joint of Example 4 (2α = 0.02 rad, Table 2 impulse) over
+/// 20–150 km/h: the model's P2 rises with speed, and its dynamic part
+/// `P2 − P0` rises linearly in V as the Jenkins formula's does
+/// (correlation > 0.99); the ratios are printed for the record.
+#[test]
+fn the_model_against_jenkins_over_speed() {
+    let mut rows = Vec::new();
+    for v in [20.0, 50.0, 80.0, 110.0, 150.0] {
+        let o = common::run("zhai-1996", &[&format!("run.speed_kmh={v}")]);
+        let j = o.summary.jenkins.clone().unwrap();
+        let i = impacts_of(&o, 3)[0].clone();
+        eprintln!(
+            "{v:5.0} km/h: P1 {:6.1} kN, P2 {:6.1} kN (+{:.1} ms), Jenkins P2 {:6.1} kN, ratio {:.3}, dynamic part ratio {:.3}",
+            i.p1_n / 1e3,
+            i.p2_n / 1e3,
+            i.p2_after_s * 1e3,
+            j.p2_n / 1e3,
+            i.p2_n / j.p2_n,
+            (i.p2_n - j.static_wheel_load_n) / (j.p2_n - j.static_wheel_load_n)
+        );
+        rows.push((v, i.p2_n - j.static_wheel_load_n, j.p2_n));
+    }
+    assert!(rows.windows(2).all(|w| w[1].1 > w[0].1 && w[1].2 > w[0].2));
+    let n = rows.len() as f64;
+    let (mx, my) = (
+        rows.iter().map(|r| r.0).sum::<f64>() / n,
+        rows.iter().map(|r| r.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = rows.iter().map(|r| (r.0 - mx) * (r.1 - my)).sum();
+    let sxx: f64 = rows.iter().map(|r| (r.0 - mx).powi(2)).sum();
+    let syy: f64 = rows.iter().map(|r| (r.1 - my).powi(2)).sum();
+    let corr = sxy / (sxx * syy).sqrt();
+    eprintln!("correlation of the model's P2 − P0 with V: {corr:.5}");
+    assert!(corr > 0.99, "{corr}");
+}
