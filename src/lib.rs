@@ -108,6 +108,7 @@
 //! `examples/example2.rs` builds the paper's full Example 2 in Rust and runs it.
 
 pub mod analysis;
+pub mod batch;
 pub mod error;
 pub mod model;
 pub mod numeric;

@@ -102,6 +102,9 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// A grid of one or two scenario values, every point run (or its modes
+    /// computed) in parallel: sweep.csv, sweep.json, figures.
+    Sweep(cli::sweep::Args),
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -134,6 +137,7 @@ fn main() -> ExitCode {
         } => cli::receptance::main(&common, (f_min_hz, f_max_hz, points)),
         Command::Roughness(a) => cli::roughness::main(&a),
         Command::Spectrum(a) => cli::spectrum::main(&a),
+        Command::Sweep(a) => cli::sweep::main(&a),
         Command::Figures {
             out,
             analyses,

@@ -63,7 +63,7 @@ impl Default for Limits {
 }
 
 /// What a job will need.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Estimate {
     /// What the job is (for messages), e.g. "trackdyn run of 910 DOF".
     pub job: String,

@@ -97,6 +97,19 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     )?;
     files += dir.file_count();
     dir.publish()?;
+    // A speed sweep of Example 4's dipped joint: P1, P2 and the Jenkins P2.
+    let joint = analyses.join("zhai-1996.toml");
+    let sweep = trackdyn::batch::Sweep {
+        vary: vec![trackdyn::batch::Vary::parse("run.speed_kmh=20:150:10")?],
+        analysis: trackdyn::batch::Analysis::Run,
+        set: Vec::new(),
+    };
+    let points = sweep.run(&joint, &|| {})?;
+    let mut dir = OutputDir::create(&out.join("sweep-zhai-1996-speed"))?;
+    let title = Scenario::load(&joint, &[])?.title;
+    report::sweep::write(&sweep, &points, &title, &mut dir)?;
+    files += dir.file_count();
+    dir.publish()?;
     if !quiet {
         println!("wrote {files} files to {}", out.display());
     }

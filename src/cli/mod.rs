@@ -7,6 +7,7 @@ pub mod receptance;
 pub mod roughness;
 pub mod run;
 pub mod spectrum;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -7,6 +7,7 @@ pub mod receptance;
 pub mod roughness;
 pub mod run;
 pub mod spectrum;
+pub mod sweep;
 
 pub use provenance::Provenance;
 

@@ -1,0 +1,119 @@
+//! `trackdyn sweep`: a grid of one or two scenario values, every point run
+//! (or its modes computed) in parallel; `sweep.csv`, `sweep.json`, figures.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use anyhow::Result;
+
+use trackdyn::batch::{Analysis, Sweep, Vary};
+use trackdyn::output::OutputDir;
+use trackdyn::report;
+use trackdyn::resources::{free_disk_bytes, Estimate};
+
+use crate::LimitArgs;
+
+/// Arguments of `sweep`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// A varied value: KEY=FROM:TO:STEP or KEY=V1,V2,... (any dotted
+    /// scenario key). Once or twice (a grid).
+    #[arg(long = "vary", value_name = "KEY=VALUES", required = true)]
+    pub vary: Vec<String>,
+    /// What each point computes: run (impact forces, extremes) or modes
+    /// (named natural frequencies and damping ratios).
+    #[arg(long, value_enum, default_value = "run")]
+    pub analysis: AnalysisArg,
+    /// Output folder (default out/<scenario-stem>-sweep/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scenario value for every point (as for `run`). Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar and no summary on the console.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum AnalysisArg {
+    Run,
+    Modes,
+}
+
+pub fn main(a: &Args) -> Result<()> {
+    let sweep = Sweep {
+        vary: a
+            .vary
+            .iter()
+            .map(|v| Vary::parse(v))
+            .collect::<Result<_, _>>()?,
+        analysis: match a.analysis {
+            AnalysisArg::Run => Analysis::Run,
+            AnalysisArg::Modes => Analysis::Modes,
+        },
+        set: a.set.clone(),
+    };
+    let points = sweep.points()?;
+    let target = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("{}-sweep", super::stem(&a.scenario)))
+    });
+    // The whole sweep's work, and the memory of the points run at once.
+    let threads = rayon::current_num_threads().min(points.len()) as f64;
+    let mut total = Estimate {
+        job: format!("sweep of {} points", points.len()),
+        ..Default::default()
+    };
+    for p in &points {
+        let sc = sweep.scenario(&a.scenario, p)?;
+        let e = match sweep.analysis {
+            Analysis::Run => sc.estimate_run(),
+            Analysis::Modes => sc.estimate_modes(false),
+        };
+        total.memory_bytes = total.memory_bytes.max(e.memory_bytes * threads);
+        total.steps += e.steps;
+        total.flops += e.flops;
+        total.seconds += e.seconds / threads;
+    }
+    total.output_bytes = 4e6;
+    total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
+    let mut dir = OutputDir::create(&target)?;
+    let pb = super::progress(points.len(), a.quiet, "sweep");
+    let done = AtomicUsize::new(0);
+    let results = sweep.run(&a.scenario, &|| {
+        done.fetch_add(1, Ordering::Relaxed);
+        pb.inc(1);
+    })?;
+    pb.finish_and_clear();
+    let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
+    report::sweep::write(&sweep, &results, &base.title, &mut dir)?;
+    let common = crate::Common {
+        scenario: a.scenario.clone(),
+        out: Some(target.clone()),
+        set: a.set.clone(),
+        quiet: a.quiet,
+        limits: a.limits.clone(),
+    };
+    super::write_provenance(&mut dir, &base, &common)?;
+    let files = dir.file_count();
+    let path = dir.publish()?;
+    if !a.quiet {
+        println!(
+            "{}: {} points ({}), wrote {files} files to {}",
+            base.title,
+            results.len(),
+            sweep
+                .vary
+                .iter()
+                .map(|v| format!("{} × {}", v.key, v.values.len()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            path.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,176 @@
+//! What `sweep` writes: `sweep.csv` (one row per point, units in the
+//! names), `sweep.json` (the grid and the analysis) and figures of the
+//! results against the first varied value (one curve per value of the
+//! second).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::batch::{Analysis, Point, Sweep};
+use crate::output::{csv_records, Files};
+use crate::plot::{render, Chart};
+use crate::Result;
+
+/// A column name from a mode label ("P2: wheelset on track" → "p2_wheelset_on_track").
+fn slug(label: &str) -> String {
+    let mut s: String = label
+        .to_lowercase()
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    while s.contains("__") {
+        s = s.replace("__", "_");
+    }
+    s.trim_matches('_').to_string()
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x:.6e}"))
+}
+
+#[derive(Serialize)]
+struct SweepJson<'a> {
+    title: &'a str,
+    analysis: Analysis,
+    vary: &'a [crate::batch::Vary],
+    set: &'a [String],
+    points: usize,
+    results: &'a [Point],
+}
+
+/// Write the sweep's tables and figures.
+pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) -> Result<()> {
+    let keys: Vec<String> = sweep.vary.iter().map(|v| v.key.clone()).collect();
+    let mut header: Vec<String> = keys.clone();
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    // Mode labels in order of first appearance.
+    let mut labels: Vec<String> = Vec::new();
+    for p in points {
+        for m in &p.modes {
+            if !labels.contains(&m.label) {
+                labels.push(m.label.clone());
+            }
+        }
+    }
+    match sweep.analysis {
+        Analysis::Run => header.extend(
+            [
+                "p1_max_n",
+                "p2_max_n",
+                "jenkins_p2_n",
+                "max_contact_force_n",
+                "min_contact_force_n",
+                "contact_loss_max_s",
+                "secondary_force_max_n",
+                "primary_force_max_n",
+            ]
+            .map(String::from),
+        ),
+        Analysis::Modes => {
+            for l in &labels {
+                header.push(format!("{}_hz", slug(l)));
+                header.push(format!("{}_damping_ratio", slug(l)));
+            }
+        }
+    }
+    for p in points {
+        let mut row: Vec<String> = p.values.iter().map(|v| format!("{v}")).collect();
+        if let Some(r) = &p.run {
+            row.extend([
+                opt(r.p1_max_n),
+                opt(r.p2_max_n),
+                opt(r.jenkins_p2_n),
+                format!("{:.6e}", r.max_contact_force_n),
+                format!("{:.6e}", r.min_contact_force_n),
+                format!("{:.6e}", r.contact_loss_max_s),
+                opt(r.secondary_force_max_n),
+                opt(r.primary_force_max_n),
+            ]);
+        }
+        if sweep.analysis == Analysis::Modes {
+            for l in &labels {
+                let m = p.modes.iter().find(|m| &m.label == l);
+                row.push(opt(m.map(|m| m.frequency_hz)));
+                row.push(opt(m.map(|m| m.damping_ratio)));
+            }
+        }
+        rows.push(row);
+    }
+    let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    dir.write("sweep.csv", &csv_records(&h, &rows)?)?;
+    dir.write_json(
+        "sweep.json",
+        &SweepJson {
+            title,
+            analysis: sweep.analysis,
+            vary: &sweep.vary,
+            set: &sweep.set,
+            points: points.len(),
+            results: points,
+        },
+    )?;
+    // Figures against the first varied value; one curve per second value.
+    let mut groups: BTreeMap<String, Vec<&Point>> = BTreeMap::new();
+    for p in points {
+        let g = match (keys.get(1), p.values.get(1)) {
+            (Some(k), Some(v)) => format!(", {k} = {v}"),
+            _ => String::new(),
+        };
+        groups.entry(g).or_default().push(p);
+    }
+    let x_label = keys[0].clone();
+    match sweep.analysis {
+        Analysis::Run => {
+            let mut forces = Chart::new(&format!("{title}: impact forces"), &x_label, "Force (kN)");
+            for (g, ps) in &groups {
+                let x: Vec<f64> = ps.iter().map(|p| p.values[0]).collect();
+                let col = |f: &dyn Fn(&crate::batch::RunRow) -> Option<f64>| -> Vec<f64> {
+                    ps.iter()
+                        .map(|p| p.run.as_ref().and_then(f).map_or(f64::NAN, |v| v / 1e3))
+                        .collect()
+                };
+                forces = forces
+                    .with(&format!("P1{g}"), &x, &col(&|r| r.p1_max_n))
+                    .with(&format!("P2{g}"), &x, &col(&|r| r.p2_max_n));
+                if ps
+                    .iter()
+                    .any(|p| p.run.as_ref().is_some_and(|r| r.jenkins_p2_n.is_some()))
+                {
+                    forces = forces.with(&format!("Jenkins P2{g}"), &x, &col(&|r| r.jenkins_p2_n));
+                }
+                forces = forces.with(
+                    &format!("max contact force{g}"),
+                    &x,
+                    &col(&|r| Some(r.max_contact_force_n)),
+                );
+            }
+            render(&forces, "sweep_forces", dir)?;
+        }
+        Analysis::Modes => {
+            let mut chart = Chart::new(
+                &format!("{title}: natural frequencies"),
+                &x_label,
+                "Frequency (Hz)",
+            )
+            .log(false, true);
+            for (g, ps) in &groups {
+                let x: Vec<f64> = ps.iter().map(|p| p.values[0]).collect();
+                for l in &labels {
+                    let y: Vec<f64> = ps
+                        .iter()
+                        .map(|p| {
+                            p.modes
+                                .iter()
+                                .find(|m| &m.label == l)
+                                .map_or(f64::NAN, |m| m.frequency_hz)
+                        })
+                        .collect();
+                    chart = chart.with(&format!("{l}{g}"), &x, &y);
+                }
+            }
+            render(&chart, "sweep_frequencies", dir)?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,175 @@
+//! Parameter sweeps: the grid, each point equal to a single run or modes
+//! analysis, the speed rule, and the physics a sweep shows.
+mod common;
+
+use trackdyn::batch::{run_row, Analysis, Sweep, Vary};
+use trackdyn::model::rail::pinned_pinned_frequency_hz;
+
+fn sweep(vary: &[&str], analysis: Analysis, set: &[&str]) -> Sweep {
+    Sweep {
+        vary: vary.iter().map(|v| Vary::parse(v).unwrap()).collect(),
+        analysis,
+        set: set.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+#[test]
+fn ranges_lists_and_bad_specs() {
+    assert_eq!(
+        Vary::parse("run.speed_kmh=20:50:10").unwrap().values,
+        vec![20.0, 30.0, 40.0, 50.0]
+    );
+    assert_eq!(
+        Vary::parse("pad.stiffness_n_per_m=1e8, 2e8")
+            .unwrap()
+            .values,
+        vec![1e8, 2e8]
+    );
+    for bad in [
+        "speed", "=1,2", "a=1:2", "a=2:1:1", "a=1:2:0", "a=1,x", "a=nan",
+    ] {
+        let e = Vary::parse(bad).unwrap_err().to_string();
+        assert!(e.contains("--vary") && e.contains(bad), "{bad}: {e}");
+    }
+}
+
+/// A 2 × 2 grid is complete and in order (the last key fastest); every
+/// point equals a single run of the scenario with the same `--set`
+/// values, to the last bit.
+#[test]
+fn every_point_equals_a_single_run() {
+    let path = common::analysis("zhai-1996");
+    let s = sweep(
+        &[
+            "pad.stiffness_n_per_m=100e6,200e6",
+            "sleeper.mass_kg=200,250",
+        ],
+        Analysis::Run,
+        &["run.duration_s=0.08"],
+    );
+    let pts = s.points().unwrap();
+    assert_eq!(
+        pts,
+        vec![
+            vec![100e6, 200.0],
+            vec![100e6, 250.0],
+            vec![200e6, 200.0],
+            vec![200e6, 250.0]
+        ]
+    );
+    let res = s.run(&path, &|| {}).unwrap();
+    assert_eq!(res.len(), 4);
+    for (p, r) in pts.iter().zip(&res) {
+        assert_eq!(&r.values, p);
+        let single = common::run(
+            "zhai-1996",
+            &[
+                "run.duration_s=0.08",
+                &format!("pad.stiffness_n_per_m={:?}", p[0]),
+                &format!("sleeper.mass_kg={:?}", p[1]),
+            ],
+        );
+        assert_eq!(r.run.as_ref().unwrap(), &run_row(&single));
+    }
+}
+
+/// Example 2 fixes `duration_s = 0.45` for 117 km/h: run at 60 km/h with
+/// that duration, the rear bogie never reaches the indentation. A speed
+/// sweep drops the fixed duration, and every wheel meets the defect.
+#[test]
+fn a_speed_sweep_lets_every_wheel_pass_every_defect() {
+    let plain = common::run("newton-clark-1979", &["run.speed_kmh=60"]);
+    let short = plain
+        .summary
+        .impacts
+        .iter()
+        .filter(|w| !w.impacts.iter().any(|i| i.cause == "excitation 1"))
+        .count();
+    assert!(short >= 2, "{short} wheels without the defect");
+    let s = sweep(&["run.speed_kmh=60"], Analysis::Run, &[]);
+    let sim = s
+        .scenario(&common::analysis("newton-clark-1979"), &[60.0])
+        .unwrap()
+        .build()
+        .unwrap();
+    let out = sim.run(&mut []).unwrap();
+    for w in &out.summary.impacts {
+        assert!(
+            w.impacts.iter().any(|i| i.cause == "excitation 1"),
+            "wheel {} misses the defect",
+            w.wheel
+        );
+    }
+}
+
+/// A modes sweep point equals `modes` of the same scenario; the P2 mode
+/// stiffens with the pads; the pinned-pinned frequency falls with the
+/// sleeper spacing and equals the Timoshenko pinned-pinned formula (nodes
+/// at the sleepers: the supports do not move) within 3 %.
+#[test]
+fn modes_sweeps_show_p2_and_pinned_pinned() {
+    let path = common::analysis("zhai-1996");
+    let s = sweep(
+        &["pad.stiffness_n_per_m=50e6,100e6,200e6"],
+        Analysis::Modes,
+        &[],
+    );
+    let res = s.run(&path, &|| {}).unwrap();
+    let p2: Vec<f64> = res
+        .iter()
+        .map(|r| {
+            r.modes
+                .iter()
+                .find(|m| m.label.starts_with("P2"))
+                .unwrap()
+                .frequency_hz
+        })
+        .collect();
+    eprintln!("P2 against pad stiffness 50, 100, 200 MN/m: {p2:?} Hz");
+    assert!(p2.windows(2).all(|w| w[1] > w[0]));
+    // The point equals the modes analysis of the same scenario.
+    let sc = common::load("zhai-1996", &["pad.stiffness_n_per_m=100e6"]);
+    let modal = trackdyn::analysis::modes::ModalAnalysis::compute(
+        &sc.build().unwrap().system,
+        2000.0,
+        false,
+    )
+    .unwrap();
+    let named: Vec<(String, f64)> = modal
+        .named()
+        .into_iter()
+        .map(|m| (m.label, m.frequency_hz))
+        .collect();
+    let point: Vec<(String, f64)> = res[1]
+        .modes
+        .iter()
+        .map(|m| (m.label.clone(), m.frequency_hz))
+        .collect();
+    assert_eq!(named, point);
+    // Pinned-pinned against spacing, on stiff pads.
+    let s = sweep(
+        &["track.sleeper_spacing_m=0.5,0.6,0.7"],
+        Analysis::Modes,
+        &["pad.stiffness_n_per_m=2e9"],
+    );
+    let res = s.run(&path, &|| {}).unwrap();
+    let section = sc.model.rail.section();
+    let mut last = f64::INFINITY;
+    for r in &res {
+        let f = r
+            .modes
+            .iter()
+            .find(|m| m.label.starts_with("pinned-pinned"))
+            .unwrap()
+            .frequency_hz;
+        let formula = pinned_pinned_frequency_hz(section, r.values[0]);
+        eprintln!(
+            "spacing {} m: pinned-pinned {f:.1} Hz, Timoshenko formula {formula:.1} Hz ({:+.2} %)",
+            r.values[0],
+            100.0 * (f / formula - 1.0)
+        );
+        assert!(common::rel(f, formula) < 0.03);
+        assert!(f < last);
+        last = f;
+    }
+}
