@@ -11,13 +11,13 @@ use trackdyn::output::OutputDir;
 use trackdyn::report;
 use trackdyn::resources::{free_disk_bytes, Estimate};
 
-use crate::LimitArgs;
-
 /// Arguments of `sweep`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Scenario file (TOML).
-    pub scenario: PathBuf,
+    /// The scenario, output folder (default out/<scenario-stem>-sweep/),
+    /// `--set` overrides for every point, `--quiet`, limits.
+    #[command(flatten)]
+    pub common: crate::Common,
     /// A varied value: KEY=FROM:TO:STEP or KEY=V1,V2,... (any dotted
     /// scenario key). Once or twice (a grid).
     #[arg(long = "vary", value_name = "KEY=VALUES", required = true)]
@@ -26,17 +26,6 @@ pub struct Args {
     /// (named natural frequencies and damping ratios).
     #[arg(long, value_enum, default_value = "run")]
     pub analysis: AnalysisArg,
-    /// Output folder (default out/<scenario-stem>-sweep/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Override a scenario value for every point (as for `run`). Repeatable.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// No progress bar and no summary on the console.
-    #[arg(long)]
-    pub quiet: bool,
-    #[command(flatten)]
-    pub limits: LimitArgs,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -45,14 +34,15 @@ pub enum AnalysisArg {
     Modes,
 }
 
-pub fn main(a: &Args) -> Result<()> {
+pub fn main(args: &Args) -> Result<()> {
+    let a = &args.common;
     let sweep = Sweep {
-        vary: a
+        vary: args
             .vary
             .iter()
             .map(|v| Vary::parse(v))
             .collect::<Result<_, _>>()?,
-        analysis: match a.analysis {
+        analysis: match args.analysis {
             AnalysisArg::Run => Analysis::Run,
             AnalysisArg::Modes => Analysis::Modes,
         },
@@ -91,14 +81,7 @@ pub fn main(a: &Args) -> Result<()> {
     pb.finish_and_clear();
     let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
     report::sweep::write(&sweep, &results, &base.title, &mut dir)?;
-    let common = crate::Common {
-        scenario: a.scenario.clone(),
-        out: Some(target.clone()),
-        set: a.set.clone(),
-        quiet: a.quiet,
-        limits: a.limits.clone(),
-    };
-    super::write_provenance(&mut dir, &base, &common)?;
+    super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
     let path = dir.publish()?;
     if !a.quiet {
