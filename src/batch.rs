@@ -287,3 +287,139 @@ pub fn run_row(out: &crate::simulation::RunOutput) -> RunRow {
         primary_force_max_n: suspension("primary"),
     }
 }
+
+/// A Monte Carlo study: `runs` realisations of the scenario's random
+/// roughness. Run i's roughness k takes the seed drawn from the ChaCha8
+/// stream `(master seed, i·2¹⁶ + k)`: a run's seeds depend on the master
+/// seed and the run's index only, so the runs (done in parallel) give the
+/// same results on any thread count and any split into shards.
+#[derive(Debug, Clone)]
+pub struct MonteCarlo {
+    pub runs: usize,
+    pub seed: u64,
+    /// `--set` overrides applied to every run.
+    pub set: Vec<String>,
+}
+
+/// One realisation's results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Realisation {
+    pub run: usize,
+    /// The seed of each random excitation, in scenario order.
+    pub seeds: Vec<u64>,
+    pub max_contact_force_n: f64,
+    /// Largest max / static of a wheel.
+    pub dynamic_factor: f64,
+    pub min_contact_force_n: f64,
+    pub contact_force_std_n: f64,
+    pub contact_loss_max_s: f64,
+    /// Largest P2 (N) where the run has impacts.
+    pub p2_max_n: Option<f64>,
+}
+
+impl MonteCarlo {
+    /// The seed of random excitation `k` in run `run` (63 bits: a TOML
+    /// integer is signed).
+    pub fn seed_of(&self, run: usize, k: usize) -> u64 {
+        use rand::{Rng, SeedableRng};
+        let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+        r.set_stream(((run as u64) << 16) | k as u64);
+        r.next_u64() >> 1
+    }
+
+    /// Run `run`'s scenario: the overrides, then the derived seeds.
+    pub fn scenario(&self, path: &Path, run: usize) -> Result<(Scenario, Vec<u64>)> {
+        let base = Scenario::load(path, &self.set)?;
+        let random: Vec<usize> = base
+            .model
+            .excitations
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| matches!(e.kind(), "roughness" | "wheel_roughness"))
+            .map(|(k, _)| k)
+            .collect();
+        if random.is_empty() {
+            return Err(Error::invalid(
+                "[[excitation]]",
+                "none random",
+                "a Monte Carlo study needs a roughness or wheel_roughness excitation",
+            ));
+        }
+        let seeds: Vec<u64> = (0..random.len()).map(|k| self.seed_of(run, k)).collect();
+        let mut set = self.set.clone();
+        set.extend(
+            random
+                .iter()
+                .zip(&seeds)
+                .map(|(k, s)| format!("excitation.{k}.seed={s}")),
+        );
+        Ok((Scenario::load(path, &set)?, seeds))
+    }
+
+    /// The runs `range` (all: `0..runs`) in parallel, in run order.
+    pub fn run(
+        &self,
+        path: &Path,
+        range: std::ops::Range<usize>,
+        done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<Realisation>> {
+        if self.runs == 0 || self.runs > MAX_POINTS {
+            return Err(Error::invalid(
+                "--runs",
+                self.runs,
+                format!("must be 1 to {MAX_POINTS}"),
+            ));
+        }
+        self.scenario(path, 0)?;
+        range
+            .into_par_iter()
+            .map(|i| {
+                let (sc, seeds) = self.scenario(path, i)?;
+                let out = sc
+                    .build()?
+                    .run(&mut [])
+                    .map_err(|e| Error::invalid("Monte Carlo run", i, e.to_string()))?;
+                done();
+                let s = &out.summary;
+                let row = run_row(&out);
+                Ok(Realisation {
+                    run: i,
+                    seeds,
+                    max_contact_force_n: row.max_contact_force_n,
+                    dynamic_factor: s.peak_factor.iter().cloned().fold(f64::MIN, f64::max),
+                    min_contact_force_n: row.min_contact_force_n,
+                    contact_force_std_n: s.contact_force_std_n.iter().cloned().fold(0.0, f64::max),
+                    contact_loss_max_s: row.contact_loss_max_s,
+                    p2_max_n: row.p2_max_n,
+                })
+            })
+            .collect()
+    }
+}
+
+/// The statistics of a Monte Carlo study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarloStats {
+    pub runs: usize,
+    pub seed: u64,
+    pub max_contact_force_n: Option<crate::analysis::statistics::Summary>,
+    pub dynamic_factor: Option<crate::analysis::statistics::Summary>,
+    pub contact_force_std_n: Option<crate::analysis::statistics::Summary>,
+    pub p2_max_n: Option<crate::analysis::statistics::Summary>,
+}
+
+/// Statistics of the realisations (in run order, whatever the order of
+/// completion).
+pub fn monte_carlo_stats(seed: u64, runs: &[Realisation]) -> MonteCarloStats {
+    use crate::analysis::statistics::summarise;
+    let col = |f: &dyn Fn(&Realisation) -> f64| -> Vec<f64> { runs.iter().map(f).collect() };
+    let p2: Vec<f64> = runs.iter().filter_map(|r| r.p2_max_n).collect();
+    MonteCarloStats {
+        runs: runs.len(),
+        seed,
+        max_contact_force_n: summarise(&col(&|r| r.max_contact_force_n)),
+        dynamic_factor: summarise(&col(&|r| r.dynamic_factor)),
+        contact_force_std_n: summarise(&col(&|r| r.contact_force_std_n)),
+        p2_max_n: (p2.len() == runs.len()).then(|| summarise(&p2)).flatten(),
+    }
+}

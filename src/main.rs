@@ -105,6 +105,9 @@ enum Command {
     /// A grid of one or two scenario values, every point run (or its modes
     /// computed) in parallel: sweep.csv, sweep.json, figures.
     Sweep(cli::sweep::Args),
+    /// N realisations of the scenario's random roughness in parallel:
+    /// runs.csv, stats.json (percentiles, intervals, fits), figures.
+    Montecarlo(cli::montecarlo::Args),
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -138,6 +141,7 @@ fn main() -> ExitCode {
         Command::Roughness(a) => cli::roughness::main(&a),
         Command::Spectrum(a) => cli::spectrum::main(&a),
         Command::Sweep(a) => cli::sweep::main(&a),
+        Command::Montecarlo(a) => cli::montecarlo::main(&a),
         Command::Figures {
             out,
             analyses,

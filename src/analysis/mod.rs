@@ -5,3 +5,4 @@ pub mod prediction;
 pub mod receptance;
 pub mod response_spectra;
 pub mod spectrum;
+pub mod statistics;

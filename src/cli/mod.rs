@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod figures;
 pub mod modes;
+pub mod montecarlo;
 pub mod receptance;
 pub mod roughness;
 pub mod run;

@@ -2,6 +2,7 @@
 //! results and analyses and written into an [`OutputDir`](crate::output::OutputDir).
 //! The CLI only calls these.
 pub mod modes;
+pub mod montecarlo;
 pub mod provenance;
 pub mod receptance;
 pub mod roughness;

@@ -1,0 +1,77 @@
+//! `trackdyn montecarlo`: N realisations of a scenario's random roughness
+//! in parallel; runs.csv, stats.json, figures.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+use trackdyn::batch::{monte_carlo_stats, MonteCarlo};
+use trackdyn::output::OutputDir;
+use trackdyn::report;
+use trackdyn::resources::{free_disk_bytes, Estimate};
+
+/// Arguments of `montecarlo`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scenario (with a roughness), output folder (default
+    /// out/<scenario-stem>-montecarlo/), `--set` overrides for every run,
+    /// `--quiet`, limits.
+    #[command(flatten)]
+    pub common: crate::Common,
+    /// Number of realisations.
+    #[arg(long)]
+    pub runs: usize,
+    /// Master seed: run i's roughness seeds derive from it and i.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+pub fn main(args: &Args) -> Result<()> {
+    let a = &args.common;
+    let mc = MonteCarlo {
+        runs: args.runs,
+        seed: args.seed,
+        set: a.set.clone(),
+    };
+    let (sc, _) = mc.scenario(&a.scenario, 0)?;
+    let target = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!("{}-montecarlo", super::stem(&a.scenario)))
+    });
+    let one = sc.estimate_run();
+    let threads = rayon::current_num_threads().min(args.runs.max(1)) as f64;
+    let total = Estimate {
+        job: format!("Monte Carlo of {} runs", args.runs),
+        memory_bytes: one.memory_bytes * threads,
+        steps: one.steps * args.runs as f64,
+        flops: one.flops * args.runs as f64,
+        output_bytes: 2e6 + 300.0 * args.runs as f64,
+        seconds: one.seconds * args.runs as f64 / threads,
+    };
+    total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
+    let mut dir = OutputDir::create(&target)?;
+    let pb = super::progress(args.runs, a.quiet, "montecarlo");
+    let runs = mc.run(&a.scenario, 0..args.runs, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let stats = monte_carlo_stats(args.seed, &runs);
+    report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
+    super::write_provenance(&mut dir, &sc, a)?;
+    let files = dir.file_count();
+    let path = dir.publish()?;
+    if !a.quiet {
+        if let Some(s) = &stats.max_contact_force_n {
+            let ci = s.mean.ci95.unwrap_or((f64::NAN, f64::NAN));
+            println!(
+                "{}: {} runs; largest contact force mean {:.1} kN (95 % CI {:.1}–{:.1}), std {:.1} kN, p99 {:.1} kN",
+                sc.title,
+                s.n,
+                s.mean.value / 1e3,
+                ci.0 / 1e3,
+                ci.1 / 1e3,
+                s.std / 1e3,
+                s.percentiles[2].1.value / 1e3
+            );
+        }
+        println!("  wrote {files} files to {}", path.display());
+    }
+    Ok(())
+}
