@@ -26,7 +26,7 @@ use crate::scenario::Scenario;
 pub const MAX_POINTS: usize = 100_000;
 
 /// One varied value: a dotted scenario key and its values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Vary {
     pub key: String,
     pub values: Vec<f64>,
@@ -79,7 +79,7 @@ impl Vary {
 }
 
 /// What each point computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Analysis {
     /// A time-domain run: impact forces, extremes, suspension forces.
@@ -89,7 +89,7 @@ pub enum Analysis {
 }
 
 /// The results of one time-domain point (N, s).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct RunRow {
     /// Largest P1 and P2 over the wheels and impacts (None without impact).
     pub p1_max_n: Option<f64>,
@@ -105,7 +105,7 @@ pub struct RunRow {
 }
 
 /// A named mode of one point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ModeRow {
     pub label: String,
     pub frequency_hz: f64,
@@ -113,7 +113,7 @@ pub struct ModeRow {
 }
 
 /// One grid point and its results.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Point {
     /// The varied values, in the order of the `Vary`s.
     pub values: Vec<f64>,
@@ -189,9 +189,28 @@ impl Sweep {
     /// Points are independent and come back in grid order, so the results
     /// do not depend on the thread count.
     pub fn run(&self, path: &Path, done: &(dyn Fn() + Sync)) -> Result<Vec<Point>> {
-        let pts = self.points()?;
+        let n = self.points()?.len();
+        self.run_range(path, 0..n, done)
+    }
+
+    /// The points with grid indices in `range` (a shard), in grid order.
+    pub fn run_range(
+        &self,
+        path: &Path,
+        range: std::ops::Range<usize>,
+        done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<Point>> {
+        let all = self.points()?;
+        if range.end > all.len() || range.start > range.end {
+            return Err(Error::invalid(
+                "--shard",
+                format!("{}..{}", range.start, range.end),
+                format!("must lie within the {} points", all.len()),
+            ));
+        }
+        let pts = &all[range];
         // Every point is checked before any is run.
-        for p in &pts {
+        for p in pts {
             self.scenario(path, p)?;
         }
         pts.par_iter()
@@ -302,7 +321,7 @@ pub struct MonteCarlo {
 }
 
 /// One realisation's results.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Realisation {
     pub run: usize,
     /// The seed of each random excitation, in scenario order.
@@ -422,4 +441,97 @@ pub fn monte_carlo_stats(seed: u64, runs: &[Realisation]) -> MonteCarloStats {
         contact_force_std_n: summarise(&col(&|r| r.contact_force_std_n)),
         p2_max_n: (p2.len() == runs.len()).then(|| summarise(&p2)).flatten(),
     }
+}
+
+/// `K/N` (1-based K): the K-th of N contiguous parts of `total` indices,
+/// `[(K−1)·total/N, K·total/N)`.
+pub fn shard_range(spec: &str, total: usize) -> Result<std::ops::Range<usize>> {
+    let bad = |rule: &str| Error::invalid("--shard", spec, rule.to_string());
+    let (k, n) = spec.split_once('/').ok_or_else(|| bad("must be K/N"))?;
+    let (k, n): (usize, usize) = (
+        k.trim()
+            .parse()
+            .map_err(|_| bad("K must be a whole number"))?,
+        n.trim()
+            .parse()
+            .map_err(|_| bad("N must be a whole number"))?,
+    );
+    if n == 0 || k == 0 || k > n {
+        return Err(bad("needs 1 <= K <= N"));
+    }
+    Ok((k - 1) * total / n..k * total / n)
+}
+
+/// The results of one shard, as written to `part.json` and read by `merge`.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct Part {
+    pub tool: String,
+    /// `"sweep"` or `"montecarlo"`.
+    pub kind: String,
+    /// What must be equal in every part of one study: the scenario file as
+    /// given, its resolved text, the overrides, the grid or runs and seed.
+    pub scenario_path: String,
+    pub scenario_resolved: String,
+    pub study: serde_json::Value,
+    pub total: usize,
+    pub range: (usize, usize),
+    pub results: serde_json::Value,
+}
+
+/// Check that `parts` are one study and cover `0..total` exactly once;
+/// their results in index order.
+pub fn merge_parts(mut parts: Vec<Part>) -> Result<(Part, Vec<serde_json::Value>)> {
+    let Some(first) = parts.first().cloned() else {
+        return Err(Error::invalid(
+            "merge",
+            "no parts",
+            "give at least one shard directory",
+        ));
+    };
+    for p in &parts {
+        if (&p.kind, &p.scenario_resolved, &p.study, p.total)
+            != (
+                &first.kind,
+                &first.scenario_resolved,
+                &first.study,
+                first.total,
+            )
+        {
+            return Err(Error::invalid(
+                "merge",
+                format!("shard {}..{}", p.range.0, p.range.1),
+                "is not a part of the same study (kind, resolved scenario, grid or seed, size differ)",
+            ));
+        }
+    }
+    parts.sort_by_key(|p| p.range.0);
+    let mut next = 0;
+    let mut out = Vec::with_capacity(first.total);
+    for p in &parts {
+        if p.range.0 != next {
+            return Err(Error::invalid(
+                "merge",
+                format!("shard {}..{}", p.range.0, p.range.1),
+                format!("indices {next}..{} are missing or given twice", p.range.0),
+            ));
+        }
+        let items = p.results.as_array().cloned().unwrap_or_default();
+        if items.len() != p.range.1 - p.range.0 {
+            return Err(Error::invalid(
+                "merge",
+                format!("shard {}..{}", p.range.0, p.range.1),
+                format!("holds {} results", items.len()),
+            ));
+        }
+        out.extend(items);
+        next = p.range.1;
+    }
+    if next != first.total {
+        return Err(Error::invalid(
+            "merge",
+            format!("{next} of {}", first.total),
+            "the shards do not cover the study",
+        ));
+    }
+    Ok((first, out))
 }

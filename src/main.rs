@@ -108,6 +108,9 @@ enum Command {
     /// N realisations of the scenario's random roughness in parallel:
     /// runs.csv, stats.json (percentiles, intervals, fits), figures.
     Montecarlo(cli::montecarlo::Args),
+    /// Combine the parts written by `sweep --shard` or `montecarlo --shard`
+    /// into the outputs of the whole study.
+    Merge(cli::merge::Args),
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -142,6 +145,7 @@ fn main() -> ExitCode {
         Command::Spectrum(a) => cli::spectrum::main(&a),
         Command::Sweep(a) => cli::sweep::main(&a),
         Command::Montecarlo(a) => cli::montecarlo::main(&a),
+        Command::Merge(a) => cli::merge::main(&a),
         Command::Figures {
             out,
             analyses,

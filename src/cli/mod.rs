@@ -2,6 +2,7 @@
 //! here computes or formats results; that is `trackdyn::report`.
 pub mod bench;
 pub mod figures;
+pub mod merge;
 pub mod modes;
 pub mod montecarlo;
 pub mod receptance;

@@ -24,6 +24,10 @@ pub struct Args {
     /// Master seed: run i's roughness seeds derive from it and i.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Run only the K-th of N contiguous parts of the runs and write its
+    /// `part.json`; `trackdyn merge` combines the parts.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
 }
 
 pub fn main(args: &Args) -> Result<()> {
@@ -37,21 +41,40 @@ pub fn main(args: &Args) -> Result<()> {
     let target = a.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(format!("{}-montecarlo", super::stem(&a.scenario)))
     });
+    let range = match &args.shard {
+        Some(spec) => trackdyn::batch::shard_range(spec, args.runs)?,
+        None => 0..args.runs,
+    };
+    let count = range.len();
     let one = sc.estimate_run();
-    let threads = rayon::current_num_threads().min(args.runs.max(1)) as f64;
+    let threads = rayon::current_num_threads().min(count.max(1)) as f64;
     let total = Estimate {
-        job: format!("Monte Carlo of {} runs", args.runs),
+        job: format!("Monte Carlo of {count} runs"),
         memory_bytes: one.memory_bytes * threads,
-        steps: one.steps * args.runs as f64,
-        flops: one.flops * args.runs as f64,
-        output_bytes: 2e6 + 300.0 * args.runs as f64,
-        seconds: one.seconds * args.runs as f64 / threads,
+        steps: one.steps * count as f64,
+        flops: one.flops * count as f64,
+        output_bytes: 2e6 + 300.0 * count as f64,
+        seconds: one.seconds * count as f64 / threads,
     };
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
     let mut dir = OutputDir::create(&target)?;
-    let pb = super::progress(args.runs, a.quiet, "montecarlo");
-    let runs = mc.run(&a.scenario, 0..args.runs, &|| pb.inc(1))?;
+    let pb = super::progress(count, a.quiet, "montecarlo");
+    let runs = mc.run(&a.scenario, range.clone(), &|| pb.inc(1))?;
     pb.finish_and_clear();
+    if args.shard.is_some() {
+        let study = serde_json::json!({ "runs": mc.runs, "seed": mc.seed, "set": mc.set });
+        let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
+        return super::merge::write_part(
+            "montecarlo",
+            a,
+            &base,
+            study,
+            args.runs,
+            range,
+            serde_json::to_value(&runs)?,
+            dir,
+        );
+    }
     let stats = monte_carlo_stats(args.seed, &runs);
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
     super::write_provenance(&mut dir, &sc, a)?;

@@ -26,6 +26,10 @@ pub struct Args {
     /// (named natural frequencies and damping ratios).
     #[arg(long, value_enum, default_value = "run")]
     pub analysis: AnalysisArg,
+    /// Run only the K-th of N contiguous parts of the grid and write its
+    /// `part.json`; `trackdyn merge` combines the parts.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -48,7 +52,12 @@ pub fn main(args: &Args) -> Result<()> {
         },
         set: a.set.clone(),
     };
-    let points = sweep.points()?;
+    let all = sweep.points()?;
+    let range = match &args.shard {
+        Some(spec) => trackdyn::batch::shard_range(spec, all.len())?,
+        None => 0..all.len(),
+    };
+    let points = all[range.clone()].to_vec();
     let target = a.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(format!("{}-sweep", super::stem(&a.scenario)))
     });
@@ -74,12 +83,27 @@ pub fn main(args: &Args) -> Result<()> {
     let mut dir = OutputDir::create(&target)?;
     let pb = super::progress(points.len(), a.quiet, "sweep");
     let done = AtomicUsize::new(0);
-    let results = sweep.run(&a.scenario, &|| {
+    let results = sweep.run_range(&a.scenario, range.clone(), &|| {
         done.fetch_add(1, Ordering::Relaxed);
         pb.inc(1);
     })?;
     pb.finish_and_clear();
     let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
+    if args.shard.is_some() {
+        let study = serde_json::json!({
+            "vary": sweep.vary, "analysis": sweep.analysis, "set": sweep.set,
+        });
+        return super::merge::write_part(
+            "sweep",
+            a,
+            &base,
+            study,
+            all.len(),
+            range,
+            serde_json::to_value(&results)?,
+            dir,
+        );
+    }
     report::sweep::write(&sweep, &results, &base.title, &mut dir)?;
     super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
