@@ -110,6 +110,19 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     report::sweep::write(&sweep, &points, &title, &mut dir)?;
     files += dir.file_count();
     dir.publish()?;
+    // A Monte Carlo study: 100 realisations of 100 m of FRA class 4 track
+    // at 100 km/h (the benchmark case).
+    let mc = trackdyn::batch::MonteCarlo {
+        runs: 100,
+        seed: 1,
+        set: vec!["run.distance_m=100".into(), "run.speed_kmh=100".into()],
+    };
+    let runs = mc.run(&rough, 0..mc.runs, &|| {})?;
+    let stats = trackdyn::batch::monte_carlo_stats(mc.seed, &runs);
+    let mut dir = OutputDir::create(&out.join("montecarlo-rough-track-fra4"))?;
+    report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
+    files += dir.file_count();
+    dir.publish()?;
     if !quiet {
         println!("wrote {files} files to {}", out.display());
     }
