@@ -86,6 +86,22 @@ pub enum Analysis {
     Run,
     /// The named natural frequencies and damping ratios.
     Modes,
+    /// The labelled receptance peaks (track and coupled, as `receptance`
+    /// on its default grid, 1–5000 Hz, 2000 points).
+    Receptance,
+}
+
+/// The grid of a receptance sweep point (Hz, Hz, points): the defaults of
+/// `trackdyn receptance`.
+pub const RECEPTANCE_GRID: (f64, f64, usize) = (1.0, 5000.0, 2000);
+
+/// A labelled receptance peak of one point.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct PeakRow {
+    pub response: String,
+    pub label: String,
+    pub frequency_hz: f64,
+    pub magnitude_m_per_n: f64,
 }
 
 /// The results of one time-domain point (N, s).
@@ -119,6 +135,8 @@ pub struct Point {
     pub values: Vec<f64>,
     pub run: Option<RunRow>,
     pub modes: Vec<ModeRow>,
+    #[serde(default)]
+    pub peaks: Vec<PeakRow>,
 }
 
 /// A sweep: the scenario, the grid, the analysis.
@@ -244,6 +262,7 @@ impl Sweep {
                     values: values.to_vec(),
                     run: Some(run_row(&out)),
                     modes: Vec::new(),
+                    peaks: Vec::new(),
                 })
             }
             Analysis::Modes => {
@@ -258,6 +277,31 @@ impl Sweep {
                             label: m.label,
                             frequency_hz: m.frequency_hz,
                             damping_ratio: m.damping_ratio,
+                        })
+                        .collect(),
+                    peaks: Vec::new(),
+                })
+            }
+            Analysis::Receptance => {
+                let r = crate::analysis::receptance::ReceptanceAnalysis::compute(
+                    &sim.system,
+                    RECEPTANCE_GRID,
+                )
+                .map_err(at)?;
+                Ok(Point {
+                    values: values.to_vec(),
+                    run: None,
+                    modes: Vec::new(),
+                    peaks: r
+                        .peaks
+                        .iter()
+                        .flat_map(|(resp, ps)| {
+                            ps.iter().map(move |p| PeakRow {
+                                response: resp.clone(),
+                                label: p.label.clone(),
+                                frequency_hz: p.frequency_hz,
+                                magnitude_m_per_n: p.magnitude_m_per_n,
+                            })
                         })
                         .collect(),
                 })

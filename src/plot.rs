@@ -400,6 +400,147 @@ pub fn render(chart: &Chart, stem: &str, dir: &mut dyn Files) -> Result<()> {
     dir.write(&format!("{stem}.svg"), svg.as_bytes())
 }
 
+/// A heat map: `z[i][j]` at `(x[i], y[j])` on a regular grid, one cell
+/// per value (the edges halfway between neighbours), coloured on a
+/// perceptually ordered blue–yellow scale with a colour bar.
+#[derive(Debug, Clone)]
+pub struct HeatMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub z_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<Vec<f64>>,
+}
+
+/// Cell edges of sorted centres.
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        let h = c[0].abs().max(1.0) * 0.05;
+        return vec![c[0] - h, c[0] + h];
+    }
+    let mut e = vec![c[0] - 0.5 * (c[1] - c[0])];
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(c[c.len() - 1] + 0.5 * (c[c.len() - 1] - c[c.len() - 2]));
+    e
+}
+
+/// A colour of the scale at `t` in [0, 1] (dark blue → teal → yellow).
+fn scale_colour(t: f64) -> RGBColor {
+    let stops = [
+        (0.0, (48, 18, 120)),
+        (0.5, (33, 145, 140)),
+        (1.0, (253, 231, 37)),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let k = if t < 0.5 { 0 } else { 1 };
+    let (t0, a) = stops[k];
+    let (t1, b) = stops[k + 1];
+    let u = (t - t0) / (t1 - t0);
+    let mix = |p: u8, q: u8| (p as f64 + u * (q as f64 - p as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_heatmap<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, h: &HeatMap) -> DrawResult {
+    root.fill(&WHITE).map_err(draw_err)?;
+    let (main, bar) = root.split_horizontally((88).percent_width());
+    let (ex, ey) = (edges(&h.x), edges(&h.y));
+    let finite = h.z.iter().flatten().filter(|v| v.is_finite());
+    let (z0, z1) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(*v), b.max(*v))
+    });
+    let span = if z1 > z0 { z1 - z0 } else { 1.0 };
+    let mut chart = ChartBuilder::on(&main)
+        .caption(
+            &h.title,
+            (
+                "sans-serif",
+                (1200.0 / (0.55 * h.title.chars().count().max(1) as f64)).clamp(12.0, 24.0),
+            ),
+        )
+        .margin(18)
+        .x_label_area_size(56)
+        .y_label_area_size(110)
+        .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+        .map_err(draw_err)?;
+    let tick = |v: &f64| {
+        let a = v.abs();
+        if a != 0.0 && !(1e-3..1e5).contains(&a) {
+            format!("{v:.2e}")
+        } else {
+            format!("{}", (v * 1e6).round() / 1e6)
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .x_desc(&h.x_label)
+        .y_desc(&h.y_label)
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(draw_err)?;
+    let mut cells = Vec::new();
+    for (i, row) in h.z.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            if v.is_finite() {
+                let c = scale_colour((v - z0) / span);
+                cells.push(Rectangle::new(
+                    [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                    c.filled(),
+                ));
+            }
+        }
+    }
+    chart.draw_series(cells).map_err(draw_err)?;
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(60)
+        .margin_bottom(74)
+        .margin_right(10)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..1.0, z0..z0 + span)
+        .map_err(draw_err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(&h.z_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()
+        .map_err(draw_err)?;
+    cb.draw_series((0..100).map(|k| {
+        let (a, b) = (
+            z0 + span * k as f64 / 100.0,
+            z0 + span * (k + 1) as f64 / 100.0,
+        );
+        Rectangle::new([(0.0, a), (1.0, b)], scale_colour(k as f64 / 99.0).filled())
+    }))
+    .map_err(draw_err)?;
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+/// Render a heat map to `<stem>.png` and `<stem>.svg` in `dir`.
+pub fn render_heatmap(h: &HeatMap, stem: &str, dir: &mut dyn Files) -> Result<()> {
+    register_font();
+    let png_name = format!("{stem}.png");
+    let png = dir.path_for(&png_name)?;
+    {
+        let root = BitMapBackend::new(&png, (1400, 900)).into_drawing_area();
+        draw_heatmap(root, h).map_err(|e| Error::write(&dir.shown(&png_name), e))?;
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 640)).into_drawing_area();
+        let name = format!("{stem}.svg");
+        draw_heatmap(root, h).map_err(|e| Error::write(&dir.shown(&name), e))?;
+    }
+    dir.write(&format!("{stem}.svg"), svg.as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

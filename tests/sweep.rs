@@ -173,3 +173,85 @@ fn modes_sweeps_show_p2_and_pinned_pinned() {
         last = f;
     }
 }
+
+/// A receptance sweep point equals `receptance` of the same scenario on
+/// its default grid; the rail-on-pads peak rises with pad stiffness.
+#[test]
+fn receptance_sweeps_give_the_labelled_peaks() {
+    let path = common::analysis("zhai-1996");
+    let s = sweep(
+        &["pad.stiffness_n_per_m=100e6,300e6"],
+        Analysis::Receptance,
+        &[],
+    );
+    let res = s.run(&path, &|| {}).unwrap();
+    let sc = common::load("zhai-1996", &["pad.stiffness_n_per_m=100e6"]);
+    let r = trackdyn::analysis::receptance::ReceptanceAnalysis::compute(
+        &sc.build().unwrap().system,
+        trackdyn::batch::RECEPTANCE_GRID,
+    )
+    .unwrap();
+    let want: Vec<(String, String, f64)> = r
+        .peaks
+        .iter()
+        .flat_map(|(resp, ps)| {
+            ps.iter()
+                .map(move |p| (resp.clone(), p.label.clone(), p.frequency_hz))
+        })
+        .collect();
+    let got: Vec<(String, String, f64)> = res[0]
+        .peaks
+        .iter()
+        .map(|p| (p.response.clone(), p.label.clone(), p.frequency_hz))
+        .collect();
+    assert_eq!(want, got);
+    let pads = |k: usize| {
+        res[k]
+            .peaks
+            .iter()
+            .find(|p| p.response == "rail_midspan" && p.label.starts_with("rail on pads"))
+            .unwrap()
+            .frequency_hz
+    };
+    eprintln!(
+        "rail on pads at 100 and 300 MN/m: {:.1}, {:.1} Hz",
+        pads(0),
+        pads(1)
+    );
+    assert!(pads(1) > pads(0));
+}
+
+/// Two keys give a heat map of the largest contact force with the curves.
+#[test]
+fn a_two_key_sweep_draws_a_heat_map() {
+    let out = std::env::temp_dir().join(format!("trackdyn-heat-{}", std::process::id()));
+    common::trackdyn(&[
+        "sweep",
+        common::analysis("zhai-1996").to_str().unwrap(),
+        "--vary",
+        "run.speed_kmh=40,80",
+        "--vary",
+        "pad.stiffness_n_per_m=100e6,200e6",
+        "--set",
+        "run.dt_s=4e-5",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    for f in [
+        "sweep_heatmap.png",
+        "sweep_heatmap.svg",
+        "sweep_forces.png",
+        "sweep.csv",
+    ] {
+        assert!(
+            std::fs::metadata(out.join(f))
+                .map(|m| m.len() > 0)
+                .unwrap_or(false),
+            "{f}"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    let _ = std::fs::remove_dir_all(&out);
+}

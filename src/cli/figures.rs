@@ -110,6 +110,20 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     report::sweep::write(&sweep, &points, &title, &mut dir)?;
     files += dir.file_count();
     dir.publish()?;
+    // Two keys: speed and pad stiffness (a heat map).
+    let grid = trackdyn::batch::Sweep {
+        vary: vec![
+            trackdyn::batch::Vary::parse("run.speed_kmh=40:120:20")?,
+            trackdyn::batch::Vary::parse("pad.stiffness_n_per_m=100e6,200e6,400e6")?,
+        ],
+        analysis: trackdyn::batch::Analysis::Run,
+        set: Vec::new(),
+    };
+    let points = grid.run(&joint, &|| {})?;
+    let mut dir = OutputDir::create(&out.join("sweep-zhai-1996-speed-pads"))?;
+    report::sweep::write(&grid, &points, &title, &mut dir)?;
+    files += dir.file_count();
+    dir.publish()?;
     // A Monte Carlo study: 100 realisations of 100 m of FRA class 4 track
     // at 100 km/h (the benchmark case).
     let mc = trackdyn::batch::MonteCarlo {

@@ -22,8 +22,9 @@ pub struct Args {
     /// scenario key). Once or twice (a grid).
     #[arg(long = "vary", value_name = "KEY=VALUES", required = true)]
     pub vary: Vec<String>,
-    /// What each point computes: run (impact forces, extremes) or modes
-    /// (named natural frequencies and damping ratios).
+    /// What each point computes: run (impact forces, extremes), modes
+    /// (named natural frequencies and damping ratios) or receptance (the
+    /// labelled receptance peaks, 1–5000 Hz, 2000 points).
     #[arg(long, value_enum, default_value = "run")]
     pub analysis: AnalysisArg,
     /// Run only the K-th of N contiguous parts of the grid and write its
@@ -36,6 +37,7 @@ pub struct Args {
 pub enum AnalysisArg {
     Run,
     Modes,
+    Receptance,
 }
 
 pub fn main(args: &Args) -> Result<()> {
@@ -49,6 +51,7 @@ pub fn main(args: &Args) -> Result<()> {
         analysis: match args.analysis {
             AnalysisArg::Run => Analysis::Run,
             AnalysisArg::Modes => Analysis::Modes,
+            AnalysisArg::Receptance => Analysis::Receptance,
         },
         set: a.set.clone(),
     };
@@ -72,6 +75,7 @@ pub fn main(args: &Args) -> Result<()> {
         let e = match sweep.analysis {
             Analysis::Run => sc.estimate_run(),
             Analysis::Modes => sc.estimate_modes(false),
+            Analysis::Receptance => sc.estimate_receptance(trackdyn::batch::RECEPTANCE_GRID.2),
         };
         total.memory_bytes = total.memory_bytes.max(e.memory_bytes * threads);
         total.steps += e.steps;

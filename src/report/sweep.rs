@@ -25,6 +25,30 @@ fn slug(label: &str) -> String {
     s.trim_matches('_').to_string()
 }
 
+/// `(label, frequency, second value)` of a point's modes (damping ratio)
+/// or receptance peaks (`"<response>: <label>"`, magnitude); the first of
+/// a repeated label.
+fn labelled(p: &Point) -> Vec<(String, f64, f64)> {
+    let mut out: Vec<(String, f64, f64)> = Vec::new();
+    let items = p
+        .modes
+        .iter()
+        .map(|m| (m.label.clone(), m.frequency_hz, m.damping_ratio))
+        .chain(p.peaks.iter().map(|k| {
+            (
+                format!("{}: {}", k.response, k.label),
+                k.frequency_hz,
+                k.magnitude_m_per_n,
+            )
+        }));
+    for it in items {
+        if !out.iter().any(|o| o.0 == it.0) {
+            out.push(it);
+        }
+    }
+    out
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x:.6e}"))
 }
@@ -44,15 +68,20 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
     let keys: Vec<String> = sweep.vary.iter().map(|v| v.key.clone()).collect();
     let mut header: Vec<String> = keys.clone();
     let mut rows: Vec<Vec<String>> = Vec::new();
-    // Mode labels in order of first appearance.
+    // Labelled frequencies (modes, or receptance peaks by response), in
+    // order of first appearance.
     let mut labels: Vec<String> = Vec::new();
     for p in points {
-        for m in &p.modes {
-            if !labels.contains(&m.label) {
-                labels.push(m.label.clone());
+        for (l, _, _) in labelled(p) {
+            if !labels.contains(&l) {
+                labels.push(l);
             }
         }
     }
+    let second = match sweep.analysis {
+        Analysis::Receptance => "magnitude_m_per_n",
+        _ => "damping_ratio",
+    };
     match sweep.analysis {
         Analysis::Run => header.extend(
             [
@@ -67,10 +96,10 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
             ]
             .map(String::from),
         ),
-        Analysis::Modes => {
+        Analysis::Modes | Analysis::Receptance => {
             for l in &labels {
                 header.push(format!("{}_hz", slug(l)));
-                header.push(format!("{}_damping_ratio", slug(l)));
+                header.push(format!("{}_{second}", slug(l)));
             }
         }
     }
@@ -88,11 +117,12 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                 opt(r.primary_force_max_n),
             ]);
         }
-        if sweep.analysis == Analysis::Modes {
+        if sweep.analysis != Analysis::Run {
+            let items = labelled(p);
             for l in &labels {
-                let m = p.modes.iter().find(|m| &m.label == l);
-                row.push(opt(m.map(|m| m.frequency_hz)));
-                row.push(opt(m.map(|m| m.damping_ratio)));
+                let m = items.iter().find(|m| &m.0 == l);
+                row.push(opt(m.map(|m| m.1)));
+                row.push(opt(m.map(|m| m.2)));
             }
         }
         rows.push(row);
@@ -146,8 +176,36 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                 );
             }
             render(&forces, "sweep_forces", dir)?;
+            // Two keys (each given in increasing order): the largest contact
+            // force over the grid.
+            let increasing = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+            if sweep.vary.len() == 2 && sweep.vary.iter().all(|v| increasing(&v.values)) {
+                let (xs, ys) = (&sweep.vary[0].values, &sweep.vary[1].values);
+                let z: Vec<Vec<f64>> = (0..xs.len())
+                    .map(|i| {
+                        (0..ys.len())
+                            .map(|j| {
+                                points
+                                    .get(i * ys.len() + j)
+                                    .and_then(|p| p.run.as_ref())
+                                    .map_or(f64::NAN, |r| r.max_contact_force_n / 1e3)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let map = crate::plot::HeatMap {
+                    title: format!("{title}: largest contact force"),
+                    x_label: keys[0].clone(),
+                    y_label: keys[1].clone(),
+                    z_label: "Largest contact force (kN)".into(),
+                    x: xs.clone(),
+                    y: ys.clone(),
+                    z,
+                };
+                crate::plot::render_heatmap(&map, "sweep_heatmap", dir)?;
+            }
         }
-        Analysis::Modes => {
+        Analysis::Modes | Analysis::Receptance => {
             let mut chart = Chart::new(
                 &format!("{title}: natural frequencies"),
                 &x_label,
@@ -160,10 +218,10 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                     let y: Vec<f64> = ps
                         .iter()
                         .map(|p| {
-                            p.modes
-                                .iter()
-                                .find(|m| &m.label == l)
-                                .map_or(f64::NAN, |m| m.frequency_hz)
+                            labelled(p)
+                                .into_iter()
+                                .find(|m| &m.0 == l)
+                                .map_or(f64::NAN, |m| m.1)
                         })
                         .collect();
                     chart = chart.with(&format!("{l}{g}"), &x, &y);
