@@ -149,6 +149,7 @@ impl Simulation {
             impact_settings,
             first_positive_peak,
             jenkins,
+            table2_impulses: sys.impulses(),
             first_contact_loss_s: stats.first_loss_s.clone(),
             hertz_constant_n_per_m1_5: sys.hertz.constant,
             rail_modes: sys.track.n_modes(),

@@ -35,6 +35,10 @@ pub struct RunSummary {
     pub first_positive_peak: Vec<Option<(f64, f64)>>,
     /// The Jenkins et al. (1974) P2 of a dipped joint, from the model.
     pub jenkins: Option<crate::analysis::impact::JenkinsReference>,
+    /// The Table 2 impulses of the run: rail position (m) and the closing
+    /// velocity given to each wheel there (m/s): `2αV` for a dipped joint,
+    /// `V √(2H/r)` for a weld.
+    pub table2_impulses: Vec<crate::model::excitation::Impulse>,
     pub first_contact_loss_s: Vec<Option<f64>>,
     /// max contact force / static wheel load.
     pub peak_factor: Vec<f64>,

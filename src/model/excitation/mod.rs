@@ -58,11 +58,13 @@ fn span_within(a: f64, b: f64, from: f64, to: f64) -> Vec<(f64, f64)> {
 }
 
 /// Impact velocity applied at a rail position.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Impulse {
     /// Rail position (m).
+    #[serde(rename = "position_m")]
     pub position: f64,
     /// Downward (closing) velocity added to the wheel (m/s).
+    #[serde(rename = "velocity_m_per_s")]
     pub velocity: f64,
 }
 
