@@ -67,7 +67,7 @@ fn p1_and_p2_of_two_damped_sines() {
     // onset and moves its peak 0.34 ms late (6 % of τ*, 1.4 % of the P2
     // period). A 2 % time needs a cut-off of 4 f_P2, which on Example 4
     // lets a 150 Hz response 1.4 ms after the impact pass for P2 (135 kN
-    // instead of 118 kN): the default keeps 2 f_P2 and the time is held to
+    // instead of 121 kN): the default keeps 2 f_P2 and the time is held to
     // 2 % of the P2 period.
     assert!(
         (i.p2_after_s - p2_t).abs() < 0.02 / 40.0,
