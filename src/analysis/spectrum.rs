@@ -530,38 +530,27 @@ pub fn kinematic_references(
             format!("{k} × ")
         }
     };
-    for k in 1..=harmonics {
-        let f = k as f64 * v / sleeper_spacing_m;
+    let mut push = |f: f64, name: String| {
         if f <= f_max {
             refs.push(Reference {
                 frequency_hz: f,
-                name: format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)),
+                name,
                 tolerance: 0.01,
                 resonance: false,
             });
         }
+    };
+    for k in 1..=harmonics {
+        let f = k as f64 * v / sleeper_spacing_m;
+        push(f, format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)));
         if let Some(r) = wheel_radius_m {
             let f = k as f64 * v / (2.0 * PI * r);
-            if f <= f_max {
-                refs.push(Reference {
-                    frequency_hz: f,
-                    name: format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
-                    tolerance: 0.01,
-                    resonance: false,
-                });
-            }
+            push(f, format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)));
         }
     }
     for (lambda, label) in wavelengths {
         let f = v / lambda;
-        if f <= f_max {
-            refs.push(Reference {
-                frequency_hz: f,
-                name: format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"),
-                tolerance: 0.01,
-                resonance: false,
-            });
-        }
+        push(f, format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"));
     }
     refs
 }

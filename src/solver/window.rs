@@ -389,15 +389,15 @@ impl EndCorrection {
     }
 
     /// With the leading wheel at local position `s` (m; clamped to the
-    /// table): `E` (m/N) into `e[j][k]` and `γ` (m) into `g[j]`, and their
-    /// derivatives in s into `de`, `dg`.
+    /// table): `E` (m/N) into `e[j][k]` and `γ` (m) into `g[j]`, and, if
+    /// asked, their derivatives in s into `slopes` (only the start of a
+    /// window needs them; the time step does not).
     pub fn at(
         &self,
         s: f64,
         e: &mut [[f64; 8]; 8],
         g: &mut [f64; 8],
-        de: &mut [[f64; 8]; 8],
-        dg: &mut [f64; 8],
+        mut slopes: Option<(&mut [[f64; 8]; 8], &mut [f64; 8])>,
     ) {
         let nw = self.nw;
         let per = nw * nw + nw;
@@ -405,28 +405,30 @@ impl EndCorrection {
         let u = ((s - self.s0) / self.h).clamp(1.0, (n - 3) as f64);
         let i = (u.floor() as usize).min(n - 3);
         let (w, dw) = catmull_rom(u - i as f64, self.h);
-        let value = |idx: usize| -> (f64, f64) {
-            let (mut v, mut dv) = (0.0, 0.0);
-            for q in 0..4 {
-                let node = self.nodes[(i - 1 + q) * per + idx];
-                v += w[q] * node;
-                dv += dw[q] * node;
-            }
-            (v, dv)
+        let weigh = |idx: usize, w: &[f64; 4]| -> f64 {
+            (0..4)
+                .map(|q| w[q] * self.nodes[(i - 1 + q) * per + idx])
+                .sum()
         };
         for j in 0..nw {
             for k in 0..nw {
-                (e[j][k], de[j][k]) = value(j * nw + k);
+                e[j][k] = weigh(j * nw + k, &w);
             }
-            (g[j], dg[j]) = value(nw * nw + j);
+            g[j] = weigh(nw * nw + j, &w);
+            if let Some((de, dg)) = slopes.as_mut() {
+                for k in 0..nw {
+                    de[j][k] = weigh(j * nw + k, &dw);
+                }
+                dg[j] = weigh(nw * nw + j, &dw);
+            }
         }
     }
 
     /// The series term under each wheel (m) with the leading wheel at `s`
     /// and contact forces `p` (N): `γ_j + Σ_k E_jk p_k`, and `e` = `E`.
     pub fn under_wheels(&self, s: f64, p: &[f64], e: &mut [[f64; 8]; 8], out: &mut [f64]) {
-        let (mut g, mut de, mut dg) = ([0.0; 8], [[0.0; 8]; 8], [0.0; 8]);
-        self.at(s, e, &mut g, &mut de, &mut dg);
+        let mut g = [0.0; 8];
+        self.at(s, e, &mut g, None);
         for j in 0..self.nw {
             out[j] = g[j] + crate::numeric::dot(&e[j][..self.nw], &p[..self.nw]);
         }

@@ -174,8 +174,7 @@ impl Newmark {
             self.sys.local_position(end.lead(), self.s.t),
             &mut e,
             &mut g,
-            &mut de,
-            &mut dg,
+            Some((&mut de, &mut dg)),
         );
         let p = &self.s.contact;
         let dx: Vec<f64> = (0..nw).map(|j| g[j] + dot(&e[j][..nw], p)).collect();
@@ -656,9 +655,8 @@ fn advance(
     let mut end_e = [[0.0f64; 8]; 8];
     let mut end_g = [0.0f64; 8];
     if let Some(end) = &w.end {
-        let (mut de, mut dg) = ([[0.0f64; 8]; 8], [0.0f64; 8]);
         let s_lead = xw[end.lead()] - sys.track_origin;
-        end.at(s_lead, &mut end_e, &mut end_g, &mut de, &mut dg);
+        end.at(s_lead, &mut end_e, &mut end_g, None);
         for j in 0..nw {
             cvec[j] -= end_g[j];
             for k in 0..nw {
