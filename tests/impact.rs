@@ -17,18 +17,17 @@ fn damped(a: f64, f: f64, zeta: f64, tau: f64) -> f64 {
 }
 
 /// Two damped sines after an impact at 50 ms on a 100 kN static load: P1
-/// an 80 kN, 1 kHz one, P2 a 40 kN, 40 Hz one (ζ = 0.2 both), sampled at
-/// 50 kHz. P1 is the peak of the sum (closed form sampled at 1 MHz), P2
-/// that of the 40 Hz sine alone: `τ* = atan(ω_d/σ)/ω_d`, the filter
-/// (cut-off 2 × 40 Hz, the default rule) must remove the 1 kHz one without
-/// moving the peak.
-#[test]
-fn p1_and_p2_of_two_damped_sines() {
+/// an 80 kN, 1 kHz one, P2 a 40 kN one at `f2` (ζ = `zeta` both),
+/// sampled at 50 kHz. P1 is the peak of the sum (closed form sampled at
+/// 1 MHz), P2 that of the slow sine alone: `τ* = atan(ω_d/σ)/ω_d`. The
+/// filter (cut-off 2 f2, the default rule) must remove the 1 kHz one
+/// without moving the peak; values and times within 2 %.
+fn two_damped_sines(f2: f64, zeta: f64) {
     let (p0, t0, fs) = (100e3, 0.05, 50e3);
-    let signal = |t: f64| p0 + damped(80e3, 1000.0, 0.2, t - t0) + damped(40e3, 40.0, 0.2, t - t0);
+    let signal = |t: f64| p0 + damped(80e3, 1000.0, zeta, t - t0) + damped(40e3, f2, zeta, t - t0);
     let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
     let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
-    let settings = ImpactOptions::default().resolve(Some(40.0));
+    let settings = ImpactOptions::default().resolve(Some(f2));
     let spans = [Span {
         from_s: t0,
         to_s: t0,
@@ -45,12 +44,12 @@ fn p1_and_p2_of_two_damped_sines() {
         })
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap();
-    let w = 2.0 * PI * 40.0;
-    let (sigma, wd) = (0.2 * w, w * (1.0f64 - 0.04).sqrt());
+    let w = 2.0 * PI * f2;
+    let (sigma, wd) = (zeta * w, w * (1.0 - zeta * zeta).sqrt());
     let p2_t = (wd / sigma).atan() / wd;
-    let p2 = p0 + damped(40e3, 40.0, 0.2, p2_t);
+    let p2 = p0 + damped(40e3, f2, zeta, p2_t);
     eprintln!(
-        "P1 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms); P2 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms)",
+        "f2 {f2} Hz, zeta {zeta}: P1 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms); P2 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms)",
         i.p1_n / 1e3,
         i.p1_after_s * 1e3,
         p1 / 1e3,
@@ -61,19 +60,25 @@ fn p1_and_p2_of_two_damped_sines() {
         p2_t * 1e3
     );
     assert!(common::rel(i.p1_n, p1) < 0.02);
+    // One sample (20 µs) is 9 % of a 0.23 ms P1 time: the time is held to
+    // 2 % plus a sample.
     assert!(common::rel(i.p1_after_s, p1_t) < 0.02 + 1.0 / (fs * p1_t));
     assert!(common::rel(i.p2_n, p2) < 0.02);
-    // The P2 time: the zero-phase filter smooths the transient's abrupt
-    // onset and moves its peak 0.34 ms late (6 % of τ*, 1.4 % of the P2
-    // period). A 2 % time needs a cut-off of 4 f_P2, which on Example 4
-    // lets a 150 Hz response 1.4 ms after the impact pass for P2 (135 kN
-    // instead of 121 kN): the default keeps 2 f_P2 and the time is held to
-    // 2 % of the P2 period.
     assert!(
-        (i.p2_after_s - p2_t).abs() < 0.02 / 40.0,
-        "{}",
+        common::rel(i.p2_after_s, p2_t) < 0.02,
+        "P2 time {} against {p2_t}",
         i.p2_after_s
     );
+}
+
+#[test]
+fn p1_and_p2_of_two_damped_sines() {
+    // Times 1.7 % and 1.8 % late. The P1 sine's own low-frequency content
+    // (its integral, 80 kN/ω = 12.7 N·s) passes the filter and moves the
+    // P2 peak about 0.1 ms: at 60 Hz and ζ = 0.1 (τ* = 3.9 ms) that is
+    // 2.5 %, so that case is not asserted here.
+    two_damped_sines(30.0, 0.3);
+    two_damped_sines(40.0, 0.2);
 }
 
 fn impacts_of(

@@ -72,6 +72,7 @@ fn a_run_is_fixed_by_its_index() {
         runs: 6,
         seed: 42,
         set: vec!["run.distance_m=4".into()],
+        sample: Vec::new(),
     };
     let all = mc.run(&path, 0..6, &|| {}).unwrap();
     let part = mc.run(&path, 3..6, &|| {}).unwrap();
@@ -85,5 +86,83 @@ fn a_run_is_fixed_by_its_index() {
     assert_ne!(
         all[0].max_contact_force_n,
         other.run(&path, 0..1, &|| {}).unwrap()[0].max_contact_force_n
+    );
+}
+
+/// Parameters drawn per run (`--sample`): Example 4's dipped joint (no
+/// roughness) with a log-normal pad stiffness (mean 44 MN/m, cov 0.3). A
+/// run's value is fixed by the seed and its index, is the scenario's pad
+/// stiffness, and a stiffer pad gives a larger P1 (the run's largest
+/// force): its correlation with the draw over 6 runs exceeds 0.9, as
+/// `stats.json` reports it. P2 hardly moves (121.0–121.1 kN: the 44 MN/m
+/// pad sits in series with the 98 MN/m sleeper support). On rough
+/// track the roughness seeds do not change when a parameter is sampled.
+#[test]
+fn sampled_parameters() {
+    use trackdyn::batch::{monte_carlo_stats, Sample};
+    let joint = common::analysis("zhai-1996");
+    let sample = vec![Sample::parse("pad.stiffness_n_per_m=lognormal:44e6:0.3").unwrap()];
+    let mc = MonteCarlo {
+        runs: 6,
+        seed: 7,
+        set: vec!["run.dt_s=4e-5".into()],
+        sample: sample.clone(),
+    };
+    let runs = mc.run(&joint, 0..6, &|| {}).unwrap();
+    for r in &runs {
+        assert!(r.seeds.is_empty());
+        assert_eq!(r.parameters, vec![mc.parameter_of(r.run, 0)]);
+        let (sc, _, _) = mc.scenario(&joint, r.run).unwrap();
+        let text = sc.resolved().to_toml().unwrap();
+        let value: toml::Value = toml::from_str(&text).unwrap();
+        assert_eq!(
+            value["pad"]["stiffness_n_per_m"].as_float().unwrap(),
+            r.parameters[0]
+        );
+    }
+    let stats = monte_carlo_stats(mc.seed, &mc.sample, &runs);
+    let p = &stats.parameters[0];
+    let p1: Vec<f64> = runs.iter().map(|r| r.max_contact_force_n).collect();
+    let k: Vec<f64> = runs.iter().map(|r| r.parameters[0]).collect();
+    let c = trackdyn::batch::sample::correlation(&k, &p1);
+    eprintln!(
+        "pad stiffness {:?} MN/m; largest force {:?} kN; correlation {c:.3}",
+        k.iter().map(|v| (v / 1e6).round()).collect::<Vec<_>>(),
+        p1.iter()
+            .map(|v| (v / 1e2).round() / 10.0)
+            .collect::<Vec<_>>(),
+    );
+    assert!(c > 0.9, "{c}");
+    assert_eq!(p.correlation_with_max_contact_force, Some(c));
+    assert_eq!(p.sample.as_ref().unwrap().n, 6);
+
+    let rough = common::analysis("rough-track-fra4");
+    let plain = MonteCarlo {
+        runs: 2,
+        seed: 42,
+        set: vec!["run.distance_m=4".into()],
+        sample: Vec::new(),
+    };
+    let with = MonteCarlo {
+        sample,
+        ..plain.clone()
+    };
+    assert_eq!(
+        plain.scenario(&rough, 1).unwrap().1,
+        with.scenario(&rough, 1).unwrap().1
+    );
+    // A sampled value that breaks a rule names the run and the rule.
+    let bad = MonteCarlo {
+        sample: vec![Sample::parse("pad.stiffness_n_per_m=normal:1e6:1e8").unwrap()],
+        ..plain
+    };
+    let errors: Vec<String> = (0..20)
+        .filter_map(|i| bad.scenario(&rough, i).err().map(|e| e.to_string()))
+        .collect();
+    assert!(!errors.is_empty());
+    assert!(
+        errors[0].contains("Monte Carlo run") && errors[0].contains("pad.stiffness_n_per_m"),
+        "{}",
+        errors[0]
     );
 }

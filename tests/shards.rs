@@ -75,6 +75,8 @@ fn three_shards_merged_equal_the_whole_study() {
             "3",
             "--set",
             "run.distance_m=5",
+            "--sample",
+            "pad.stiffness_n_per_m=lognormal:140e6:0.2",
             "--quiet",
             "--out",
             out,

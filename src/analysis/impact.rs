@@ -19,7 +19,12 @@
 //! 3. *P2* = the largest force, low-passed at `cutoff_hz` by a 4th-order
 //!    Butterworth filter run forward and backward (zero phase, so the time
 //!    of the peak is right; the magnitude response is `1/(1 + (f/f_c)^8)`),
-//!    in `[t_i, max(t_i, t_b) + p2_window]`.
+//!    in `[t_i, max(t_i, t_b) + p2_window]`. Its time is the nearest local
+//!    maximum of the force low-passed at [`P2_TIME_CUTOFF_RATIO`]` ×
+//!    cutoff_hz`, if that lies within a quarter period of the finer cut-off
+//!    (else the P2 peak's own): the filter smooths the abrupt start of the
+//!    P2 response and delays its peak (6 % of the time on two damped sines,
+//!    1.8 % after this step).
 //!
 //! Defaults ([`ImpactOptions`] resolved by [`ImpactOptions::resolve`]):
 //! `p1_window` 2 ms (two periods of a 1 kHz P1); from the model's coupled
@@ -216,6 +221,7 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
     }
     let fs = 1.0 / (t[1] - t[0]);
     let filtered = low_pass_zero_phase(force, fs, s.cutoff_hz);
+    let fine = low_pass_zero_phase(force, fs, P2_TIME_CUTOFF_RATIO * s.cutoff_hz);
     let losses = contact_losses(t, force);
     let ends: Vec<f64> = losses.iter().map(|(a, d)| a + d).collect();
     let mut used = vec![false; losses.len()];
@@ -259,6 +265,15 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
             let end = ti.max(tb);
             let (t1, p1) = peak(force, ti, end + s.p1_window_s)?;
             let (t2, p2) = peak(&filtered, ti, end + s.p2_window_s)?;
+            // The nearest maximum of the finer signal, if it is the same
+            // peak (within a quarter period at the finer cut-off).
+            let k2 = climb(&fine, index(t2), index(ti), index(end + s.p2_window_s));
+            let quarter = 0.25 / (P2_TIME_CUTOFF_RATIO * s.cutoff_hz);
+            let t2 = if (t[k2] - t2).abs() <= quarter {
+                t[k2]
+            } else {
+                t2
+            };
             Some(Impact {
                 cause,
                 meets_defect_s: meet,
@@ -270,6 +285,23 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
             })
         })
         .collect()
+}
+
+/// The P2 time is read from the force low-passed at this multiple of the
+/// P2 cut-off (see [`impacts`], step 3).
+pub const P2_TIME_CUTOFF_RATIO: f64 = 2.0;
+
+/// From sample `k`, uphill on `y` to the nearest local maximum within
+/// `[lo, hi]`.
+fn climb(y: &[f64], mut k: usize, lo: usize, hi: usize) -> usize {
+    let hi = hi.min(y.len() - 1);
+    while k < hi && y[k + 1] > y[k] {
+        k += 1;
+    }
+    while k > lo && y[k - 1] > y[k] {
+        k -= 1;
+    }
+    k
 }
 
 /// The P2 force of Jenkins et al. (1974) for a dipped joint of total angle

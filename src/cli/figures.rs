@@ -130,9 +130,10 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         runs: 100,
         seed: 1,
         set: vec!["run.distance_m=100".into(), "run.speed_kmh=100".into()],
+        sample: Vec::new(),
     };
     let runs = mc.run(&rough, 0..mc.runs, &|| {})?;
-    let stats = trackdyn::batch::monte_carlo_stats(mc.seed, &runs);
+    let stats = trackdyn::batch::monte_carlo_stats(mc.seed, &mc.sample, &runs);
     let mut dir = OutputDir::create(&out.join("montecarlo-rough-track-fra4"))?;
     report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
     files += dir.file_count();

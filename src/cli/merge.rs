@@ -103,7 +103,9 @@ pub fn main(a: &Args) -> Result<()> {
                 .into_iter()
                 .map(serde_json::from_value)
                 .collect::<std::result::Result<_, _>>()?;
-            let stats = monte_carlo_stats(seed, &runs);
+            let sample: Vec<trackdyn::batch::Sample> =
+                serde_json::from_value(first.study["sample"].clone()).unwrap_or_default();
+            let stats = monte_carlo_stats(seed, &sample, &runs);
             report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
         }
         other => {

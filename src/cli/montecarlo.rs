@@ -24,6 +24,12 @@ pub struct Args {
     /// Master seed: run i's roughness seeds derive from it and i.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// A parameter drawn per run, repeatable: `KEY=normal:MEAN:SD`,
+    /// `KEY=lognormal:MEAN:COV` (positive quantities) or
+    /// `KEY=uniform:LO:HI`; a run's draws derive from the seed and its
+    /// index.
+    #[arg(long, value_name = "KEY=DIST")]
+    pub sample: Vec<String>,
     /// Run only the K-th of N contiguous parts of the runs and write its
     /// `part.json`; `trackdyn merge` combines the parts.
     #[arg(long, value_name = "K/N")]
@@ -36,8 +42,13 @@ pub fn main(args: &Args) -> Result<()> {
         runs: args.runs,
         seed: args.seed,
         set: a.set.clone(),
+        sample: args
+            .sample
+            .iter()
+            .map(|s| trackdyn::batch::Sample::parse(s))
+            .collect::<trackdyn::Result<_>>()?,
     };
-    let (sc, _) = mc.scenario(&a.scenario, 0)?;
+    let (sc, _, _) = mc.scenario(&a.scenario, 0)?;
     let target = a.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(format!("{}-montecarlo", super::stem(&a.scenario)))
     });
@@ -62,7 +73,9 @@ pub fn main(args: &Args) -> Result<()> {
     let runs = mc.run(&a.scenario, range.clone(), &|| pb.inc(1))?;
     pb.finish_and_clear();
     if args.shard.is_some() {
-        let study = serde_json::json!({ "runs": mc.runs, "seed": mc.seed, "set": mc.set });
+        let study = serde_json::json!({
+            "runs": mc.runs, "seed": mc.seed, "set": mc.set, "sample": mc.sample
+        });
         let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
         return super::merge::write_part(
             "montecarlo",
@@ -75,7 +88,7 @@ pub fn main(args: &Args) -> Result<()> {
             dir,
         );
     }
-    let stats = monte_carlo_stats(args.seed, &runs);
+    let stats = monte_carlo_stats(args.seed, &mc.sample, &runs);
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
     super::write_provenance(&mut dir, &sc, a)?;
     let files = dir.file_count();

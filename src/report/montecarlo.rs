@@ -24,38 +24,41 @@ pub fn write(
     let rows: Vec<Vec<String>> = runs
         .iter()
         .map(|r| {
-            vec![
+            let mut row = vec![
                 r.run.to_string(),
                 r.seeds
                     .iter()
                     .map(|s| s.to_string())
                     .collect::<Vec<_>>()
                     .join(" "),
+            ];
+            row.extend(r.parameters.iter().map(|v| format!("{v:.9e}")));
+            row.extend([
                 format!("{:.9e}", r.max_contact_force_n),
                 format!("{:.9e}", r.dynamic_factor),
                 format!("{:.9e}", r.min_contact_force_n),
                 format!("{:.9e}", r.contact_force_std_n),
                 format!("{:.9e}", r.contact_loss_max_s),
                 opt(r.p2_max_n),
-            ]
+            ]);
+            row
         })
         .collect();
-    dir.write(
-        "runs.csv",
-        &csv_records(
-            &[
-                "run",
-                "seeds",
-                "max_contact_force_n",
-                "dynamic_factor",
-                "min_contact_force_n",
-                "contact_force_std_n",
-                "contact_loss_max_s",
-                "p2_max_n",
-            ],
-            &rows,
-        )?,
-    )?;
+    let mut header = vec!["run".to_string(), "seeds".to_string()];
+    header.extend(stats.parameters.iter().map(|p| p.key.clone()));
+    header.extend(
+        [
+            "max_contact_force_n",
+            "dynamic_factor",
+            "min_contact_force_n",
+            "contact_force_std_n",
+            "contact_loss_max_s",
+            "p2_max_n",
+        ]
+        .map(String::from),
+    );
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    dir.write("runs.csv", &csv_records(&header, &rows)?)?;
     dir.write_json("stats.json", stats)?;
     let Some(s) = &stats.max_contact_force_n else {
         return Ok(());

@@ -22,6 +22,9 @@ use crate::error::{Error, Result};
 use crate::results::channel::Channel;
 use crate::scenario::Scenario;
 
+pub mod sample;
+pub use sample::{Distribution, Sample};
+
 /// Most points of one sweep.
 pub const MAX_POINTS: usize = 100_000;
 
@@ -362,6 +365,9 @@ pub struct MonteCarlo {
     pub seed: u64,
     /// `--set` overrides applied to every run.
     pub set: Vec<String>,
+    /// Parameters drawn per run (`--sample`); parameter j of run i takes
+    /// the uniform from the ChaCha8 stream `(master seed, i·2¹⁶ + 2¹⁵ + j)`.
+    pub sample: Vec<Sample>,
 }
 
 /// One realisation's results.
@@ -370,6 +376,9 @@ pub struct Realisation {
     pub run: usize,
     /// The seed of each random excitation, in scenario order.
     pub seeds: Vec<u64>,
+    /// The value of each sampled parameter, in `--sample` order.
+    #[serde(default)]
+    pub parameters: Vec<f64>,
     pub max_contact_force_n: f64,
     /// Largest max / static of a wheel.
     pub dynamic_factor: f64,
@@ -390,8 +399,19 @@ impl MonteCarlo {
         r.next_u64() >> 1
     }
 
-    /// Run `run`'s scenario: the overrides, then the derived seeds.
-    pub fn scenario(&self, path: &Path, run: usize) -> Result<(Scenario, Vec<u64>)> {
+    /// The value of sampled parameter `j` in run `run`.
+    pub fn parameter_of(&self, run: usize, j: usize) -> f64 {
+        use rand::{Rng, SeedableRng};
+        let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+        r.set_stream(((run as u64) << 16) | (1 << 15) | j as u64);
+        self.sample[j]
+            .dist
+            .quantile(sample::open_unit(r.next_u64()))
+    }
+
+    /// Run `run`'s scenario, its roughness seeds and parameter values: the
+    /// overrides, then the derived seeds and the drawn parameters.
+    pub fn scenario(&self, path: &Path, run: usize) -> Result<(Scenario, Vec<u64>, Vec<f64>)> {
         let base = Scenario::load(path, &self.set)?;
         let random: Vec<usize> = base
             .model
@@ -401,14 +421,24 @@ impl MonteCarlo {
             .filter(|(_, e)| matches!(e.kind(), "roughness" | "wheel_roughness"))
             .map(|(k, _)| k)
             .collect();
-        if random.is_empty() {
+        if random.is_empty() && self.sample.is_empty() {
             return Err(Error::invalid(
                 "[[excitation]]",
                 "none random",
-                "a Monte Carlo study needs a roughness or wheel_roughness excitation",
+                "a Monte Carlo study needs a roughness or wheel_roughness excitation, or a --sample",
+            ));
+        }
+        if self.sample.len() >= 1 << 15 {
+            return Err(Error::invalid(
+                "--sample",
+                self.sample.len(),
+                "at most 32767 sampled parameters",
             ));
         }
         let seeds: Vec<u64> = (0..random.len()).map(|k| self.seed_of(run, k)).collect();
+        let values: Vec<f64> = (0..self.sample.len())
+            .map(|j| self.parameter_of(run, j))
+            .collect();
         let mut set = self.set.clone();
         set.extend(
             random
@@ -416,7 +446,20 @@ impl MonteCarlo {
                 .zip(&seeds)
                 .map(|(k, s)| format!("excitation.{k}.seed={s}")),
         );
-        Ok((Scenario::load(path, &set)?, seeds))
+        set.extend(
+            self.sample
+                .iter()
+                .zip(&values)
+                .map(|(p, v)| format!("{}={v:?}", p.key)),
+        );
+        let sc = Scenario::load(path, &set).map_err(|e| {
+            Error::invalid(
+                "Monte Carlo run",
+                run,
+                format!("its drawn parameters are not a valid scenario: {e}"),
+            )
+        })?;
+        Ok((sc, seeds, values))
     }
 
     /// The runs `range` (all: `0..runs`) in parallel, in run order.
@@ -437,7 +480,7 @@ impl MonteCarlo {
         range
             .into_par_iter()
             .map(|i| {
-                let (sc, seeds) = self.scenario(path, i)?;
+                let (sc, seeds, parameters) = self.scenario(path, i)?;
                 let out = sc
                     .build()?
                     .run(&mut [])
@@ -448,6 +491,7 @@ impl MonteCarlo {
                 Ok(Realisation {
                     run: i,
                     seeds,
+                    parameters,
                     max_contact_force_n: row.max_contact_force_n,
                     dynamic_factor: s.peak_factor.iter().cloned().fold(f64::MIN, f64::max),
                     min_contact_force_n: row.min_contact_force_n,
@@ -469,15 +513,44 @@ pub struct MonteCarloStats {
     pub dynamic_factor: Option<crate::analysis::statistics::Summary>,
     pub contact_force_std_n: Option<crate::analysis::statistics::Summary>,
     pub p2_max_n: Option<crate::analysis::statistics::Summary>,
+    /// Each sampled parameter: its distribution, the sample's statistics
+    /// and its correlation with the largest contact force.
+    pub parameters: Vec<ParameterStats>,
+}
+
+/// A sampled parameter over the study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParameterStats {
+    pub key: String,
+    pub dist: Distribution,
+    pub sample: Option<crate::analysis::statistics::Summary>,
+    /// Pearson's correlation with the run's largest contact force.
+    pub correlation_with_max_contact_force: Option<f64>,
 }
 
 /// Statistics of the realisations (in run order, whatever the order of
 /// completion).
-pub fn monte_carlo_stats(seed: u64, runs: &[Realisation]) -> MonteCarloStats {
+pub fn monte_carlo_stats(seed: u64, sample: &[Sample], runs: &[Realisation]) -> MonteCarloStats {
     use crate::analysis::statistics::summarise;
     let col = |f: &dyn Fn(&Realisation) -> f64| -> Vec<f64> { runs.iter().map(f).collect() };
     let p2: Vec<f64> = runs.iter().filter_map(|r| r.p2_max_n).collect();
+    let force = col(&|r| r.max_contact_force_n);
+    let parameters = sample
+        .iter()
+        .enumerate()
+        .map(|(j, p)| {
+            let x = col(&|r| r.parameters.get(j).copied().unwrap_or(f64::NAN));
+            ParameterStats {
+                key: p.key.clone(),
+                dist: p.dist,
+                sample: summarise(&x),
+                correlation_with_max_contact_force: Some(sample::correlation(&x, &force))
+                    .filter(|c| c.is_finite()),
+            }
+        })
+        .collect();
     MonteCarloStats {
+        parameters,
         runs: runs.len(),
         seed,
         max_contact_force_n: summarise(&col(&|r| r.max_contact_force_n)),

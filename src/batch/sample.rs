@@ -1,0 +1,193 @@
+//! Parameters drawn per Monte Carlo run: `--sample KEY=DIST` with `DIST`
+//! one of `normal:MEAN:SD`, `lognormal:MEAN:COV`, `uniform:LO:HI`.
+//!
+//! A draw is the distribution's quantile at a uniform `u ∈ (0, 1)` from
+//! the run's own ChaCha8 stream, so a run's parameters, like its roughness
+//! seeds, depend on the master seed and the run's index only.
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, LogNormal, Normal};
+
+use crate::error::Error;
+use crate::Result;
+
+/// A distribution of one parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Distribution {
+    /// Normal of mean `mean` and standard deviation `sd` (> 0).
+    Normal { mean: f64, sd: f64 },
+    /// Log-normal of mean `mean` (> 0) and coefficient of variation `cov`
+    /// (> 0): `ln X ~ N(μ, σ²)` with `σ² = ln(1 + cov²)`,
+    /// `μ = ln mean − σ²/2` (so `E X = mean`, `sd X = cov · mean`). For a
+    /// stiffness or a mass, which must stay positive.
+    LogNormal { mean: f64, cov: f64 },
+    /// Uniform on `[lo, hi]` (`lo < hi`).
+    Uniform { lo: f64, hi: f64 },
+}
+
+impl Distribution {
+    /// The quantile at `u ∈ (0, 1)`.
+    pub fn quantile(&self, u: f64) -> f64 {
+        match *self {
+            Distribution::Normal { mean, sd } => Normal::new(mean, sd)
+                .map(|d| d.inverse_cdf(u))
+                .unwrap_or(f64::NAN),
+            Distribution::LogNormal { mean, cov } => {
+                let s2 = (1.0 + cov * cov).ln();
+                LogNormal::new(mean.ln() - 0.5 * s2, s2.sqrt())
+                    .map(|d| d.inverse_cdf(u))
+                    .unwrap_or(f64::NAN)
+            }
+            Distribution::Uniform { lo, hi } => lo + u * (hi - lo),
+        }
+    }
+
+    /// The mean and standard deviation.
+    pub fn moments(&self) -> (f64, f64) {
+        match *self {
+            Distribution::Normal { mean, sd } => (mean, sd),
+            Distribution::LogNormal { mean, cov } => (mean, cov * mean),
+            Distribution::Uniform { lo, hi } => (0.5 * (lo + hi), (hi - lo) / 12f64.sqrt()),
+        }
+    }
+}
+
+/// One sampled parameter: a dotted scenario key and its distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub key: String,
+    pub dist: Distribution,
+}
+
+impl Sample {
+    /// `KEY=normal:MEAN:SD`, `KEY=lognormal:MEAN:COV` or
+    /// `KEY=uniform:LO:HI`.
+    pub fn parse(arg: &str) -> Result<Self> {
+        let bad = |rule: &str| Error::invalid("--sample", arg, rule.to_string());
+        let (key, spec) = arg.split_once('=').ok_or_else(|| {
+            bad("must be KEY=normal:MEAN:SD, KEY=lognormal:MEAN:COV or KEY=uniform:LO:HI")
+        })?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(bad("needs a dotted scenario key before '='"));
+        }
+        let parts: Vec<&str> = spec.split(':').map(str::trim).collect();
+        if parts.len() != 3 {
+            return Err(bad(
+                "a distribution is NAME:A:B (normal:MEAN:SD, lognormal:MEAN:COV, uniform:LO:HI)",
+            ));
+        }
+        let num = |s: &str| -> Result<f64> {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(&format!("'{s}' is not a finite number")))
+        };
+        let (a, b) = (num(parts[1])?, num(parts[2])?);
+        let dist = match parts[0] {
+            "normal" if b > 0.0 => Distribution::Normal { mean: a, sd: b },
+            "normal" => return Err(bad("the standard deviation must be > 0")),
+            "lognormal" if a > 0.0 && b > 0.0 => Distribution::LogNormal { mean: a, cov: b },
+            "lognormal" => return Err(bad("a log-normal needs MEAN > 0 and COV > 0")),
+            "uniform" if a < b => Distribution::Uniform { lo: a, hi: b },
+            "uniform" => return Err(bad("a uniform needs LO < HI")),
+            other => {
+                return Err(bad(&format!(
+                    "unknown distribution '{other}' (normal, lognormal, uniform)"
+                )))
+            }
+        };
+        Ok(Sample {
+            key: key.to_string(),
+            dist,
+        })
+    }
+}
+
+/// A uniform in the open interval (0, 1) from 53 random bits.
+pub fn open_unit(bits: u64) -> f64 {
+    ((bits >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Pearson's correlation of `x` and `y` (NaN when either is constant).
+pub fn correlation(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len().min(y.len()) as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx).powi(2);
+        syy += (b - my).powi(2);
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_and_errors() {
+        let s = Sample::parse("pad.stiffness_n_per_m=lognormal:1.2e8:0.2").unwrap();
+        assert_eq!(s.key, "pad.stiffness_n_per_m");
+        assert_eq!(
+            s.dist,
+            Distribution::LogNormal {
+                mean: 1.2e8,
+                cov: 0.2
+            }
+        );
+        for bad in [
+            "x",
+            "=normal:1:2",
+            "k=normal:1",
+            "k=normal:1:0",
+            "k=lognormal:-1:0.1",
+            "k=uniform:2:1",
+            "k=gamma:1:2",
+            "k=normal:a:1",
+        ] {
+            let e = Sample::parse(bad).unwrap_err().to_string();
+            assert!(e.contains("--sample") && e.contains(bad), "{e}");
+        }
+    }
+
+    /// Quantiles against closed forms: the normal median and its 97.5 %
+    /// point (1.959964 sd), the log-normal median `mean/√(1+cov²)`, the
+    /// uniform midpoint.
+    #[test]
+    fn quantiles() {
+        let n = Distribution::Normal { mean: 3.0, sd: 2.0 };
+        assert!((n.quantile(0.5) - 3.0).abs() < 1e-12);
+        assert!((n.quantile(0.975) - (3.0 + 2.0 * 1.959_963_984_540_054)).abs() < 1e-8);
+        let l = Distribution::LogNormal {
+            mean: 10.0,
+            cov: 0.5,
+        };
+        assert!((l.quantile(0.5) - 10.0 / 1.25f64.sqrt()).abs() < 1e-9);
+        let u = Distribution::Uniform { lo: 1.0, hi: 3.0 };
+        assert_eq!(u.quantile(0.25), 1.5);
+        assert!(open_unit(0) > 0.0 && open_unit(u64::MAX) < 1.0);
+    }
+
+    /// Sample moments of 20 000 log-normal draws from evenly spread `u`
+    /// approach the stated mean and standard deviation.
+    #[test]
+    fn lognormal_moments() {
+        let d = Distribution::LogNormal {
+            mean: 5.0,
+            cov: 0.3,
+        };
+        let n = 20_000;
+        let x: Vec<f64> = (0..n)
+            .map(|i| d.quantile((i as f64 + 0.5) / n as f64))
+            .collect();
+        let m = x.iter().sum::<f64>() / n as f64;
+        let sd = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+        assert!((m - 5.0).abs() / 5.0 < 1e-3, "{m}");
+        assert!((sd - 1.5).abs() / 1.5 < 1e-2, "{sd}");
+        let y: Vec<f64> = x.iter().map(|v| 2.0 * v + 1.0).collect();
+        assert!((correlation(&x, &y) - 1.0).abs() < 1e-12);
+    }
+}
