@@ -35,6 +35,34 @@ pub struct Common {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+    #[command(flatten)]
+    pub figure: FigureArgs,
+}
+
+/// How figures are drawn.
+#[derive(Args, Debug, Clone, Default)]
+pub struct FigureArgs {
+    /// Figure size: single (an 85 mm journal column), double (175 mm) or
+    /// slide (16:9, 254 mm); type sizes and line widths follow.
+    #[arg(long = "figure", value_name = "PRESET", default_value = "single")]
+    pub preset: trackdyn::plot::Preset,
+    /// Leave the titles out of the figures (captions go in the paper).
+    #[arg(long)]
+    pub no_titles: bool,
+    /// Tick labels beyond 1e-3..1e5: power (2.5×10⁻⁸) or engineering
+    /// (25×10⁻⁹).
+    #[arg(long, value_name = "FORMAT", default_value = "power")]
+    pub ticks: trackdyn::plot::TickFormat,
+}
+
+impl FigureArgs {
+    pub fn style(&self) -> trackdyn::plot::FigureStyle {
+        trackdyn::plot::FigureStyle {
+            titles: !self.no_titles,
+            ticks: self.ticks,
+            ..trackdyn::plot::FigureStyle::preset(self.preset)
+        }
+    }
 }
 
 /// Resource limits, checked against the job's estimate before any work.
@@ -101,6 +129,8 @@ enum Command {
         /// No progress and no console summary.
         #[arg(long)]
         quiet: bool,
+        #[command(flatten)]
+        figure: FigureArgs,
     },
     /// A grid of one or two scenario values, every point run (or its modes
     /// computed) in parallel: sweep.csv, sweep.json, figures.
@@ -150,7 +180,8 @@ fn main() -> ExitCode {
             out,
             analyses,
             quiet,
-        } => cli::figures::main(&analyses, &out, quiet),
+            figure,
+        } => cli::figures::main(&analyses, &out, quiet, figure.style()),
         Command::Bench {
             scenario,
             set,

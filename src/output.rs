@@ -71,6 +71,8 @@ pub struct OutputDir {
     /// Held from creation to publishing or abandoning.
     _lock: Lock,
     fault: Option<Fault>,
+    /// How figures written here are drawn.
+    style: crate::plot::FigureStyle,
 }
 
 /// A failure injected into publishing, for the fault tests: each stage of
@@ -213,6 +215,7 @@ impl OutputDir {
             published: false,
             _lock: lock,
             fault: None,
+            style: crate::plot::FigureStyle::default(),
         };
         dir.write(
             MARKER,
@@ -229,6 +232,11 @@ impl OutputDir {
     /// Files written so far.
     pub fn file_count(&self) -> usize {
         self.files.len()
+    }
+
+    /// Draw the figures written here in `style` (default: single column).
+    pub fn set_figure_style(&mut self, style: crate::plot::FigureStyle) {
+        self.style = style;
     }
 
     /// A view that writes below `prefix` (a relative directory).
@@ -301,6 +309,10 @@ impl Files for OutputDir {
     fn shown(&self, rel: &str) -> PathBuf {
         self.target.join(rel)
     }
+
+    fn figure_style(&self) -> crate::plot::FigureStyle {
+        self.style
+    }
 }
 
 /// Files of an [`OutputDir`] below a relative directory.
@@ -318,6 +330,10 @@ impl Files for SubDir<'_> {
     fn shown(&self, rel: &str) -> PathBuf {
         self.dir.shown(&format!("{}/{rel}", self.prefix))
     }
+
+    fn figure_style(&self) -> crate::plot::FigureStyle {
+        self.dir.figure_style()
+    }
 }
 
 /// Where report files go: an [`OutputDir`] or a [`SubDir`] of one.
@@ -326,6 +342,10 @@ pub trait Files {
     fn path_for(&mut self, rel: &str) -> Result<PathBuf>;
     /// The path `rel` will have once published (for messages).
     fn shown(&self, rel: &str) -> PathBuf;
+    /// How figures written here are drawn.
+    fn figure_style(&self) -> crate::plot::FigureStyle {
+        crate::plot::FigureStyle::default()
+    }
 
     /// Write a whole file.
     fn write(&mut self, rel: &str, bytes: &[u8]) -> Result<()> {

@@ -155,6 +155,15 @@ impl Simulation {
             rail_modes: sys.track.n_modes(),
             highest_rail_mode_hz: sys.track.rail.highest_bending_frequency_hz(),
             sleepers: sys.track.n_sleepers(),
+            monitored_sleeper: set.monitor_sleeper + 1,
+            // On the track (a moving window's sleepers are numbered along
+            // the whole track, as in `run.json`).
+            monitored_sleeper_position_m: (set.monitor_sleeper as f64 + 0.5)
+                * sys
+                    .track
+                    .sleeper_positions
+                    .get(1)
+                    .map_or(0.0, |x1| x1 - sys.track.sleeper_positions[0]),
             track_length_m: sys.track.rail.length,
             dof_count: sys.n_dofs(),
             steps,

@@ -23,10 +23,20 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
 
 /// Each figure folder is its own output directory (replaced whole); other
 /// folders under `out` (e.g. `performance/`) are left alone.
-pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
+pub fn main(
+    analyses: &Path,
+    out: &Path,
+    quiet: bool,
+    style: trackdyn::plot::FigureStyle,
+) -> Result<()> {
+    let create = |p: &Path| -> Result<OutputDir> {
+        let mut d = OutputDir::create(p)?;
+        d.set_figure_style(style);
+        Ok(d)
+    };
     let mut files = 0;
     for name in PAPER_EXAMPLES {
-        let mut dir = OutputDir::create(&out.join(name))?;
+        let mut dir = create(&out.join(name))?;
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
@@ -34,7 +44,7 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
             .with_context(|| format!("simulation of {} failed", path.display()))?;
         dir.write_json("summary.json", &result.summary)?;
         for (file, chart) in report::run::charts(&result) {
-            trackdyn::plot::render(&chart, file, &mut dir)?;
+            trackdyn::plot::render_figure(&chart, file, &mut dir)?;
         }
         let heading = report::heading(&sim.title, &sim.subtitle);
         let modal = ModalAnalysis::compute(&sim.system, 2000.0, false)?;
@@ -76,10 +86,10 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     let result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec))
         .with_context(|| format!("simulation of {} failed", rough.display()))?;
     let (spectra, _) = complete(&sim.system, &inputs, &options, settings, rec.finish())?;
-    let mut dir = OutputDir::create(&out.join("rough-track-fra4"))?;
+    let mut dir = create(&out.join("rough-track-fra4"))?;
     dir.write_json("summary.json", &result.summary)?;
     for (file, chart) in report::run::charts(&result) {
-        trackdyn::plot::render(&chart, file, &mut dir)?;
+        trackdyn::plot::render_figure(&chart, file, &mut dir)?;
     }
     // The profile the wheels ran over, and its PSD over the target.
     let ctx = sc.excitation_context();
@@ -105,7 +115,7 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         set: Vec::new(),
     };
     let points = sweep.run(&joint, &|| {})?;
-    let mut dir = OutputDir::create(&out.join("sweep-zhai-1996-speed"))?;
+    let mut dir = create(&out.join("sweep-zhai-1996-speed"))?;
     let title = Scenario::load(&joint, &[])?.title;
     report::sweep::write(&sweep, &points, &title, &mut dir)?;
     files += dir.file_count();
@@ -120,7 +130,7 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
         set: Vec::new(),
     };
     let points = grid.run(&joint, &|| {})?;
-    let mut dir = OutputDir::create(&out.join("sweep-zhai-1996-speed-pads"))?;
+    let mut dir = create(&out.join("sweep-zhai-1996-speed-pads"))?;
     report::sweep::write(&grid, &points, &title, &mut dir)?;
     files += dir.file_count();
     dir.publish()?;
@@ -134,7 +144,7 @@ pub fn main(analyses: &Path, out: &Path, quiet: bool) -> Result<()> {
     };
     let runs = mc.run(&rough, 0..mc.runs, &|| {})?;
     let stats = trackdyn::batch::monte_carlo_stats(mc.seed, &mc.sample, &runs);
-    let mut dir = OutputDir::create(&out.join("montecarlo-rough-track-fra4"))?;
+    let mut dir = create(&out.join("montecarlo-rough-track-fra4"))?;
     report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
     files += dir.file_count();
     dir.publish()?;

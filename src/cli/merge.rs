@@ -59,6 +59,8 @@ pub struct Args {
     /// No summary on the console.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub figure: crate::FigureArgs,
 }
 
 pub fn main(a: &Args) -> Result<()> {
@@ -84,6 +86,7 @@ pub fn main(a: &Args) -> Result<()> {
         .into());
     }
     let mut dir = OutputDir::create(&a.out)?;
+    dir.set_figure_style(a.figure.style());
     match first.kind.as_str() {
         "sweep" => {
             let sweep = Sweep {
@@ -118,6 +121,7 @@ pub fn main(a: &Args) -> Result<()> {
         set,
         quiet: a.quiet,
         limits: Default::default(),
+        figure: a.figure.clone(),
     };
     super::write_provenance(&mut dir, &sc, &common)?;
     let files = dir.file_count();

@@ -162,7 +162,8 @@ pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
         Job::Receptance { points } => sc.estimate_receptance(points),
     };
     estimate.check(&limits(&c.limits)?, free_disk_bytes(&target))?;
-    let dir = OutputDir::create(&target)?;
+    let mut dir = OutputDir::create(&target)?;
+    dir.set_figure_style(c.figure.style());
     Ok((sc, dir))
 }
 

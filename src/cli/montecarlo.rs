@@ -69,6 +69,7 @@ pub fn main(args: &Args) -> Result<()> {
     };
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
     let mut dir = OutputDir::create(&target)?;
+    dir.set_figure_style(a.figure.style());
     let pb = super::progress(count, a.quiet, "montecarlo");
     let runs = mc.run(&a.scenario, range.clone(), &|| pb.inc(1))?;
     pb.finish_and_clear();

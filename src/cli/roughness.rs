@@ -50,6 +50,8 @@ pub struct Args {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: crate::LimitArgs,
+    #[command(flatten)]
+    pub figure: crate::FigureArgs,
 }
 
 fn spectrum(arg: &str) -> Result<Spectrum> {
@@ -132,6 +134,7 @@ pub fn main(a: &Args) -> Result<()> {
         trackdyn::resources::free_disk_bytes(&target),
     )?;
     let mut dir = OutputDir::create(&target)?;
+    dir.set_figure_style(a.figure.style());
     let _ = super::interrupt_flag(false);
     let profile = gen.generate();
     let summary = trackdyn::report::roughness::write(&a.spectrum, &gen, &profile, &mut dir)?;

@@ -66,6 +66,8 @@ pub struct Args {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+    #[command(flatten)]
+    pub figure: crate::FigureArgs,
 }
 
 pub fn main(a: &Args) -> Result<()> {
@@ -95,6 +97,7 @@ pub fn main(a: &Args) -> Result<()> {
             .context("the prediction")?;
     }
     let mut dir = OutputDir::create(&target)?;
+    dir.set_figure_style(a.figure.style());
     let sim = sc.build()?;
     let sys = &sim.system;
     let inputs = sc.spectral_inputs()?;
@@ -169,6 +172,7 @@ pub fn main(a: &Args) -> Result<()> {
         set: a.set.clone(),
         quiet: a.quiet,
         limits: a.limits.clone(),
+        figure: a.figure.clone(),
     };
     super::write_provenance(&mut dir, &sc, &common)?;
     let files = dir.file_count();

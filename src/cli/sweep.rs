@@ -85,6 +85,7 @@ pub fn main(args: &Args) -> Result<()> {
     total.output_bytes = 4e6;
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
     let mut dir = OutputDir::create(&target)?;
+    dir.set_figure_style(a.figure.style());
     let pb = super::progress(points.len(), a.quiet, "sweep");
     let done = AtomicUsize::new(0);
     let results = sweep.run_range(&a.scenario, range.clone(), &|| {

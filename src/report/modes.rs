@@ -126,7 +126,9 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
         "Mode number",
         "Frequency (Hz)",
     )
-    .log(false, true);
+    // Log in both: the wagon's few modes are not crowded into the corner
+    // by hundreds of track modes.
+    .log(true, true);
     for family in ModeFamily::ALL {
         let (x, y): (Vec<f64>, Vec<f64>) = res
             .info
@@ -140,9 +142,13 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
     }
     for m in named_modes(&res.info) {
         chart = chart.annotate(
-            m.mode as f64 + 8.0,
+            m.mode as f64,
             m.frequency_hz,
-            &format!("{} {:.1} Hz", m.label, m.frequency_hz),
+            &format!(
+                "{} {:.1} Hz",
+                m.label.split(" (").next().unwrap_or(&m.label),
+                m.frequency_hz
+            ),
         );
     }
     out.push(("mode_frequencies".to_string(), chart));
@@ -152,16 +158,21 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
         .iter()
         .map(|m| (m.frequency_hz.max(1e-3), m.contact_share))
         .unzip();
-    out.push((
-        "mode_contact_share".to_string(),
-        Chart::new(
-            "Share of modal strain energy in the wheel-rail contact springs",
-            "Frequency (Hz)",
-            "Contact-spring share (-)",
-        )
-        .log(true, false)
-        .with_points("mode", &x, &y),
-    ));
+    let mut share = Chart::new(
+        "Share of modal strain energy in the wheel-rail contact springs",
+        "Frequency (Hz)",
+        "Contact-spring share (-)",
+    )
+    .log(true, false)
+    .with_points("mode", &x, &y);
+    if let Some((lo, hi, mean)) = contact_band(&res.info, 0.8) {
+        share = share.band(
+            lo,
+            hi,
+            &format!("80 % of the share: {lo:.0}–{hi:.0} Hz, mean {mean:.0}"),
+        );
+    }
+    out.push(("mode_contact_share".to_string(), share));
     // Mode shapes: the six lowest and the named ones.
     let mut picks: Vec<usize> = (0..res.info.len().min(6)).collect();
     for m in named_modes(&res.info) {
@@ -215,36 +226,72 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
             body.iter().map(|x| x0 + x).collect(),
             body.iter().map(|x| phi[0] - x * phi[1]).collect(),
         ));
+        // Both bogies as one series (a NaN between them): seven series,
+        // seven distinct colours.
+        let (mut bx, mut by) = (Vec::new(), Vec::new());
         for (b, c) in [(2usize, -lc), (4, lc)] {
-            let xb = [c - lw, c + lw];
-            wagon.push((
-                format!("bogie {}", b / 2),
-                xb.iter().map(|x| x0 + x).collect(),
-                xb.iter().map(|x| phi[b] - (x - c) * phi[b + 1]).collect(),
-            ));
+            if !bx.is_empty() {
+                bx.push(f64::NAN);
+                by.push(f64::NAN);
+            }
+            for x in [c - lw, c + lw] {
+                bx.push(x0 + x);
+                by.push(phi[b] - (x - c) * phi[b + 1]);
+            }
         }
+        wagon.push(("bogies".into(), bx, by));
     }
     let wx: Vec<f64> = veh.wheel_offsets.iter().map(|x| x0 + x).collect();
     let wy: Vec<f64> = veh.wheel_dofs.iter().map(|&d| phi[d]).collect();
-    let mut scale = rail
+    // Zoomed to the wagon and 3 m beyond it (the track may be 80 m long);
+    // the bed layers as markers at the sleepers, so that the sleepers (and
+    // the pinned-pinned nodes at them) can be seen.
+    let ends = wagon
         .iter()
-        .chain(layers.iter().flatten())
-        .chain(&wy)
-        .map(|v| v.abs())
+        .flat_map(|(_, x, _)| x.iter())
+        .chain(&wx)
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    let (xa, xb) = if ends.0.is_finite() {
+        ((ends.0 - 3.0).max(0.0), (ends.1 + 3.0).min(len))
+    } else {
+        (0.0, len)
+    };
+    // Normalised to the largest value shown.
+    let inside = |x: f64| x >= xa && x <= xb;
+    let mut scale = xs
+        .iter()
+        .zip(&rail)
+        .filter(|(x, _)| inside(**x))
+        .map(|(_, v)| v.abs())
+        .chain(layers.iter().flat_map(|l| {
+            l.iter()
+                .zip(&track.sleeper_positions)
+                .filter(|(_, x)| inside(**x))
+                .map(|(v, _)| v.abs())
+        }))
+        .chain(wy.iter().map(|v| v.abs()))
         .fold(0.0, f64::max);
     for (_, _, y) in &wagon {
-        scale = y.iter().map(|v| v.abs()).fold(scale, f64::max);
+        scale = y
+            .iter()
+            .filter(|v| v.is_finite())
+            .map(|v| v.abs())
+            .fold(scale, f64::max);
     }
     let s = 1.0 / scale.max(1e-300);
     let m = &res.info[k];
     let mut c = Chart::new(
         &format!("Mode {}: {:.2} Hz, {}", m.mode, m.frequency_hz, m.label),
         "Position along the track (m)",
-        "Normalised displacement, downward (-)",
+        "Normalised displacement, down (-)",
     )
     .with("rail", &xs, &rail.iter().map(|v| v * s).collect::<Vec<_>>());
+    c = c.x_range(xa, xb);
     for (l, name) in layers.iter().zip(["sleepers", "ballast", "subballast"]) {
-        c = c.with(
+        c = c.with_points(
             name,
             &track.sleeper_positions,
             &l.iter().map(|v| v * s).collect::<Vec<_>>(),

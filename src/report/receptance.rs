@@ -39,19 +39,30 @@ fn magnitude_phase(
             freqs,
             &hs.iter().map(|v| v.norm()).collect::<Vec<_>>(),
         );
-        p = p.with(
-            &label,
-            freqs,
-            &hs.iter().map(|v| v.arg().to_degrees()).collect::<Vec<_>>(),
-        );
+        // A wrap (a jump past ±180°) is a gap in the line, not a
+        // vertical stroke across the chart.
+        let deg: Vec<f64> = hs.iter().map(|v| v.arg().to_degrees()).collect();
+        let mut broken = Vec::with_capacity(deg.len());
+        let mut fr = Vec::with_capacity(deg.len());
+        for (k, d) in deg.iter().enumerate() {
+            if k > 0 && (d - deg[k - 1]).abs() > 180.0 {
+                broken.push(f64::NAN);
+                fr.push(f64::NAN);
+            }
+            broken.push(*d);
+            fr.push(freqs[k]);
+        }
+        p = p.with(&label, &fr, &broken);
     }
     for pk in peaks {
         let text = if labels {
-            format!("{:.0} Hz {}", pk.frequency_hz, pk.label)
+            // The label without its parenthesis (in receptance.csv whole).
+            let short = pk.label.split(" (").next().unwrap_or(&pk.label);
+            format!("{:.0} Hz {short}", pk.frequency_hz)
         } else {
             format!("{:.1} Hz", pk.frequency_hz)
         };
-        m = m.annotate(pk.frequency_hz * 1.05, pk.magnitude_m_per_n * 1.1, &text);
+        m = m.annotate(pk.frequency_hz, pk.magnitude_m_per_n, &text);
     }
     (m, p)
 }

@@ -5,7 +5,7 @@ use std::io::Write;
 
 use crate::error::{Error, Result};
 use crate::output::Files;
-use crate::plot::{render, Chart};
+use crate::plot::{render_figure, Chart, Figure};
 use crate::results::history::csv_row;
 use crate::results::{BedLayer, Channel};
 use crate::simulation::{RunOutput, Simulation};
@@ -16,8 +16,8 @@ use crate::solver::observe::{Control, Observer, StepView};
 pub fn write(out: &RunOutput, dir: &mut dyn Files) -> Result<()> {
     dir.write_json("summary.json", &out.summary)?;
     dir.write_json("timing.json", &out.timing)?;
-    for (name, chart) in charts(out) {
-        render(&chart, name, dir)?;
+    for (name, fig) in charts(out) {
+        render_figure(&fig, name, dir)?;
     }
     Ok(())
 }
@@ -98,11 +98,15 @@ fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
     a..b.max(a)
 }
 
-/// The counterparts of the paper's Figs. 5–8 for one run: the contact force
-/// of every wheel over the whole run, and, around the largest impact (when
-/// the peak exceeds 1.1 × static), the contact force, the displacements at
-/// the contact, the track bed and the suspension forces of that wheel.
-pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
+/// The counterparts of the paper's Figs. 5–8 for one run: the contact
+/// force of every wheel over the whole run (its largest peak annotated,
+/// contact losses shaded); around the first impact (or, without one, the
+/// largest peak when it exceeds 1.1 × static) the contact force of that
+/// wheel with its peak and losses, P1/P2, the displacements at the
+/// contact (the irregularity in a panel of its own), the track bed at the
+/// monitored sleeper, and the suspension forces (secondary and primary in
+/// panels of their own).
+pub fn charts(out: &RunOutput) -> Vec<(&'static str, Figure)> {
     let h = &out.history;
     let s = &out.summary;
     let t: Vec<f64> = h
@@ -116,6 +120,15 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
             .map(|v| v.to_vec())
             .unwrap_or_else(|| vec![f64::NAN; t.len()])
     };
+    // Wheels are numbered from the rear: the highest number leads.
+    let name = |j: usize| {
+        if j == nw && nw > 1 {
+            format!("wheel {j} (leading)")
+        } else {
+            format!("wheel {j}")
+        }
+    };
+    let one = |c: Chart| Figure::new(&c.title.clone(), vec![c]);
     let mut charts = Vec::new();
     let mut cf = Chart::new(
         &format!("{}: contact force", super::heading(&s.title, &s.subtitle)),
@@ -127,17 +140,59 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
             .iter()
             .map(|v| v / s.static_wheel_load_n[j - 1])
             .collect();
-        cf = cf.with(&format!("wheel {j}"), &t, &p);
+        cf = cf.with(&name(j), &t, &p);
     }
-    charts.push(("contact_force", cf));
-    let j = (0..nw)
+    let jmax = (0..nw)
         .max_by(|&a, &b| s.peak_factor[a].total_cmp(&s.peak_factor[b]))
-        .unwrap_or(0)
-        + 1;
-    let impact = s.peak_factor[j - 1] > 1.1;
+        .unwrap_or(0);
+    cf = cf.annotate(
+        s.time_of_max_contact_force_s[jmax],
+        s.peak_factor[jmax],
+        &format!(
+            "peak {:.3} at {:.4} s",
+            s.peak_factor[jmax], s.time_of_max_contact_force_s[jmax]
+        ),
+    );
+    let loss_bands = |mut c: Chart, wheels: &[usize], from: f64, to: f64| {
+        let mut first = true;
+        for &j in wheels {
+            for (a, d) in s.impacts[j].contact_losses.iter().take(20) {
+                if a + d >= from && *a <= to {
+                    let label = if first {
+                        format!("contact loss {:.2} ms", d * 1e3)
+                    } else {
+                        String::new()
+                    };
+                    c = c.band(*a, a + d, &label);
+                    first = false;
+                }
+            }
+        }
+        c
+    };
+    let all: Vec<usize> = (0..nw).collect();
+    let (t_first, t_last) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(0.0),
+    );
+    charts.push(("contact_force", one(loss_bands(cf, &all, t_first, t_last))));
+    // The wheel and instant shown around "the impact": the first impact
+    // of any wheel; without one the largest peak.
+    let first_impact = s
+        .impacts
+        .iter()
+        .filter_map(|w| w.impacts.first().map(|i| (w.wheel, i.impact_s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let (j, t_at, impact) = match first_impact {
+        Some((w, ti)) => (w, ti, true),
+        None => (
+            jmax + 1,
+            s.time_of_max_contact_force_s[jmax],
+            s.peak_factor[jmax] > 1.1,
+        ),
+    };
     let r = if impact {
-        let tm = s.time_of_max_contact_force_s[j - 1];
-        window(&t, tm - 0.012, tm + 0.038)
+        window(&t, t_at - 0.012, t_at + 0.038)
     } else {
         0..t.len()
     };
@@ -145,25 +200,34 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
     let scaled =
         |c: Channel, f: f64| -> Vec<f64> { col(c)[r.clone()].iter().map(|v| v * f).collect() };
     let suffix = if impact {
-        format!(" (wheel {j}, around the impact)")
+        format!(" ({}, first impact)", name(j))
     } else {
-        format!(" (wheel {j})")
+        format!(" ({})", name(j))
     };
     if impact {
-        let cfi = Chart::new(
+        let p = scaled(
+            Channel::ContactForce { wheel: j - 1 },
+            1.0 / s.static_wheel_load_n[j - 1],
+        );
+        let (k, pk) = p
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or((0, f64::NAN), |(k, v)| (k, *v));
+        let mut cfi = Chart::new(
             &format!("Contact force factor{suffix}"),
             "Time (s)",
             "P / P_static (-)",
         )
-        .with(
-            &format!("wheel {j}"),
-            tw,
-            &scaled(
-                Channel::ContactForce { wheel: j - 1 },
-                1.0 / s.static_wheel_load_n[j - 1],
-            ),
+        .with(&name(j), tw, &p);
+        if let Some(tk) = tw.get(k) {
+            cfi = cfi.annotate(*tk, pk, &format!("peak {pk:.3} at {tk:.4} s"));
+        }
+        let (a, b) = (
+            tw.first().copied().unwrap_or(0.0),
+            tw.last().copied().unwrap_or(0.0),
         );
-        charts.push(("contact_force_impact", cfi));
+        charts.push(("contact_force_impact", one(loss_bands(cfi, &[j - 1], a, b))));
     }
     // P1/P2: the first impact of the wheel with the most, the raw force,
     // the force low-passed for P2 (the same filter, on the history's
@@ -222,33 +286,42 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
             i.p2_n / 1e3,
             &format!(" P2 {:.1} kN", i.p2_n / 1e3),
         );
-        charts.push(("impact_p1_p2", chart));
+        charts.push(("impact_p1_p2", one(chart)));
     }
-    let disp = Chart::new(
+    let irregularity = scaled(Channel::Irregularity { wheel: j - 1 }, 1e3);
+    let mut disp = Figure::new(
         &format!("Displacements at the contact point{suffix}"),
-        "Time (s)",
-        "Displacement, downward (mm)",
-    )
-    .with(
-        "wheel",
-        tw,
-        &scaled(Channel::WheelDisplacement { wheel: j - 1 }, 1e3),
-    )
-    .with(
-        "rail under wheel",
-        tw,
-        &scaled(Channel::RailDisplacement { wheel: j - 1 }, 1e3),
-    )
-    .with(
-        "irregularity depth",
-        tw,
-        &scaled(Channel::Irregularity { wheel: j - 1 }, 1e3),
+        vec![
+            Chart::new("", "Time (s)", "Displacement, down (mm)")
+                .with(
+                    "wheel",
+                    tw,
+                    &scaled(Channel::WheelDisplacement { wheel: j - 1 }, 1e3),
+                )
+                .with(
+                    "rail under wheel",
+                    tw,
+                    &scaled(Channel::RailDisplacement { wheel: j - 1 }, 1e3),
+                ),
+            Chart::new("", "Time (s)", "Irregularity depth (mm)").with(
+                "irregularity depth",
+                tw,
+                &irregularity,
+            ),
+        ],
     );
+    // A perfect track: no irregularity panel.
+    if irregularity.iter().all(|v| *v == 0.0 || v.is_nan()) {
+        disp.panels.pop();
+    }
     charts.push(("displacement", disp));
     let mut layers = Chart::new(
-        "Track bed at the monitored sleeper",
+        &format!(
+            "Track bed at sleeper {} (x = {:.2} m)",
+            s.monitored_sleeper, s.monitored_sleeper_position_m
+        ),
         "Time (s)",
-        "Displacement, downward (mm)",
+        "Displacement, down (mm)",
     );
     for layer in BedLayer::ALL {
         let c = Channel::BedDisplacement { layer };
@@ -256,19 +329,30 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Chart)> {
             layers = layers.with(layer.name(), tw, &scaled(c, 1e3));
         }
     }
-    charts.push(("track_layers", layers));
+    charts.push(("track_layers", one(layers)));
     if nw > 1 {
-        let mut susp = Chart::new(
-            &format!("Suspension force factors{suffix}"),
-            "Time (s)",
-            "Force / P_static (-), compression positive",
-        );
-        for c in &h.channels {
-            if let Channel::SuspensionForce { name } = c {
-                susp = susp.with(&name.replace('_', " "), tw, &scaled(*c, 1.0 / p0));
+        // Secondary and primary forces differ by about 2×: a panel each.
+        let mut panels = Vec::new();
+        for level in ["secondary", "primary"] {
+            let mut c = Chart::new("", "Time (s)", &format!("{level} / P_static (-)"));
+            for ch in &h.channels {
+                if let Channel::SuspensionForce { name } = ch {
+                    if name.starts_with(level) {
+                        c = c.with(&name.replace('_', " "), tw, &scaled(*ch, 1.0 / p0));
+                    }
+                }
+            }
+            if !c.series.is_empty() {
+                panels.push(c);
             }
         }
-        charts.push(("suspension", susp));
+        charts.push((
+            "suspension",
+            Figure::new(
+                &format!("Suspension force factors, compression positive{suffix}"),
+                panels,
+            ),
+        ));
     }
     charts
 }

@@ -143,8 +143,13 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
     // Figures against the first varied value; one curve per second value.
     let mut groups: BTreeMap<String, Vec<&Point>> = BTreeMap::new();
     for p in points {
+        // The second key is named once, in the title: a curve is labelled
+        // by its value only.
         let g = match (keys.get(1), p.values.get(1)) {
-            (Some(k), Some(v)) => format!(", {k} = {v}"),
+            (Some(_), Some(v)) => format!(
+                ", {}",
+                crate::plot::style::tick_label(*v, 0.0, crate::plot::TickFormat::Power)
+            ),
             _ => String::new(),
         };
         groups.entry(g).or_default().push(p);
@@ -152,7 +157,12 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
     let x_label = keys[0].clone();
     match sweep.analysis {
         Analysis::Run => {
-            let mut forces = Chart::new(&format!("{title}: impact forces"), &x_label, "Force (kN)");
+            let several = groups.len() > 1;
+            let heading = match keys.get(1) {
+                Some(k) if several => format!("{title}: impact forces (curves by {k})"),
+                _ => format!("{title}: impact forces"),
+            };
+            let mut forces = Chart::new(&heading, &x_label, "Force (kN)");
             for (g, ps) in &groups {
                 let x: Vec<f64> = ps.iter().map(|p| p.values[0]).collect();
                 let col = |f: &dyn Fn(&crate::batch::RunRow) -> Option<f64>| -> Vec<f64> {
@@ -163,6 +173,11 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                 forces = forces
                     .with(&format!("P1{g}"), &x, &col(&|r| r.p1_max_n))
                     .with(&format!("P2{g}"), &x, &col(&|r| r.p2_max_n));
+                // With curves by a second key, P1 and P2 only (the heat map
+                // holds the largest force): fewer curves than colours.
+                if several {
+                    continue;
+                }
                 if ps
                     .iter()
                     .any(|p| p.run.as_ref().is_some_and(|r| r.jenkins_p2_n.is_some()))

@@ -51,6 +51,10 @@ pub struct RunSummary {
     /// Frequency of the bending branch of the highest rail mode kept (Hz).
     pub highest_rail_mode_hz: f64,
     pub sleepers: usize,
+    /// The sleeper whose bed the history records (1-based) and its
+    /// position on the track (m).
+    pub monitored_sleeper: usize,
+    pub monitored_sleeper_position_m: f64,
     pub track_length_m: f64,
     pub dof_count: usize,
     pub steps: usize,

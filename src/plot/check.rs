@@ -1,0 +1,273 @@
+//! A figure check that needs no human: read an SVG written by
+//! [`super::render_figure`] back and report what is drawn outside its
+//! frame, data hidden under a legend, and text boxes that overlap or leave
+//! the canvas.
+//!
+//! What is what, from the drawing's conventions: a frame is a closed
+//! polyline in [`super::FRAME`]; data are lines and circles in one of
+//! [`super::COLORS`]; a legend is a white box (opacity 0.9) drawn after
+//! the data, and what lies inside it after it is its content. Text boxes
+//! come from the font metrics of the embedded font (the same face the
+//! figure names first), the anchor and `dy`, and the rotation.
+
+use super::layout::Rect;
+
+/// One finding, in words, with where it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Defect(pub String);
+
+impl std::fmt::Display for Defect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+fn hex(c: &plotters::style::RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+fn points(s: &str) -> Vec<(f64, f64)> {
+    s.split_whitespace()
+        .filter_map(|p| {
+            let (a, b) = p.split_once(',')?;
+            Some((a.parse().ok()?, b.parse().ok()?))
+        })
+        .collect()
+}
+
+fn num(n: &roxmltree::Node, a: &str) -> f64 {
+    n.attribute(a)
+        .and_then(|v| v.trim_end_matches("mm").parse().ok())
+        .unwrap_or(0.0)
+}
+
+/// The box of a `<text>` element (device units).
+fn text_box(n: &roxmltree::Node) -> Option<(Rect, String)> {
+    let text: String = n.text()?.trim().to_string();
+    if text.trim().is_empty() {
+        return None;
+    }
+    let (x, y, em) = (num(n, "x"), num(n, "y"), num(n, "font-size"));
+    let (w, h) = super::text_size(&text, 1.24 * em);
+    let x0 = match n.attribute("text-anchor") {
+        Some("end") => x - w,
+        Some("middle") => x - 0.5 * w,
+        _ => x,
+    };
+    let y0 = match n.attribute("dy") {
+        Some("0.76em") => y,
+        Some("0.5ex") => y - 0.5 * h,
+        _ => y - h,
+    };
+    // Glyph boxes include side bearings and line gap: trim 6 % of the em.
+    let t = 0.06 * em;
+    let mut r = Rect {
+        x0: x0 + t,
+        y0: y0 + t,
+        x1: x0 + w - t,
+        y1: y0 + h - t,
+    };
+    if let Some(tr) = n.attribute("transform") {
+        if tr.starts_with("rotate(90") || tr.starts_with("rotate(270") {
+            // A quarter turn about (x, y).
+            let (dx0, dx1, dy0, dy1) = (r.x0 - x, r.x1 - x, r.y0 - y, r.y1 - y);
+            let (a, b) = if tr.starts_with("rotate(270") {
+                ((dy0, -dx1), (dy1, -dx0))
+            } else {
+                ((-dy1, dx0), (-dy0, dx1))
+            };
+            r = Rect {
+                x0: x + a.0,
+                y0: y + a.1,
+                x1: x + b.0,
+                y1: y + b.1,
+            };
+        }
+    }
+    Some((r, text))
+}
+
+/// A drawn data element: its document index, what it is, its points and
+/// the tolerance (half its width, its radius).
+struct Drawn {
+    index: usize,
+    what: String,
+    points: Vec<(f64, f64)>,
+    tol: f64,
+}
+
+/// Check an SVG written by this module; empty when clean.
+pub fn check_svg(svg: &str) -> Vec<Defect> {
+    let doc = match roxmltree::Document::parse(svg) {
+        Ok(d) => d,
+        Err(e) => return vec![Defect(format!("not a well-formed SVG: {e}"))],
+    };
+    let root = doc.root_element();
+    let view: Vec<f64> = root
+        .attribute("viewBox")
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    let canvas = if view.len() == 4 {
+        Rect::new(view[0], view[1], view[2], view[3])
+    } else {
+        Rect::new(0.0, 0.0, num(&root, "width"), num(&root, "height"))
+    };
+    let frame_colour = hex(&super::FRAME);
+    let palette: Vec<String> = super::COLORS.iter().map(hex).collect();
+    let mut frames: Vec<Rect> = Vec::new();
+    let mut legends: Vec<(usize, Rect)> = Vec::new();
+    let mut data: Vec<Drawn> = Vec::new();
+    let mut texts: Vec<(Rect, String)> = Vec::new();
+    let mut out = Vec::new();
+    for (k, n) in root.descendants().filter(|n| n.is_element()).enumerate() {
+        let stroke = n.attribute("stroke").unwrap_or("none").to_uppercase();
+        let fill = n.attribute("fill").unwrap_or("none").to_uppercase();
+        let width = num(&n, "stroke-width");
+        match n.tag_name().name() {
+            "polyline" | "line" => {
+                let p = if n.tag_name().name() == "line" {
+                    vec![
+                        (num(&n, "x1"), num(&n, "y1")),
+                        (num(&n, "x2"), num(&n, "y2")),
+                    ]
+                } else {
+                    points(n.attribute("points").unwrap_or(""))
+                };
+                if stroke == frame_colour && p.len() >= 5 {
+                    let (mut r, mut first) = (Rect::new(0.0, 0.0, 0.0, 0.0), true);
+                    for q in &p {
+                        if first {
+                            r = Rect::new(q.0, q.1, 0.0, 0.0);
+                            first = false;
+                        }
+                        r.x0 = r.x0.min(q.0);
+                        r.x1 = r.x1.max(q.0);
+                        r.y0 = r.y0.min(q.1);
+                        r.y1 = r.y1.max(q.1);
+                    }
+                    frames.push(r);
+                } else if palette.contains(&stroke) {
+                    data.push(Drawn {
+                        index: k,
+                        what: format!("a {stroke} line"),
+                        points: p,
+                        tol: 0.5 * width + 1.0,
+                    });
+                }
+            }
+            "circle" if palette.contains(&fill) || palette.contains(&stroke) => {
+                let r = num(&n, "r");
+                let c = (num(&n, "cx"), num(&n, "cy"));
+                data.push(Drawn {
+                    index: k,
+                    what: format!("a {fill} marker"),
+                    points: vec![c],
+                    tol: r + 1.0,
+                });
+            }
+            "rect" if fill == "#FFFFFF" && n.attribute("opacity") == Some("0.9") => {
+                legends.push((
+                    k,
+                    Rect::new(
+                        num(&n, "x"),
+                        num(&n, "y"),
+                        num(&n, "width"),
+                        num(&n, "height"),
+                    ),
+                ));
+            }
+            "text" => {
+                if let Some(t) = text_box(&n) {
+                    texts.push(t);
+                }
+            }
+            _ => {}
+        }
+    }
+    if frames.is_empty() {
+        out.push(Defect("no frame found".into()));
+    }
+    for Drawn {
+        index: k,
+        what,
+        points: pts,
+        tol,
+    } in &data
+    {
+        // Legend content: inside a legend drawn before it.
+        let in_legend = legends
+            .iter()
+            .any(|(i, r)| i < k && pts.iter().all(|p| r.grown(*tol).contains(*p)));
+        if in_legend {
+            continue;
+        }
+        if let Some(p) = pts
+            .iter()
+            .find(|p| !frames.iter().any(|f| f.grown(*tol).contains(**p)))
+        {
+            out.push(Defect(format!(
+                "{what} reaches ({:.0}, {:.0}), outside every frame",
+                p.0, p.1
+            )));
+        }
+        // Under a legend drawn after it: sample the segments.
+        for (i, r) in legends.iter().filter(|(i, _)| i > k) {
+            let hit = pts.windows(2).any(|w| {
+                (0..=16).any(|s| {
+                    let t = s as f64 / 16.0;
+                    let q = (
+                        w[0].0 + t * (w[1].0 - w[0].0),
+                        w[0].1 + t * (w[1].1 - w[0].1),
+                    );
+                    r.grown(-tol).contains(q)
+                })
+            }) || (pts.len() == 1 && r.contains(pts[0]));
+            if hit {
+                out.push(Defect(format!(
+                    "{what} is hidden under the legend (element {i})"
+                )));
+                break;
+            }
+        }
+    }
+    for (i, (a, ta)) in texts.iter().enumerate() {
+        if !canvas.holds(a, 1.0) {
+            out.push(Defect(format!("text '{ta}' leaves the canvas")));
+        }
+        for (b, tb) in &texts[i + 1..] {
+            if a.overlaps(b) {
+                out.push(Defect(format!("texts '{ta}' and '{tb}' overlap")));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A line leaving the frame, a marker under the legend, and two texts
+    /// on top of each other are each reported; the clean parts are not.
+    #[test]
+    fn finds_planted_defects() {
+        let svg = r##"<svg width="10mm" height="10mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
+<polyline fill="none" stroke="#0072B2" stroke-width="4" points="60,60 120,80 "/>
+<polyline fill="none" stroke="#0072B2" stroke-width="4" points="120,80 390,20 "/>
+<circle cx="300" cy="60" r="5" fill="#D55E00" stroke="none"/>
+<polyline fill="none" stroke="#000001" stroke-width="2" points="50,250 350,250 350,50 50,50 50,250 "/>
+<rect x="280" y="52" width="60" height="30" opacity="0.9" fill="#FFFFFF" stroke="none"/>
+<circle cx="290" cy="70" r="5" fill="#D55E00" stroke="none"/>
+<text x="100" y="280" dy="0.76em" text-anchor="middle" font-size="12">Time (s)</text>
+<text x="104" y="282" dy="0.76em" text-anchor="middle" font-size="12">Force</text>
+<text x="300" y="262" dy="0.76em" text-anchor="middle" font-size="12">far</text>
+</svg>"##;
+        let d: Vec<String> = check_svg(svg).into_iter().map(|d| d.0).collect();
+        assert_eq!(d.len(), 3, "{d:#?}");
+        assert!(d[0].contains("outside every frame") && d[0].contains("390"));
+        assert!(d[1].contains("hidden under the legend"));
+        assert!(d[2].contains("'Time (s)' and 'Force' overlap"));
+    }
+}

@@ -1,0 +1,233 @@
+//! Heat maps: one cell per value of a regular grid, a perceptually ordered
+//! colour scale and its bar.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{draw_err, register_font, DrawResult, FigureStyle, FAMILY};
+use crate::error::{Error, Result};
+use crate::output::Files;
+
+/// A heat map: `z[i][j]` at `(x[i], y[j])` on a regular grid, one cell
+/// per value (the edges halfway between neighbours), coloured on a
+/// perceptually ordered blue–yellow scale with a colour bar.
+#[derive(Debug, Clone)]
+pub struct HeatMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub z_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<Vec<f64>>,
+}
+
+/// Round tick values covering `[lo, hi]`: steps of 1, 2 or 5 × 10ⁿ, about
+/// five of them.
+fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let raw = (hi - lo) / 4.0;
+    if raw.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return vec![lo];
+    }
+    let p = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * p)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * p);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Cell edges of sorted centres.
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        let h = c[0].abs().max(1.0) * 0.05;
+        return vec![c[0] - h, c[0] + h];
+    }
+    let mut e = vec![c[0] - 0.5 * (c[1] - c[0])];
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(c[c.len() - 1] + 0.5 * (c[c.len() - 1] - c[c.len() - 2]));
+    e
+}
+
+/// A colour of the scale at `t` in [0, 1] (dark blue → teal → yellow).
+fn scale_colour(t: f64) -> RGBColor {
+    let stops = [
+        (0.0, (48, 18, 120)),
+        (0.5, (33, 145, 140)),
+        (1.0, (253, 231, 37)),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let k = if t < 0.5 { 0 } else { 1 };
+    let (t0, a) = stops[k];
+    let (t1, b) = stops[k + 1];
+    let u = (t - t0) / (t1 - t0);
+    let mix = |p: u8, q: u8| (p as f64 + u * (q as f64 - p as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn draw_heatmap<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    h: &HeatMap,
+    st: &FigureStyle,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(draw_err)?;
+    let fig = super::Figure::new(&h.title, vec![]);
+    let areas = super::split(&root, &fig, st)?;
+    let body = &areas[0];
+    let (tick, label) = (st.font(st.tick_pt), st.font(st.label_pt));
+    let finite_z = h.z.iter().flatten().filter(|v| v.is_finite());
+    let (zlo, zhi) = finite_z.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(*v), b.max(*v))
+    });
+    let zspan = if zhi > zlo { zhi - zlo } else { 1.0 };
+    let zticks = nice_ticks(zlo, zlo + zspan);
+    let zfmt = |v: &f64| super::style::tick_label(*v, zspan, st.ticks);
+    let zw = zticks
+        .iter()
+        .map(|v| super::text_size(&zfmt(v), tick).0)
+        .fold(0.0, f64::max);
+    // The colour bar's strip: gap, bar, tick, labels, gap, rotated label.
+    let (gap, bar_w) = (st.px(5.0), st.px(5.0));
+    let reserve = gap + bar_w + st.px(2.0) + zw + st.px(3.0) + st.px(st.label_pt) * 1.3;
+    let (bw, _) = body.dim_in_pixel();
+    let (main, _) = body.split_horizontally((bw as f64 - reserve).max(bw as f64 * 0.5) as u32);
+    let (ex, ey) = (edges(&h.x), edges(&h.y));
+    let fmt = |v: &f64| super::style::tick_label(*v, 0.0, st.ticks);
+    let widest = [ey[0], ey[ey.len() - 1]]
+        .iter()
+        .map(|v| super::text_size(&fmt(v), tick).0)
+        .fold(0.0, f64::max);
+    let axis = st.px(st.axis_pt).round().max(1.0) as u32;
+    let mut chart = ChartBuilder::on(&main)
+        .margin_top(st.px(4.0) as i32)
+        .margin_right(st.px(2.0) as i32)
+        .margin_left(st.px(1.0) as i32)
+        .x_label_area_size((st.px(st.tick_pt) * 1.6 + st.px(st.label_pt) * 1.5) as i32)
+        .y_label_area_size((widest + st.px(st.label_pt) * 1.25 + st.px(6.0)) as i32)
+        .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(5)
+        .y_labels(5)
+        .x_label_formatter(&fmt)
+        .y_label_formatter(&fmt)
+        .x_desc(&h.x_label)
+        .y_desc(&h.y_label)
+        .label_style((FAMILY, tick))
+        .axis_desc_style((FAMILY, label))
+        .axis_style(BLACK.stroke_width(axis))
+        .set_all_tick_mark_size(st.px(2.5) as i32)
+        .draw()
+        .map_err(draw_err)?;
+    let mut cells = Vec::new();
+    for (i, row) in h.z.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            if v.is_finite() {
+                let c = scale_colour((v - zlo) / zspan);
+                cells.push(Rectangle::new(
+                    [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                    c.filled(),
+                ));
+            }
+        }
+    }
+    chart.draw_series(cells).map_err(draw_err)?;
+    let (fx0, fx1, fy0, fy1) = (ex[0], ex[ex.len() - 1], ey[0], ey[ey.len() - 1]);
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(fx0, fy0), (fx1, fy0), (fx1, fy1), (fx0, fy1), (fx0, fy0)],
+            super::FRAME.stroke_width(axis),
+        )))
+        .map_err(draw_err)?;
+    // The colour bar, drawn in device units beside the frame.
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let (bx0, bx1) = (px.end as f64 + gap, px.end as f64 + gap + bar_w);
+    let (by0, by1) = (py.start as f64, py.end as f64);
+    let steps = 100;
+    for k in 0..steps {
+        let (a, b) = (
+            by1 - (by1 - by0) * k as f64 / steps as f64,
+            by1 - (by1 - by0) * (k + 1) as f64 / steps as f64,
+        );
+        root.draw(&Rectangle::new(
+            [(bx0 as i32, b.floor() as i32), (bx1 as i32, a.ceil() as i32)],
+            scale_colour((k as f64 + 0.5) / steps as f64).filled(),
+        ))
+        .map_err(draw_err)?;
+    }
+    root.draw(&PathElement::new(
+        vec![
+            (bx0 as i32, by0 as i32),
+            (bx1 as i32, by0 as i32),
+            (bx1 as i32, by1 as i32),
+            (bx0 as i32, by1 as i32),
+            (bx0 as i32, by0 as i32),
+        ],
+        BLACK.stroke_width(axis),
+    ))
+    .map_err(draw_err)?;
+    for v in &zticks {
+        let y = by1 - (by1 - by0) * (v - zlo) / zspan;
+        root.draw(&PathElement::new(
+            vec![(bx1 as i32, y as i32), ((bx1 + st.px(2.0)) as i32, y as i32)],
+            BLACK.stroke_width(axis),
+        ))
+        .map_err(draw_err)?;
+        root.draw(&Text::new(
+            zfmt(v),
+            ((bx1 + st.px(3.0)) as i32, y as i32),
+            (FAMILY, tick)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(draw_err)?;
+    }
+    root.draw(&Text::new(
+        h.z_label.clone(),
+        (
+            (bx1 + st.px(3.0) + zw + st.px(2.0)) as i32,
+            (0.5 * (by0 + by1)) as i32,
+        ),
+        (FAMILY, label)
+            .into_font()
+            .transform(FontTransform::Rotate270)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Top)),
+    ))
+    .map_err(draw_err)?;
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+/// Render a heat map to `<stem>.png` and `<stem>.svg` in `dir`, in its
+/// figure style.
+pub fn render_heatmap(h: &HeatMap, stem: &str, dir: &mut dyn Files) -> Result<()> {
+    register_font();
+    let st = dir.figure_style();
+    let png_name = format!("{stem}.png");
+    let png = dir.path_for(&png_name)?;
+    {
+        let root = BitMapBackend::new(&png, st.canvas()).into_drawing_area();
+        draw_heatmap(root, h, &st).map_err(|e| Error::write(&dir.shown(&png_name), e))?;
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, st.canvas()).into_drawing_area();
+        let name = format!("{stem}.svg");
+        draw_heatmap(root, h, &st).map_err(|e| Error::write(&dir.shown(&name), e))?;
+    }
+    dir.write(
+        &format!("{stem}.svg"),
+        super::physical_svg(&svg, &st).as_bytes(),
+    )
+}

@@ -1,0 +1,156 @@
+//! The figure check: every chart kind rendered in every preset, and every
+//! SVG in `figures/`, has nothing drawn outside its frame, no data under a
+//! legend and no overlapping text.
+mod common;
+
+use trackdyn::plot::check::check_svg;
+use trackdyn::plot::{figure_svg, Chart, Figure, FigureStyle, Preset};
+
+fn sine(n: usize, f: f64, a: f64) -> (Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+    let y = t
+        .iter()
+        .map(|t| a * (2.0 * std::f64::consts::PI * f * t).sin())
+        .collect();
+    (t, y)
+}
+
+/// The chart kinds the reports draw.
+fn kinds() -> Vec<(&'static str, Figure)> {
+    let (t, y) = sine(2000, 3.0, 1.0);
+    let (_, z) = sine(2000, 7.0, 0.4);
+    // A zig-zag: the sharp corners that drew spikes.
+    let zig: Vec<f64> = (0..2000)
+        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let lines = Chart::new(
+        "A long title of a chart with four lines that has to wrap or shrink to fit the column",
+        "Time (s)",
+        "Contact force factor P / P_static (-)",
+    )
+    .with("wheel 1 (leading)", &t, &y)
+    .with("wheel 2", &t, &z)
+    .with("wheel 3", &t, &zig)
+    .with(
+        "wheel 4",
+        &t,
+        &y.iter().map(|v| 0.5 * v).collect::<Vec<_>>(),
+    )
+    .annotate(0.08, 1.0, "peak 1.00 at 0.083 s")
+    .annotate(0.08, 1.0, "a second label at the same point")
+    .band(0.5, 0.7, "contact loss 0.2 s");
+    let f: Vec<f64> = (1..2000).map(|i| i as f64).collect();
+    let psd: Vec<f64> = f
+        .iter()
+        .map(|f| 1e-8 / (1.0 + (f / 50.0).powi(2)))
+        .collect();
+    let log = Chart::new("PSD", "Frequency (Hz)", "PSD (N²/Hz)")
+        .with("contact force", &f, &psd)
+        .with(
+            "prediction",
+            &f,
+            &psd.iter().map(|v| 2.0 * v).collect::<Vec<_>>(),
+        )
+        .log(true, true)
+        .annotate(50.0, 1e-8, "52.0 Hz V/d");
+    let mut phase: Vec<f64> = f.iter().map(|f| -(f * 0.3) % 180.0 - 1.0).collect();
+    phase[500] = f64::NAN;
+    let semilog = Chart::new("Phase", "Frequency (Hz)", "Phase (°)")
+        .with("mid-span", &f, &phase)
+        .log(true, false)
+        .hline(-90.0, "−90°");
+    let pts = Chart::new("Mode frequencies", "Mode", "Frequency (Hz)")
+        .with_points("modes", &[1.0, 2.0, 3.0, 4.0], &[1.2, 5.0, 80.0, 610.0])
+        .annotate(4.0, 610.0, "pinned-pinned 610 Hz")
+        .annotate(3.0, 80.0, "P2 80 Hz")
+        .annotate(2.0, 5.0, "bogie bounce")
+        .annotate(1.0, 1.2, "body bounce")
+        .y_band(500.0, 700.0, "80 % band");
+    let tiny = Chart::new("Small values", "Time (s)", "Displacement (m)").with(
+        "rail",
+        &t,
+        &y.iter().map(|v| 2e-8 * v).collect::<Vec<_>>(),
+    );
+    let panels = Figure::new(
+        "Displacements at the contact point",
+        vec![
+            Chart::new("", "Time (s)", "Displacement (mm)")
+                .with("wheel", &t, &y)
+                .with("rail", &t, &z),
+            Chart::new("", "Time (s)", "Irregularity (mm)").with("irregularity", &t, &zig),
+        ],
+    );
+    let one = |c: Chart| Figure::new(&c.title.clone(), vec![c]);
+    vec![
+        ("lines", one(lines)),
+        ("loglog", one(log)),
+        ("semilog", one(semilog)),
+        ("points", one(pts)),
+        ("tiny", one(tiny)),
+        ("panels", panels),
+    ]
+}
+
+#[test]
+fn every_chart_kind_passes_in_every_preset() {
+    let mut failures = Vec::new();
+    for preset in [Preset::Single, Preset::Double, Preset::Slide] {
+        for titles in [true, false] {
+            let st = FigureStyle {
+                titles,
+                ..FigureStyle::preset(preset)
+            };
+            for (name, fig) in kinds() {
+                let svg = figure_svg(&fig, &st).unwrap();
+                if let Ok(dir) = std::env::var("TRACKDYN_KEEP_FIGURES") {
+                    let mut out = trackdyn::output::OutputDir::create(
+                        &std::path::Path::new(&dir).join(format!("{name}-{preset:?}-{titles}")),
+                    )
+                    .unwrap();
+                    out.set_figure_style(st);
+                    trackdyn::plot::render_figure(&fig, name, &mut out).unwrap();
+                    out.publish().unwrap();
+                }
+                for d in check_svg(&svg) {
+                    failures.push(format!("{name} ({preset:?}, titles {titles}): {d}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every SVG in `figures/` (as committed: `trackdyn figures` writes them)
+/// passes the check.
+#[test]
+fn every_committed_figure_passes() {
+    // TRACKDYN_FIGURES_DIR checks another folder (e.g. a fresh `trackdyn
+    // figures --out`).
+    let root = std::env::var("TRACKDYN_FIGURES_DIR").map_or_else(
+        |_| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures"),
+        std::path::PathBuf::from,
+    );
+    let mut stack = vec![root.clone()];
+    let (mut n, mut failures) = (0, Vec::new());
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "svg") {
+                n += 1;
+                let svg = std::fs::read_to_string(&p).unwrap();
+                for d in check_svg(&svg) {
+                    failures.push(format!("{}: {d}", p.strip_prefix(&root).unwrap().display()));
+                }
+            }
+        }
+    }
+    assert!(n > 50, "only {n} figures found");
+    assert!(
+        failures.is_empty(),
+        "{} defects:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
