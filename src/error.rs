@@ -82,13 +82,10 @@ pub enum Error {
     /// An eigenvalue solver failed.
     #[error("eigenanalysis failed: {0}")]
     Eigen(String),
-    /// A file could not be read.
-    #[error("cannot read {path}: {source}")]
-    Read {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file could not be read. The cause is part of the message and not
+    /// a `source` too: an error chain would print it twice.
+    #[error("cannot read {path}: {cause}")]
+    Read { path: String, cause: std::io::Error },
     /// A scenario (file or `--set` value) does not fit the schema.
     #[error("{origin}: {message}")]
     Parse { origin: String, message: String },

@@ -171,6 +171,12 @@ impl Simulation {
             duration_s: steps as f64 * set.newmark.dt,
             speed_m_per_s: sys.speed,
             stopped_early: outcome.stopped,
+            warnings: crate::scenario::warnings::time_step_warning(
+                sys.track.rail.highest_bending_frequency_hz(),
+                set.newmark.dt,
+            )
+            .into_iter()
+            .collect(),
             derived: sys.derived.clone(),
         };
         let wall = start.elapsed().as_secs_f64();

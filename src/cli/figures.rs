@@ -40,8 +40,9 @@ pub fn main(
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
-        let result = super::simulate(&sim, quiet, name, None)
+        let mut result = super::simulate(&sim, quiet, name, None)
             .with_context(|| format!("simulation of {} failed", path.display()))?;
+        super::add_warnings(&sc, &mut result);
         dir.write_json("summary.json", &result.summary)?;
         for (file, chart) in report::run::charts(&result) {
             trackdyn::plot::render_figure(&chart, file, &mut dir)?;

@@ -81,6 +81,17 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
 
 /// Run a simulation with a progress bar (unless `quiet`) and the interrupt
 /// flag; an interrupted run is an error.
+/// Put the scenario's warnings before the run's own in `out`'s summary
+/// and print them all (to stderr, also with `--quiet`).
+pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simulation::RunOutput) {
+    let mut w = sc.warnings();
+    w.append(&mut out.summary.warnings);
+    for line in &w {
+        eprintln!("warning: {line}");
+    }
+    out.summary.warnings = w;
+}
+
 pub fn simulate(
     sim: &trackdyn::simulation::Simulation,
     quiet: bool,

@@ -10,7 +10,7 @@ pub fn main(c: &Common) -> Result<()> {
     let (sc, mut dir) = super::open(c, super::Job::Run)?;
     let sim = sc.build()?;
     let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
-    let out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario), Some(&mut history))
+    let mut out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario), Some(&mut history))
         .with_context(|| {
             format!(
                 "simulation of {} failed; no outputs were written",
@@ -18,6 +18,7 @@ pub fn main(c: &Common) -> Result<()> {
             )
         })?;
     history.finish()?;
+    super::add_warnings(&sc, &mut out);
     report::run::write(&out, &mut dir)?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();

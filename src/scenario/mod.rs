@@ -21,6 +21,7 @@ mod plan;
 pub mod schema;
 mod spectral;
 mod validate;
+pub mod warnings;
 
 use std::path::Path;
 
@@ -321,9 +322,9 @@ pub const MAX_DATA_BYTES: u64 = 512 << 20;
 /// Read at most `limit` bytes of a text file.
 pub fn read_limited(path: &Path, limit: u64) -> Result<String> {
     use std::io::Read;
-    let read_err = |source| Error::Read {
+    let read_err = |cause| Error::Read {
         path: path.display().to_string(),
-        source,
+        cause,
     };
     let file = std::fs::File::open(path).map_err(read_err)?;
     let mut buf = Vec::new();

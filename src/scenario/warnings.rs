@@ -1,0 +1,93 @@
+//! Inputs that are valid but probably not what was meant: the run goes on,
+//! and the warning is printed and kept in `summary.json`.
+
+use super::Scenario;
+use crate::model::excitation::ExcitationSpec;
+
+/// Total dip angles above this (rad) are far beyond measured joints
+/// (Jenkins et al. 1974 and Table 2 use 0.005–0.02 rad; the impulse model
+/// assumes small angles).
+pub const MAX_PLAUSIBLE_DIP_RAD: f64 = 0.1;
+
+/// Fewer time steps than this per period of the highest rail mode: the
+/// average-acceleration rule lengthens that period by about
+/// `(ωΔt)²/12` (5 % at 8 steps).
+pub const MIN_STEPS_PER_PERIOD: f64 = 8.0;
+
+impl Scenario {
+    /// Inputs that run but are probably not what was meant, one sentence
+    /// each naming the field and the value.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.run.speed_kmh == 0.0 {
+            w.push(
+                "run.speed_kmh = 0: the wagon stands still; the run is its settling on the track"
+                    .to_string(),
+            );
+        }
+        let pad = &self.model.support.pad;
+        if pad.stiffness_n_per_m == 0.0 {
+            w.push(format!(
+                "pad.stiffness_n_per_m = 0: the rail rests on the fastener alone ({:.3e} N/m)",
+                self.model.support.fastener.stiffness_n_per_m
+            ));
+        }
+        let ctx = self.excitation_context();
+        let offsets = self.wheel_offsets();
+        let lead = offsets.last().copied().unwrap_or(0.0);
+        let travel = self.speed_m_per_s() * self.duration_s();
+        let x0 = self.start_position_m();
+        for (k, e) in self.model.excitations.iter().enumerate() {
+            if let ExcitationSpec::DippedJoint {
+                total_angle_rad, ..
+            } = e
+            {
+                if *total_angle_rad > MAX_PLAUSIBLE_DIP_RAD {
+                    w.push(format!(
+                        "excitation.{k}.total_angle_rad = {total_angle_rad} rad is above {MAX_PLAUSIBLE_DIP_RAD} rad ({:.1}°): measured joints dip 0.005–0.02 rad",
+                        total_angle_rad.to_degrees()
+                    ));
+                }
+            }
+            // Rail defects only: a wheel flat travels with its wheel.
+            if !e.is_discrete() || e.kind() == "wheel_flat" {
+                continue;
+            }
+            let (a, b) = e.extent(&ctx);
+            for (j, o) in offsets.iter().enumerate() {
+                let from = x0 + o - lead;
+                let to = from + travel;
+                let what = format!(
+                    "wheel {} never passes excitation.{k} ({}, {a:.3}–{b:.3} m)",
+                    j + 1,
+                    e.kind()
+                );
+                if to < a {
+                    w.push(format!(
+                        "{what}: the run ends with it at {to:.3} m; lengthen run.duration_s or run.distance_m"
+                    ));
+                } else if from > b {
+                    w.push(format!(
+                        "{what}: it starts past it at {from:.3} m; see run.start_position_m"
+                    ));
+                } else if to < b {
+                    w.push(format!("{what} whole: the run ends with it at {to:.3} m"));
+                }
+            }
+        }
+        w
+    }
+}
+
+/// The time-step warning: the highest rail mode `f_max` (Hz) with step
+/// `dt` (s), if it has fewer than [`MIN_STEPS_PER_PERIOD`] steps per period.
+pub fn time_step_warning(f_max: f64, dt: f64) -> Option<String> {
+    let steps = 1.0 / (f_max * dt);
+    let wdt = 2.0 * std::f64::consts::PI * f_max * dt;
+    (steps < MIN_STEPS_PER_PERIOD).then(|| {
+        format!(
+            "run.dt_s = {dt:e} s gives the highest rail mode ({f_max:.0} Hz) {steps:.1} steps per period (fewer than {MIN_STEPS_PER_PERIOD}: its period is {:.0} % long); lower run.dt_s or track.rail_modes",
+            100.0 * wdt * wdt / 12.0
+        )
+    })
+}
