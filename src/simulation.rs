@@ -123,6 +123,17 @@ impl Simulation {
             })
             .collect();
         let jenkins = jenkins_reference(sys, &static_loads, p2.as_ref())?;
+        let first_defect: Vec<Option<f64>> = impacts
+            .iter()
+            .map(|w| {
+                w.impacts
+                    .iter()
+                    .filter(|i| i.cause.starts_with("excitation"))
+                    .map(|i| i.meets_defect_s)
+                    .next()
+            })
+            .collect();
+        let readings = crate::analysis::readings::readings(&history, &first_defect);
         let (std, p99) = stats.std_and_p99();
         let steps = outcome.steps;
         let summary = RunSummary {
@@ -171,6 +182,7 @@ impl Simulation {
             duration_s: steps as f64 * set.newmark.dt,
             speed_m_per_s: sys.speed,
             stopped_early: outcome.stopped,
+            readings,
             warnings: crate::scenario::warnings::time_step_warning(
                 sys.track.rail.highest_bending_frequency_hz(),
                 set.newmark.dt,

@@ -2,6 +2,7 @@
 pub mod impact;
 pub mod modes;
 pub mod prediction;
+pub mod readings;
 pub mod receptance;
 pub mod response_spectra;
 pub mod spectrum;

@@ -63,6 +63,9 @@ pub struct RunSummary {
     pub speed_m_per_s: f64,
     /// The run was stopped by an observer before its planned end.
     pub stopped_early: bool,
+    /// Values a validation cites (period, settled means, displacement
+    /// rise, suspension force ranges), read off the history.
+    pub readings: crate::analysis::readings::Readings,
     /// Inputs that ran but are probably not what was meant (see
     /// `Scenario::warnings` and the time-step rule).
     pub warnings: Vec<String>,
