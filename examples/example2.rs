@@ -37,6 +37,7 @@ pub fn example2_model() -> ModelSpec {
             wheelset_base_m: 1.675,
             wheel_radius_m: 0.5,
             rail_share: 0.5,
+            static_wheel_load_n: None,
         }),
         single_wheel: None,
         track: TrackSpec {

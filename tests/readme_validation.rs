@@ -23,7 +23,11 @@ fn f(v: &Value, path: &[&str]) -> f64 {
 
 /// Within half a unit of the printed last digit.
 fn printed(value: f64, shown: f64, unit: f64) {
-    assert!((value - shown).abs() <= 0.5 * unit, "{value} is not {shown} (±{})", 0.5 * unit);
+    assert!(
+        (value - shown).abs() <= 0.5 * unit,
+        "{value} is not {shown} (±{})",
+        0.5 * unit
+    );
 }
 
 #[test]
@@ -66,7 +70,11 @@ fn example3_fermer_nielsen() {
     let s = summary("fermer-nielsen-1995");
     let p0 = f(&s, &["static_wheel_load_n", "3"]);
     printed(f(&s, &["first_positive_peak", "3", "1"]) / p0, 1.504, 1e-3);
-    printed(100.0 * f(&s, &["readings", "wheel_displacement_rise", "3"]), 3.3, 0.1);
+    printed(
+        100.0 * f(&s, &["readings", "wheel_displacement_rise", "3"]),
+        3.3,
+        0.1,
+    );
     printed(f(&s, &["peak_factor", "3"]), 1.723, 1e-3);
 }
 

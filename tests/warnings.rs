@@ -17,30 +17,54 @@ fn a_wheel_that_never_reaches_the_defect() {
     let w = warnings("newton-clark-1979", &["run.duration_s=0.1"]);
     assert_eq!(w.len(), 3, "{w:#?}");
     for (k, line) in w.iter().enumerate() {
-        assert!(line.starts_with(&format!("wheel {} never passes excitation.0 (rail_indentation", k + 1)), "{line}");
+        assert!(
+            line.starts_with(&format!(
+                "wheel {} never passes excitation.0 (rail_indentation",
+                k + 1
+            )),
+            "{line}"
+        );
         assert!(line.contains("run.duration_s"), "{line}");
     }
 }
 
 #[test]
 fn a_run_that_starts_past_the_defect() {
-    let w = warnings("newton-clark-1979", &["run.start_position_m=60", "run.duration_s=0.1"]);
-    assert!(!w.is_empty() && w.iter().all(|l| l.contains("starts past it")), "{w:#?}");
+    let w = warnings(
+        "newton-clark-1979",
+        &["run.start_position_m=60", "run.duration_s=0.1"],
+    );
+    assert!(
+        !w.is_empty() && w.iter().all(|l| l.contains("starts past it")),
+        "{w:#?}"
+    );
 }
 
 #[test]
 fn an_extreme_dip_angle() {
     let w = warnings("zhai-1996", &["excitation.0.total_angle_rad=0.2"]);
-    assert!(w.iter().any(|l| l.starts_with("excitation.0.total_angle_rad = 0.2 rad is above 0.1 rad")), "{w:#?}");
-    assert!(!warnings("zhai-1996", &[]).iter().any(|l| l.contains("total_angle_rad")));
+    assert!(
+        w.iter()
+            .any(|l| l.starts_with("excitation.0.total_angle_rad = 0.2 rad is above 0.1 rad")),
+        "{w:#?}"
+    );
+    assert!(!warnings("zhai-1996", &[])
+        .iter()
+        .any(|l| l.contains("total_angle_rad")));
 }
 
 #[test]
 fn zero_speed_and_zero_pad_stiffness() {
     let w = warnings("dong-1994", &["run.speed_kmh=0", "run.duration_s=0.01"]);
-    assert!(w.iter().any(|l| l.starts_with("run.speed_kmh = 0")), "{w:#?}");
+    assert!(
+        w.iter().any(|l| l.starts_with("run.speed_kmh = 0")),
+        "{w:#?}"
+    );
     let w = warnings("newton-clark-1979", &["pad.stiffness_n_per_m=0"]);
-    assert!(w.iter().any(|l| l.starts_with("pad.stiffness_n_per_m = 0")), "{w:#?}");
+    assert!(
+        w.iter().any(|l| l.starts_with("pad.stiffness_n_per_m = 0")),
+        "{w:#?}"
+    );
 }
 
 /// 8 steps per period is the limit: 4893 Hz at 2e-5 s is 10.2 (quiet), at
@@ -49,7 +73,10 @@ fn zero_speed_and_zero_pad_stiffness() {
 fn a_time_step_too_coarse_for_the_highest_rail_mode() {
     assert!(time_step_warning(4893.0, 2e-5).is_none());
     let w = time_step_warning(4893.0, 6e-5).unwrap();
-    assert!(w.contains("3.4 steps per period") && w.contains("28 %"), "{w}");
+    assert!(
+        w.contains("3.4 steps per period") && w.contains("28 %"),
+        "{w}"
+    );
 }
 
 /// A run writes its warnings into summary.json (and prints them).

@@ -188,7 +188,7 @@ impl ModelSpec {
         }
         let vspec = self.vehicle()?;
         let g = op.gravity_m_per_s2;
-        let vehicle = vspec.build(g);
+        let vehicle = vspec.build(g)?;
         vehicle.check()?;
         let section = self.rail.section();
         let length = self.track_length_m();

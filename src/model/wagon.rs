@@ -59,9 +59,40 @@ pub struct WagonSpec {
     /// modelled rail. Default [`d::RAIL_SHARE`] (one of two rails).
     #[serde(default = "d::rail_share")]
     pub rail_share: f64,
+    /// The static wheel load the body mass is set to give (N), as the
+    /// paper's footnotes adjust it ("body mass adjusted to have a static
+    /// wheel force of 82 kN"): with it, `body_mass_kg` and
+    /// `body_pitch_inertia_kg_m2` are the tabulated values, and the model
+    /// uses `M_c = 4 (P/(s g) − M_b/2 − M_w)` (each wheel carries a quarter
+    /// of the body, half a bogie and its wheelset; `s` the rail share) and
+    /// the pitch inertia scaled by `M_c/body_mass_kg`. Default: none (the
+    /// tabulated body mass).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_wheel_load_n: Option<f64>,
 }
 
 impl WagonSpec {
+    /// The body mass (kg) the model uses under gravity `g` (m/s²): the
+    /// tabulated one, or the one giving `static_wheel_load_n`.
+    pub fn body_mass_for(&self, g: f64) -> Result<f64> {
+        let Some(p) = self.static_wheel_load_n else {
+            return Ok(self.body_mass_kg);
+        };
+        let rest = self.rail_share * g * (self.bogie_mass_kg / 2.0 + self.wheelset_mass_kg);
+        let m =
+            4.0 * (p / (self.rail_share * g) - self.bogie_mass_kg / 2.0 - self.wheelset_mass_kg);
+        if !(m.is_finite() && m >= MIN_MASS_KG) {
+            return Err(Error::invalid(
+                "wagon.static_wheel_load_n",
+                p,
+                format!(
+                    "must exceed what half a bogie and a wheelset carry alone ({rest:.1} N at g = {g} m/s²), so that the body has a mass"
+                ),
+            ));
+        }
+        Ok(m)
+    }
+
     /// Check every value (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| field(prefix, n);
@@ -143,16 +174,21 @@ impl WagonSpec {
         }
         between(&f("wheel_radius_m"), self.wheel_radius_m, 0.05, 10.0)?;
         between(&f("rail_share"), self.rail_share, 0.01, 1.0)?;
+        if let Some(p) = self.static_wheel_load_n {
+            positive(&f("static_wheel_load_n"), p, 1e7)?;
+        }
         Ok(())
     }
 
-    /// The one-rail parameters of Eqs. (15)–(24): masses and inertias times
-    /// the rail share, half distances.
-    pub fn params(&self) -> WagonParams {
+    /// The one-rail parameters of Eqs. (15)–(24) under gravity `g`: masses
+    /// and inertias times the rail share, half distances (the body mass
+    /// from [`WagonSpec::body_mass_for`]).
+    pub fn params(&self, g: f64) -> Result<WagonParams> {
         let s = self.rail_share;
-        WagonParams {
-            body_mass: s * self.body_mass_kg,
-            body_pitch_inertia: s * self.body_pitch_inertia_kg_m2,
+        let body = self.body_mass_for(g)?;
+        Ok(WagonParams {
+            body_mass: s * body,
+            body_pitch_inertia: s * self.body_pitch_inertia_kg_m2 * body / self.body_mass_kg,
             bogie_mass: s * self.bogie_mass_kg,
             bogie_pitch_inertia: s * self.bogie_pitch_inertia_kg_m2,
             wheel_mass: s * self.wheelset_mass_kg,
@@ -162,7 +198,7 @@ impl WagonSpec {
             primary_damping: self.primary_damping_n_s_per_m,
             half_bogie_distance: self.bogie_centre_distance_m / 2.0,
             half_wheelbase: self.wheelset_base_m / 2.0,
-        }
+        })
     }
 
     /// Wheel offsets from the body centre (m),
@@ -244,13 +280,13 @@ impl VehicleSpec {
         o[o.len() - 1] - o[0]
     }
     /// Build the vehicle under gravity `g` (m/s²).
-    pub fn build(&self, g: f64) -> Vehicle {
-        match self {
-            VehicleSpec::Wagon(w) => Vehicle::wagon(&w.params(), g),
+    pub fn build(&self, g: f64) -> Result<Vehicle> {
+        Ok(match self {
+            VehicleSpec::Wagon(w) => Vehicle::wagon(&w.params(g)?, g),
             VehicleSpec::SingleWheel(s) => {
                 Vehicle::single_wheel(s.wheel_mass_kg, s.static_wheel_load_n)
             }
-        }
+        })
     }
 }
 

@@ -159,7 +159,10 @@ where
             by1 - (by1 - by0) * (k + 1) as f64 / steps as f64,
         );
         root.draw(&Rectangle::new(
-            [(bx0 as i32, b.floor() as i32), (bx1 as i32, a.ceil() as i32)],
+            [
+                (bx0 as i32, b.floor() as i32),
+                (bx1 as i32, a.ceil() as i32),
+            ],
             scale_colour((k as f64 + 0.5) / steps as f64).filled(),
         ))
         .map_err(draw_err)?;
@@ -178,7 +181,10 @@ where
     for v in &zticks {
         let y = by1 - (by1 - by0) * (v - zlo) / zspan;
         root.draw(&PathElement::new(
-            vec![(bx1 as i32, y as i32), ((bx1 + st.px(2.0)) as i32, y as i32)],
+            vec![
+                (bx1 as i32, y as i32),
+                ((bx1 + st.px(2.0)) as i32, y as i32),
+            ],
             BLACK.stroke_width(axis),
         ))
         .map_err(draw_err)?;
