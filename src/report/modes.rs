@@ -87,6 +87,8 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
             "damped_frequency_hz".into(),
             "overdamped".into(),
             "label".into(),
+            // Joins modes.csv: the undamped mode of the nearest frequency.
+            "nearest_undamped_mode".into(),
         ];
         h.extend(KINETIC_GROUPS.iter().map(|g| format!("kinetic_{g}")));
         let h: Vec<&str> = h.iter().map(|s| s.as_str()).collect();
@@ -99,12 +101,21 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
                 format!("{:.6}", r.damped_frequency_hz),
                 r.overdamped.to_string(),
                 l.label(),
+                res.info
+                    .iter()
+                    .min_by(|a, b| {
+                        (a.frequency_hz - r.frequency_hz)
+                            .abs()
+                            .total_cmp(&(b.frequency_hz - r.frequency_hz).abs())
+                    })
+                    .map_or(String::new(), |m| m.mode.to_string()),
             ];
             row.extend(r.kinetic.iter().map(|v| format!("{v:.5}")));
             rows.push(row);
         }
         dir.write("damped_modes.csv", &csv_records(&h, &rows)?)?;
     }
+    write_shapes(sys, res, dir)?;
     dir.write_json("modes.json", &ModalSummary::new(sys, title, res))?;
     dir.write_json(
         "timing.json",
@@ -117,6 +128,78 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
         render(&chart, &name, dir)?;
     }
     Ok(())
+}
+
+/// The mode shapes as data, for numpy users: `mode_shapes.npy` (every
+/// DOF × every listed mode, M-orthonormal columns, in mode order as
+/// `modes.csv`), `mode_shapes_rail.npy` (the rail deflection at each
+/// sleeper × mode, m per unit modal amplitude), and `dofs.csv` naming each
+/// row of the first (vehicle DOFs; the rail's modal coordinates of
+/// deflection and rotation; each bed layer at each sleeper, with its
+/// position).
+fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Result<()> {
+    let shapes = &res.modes.shapes;
+    let (n, m) = (shapes.nrows(), res.info.len().min(shapes.ncols()));
+    let a = ndarray::Array2::from_shape_fn((n, m), |(i, k)| shapes[(i, k)]);
+    let track = &sys.track;
+    let veh = &sys.vehicle;
+    let (nv, nc) = (veh.n_dofs(), track.n_modes());
+    let rail = ndarray::Array2::from_shape_fn((track.n_sleepers(), m), |(i, k)| {
+        (0..nc)
+            .map(|j| track.shapes_at(i)[j] * shapes[(nv + j, k)])
+            .sum::<f64>()
+    });
+    for (name, arr) in [("mode_shapes.npy", &a), ("mode_shapes_rail.npy", &rail)] {
+        let path = dir.path_for(name)?;
+        ndarray_npy::write_npy(&path, arr)
+            .map_err(|e| crate::error::Error::write(&dir.shown(name), e.to_string()))?;
+    }
+    let mut rows: Vec<Vec<String>> = Vec::with_capacity(n);
+    let x0 = sys.start_position - sys.track_origin;
+    for (i, name) in veh.dof_names.iter().enumerate() {
+        let pos = veh
+            .wheel_dofs
+            .iter()
+            .position(|&d| d == i)
+            .map_or(String::new(), |w| format!("{:.4}", x0 + veh.wheel_offsets[w]));
+        rows.push(vec![i.to_string(), "vehicle".into(), name.to_string(), pos]);
+    }
+    for (kind, off) in [("rail_deflection_mode", 0), ("rail_rotation_mode", nc)] {
+        for j in 0..nc {
+            rows.push(vec![
+                (nv + off + j).to_string(),
+                kind.into(),
+                (j + 1).to_string(),
+                String::new(),
+            ]);
+        }
+    }
+    let mut bed: Vec<(usize, Vec<String>)> = Vec::new();
+    for i in 0..track.n_sleepers() {
+        for (l, layer) in crate::results::BedLayer::ALL
+            .iter()
+            .enumerate()
+            .take(track.bed.layers)
+        {
+            bed.push((
+                nv + track.sleeper_index(i) + l,
+                vec![
+                    layer.name().to_string(),
+                    format!("sleeper {}", i + 1),
+                    format!("{:.4}", track.sleeper_positions[i]),
+                ],
+            ));
+        }
+    }
+    bed.sort_by_key(|b| b.0);
+    for (k, mut r) in bed {
+        r.insert(0, k.to_string());
+        rows.push(r);
+    }
+    dir.write(
+        "dofs.csv",
+        &csv_records(&["dof", "kind", "name", "position_m"], &rows)?,
+    )
 }
 
 fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)> {

@@ -1,0 +1,61 @@
+//! Mode shapes as data: `mode_shapes.npy` holds every DOF of every listed
+//! mode (M-orthonormal: φᵀMφ = I), `dofs.csv` names each row, and
+//! `damped_modes.csv` joins `modes.csv` by the nearest undamped mode.
+mod common;
+
+use ndarray::Array2;
+
+#[test]
+fn mode_shapes_npy_and_the_dof_map() {
+    let out = std::env::temp_dir().join(format!("trackdyn-modedata-{}", std::process::id()));
+    let ok = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "modes",
+            common::analysis("zhai-1996").to_str().unwrap(),
+            "--max-frequency-hz",
+            "300",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+    let phi: Array2<f64> = ndarray_npy::read_npy(out.join("mode_shapes.npy")).unwrap();
+    let sim = common::load("zhai-1996", &[]).build().unwrap();
+    let n = sim.system.n_dofs();
+    let modes = std::fs::read_to_string(out.join("modes.csv")).unwrap();
+    let listed = modes.lines().count() - 1;
+    assert_eq!(phi.dim(), (n, listed));
+    // φᵀ M φ = I on the first modes, with the model's own (diagonal) mass
+    // matrix.
+    let m = sim.system.linearise(0.0).mass;
+    for a in 0..listed.min(5) {
+        for b in 0..listed.min(5) {
+            let s: f64 = (0..n).map(|i| phi[(i, a)] * m[i] * phi[(i, b)]).sum();
+            let want = if a == b { 1.0 } else { 0.0 };
+            assert!((s - want).abs() < 1e-8, "({a}, {b}): {s}");
+        }
+    }
+    let dofs = std::fs::read_to_string(out.join("dofs.csv")).unwrap();
+    let rows: Vec<&str> = dofs.lines().skip(1).collect();
+    assert_eq!(rows.len(), n);
+    for (k, r) in rows.iter().enumerate() {
+        assert!(r.starts_with(&format!("{k},")), "row {k}: {r}");
+    }
+    assert!(rows[0].contains("vehicle"));
+    assert!(rows.iter().any(|r| r.contains("rail_deflection_mode,1,")));
+    assert!(rows.iter().any(|r| r.contains("sleeper,sleeper 1,")));
+    let rail: Array2<f64> = ndarray_npy::read_npy(out.join("mode_shapes_rail.npy")).unwrap();
+    assert_eq!(rail.dim(), (sim.system.track.n_sleepers(), listed));
+    // Every damped root names an undamped mode that exists.
+    let damped = std::fs::read_to_string(out.join("damped_modes.csv")).unwrap();
+    let header: Vec<&str> = damped.lines().next().unwrap().split(',').collect();
+    let c = header.iter().position(|h| *h == "nearest_undamped_mode").unwrap();
+    for line in damped.lines().skip(1) {
+        let k: usize = line.split(',').nth(c).unwrap().parse().unwrap();
+        assert!((1..=listed).contains(&k));
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
