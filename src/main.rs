@@ -141,6 +141,15 @@ enum Command {
     /// Combine the parts written by `sweep --shard` or `montecarlo --shard`
     /// into the outputs of the whole study.
     Merge(cli::merge::Args),
+    /// Print the fully resolved scenario: every key with its value, its
+    /// unit, and `default` where the file and the overrides left it out.
+    Config {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Override a scenario value, as for `run`. Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -182,6 +191,7 @@ fn main() -> ExitCode {
             quiet,
             figure,
         } => cli::figures::main(&analyses, &out, quiet, figure.style()),
+        Command::Config { scenario, set } => cli::config(&scenario, &set),
         Command::Bench {
             scenario,
             set,

@@ -52,7 +52,10 @@ fn mode_shapes_npy_and_the_dof_map() {
     // Every damped root names an undamped mode that exists.
     let damped = std::fs::read_to_string(out.join("damped_modes.csv")).unwrap();
     let header: Vec<&str> = damped.lines().next().unwrap().split(',').collect();
-    let c = header.iter().position(|h| *h == "nearest_undamped_mode").unwrap();
+    let c = header
+        .iter()
+        .position(|h| *h == "nearest_undamped_mode")
+        .unwrap();
     for line in damped.lines().skip(1) {
         let k: usize = line.split(',').nth(c).unwrap().parse().unwrap();
         assert!((1..=listed).contains(&k));

@@ -92,6 +92,17 @@ pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simul
     out.summary.warnings = w;
 }
 
+/// `trackdyn config`: the resolved scenario, annotated, on stdout.
+pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
+    let sc = trackdyn::scenario::Scenario::load(path, set)?;
+    let text = trackdyn::scenario::read_limited(path, 4 << 20)?;
+    print!("{}", sc.annotated(&text, set)?);
+    for w in sc.warnings() {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
 pub fn simulate(
     sim: &trackdyn::simulation::Simulation,
     quiet: bool,

@@ -161,7 +161,9 @@ fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Resul
             .wheel_dofs
             .iter()
             .position(|&d| d == i)
-            .map_or(String::new(), |w| format!("{:.4}", x0 + veh.wheel_offsets[w]));
+            .map_or(String::new(), |w| {
+                format!("{:.4}", x0 + veh.wheel_offsets[w])
+            });
         rows.push(vec![i.to_string(), "vehicle".into(), name.to_string(), pos]);
     }
     for (kind, off) in [("rail_deflection_mode", 0), ("rail_rotation_mode", nc)] {

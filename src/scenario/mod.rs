@@ -13,6 +13,7 @@
 //! Every key is in SI with its unit in the name; unknown keys are errors.
 //! See `analyses/*.toml` for complete, commented examples.
 
+pub mod annotate;
 mod build;
 pub mod defaults;
 mod estimate;

@@ -1,0 +1,122 @@
+//! The fully resolved scenario with each value's unit and whether the file
+//! (or a `--set`) gave it or the default filled it in: `trackdyn config`.
+
+use super::Scenario;
+use crate::Result;
+
+/// The unit of a key, from its name's suffix (the scenario's convention:
+/// SI units spelled in the name).
+pub fn unit_of(key: &str) -> Option<&'static str> {
+    const SUFFIXES: [(&str, &str); 24] = [
+        ("_n_s_per_m", "N·s/m"),
+        ("_n_per_m1_5", "N/m^1.5"),
+        ("_n_per_m", "N/m"),
+        ("_kg_per_m", "kg/m"),
+        ("_kg_m2", "kg·m²"),
+        ("_m_per_s2", "m/s²"),
+        ("_m_per_s", "m/s"),
+        ("_per_m", "1/m"),
+        ("_kmh", "km/h"),
+        ("_hz", "Hz"),
+        ("_rad", "rad"),
+        ("_pa", "Pa"),
+        ("_m4", "m⁴"),
+        ("_m3", "m³"),
+        ("_m2", "m²"),
+        ("_kg", "kg"),
+        ("_mm", "mm"),
+        ("_m", "m"),
+        ("_s", "s"),
+        ("_n", "N"),
+        ("_deg", "°"),
+        ("_kn", "kN"),
+        ("_db", "dB"),
+        ("_j", "J"),
+    ];
+    SUFFIXES
+        .iter()
+        .find(|(s, _)| key.ends_with(s))
+        .map(|(_, u)| *u)
+}
+
+/// Whether the dotted `path` is given in `given` (the file's table after
+/// the overrides). Array-of-tables entries are addressed by index.
+fn given_in(given: &toml::Table, path: &[String]) -> bool {
+    let mut v: Option<&toml::Value> = None;
+    for (k, p) in path.iter().enumerate() {
+        let next = match (k, v) {
+            (0, _) => given.get(p),
+            (_, Some(toml::Value::Table(t))) => t.get(p),
+            (_, Some(toml::Value::Array(a))) => p.parse::<usize>().ok().and_then(|i| a.get(i)),
+            _ => None,
+        };
+        match next {
+            Some(x) => v = Some(x),
+            None => return false,
+        }
+    }
+    true
+}
+
+impl Scenario {
+    /// The resolved scenario as TOML, each value followed by a comment with
+    /// its unit and `default` where the file and the overrides left it out.
+    /// `given` is the file's text; `overrides` the `--set` arguments.
+    pub fn annotated(&self, given: &str, overrides: &[String]) -> Result<String> {
+        let mut table: toml::Table = given.parse().unwrap_or_default();
+        for arg in overrides {
+            let _ = super::overrides::apply_override(&mut table, arg);
+        }
+        let text = self.resolved().to_toml()?;
+        let mut section: Vec<String> = Vec::new();
+        let mut counts: std::collections::HashMap<String, usize> = Default::default();
+        let mut out = String::new();
+        for line in text.lines() {
+            let t = line.trim();
+            if let Some(name) = t.strip_prefix("[[").and_then(|s| s.strip_suffix("]]")) {
+                let n = counts.entry(name.to_string()).or_insert(0);
+                section = name.split('.').map(String::from).collect();
+                section.push(n.to_string());
+                *n += 1;
+                out.push_str(line);
+            } else if let Some(name) = t.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
+                section = name.split('.').map(String::from).collect();
+                out.push_str(line);
+            } else if let Some((key, _)) = t.split_once(" = ") {
+                let mut path = section.clone();
+                path.push(key.trim().to_string());
+                let mut notes = Vec::new();
+                if let Some(u) = unit_of(key.trim()) {
+                    notes.push(u.to_string());
+                }
+                if !given_in(&table, &path) {
+                    notes.push("default".into());
+                }
+                out.push_str(line);
+                if !notes.is_empty() {
+                    out.push_str(&format!("  # {}", notes.join(", ")));
+                }
+            } else {
+                out.push_str(line);
+            }
+            out.push('\n');
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units_from_suffixes() {
+        assert_eq!(unit_of("stiffness_n_per_m"), Some("N/m"));
+        assert_eq!(unit_of("damping_n_s_per_m"), Some("N·s/m"));
+        assert_eq!(unit_of("body_pitch_inertia_kg_m2"), Some("kg·m²"));
+        assert_eq!(unit_of("speed_kmh"), Some("km/h"));
+        assert_eq!(unit_of("dt_s"), Some("s"));
+        assert_eq!(unit_of("gravity_m_per_s2"), Some("m/s²"));
+        assert_eq!(unit_of("sleepers"), None);
+    }
+}
