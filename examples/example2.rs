@@ -120,6 +120,7 @@ pub fn example2() -> trackdyn::Result<Simulation> {
     let op = Operation {
         speed_m_per_s: speed,
         start_position_m: indentation - 0.05 * speed,
+        track_self_weight: true,
         gravity_m_per_s2: 9.81,
         track_origin_m: 0.0,
         path_m: (0.0, spec.track_length_m()),

@@ -81,6 +81,7 @@
 //!     speed_m_per_s: 148.0 / 3.6,
 //!     start_position_m: 9.0,
 //!     gravity_m_per_s2: 9.81,
+//!     track_self_weight: true,
 //!     track_origin_m: 0.0,
 //!     path_m: (9.0, 9.0 + 148.0 / 3.6 * 0.005),
 //! };

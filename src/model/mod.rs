@@ -69,6 +69,11 @@ pub struct Operation {
     pub start_position_m: f64,
     /// Gravitational acceleration (m/s²), on every mass.
     pub gravity_m_per_s2: f64,
+    /// Whether gravity loads the track's own masses (rail, sleepers, bed)
+    /// too; `false`: the vehicle only, as many models do (the track then
+    /// starts undeflected by its weight and the contact sees the vehicle's
+    /// load alone).
+    pub track_self_weight: bool,
     /// Position on the line of the modelled track's start (m): 0 for a
     /// fixed track; the start of the first window for a moving one.
     pub track_origin_m: f64,
@@ -204,13 +209,14 @@ impl ModelSpec {
         }
         let (support, derived) = self.support.build(self.track.layers)?;
         let bed = TrackBed::new(self.n_sleepers(), &support);
+        let g_track = if op.track_self_weight { g } else { 0.0 };
         let track = Track::new(
             rail,
             bed,
             self.track.sleeper_positions(self.wheel_span_m()),
             support.pad_stiffness,
             support.pad_damping,
-            g,
+            g_track,
         );
         let hertz = self.contact.hertz(&self.rail, vspec.wheel_radius_m())?;
         let ctx = self.excitation_context(Some(op))?;
@@ -234,6 +240,7 @@ impl ModelSpec {
             start_position: op.start_position_m - lead_offset,
             track_origin: op.track_origin_m,
             gravity: g,
+            track_gravity: g_track,
             derived,
         })
     }

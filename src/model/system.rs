@@ -32,6 +32,9 @@ pub struct System {
     pub track_origin: f64,
     /// Gravity (m/s²).
     pub gravity: f64,
+    /// Gravity on the track's own masses (m/s²): `gravity`, or 0 without
+    /// the track's self-weight.
+    pub track_gravity: f64,
     /// Pyramid-model values the support was built from (for reports).
     pub derived: Derived,
 }

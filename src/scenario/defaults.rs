@@ -22,6 +22,9 @@ pub const PERFECT_TRACK_DURATION_S: f64 = 0.2;
 pub(crate) fn dt() -> f64 {
     DT_S
 }
+pub(crate) fn track_self_weight() -> bool {
+    true
+}
 pub(crate) fn gravity() -> f64 {
     GRAVITY_M_PER_S2
 }

@@ -241,6 +241,7 @@ impl Scenario {
             speed_m_per_s: self.speed_m_per_s(),
             start_position_m: self.start_position_m(),
             gravity_m_per_s2: self.run.gravity_m_per_s2,
+            track_self_weight: self.run.track_self_weight,
             track_origin_m: self.track_origin_m(),
             path_m: self.path_m(),
         }

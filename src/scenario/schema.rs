@@ -89,6 +89,10 @@ pub struct RunSpec {
     /// Gravity on every mass (m/s²). Default [`d::GRAVITY_M_PER_S2`].
     #[serde(default = "d::gravity")]
     pub gravity_m_per_s2: f64,
+    /// Gravity on the track's own masses too. Default true; false loads the
+    /// vehicle only.
+    #[serde(default = "d::track_self_weight")]
+    pub track_self_weight: bool,
     /// Newmark β. Default 1/4 (average acceleration).
     #[serde(default = "d::beta")]
     pub newmark_beta: f64,

@@ -316,7 +316,7 @@ impl EndCorrection {
         let n = ((hi - lo) / h).ceil() as usize + 1;
         let extra = (END_REFERENCE_EXTRA_M / d).ceil().max(2.0) as usize;
         let origin = extra as f64 * d;
-        let long = track.extended(extra, sys.gravity);
+        let long = track.extended(extra, sys.track_gravity);
         let window = StaticTrack::new(track)?;
         let reference = StaticTrack::new(&long)?;
         let per = nw * nw + nw;
