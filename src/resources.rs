@@ -16,7 +16,7 @@
 //!
 //! | job | memory |
 //! |---|---|
-//! | any | 16 MB (program, figure rendering) |
+//! | any | 10 MB (program) + 28 MB (figures, single column; more for larger presets) |
 //! | run | `20 N_c N_s + 32 N_s² + 64 n` (track, shapes at the sleepers, modal operator, state), `+ 16 N_c²` for a moving window (the two shift matrices), `+ 8 R C` for the in-memory history (R ≤ 2¹⁷ rows of C columns), `+ 8 W S` for the kept contact samples (S ≤ 2²⁰ per wheel), `+ 40 P` per generated profile of P samples (the profile and its FFT buffers) |
 //! | modes | `72 n²` undamped (M, C, K dense, the normalised matrix, its eigenvectors and faer's workspace); `+ 240 n²` with the state-space problem (2n states, complex vectors) |
 //! | receptance | `64 n²` (the linearised matrices) `+ threads × (100 N_s² + 130 MB)` (per-frequency capacitance matrices and the dense kernels' thread-local workspace) `+ 48 F R` (F frequencies, R responses) |
@@ -84,7 +84,7 @@ impl Estimate {
     pub fn new(job: impl Into<String>) -> Self {
         Estimate {
             job: job.into(),
-            memory_bytes: BASE_BYTES,
+            memory_bytes: base_bytes(),
             steps: 0.0,
             flops: 0.0,
             output_bytes: 0.0,
@@ -141,8 +141,20 @@ impl Estimate {
     }
 }
 
-/// Memory of the program itself and of figure rendering (bytes).
-pub const BASE_BYTES: f64 = 16e6;
+/// Memory of the program itself (bytes).
+pub const PROGRAM_BYTES: f64 = 10e6;
+
+/// Memory of the program and of rendering figures in the default style
+/// (single column, 600 dpi: 28 MB); [`extra_figure_bytes`] adds what a
+/// larger style needs.
+pub fn base_bytes() -> f64 {
+    PROGRAM_BYTES + crate::plot::FigureStyle::default().render_bytes()
+}
+
+/// What figures in `style` need beyond the default's (bytes, ≥ 0).
+pub fn extra_figure_bytes(style: &crate::plot::FigureStyle) -> f64 {
+    (style.render_bytes() - crate::plot::FigureStyle::default().render_bytes()).max(0.0)
+}
 
 /// Sizes of a time-domain run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,8 +202,9 @@ pub fn run(s: &RunSizes) -> Estimate {
         e.seconds += e.flops / 1e9;
     }
     let rows = (s.steps / s.record_every.max(1) + 1) as f64;
-    // history.csv: `{:.9e}` values, 16 characters and a separator each.
-    e.output_bytes = rows * 17.0 * s.channels as f64 + 4e6;
+    // history.csv: `{:.9e}` values, 16 characters and a separator each;
+    // history.npy: 8 bytes each.
+    e.output_bytes = rows * (17.0 + 8.0) * s.channels as f64 + 4e6;
     e
 }
 

@@ -62,3 +62,42 @@ fn mode_shapes_npy_and_the_dof_map() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `history.npy` holds `history.csv`'s values at full precision, in its
+/// column order: equal to the CSV's 10 significant digits.
+#[test]
+fn history_npy_equals_history_csv() {
+    let out = std::env::temp_dir().join(format!("trackdyn-histnpy-{}", std::process::id()));
+    let ok = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "run",
+            common::analysis("newton-clark-1979").to_str().unwrap(),
+            "--set",
+            "run.duration_s=0.02",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+    let a: Array2<f64> = ndarray_npy::read_npy(out.join("history.npy")).unwrap();
+    let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let mut lines = csv.lines();
+    let cols = lines.next().unwrap().split(',').count();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(a.dim(), (rows.len(), cols));
+    for (i, r) in rows.iter().enumerate() {
+        for (j, v) in r.iter().enumerate() {
+            assert!(
+                (a[(i, j)] - v).abs() <= 1e-9 * v.abs().max(1e-30),
+                "({i}, {j}): {} vs {v}",
+                a[(i, j)]
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -178,11 +178,12 @@ pub fn limits(a: &LimitArgs) -> Result<Limits> {
 pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
     let sc = Scenario::load(&c.scenario, &c.set)?;
     let target = c.out.clone().unwrap_or_else(|| default_out(&c.scenario));
-    let estimate = match job {
+    let mut estimate = match job {
         Job::Run => sc.estimate_run(),
         Job::Modes { damped } => sc.estimate_modes(damped),
         Job::Receptance { points } => sc.estimate_receptance(points),
     };
+    estimate.memory_bytes += trackdyn::resources::extra_figure_bytes(&c.figure.style());
     estimate.check(&limits(&c.limits)?, free_disk_bytes(&target))?;
     let mut dir = OutputDir::create(&target)?;
     dir.set_figure_style(c.figure.style());

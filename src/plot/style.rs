@@ -109,6 +109,13 @@ impl FigureStyle {
         1.24 * self.px(pt)
     }
 
+    /// Memory of rendering its largest figure (bytes): a two-panel canvas
+    /// as an RGB bitmap, twice (the bitmap and the PNG encoder's copy).
+    pub fn render_bytes(&self) -> f64 {
+        let (w, h) = self.for_panels(2).canvas();
+        2.0 * 3.0 * w as f64 * h as f64
+    }
+
     /// This style with `height_mm` scaled for `panels` stacked panels
     /// (each 60 % of a single panel's height beyond the first).
     pub fn for_panels(&self, panels: usize) -> Self {

@@ -3,6 +3,7 @@
 //! The CLI only calls these.
 pub mod modes;
 pub mod montecarlo;
+pub mod npy;
 pub mod provenance;
 pub mod receptance;
 pub mod roughness;

@@ -32,6 +32,10 @@ pub struct HistoryWriter {
     monitor: usize,
     out: std::io::BufWriter<std::fs::File>,
     shown: std::path::PathBuf,
+    /// The same values at full precision, for numpy (`history.npy`; the
+    /// columns are those of `history.csv`'s header).
+    npy: super::npy::NpyRows,
+    npy_shown: std::path::PathBuf,
     error: Option<Error>,
 }
 
@@ -45,7 +49,14 @@ impl HistoryWriter {
         let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
         let header: Vec<String> = channels.iter().map(|c| c.name()).collect();
         writeln!(out, "{}", header.join(",")).map_err(|e| Error::write(&shown, e))?;
+        let npy_path = dir.path_for("history.npy")?;
+        let npy_shown = dir.shown("history.npy");
+        let npy = std::fs::File::create(&npy_path)
+            .and_then(|f| super::npy::NpyRows::create(f, channels.len()))
+            .map_err(|e| Error::write(&npy_shown, e))?;
         Ok(HistoryWriter {
+            npy,
+            npy_shown,
             channels,
             every: sim.settings.record_every.max(1),
             monitor: sim.settings.monitor_sleeper,
@@ -60,7 +71,9 @@ impl HistoryWriter {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
-        self.out.flush().map_err(|e| Error::write(&self.shown, e))
+        self.out.flush().map_err(|e| Error::write(&self.shown, e))?;
+        let shown = self.npy_shown.clone();
+        self.npy.finish().map_err(|e| Error::write(&shown, e))
     }
 }
 
@@ -80,6 +93,10 @@ impl Observer for HistoryWriter {
                 quantity: self.channels[k].name(),
                 value: values[k],
             });
+            return Control::Stop;
+        }
+        if let Err(e) = self.npy.push(&values) {
+            self.error = Some(Error::write(&self.npy_shown, e));
             return Control::Stop;
         }
         let row = csv_row(values.into_iter());
