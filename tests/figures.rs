@@ -154,3 +154,38 @@ fn every_committed_figure_passes() {
         failures.join("\n")
     );
 }
+
+/// The impact charts show the first impact (Example 3: the flat's first
+/// strike, whose peak is the paper's 1.504 × static, not the larger one
+/// of the second revolution), over `output.impact_window_s`.
+#[test]
+fn the_impact_window_follows_the_first_impact() {
+    let out = common::run("fermer-nielsen-1995", &[]);
+    let first = out.summary.impacts[3].impacts[0].impact_s;
+    for (window, [before, after]) in [
+        (None, [0.012, 0.038]),
+        (Some([0.002, 0.005]), [0.002, 0.005]),
+    ] {
+        let charts = trackdyn::report::run::charts(&out, window);
+        let (_, fig) = charts
+            .iter()
+            .find(|(n, _)| *n == "contact_force_impact")
+            .unwrap();
+        let s = &fig.panels[0].series[0];
+        let dt = out.history.sample_interval_s;
+        assert!(
+            (s.x[0] - (first - before)).abs() <= dt,
+            "{} vs {}",
+            s.x[0],
+            first - before
+        );
+        assert!((s.x[s.x.len() - 1] - (first + after)).abs() <= dt);
+        let peak = s.y.iter().cloned().fold(f64::MIN, f64::max);
+        assert!((peak - 1.504).abs() < 0.0015, "{peak}");
+    }
+    let e = common::load_err("fermer-nielsen-1995", &["output.impact_window_s=[0.01, 0]"]);
+    assert!(
+        e.contains("output.impact_window_s") && e.contains("after > 0"),
+        "{e}"
+    );
+}

@@ -44,7 +44,7 @@ pub fn main(
             .with_context(|| format!("simulation of {} failed", path.display()))?;
         super::add_warnings(&sc, &mut result);
         dir.write_json("summary.json", &result.summary)?;
-        for (file, chart) in report::run::charts(&result) {
+        for (file, chart) in report::run::charts(&result, sc.output.impact_window_s) {
             trackdyn::plot::render_figure(&chart, file, &mut dir)?;
         }
         let heading = report::heading(&sim.title, &sim.subtitle);
@@ -89,7 +89,7 @@ pub fn main(
     let (spectra, _) = complete(&sim.system, &inputs, &options, settings, rec.finish())?;
     let mut dir = create(&out.join("rough-track-fra4"))?;
     dir.write_json("summary.json", &result.summary)?;
-    for (file, chart) in report::run::charts(&result) {
+    for (file, chart) in report::run::charts(&result, sc.output.impact_window_s) {
         trackdyn::plot::render_figure(&chart, file, &mut dir)?;
     }
     // The profile the wheels ran over, and its PSD over the target.

@@ -19,7 +19,7 @@ pub fn main(c: &Common) -> Result<()> {
         })?;
     history.finish()?;
     super::add_warnings(&sc, &mut out);
-    report::run::write(&out, &mut dir)?;
+    report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();
     let path = dir.publish()?;

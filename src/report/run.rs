@@ -11,12 +11,16 @@ use crate::results::{BedLayer, Channel};
 use crate::simulation::{RunOutput, Simulation};
 use crate::solver::observe::{Control, Observer, StepView};
 
+/// The time shown before and after the impact in the impact charts (s).
+pub const IMPACT_WINDOW_S: [f64; 2] = [0.012, 0.038];
+
 /// Write `summary.json`, `timing.json` and the figures of a run into `dir`
-/// (`history.csv` is streamed during the run by a [`HistoryWriter`]).
-pub fn write(out: &RunOutput, dir: &mut dyn Files) -> Result<()> {
+/// (`history.csv` is streamed during the run by a [`HistoryWriter`]);
+/// `impact_window` as [`charts`].
+pub fn write(out: &RunOutput, impact_window: Option<[f64; 2]>, dir: &mut dyn Files) -> Result<()> {
     dir.write_json("summary.json", &out.summary)?;
     dir.write_json("timing.json", &out.timing)?;
-    for (name, fig) in charts(out) {
+    for (name, fig) in charts(out, impact_window) {
         render_figure(&fig, name, dir)?;
     }
     Ok(())
@@ -123,7 +127,10 @@ fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
 /// contact (the irregularity in a panel of its own), the track bed at the
 /// monitored sleeper, and the suspension forces (secondary and primary in
 /// panels of their own).
-pub fn charts(out: &RunOutput) -> Vec<(&'static str, Figure)> {
+/// `impact_window`: the time before and after the impact shown (s),
+/// default [`IMPACT_WINDOW_S`].
+pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static str, Figure)> {
+    let [before, after] = impact_window.unwrap_or(IMPACT_WINDOW_S);
     let h = &out.history;
     let s = &out.summary;
     let t: Vec<f64> = h
@@ -209,7 +216,7 @@ pub fn charts(out: &RunOutput) -> Vec<(&'static str, Figure)> {
         ),
     };
     let r = if impact {
-        window(&t, t_at - 0.012, t_at + 0.038)
+        window(&t, t_at - before, t_at + after)
     } else {
         0..t.len()
     };

@@ -116,6 +116,11 @@ pub struct OutputSpec {
     /// first excitation, else under the leading wheel at t = 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub monitor_sleeper: Option<usize>,
+    /// The time shown before and after the impact in the impact charts
+    /// (s). Default [`crate::report::run::IMPACT_WINDOW_S`]: 12 ms before,
+    /// 38 ms after.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impact_window_s: Option<[f64; 2]>,
 }
 
 impl Default for OutputSpec {
@@ -123,6 +128,7 @@ impl Default for OutputSpec {
         OutputSpec {
             record_every: d::RECORD_EVERY,
             monitor_sleeper: None,
+            impact_window_s: None,
         }
     }
 }

@@ -90,6 +90,15 @@ impl Scenario {
     /// the whole run.
     pub(super) fn validate_placement(&self) -> Result<()> {
         let ns = self.n_sleepers();
+        if let Some([a, b]) = self.output.impact_window_s {
+            if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > 0.0) {
+                return Err(Error::invalid(
+                    "output.impact_window_s",
+                    format!("[{a}, {b}]"),
+                    "is [before, after] the impact in seconds: before >= 0, after > 0",
+                ));
+            }
+        }
         if let Some(m) = self.output.monitor_sleeper {
             if m == 0 || (!self.is_window() && m > ns) {
                 return Err(Error::invalid(

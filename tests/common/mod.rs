@@ -16,6 +16,15 @@ pub fn load(name: &str, set: &[&str]) -> Scenario {
     Scenario::load(&analysis(name), &set).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// The error message of loading `name` with `set` (which must fail).
+pub fn load_err(name: &str, set: &[&str]) -> String {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    match Scenario::load(&analysis(name), &set) {
+        Ok(_) => panic!("{name} with {set:?} loaded"),
+        Err(e) => e.to_string(),
+    }
+}
+
 pub fn run(name: &str, set: &[&str]) -> RunOutput {
     load(name, set).build().unwrap().run(&mut []).unwrap()
 }
