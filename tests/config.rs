@@ -10,10 +10,8 @@ fn config(set: &[&str]) -> String {
         args.push("--set".into());
         args.push(s.to_string());
     }
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args(&args)
-        .output()
-        .unwrap();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = common::trackdyn(&args);
     assert!(out.status.success());
     String::from_utf8(out.stdout).unwrap()
 }

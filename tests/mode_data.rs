@@ -7,21 +7,12 @@ use ndarray::Array2;
 
 #[test]
 fn mode_shapes_npy_and_the_dof_map() {
-    let out = std::env::temp_dir().join(format!("trackdyn-modedata-{}", std::process::id()));
-    let ok = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "modes",
-            common::analysis("zhai-1996").to_str().unwrap(),
-            "--max-frequency-hz",
-            "300",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok);
+    let out = common::cli_into(
+        "modes",
+        "zhai-1996",
+        &["--max-frequency-hz", "300"],
+        "modedata",
+    );
     let phi: Array2<f64> = ndarray_npy::read_npy(out.join("mode_shapes.npy")).unwrap();
     let sim = common::load("zhai-1996", &[]).build().unwrap();
     let n = sim.system.n_dofs();
@@ -67,21 +58,12 @@ fn mode_shapes_npy_and_the_dof_map() {
 /// column order: equal to the CSV's 10 significant digits.
 #[test]
 fn history_npy_equals_history_csv() {
-    let out = std::env::temp_dir().join(format!("trackdyn-histnpy-{}", std::process::id()));
-    let ok = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "run",
-            common::analysis("newton-clark-1979").to_str().unwrap(),
-            "--set",
-            "run.duration_s=0.02",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok);
+    let out = common::cli_into(
+        "run",
+        "newton-clark-1979",
+        &["--set", "run.duration_s=0.02"],
+        "histnpy",
+    );
     let a: Array2<f64> = ndarray_npy::read_npy(out.join("history.npy")).unwrap();
     let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
     let mut lines = csv.lines();

@@ -83,20 +83,18 @@ fn a_time_step_too_coarse_for_the_highest_rail_mode() {
 #[test]
 fn warnings_reach_summary_json() {
     let out = std::env::temp_dir().join(format!("trackdyn-warn-{}", std::process::id()));
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "run",
-            common::analysis("dong-1994").to_str().unwrap(),
-            "--set",
-            "run.dt_s=6e-5",
-            "--set",
-            "run.duration_s=0.02",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let scenario = common::analysis("dong-1994");
+    let status = common::trackdyn(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--set",
+        "run.dt_s=6e-5",
+        "--set",
+        "run.duration_s=0.02",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(status.status.success());
     let stderr = String::from_utf8_lossy(&status.stderr);
     assert!(stderr.contains("warning: run.dt_s = 6e-5 s"), "{stderr}");

@@ -16,6 +16,18 @@ pub fn load(name: &str, set: &[&str]) -> Scenario {
     Scenario::load(&analysis(name), &set).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// Run `trackdyn <command> <analysis> <extra…> --quiet --out <temp dir>`
+/// (which must succeed); the output directory.
+pub fn cli_into(command: &str, name: &str, extra: &[&str], tag: &str) -> PathBuf {
+    let out = std::env::temp_dir().join(format!("trackdyn-{tag}-{}", std::process::id()));
+    let scenario = analysis(name);
+    let mut args = vec![command, scenario.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    args.extend(["--quiet", "--out", out.to_str().unwrap()]);
+    trackdyn(&args);
+    out
+}
+
 /// The error message of loading `name` with `set` (which must fail).
 pub fn load_err(name: &str, set: &[&str]) -> String {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
