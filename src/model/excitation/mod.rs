@@ -68,6 +68,23 @@ pub struct Impulse {
     pub velocity: f64,
 }
 
+/// What a discrete defect's `position_m` (or its default) marks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Anchor {
+    /// Where the defect starts (a dipped joint: the joint itself).
+    #[default]
+    Start,
+    /// The middle of the defect's extent.
+    Centre,
+}
+
+impl Anchor {
+    pub fn is_start(&self) -> bool {
+        *self == Anchor::Start
+    }
+}
+
 /// How a joint defect enters the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

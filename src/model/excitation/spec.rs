@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::defects::{DippedJoint, ImpactVelocity, RailIndentation, WeldRaise, WheelFlat};
 use super::profile::{self, Generation, Method, WheelProfile};
 use super::roughness::{Spectrum, TablePsd};
-use super::{fmt_g, Context, DefectModel, Excitation, MAX_DEFECT_DEPTH_M};
+use super::{fmt_g, Anchor, Context, DefectModel, Excitation, MAX_DEFECT_DEPTH_M};
 use crate::error::{Error, Result};
 use crate::model::defaults as d;
 use crate::model::rules::{field, positive, MAX_LENGTH_M};
@@ -103,6 +103,8 @@ pub enum ExcitationSpec {
     /// Table 1 cosine dip on the rail of `depth_m` over `length_m`.
     RailIndentation {
         position_m: Option<f64>,
+        #[serde(default, skip_serializing_if = "Anchor::is_start")]
+        position_at: Anchor,
         length_m: f64,
         depth_m: f64,
     },
@@ -111,6 +113,8 @@ pub enum ExcitationSpec {
     WheelFlat {
         wheel: Option<usize>,
         position_m: Option<f64>,
+        #[serde(default, skip_serializing_if = "Anchor::is_start")]
+        position_at: Anchor,
         length_m: f64,
         depth_m: f64,
     },
@@ -119,6 +123,8 @@ pub enum ExcitationSpec {
     /// `ramp_length_m`).
     DippedJoint {
         position_m: Option<f64>,
+        #[serde(default, skip_serializing_if = "Anchor::is_start")]
+        position_at: Anchor,
         total_angle_rad: f64,
         #[serde(default)]
         model: DefectModel,
@@ -130,6 +136,8 @@ pub enum ExcitationSpec {
     /// `geometry` (cosine bump over `length_m`).
     WeldedJoint {
         position_m: Option<f64>,
+        #[serde(default, skip_serializing_if = "Anchor::is_start")]
+        position_at: Anchor,
         height_m: f64,
         #[serde(default)]
         model: DefectModel,
@@ -233,6 +241,44 @@ impl ExcitationSpec {
         }
     }
 
+    /// The start of a discrete defect marked at `p` by its `position_at`:
+    /// `p` itself, or `p` less the distance from the start (the joint, for
+    /// a dipped joint) to the middle of its extent.
+    fn start_from(&self, p: f64) -> f64 {
+        let to_middle = match self {
+            ExcitationSpec::RailIndentation {
+                position_at: Anchor::Centre,
+                length_m,
+                ..
+            }
+            | ExcitationSpec::WheelFlat {
+                position_at: Anchor::Centre,
+                length_m,
+                ..
+            } => 0.5 * length_m,
+            ExcitationSpec::WeldedJoint {
+                position_at: Anchor::Centre,
+                model: DefectModel::Geometry,
+                length_m,
+                ..
+            } => 0.5 * length_m,
+            ExcitationSpec::DippedJoint {
+                position_at: Anchor::Centre,
+                model: DefectModel::Geometry,
+                ramp_length_m,
+                total_angle_rad,
+                angle_in_rad,
+                ..
+            } => {
+                let a_in = angle_in_rad.unwrap_or(total_angle_rad / 2.0);
+                let out = a_in * ramp_length_m / (total_angle_rad - a_in);
+                0.5 * (out - ramp_length_m)
+            }
+            _ => 0.0,
+        };
+        p - to_middle
+    }
+
     /// Position (m on the line) of a discrete defect: as given, or the
     /// default position; of a profile, where it starts.
     pub fn position(&self, ctx: &Context) -> f64 {
@@ -242,7 +288,7 @@ impl ExcitationSpec {
                 offset_m, points, ..
             } => offset_m + points.first().map_or(0.0, |p| p.0),
             ExcitationSpec::WheelRoughness { .. } => ctx.path_m.0,
-            _ => self.given_position().unwrap_or(ctx.default_position_m),
+            _ => self.start_from(self.given_position().unwrap_or(ctx.default_position_m)),
         }
     }
 
@@ -751,14 +797,34 @@ impl ExcitationSpec {
         let spectrum_of = |names: &SpectrumNames, tables: &[(String, TablePsd)]| {
             names.spectrum(tables, "spectrum").ok()
         };
+        // Resolved: the start, marked as such.
         match &mut r {
-            ExcitationSpec::RailIndentation { position_m, .. }
-            | ExcitationSpec::DippedJoint { position_m, .. }
-            | ExcitationSpec::WeldedJoint { position_m, .. } => *position_m = Some(p),
-            ExcitationSpec::WheelFlat {
-                position_m, wheel, ..
+            ExcitationSpec::RailIndentation {
+                position_m,
+                position_at,
+                ..
+            }
+            | ExcitationSpec::DippedJoint {
+                position_m,
+                position_at,
+                ..
+            }
+            | ExcitationSpec::WeldedJoint {
+                position_m,
+                position_at,
+                ..
             } => {
                 *position_m = Some(p);
+                *position_at = Anchor::Start;
+            }
+            ExcitationSpec::WheelFlat {
+                position_m,
+                position_at,
+                wheel,
+                ..
+            } => {
+                *position_m = Some(p);
+                *position_at = Anchor::Start;
                 wheel.get_or_insert(ctx.wheels);
             }
             ExcitationSpec::Roughness {
