@@ -105,6 +105,7 @@ pub fn example2_model() -> ModelSpec {
         },
         excitations: vec![ExcitationSpec::RailIndentation {
             position_m: None,
+            position_at: Default::default(),
             length_m: 0.150,
             depth_m: 2.15e-3,
         }],
