@@ -98,6 +98,7 @@
 //!         window: None,
 //!         // P1/P2 windows and filter from the model's P2 mode.
 //!         impacts: Default::default(),
+//!         settle_s: None,
 //!     },
 //! };
 //! let out = sim.run(&mut [])?;

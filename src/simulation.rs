@@ -29,6 +29,9 @@ pub struct RunSettings {
     pub window: Option<WindowSettings>,
     /// How P1 and P2 are read from the contact forces.
     pub impacts: ImpactOptions,
+    /// Where the settled window of `summary.json` `readings` starts (s);
+    /// `None`: half-way through the run.
+    pub settle_s: Option<f64>,
 }
 
 /// A system ready to run.
@@ -133,7 +136,7 @@ impl Simulation {
                     .next()
             })
             .collect();
-        let readings = crate::analysis::readings::readings(&history, &first_defect);
+        let readings = crate::analysis::readings::readings(&history, &first_defect, set.settle_s);
         let (std, p99) = stats.std_and_p99();
         let steps = outcome.steps;
         let summary = RunSummary {

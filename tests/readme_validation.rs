@@ -86,3 +86,30 @@ fn example4_zhai() {
         assert_eq!(f(&s, &["contact_loss_duration_s", &j.to_string()]), 0.0);
     }
 }
+
+/// `output.settle_s` moves the settled window: from 0.15 s (where the
+/// sleeper-passing response has settled) the period and the mean agree
+/// with the default half-way window; a window outside the run is refused.
+#[test]
+fn the_settled_window_is_settable() {
+    let s =
+        serde_json::to_value(&common::run("dong-1994", &["output.settle_s=0.15"]).summary).unwrap();
+    assert_eq!(f(&s, &["readings", "settled_from_s"]), 0.15);
+    assert!(
+        common::rel(
+            f(&s, &["readings", "dominant_period_s", "0"]),
+            0.79 / (148.0 / 3.6)
+        ) < 2e-3
+    );
+    assert!(
+        common::rel(
+            f(&s, &["readings", "settled_mean_contact_force_n", "0"]),
+            82e3
+        ) < 1e-3
+    );
+    let e = common::load_err("dong-1994", &["output.settle_s=5"]);
+    assert!(
+        e.contains("output.settle_s") && e.contains("must lie in the run"),
+        "{e}"
+    );
+}

@@ -10,8 +10,9 @@ use crate::results::{Channel, History};
 /// The readings of one run (see [`readings`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Readings {
-    /// The settled window starts here (s): the second half of the run, past
-    /// the settling of the quasi-static start.
+    /// The settled window starts here (s): `output.settle_s`, by default
+    /// half-way through the run (past the settling of the quasi-static
+    /// start).
     pub settled_from_s: f64,
     /// Per wheel, over the settled window: the period of the contact
     /// force's dominant frequency above 10 Hz (s; the sleeper passing
@@ -29,12 +30,13 @@ pub struct Readings {
 }
 
 /// Read `h` (uniformly sampled); `first_defect_s[j]` is when wheel `j`
-/// meets its first defect, if it does.
-pub fn readings(h: &History, first_defect_s: &[Option<f64>]) -> Readings {
+/// meets its first defect, if it does; the settled window starts at
+/// `settle_s` (default: half-way).
+pub fn readings(h: &History, first_defect_s: &[Option<f64>], settle_s: Option<f64>) -> Readings {
     let t = h.column("time_s").unwrap_or_default();
     let n = t.len();
     let end = t.last().copied().unwrap_or(0.0);
-    let from = 0.5 * (t.first().copied().unwrap_or(0.0) + end);
+    let from = settle_s.unwrap_or(0.5 * (t.first().copied().unwrap_or(0.0) + end));
     let k0 = t.partition_point(|&x| x < from);
     let fs = if n > 1 { 1.0 / (t[1] - t[0]) } else { 0.0 };
     let col = |c: Channel| h.channel(&c).map(|v| v.to_vec());

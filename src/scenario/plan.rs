@@ -265,6 +265,7 @@ impl Scenario {
                 cutoff_hz: self.impact.cutoff_hz,
             },
             monitor_sleeper: self.monitor_sleeper(),
+            settle_s: self.output.settle_s,
             window: self.is_window().then(|| WindowSettings {
                 front_margin_m: self.end_margin_m(),
             }),

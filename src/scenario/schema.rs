@@ -121,6 +121,10 @@ pub struct OutputSpec {
     /// 38 ms after.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub impact_window_s: Option<[f64; 2]>,
+    /// Where the settled window of `summary.json` `readings` starts (s);
+    /// default half-way through the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settle_s: Option<f64>,
 }
 
 impl Default for OutputSpec {
@@ -129,6 +133,7 @@ impl Default for OutputSpec {
             record_every: d::RECORD_EVERY,
             monitor_sleeper: None,
             impact_window_s: None,
+            settle_s: None,
         }
     }
 }

@@ -90,6 +90,16 @@ impl Scenario {
     /// the whole run.
     pub(super) fn validate_placement(&self) -> Result<()> {
         let ns = self.n_sleepers();
+        if let Some(s) = self.output.settle_s {
+            let t = self.duration_s();
+            if !(s.is_finite() && s >= 0.0 && s < t) {
+                return Err(Error::invalid(
+                    "output.settle_s",
+                    s,
+                    format!("must lie in the run, 0 <= settle_s < {t} s (run.duration_s)"),
+                ));
+            }
+        }
         if let Some([a, b]) = self.output.impact_window_s {
             if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > 0.0) {
                 return Err(Error::invalid(
