@@ -355,6 +355,27 @@ pub trait Files {
         f.write_all(bytes).map_err(|e| io_err(&shown, e))
     }
 
+    /// A numeric table as `<stem>.csv` (with the header `names`) and as
+    /// `<stem>.npy` (the same rows at full precision, for numpy; its
+    /// columns are the CSV's). Every value must be finite.
+    fn write_table(
+        &mut self,
+        stem: &str,
+        names: &[String],
+        rows: &mut dyn Iterator<Item = Vec<f64>>,
+    ) -> Result<()> {
+        let rows: Vec<Vec<f64>> = rows.collect();
+        let csv = csv_table(names, rows.iter().cloned())?;
+        self.write(&format!("{stem}.csv"), &csv)?;
+        let a = ndarray::Array2::from_shape_fn((rows.len(), names.len()), |(i, j)| {
+            rows[i].get(j).copied().unwrap_or(f64::NAN)
+        });
+        let name = format!("{stem}.npy");
+        let path = self.path_for(&name)?;
+        ndarray_npy::write_npy(&path, &a)
+            .map_err(|e| Error::write(&self.shown(&name), e.to_string()))
+    }
+
     /// Pretty JSON of `value`, with a final newline. Every number in it
     /// must be finite (JSON would write NaN and ±∞ as `null`, silently).
     fn write_json(&mut self, rel: &str, value: &dyn erased::Json) -> Result<()> {

@@ -64,22 +64,37 @@ fn history_npy_equals_history_csv() {
         &["--set", "run.duration_s=0.02"],
         "histnpy",
     );
-    let a: Array2<f64> = ndarray_npy::read_npy(out.join("history.npy")).unwrap();
-    let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    npy_matches_csv(&out, "history");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `<stem>.npy` in `dir` equals `<stem>.csv` to the CSV's precision, in
+/// shape and column order.
+fn npy_matches_csv(dir: &std::path::Path, stem: &str) {
+    let a: Array2<f64> = ndarray_npy::read_npy(dir.join(format!("{stem}.npy"))).unwrap();
+    let csv = std::fs::read_to_string(dir.join(format!("{stem}.csv"))).unwrap();
     let mut lines = csv.lines();
     let cols = lines.next().unwrap().split(',').count();
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert_eq!(a.dim(), (rows.len(), cols));
+    assert_eq!(a.dim(), (rows.len(), cols), "{stem}");
     for (i, r) in rows.iter().enumerate() {
         for (j, v) in r.iter().enumerate() {
             assert!(
                 (a[(i, j)] - v).abs() <= 1e-9 * v.abs().max(1e-30),
-                "({i}, {j}): {} vs {v}",
+                "{stem} ({i}, {j}): {} vs {v}",
                 a[(i, j)]
             );
         }
     }
+}
+
+/// A numeric table has its NPY twin (`Files::write_table`, as spectrum,
+/// bands, prediction and profile): receptance here.
+#[test]
+fn tables_have_npy_twins() {
+    let out = common::cli_into("receptance", "dong-1994", &["--points", "200"], "recnpy");
+    npy_matches_csv(&out, "receptance");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::analysis::receptance::{Peak, ReceptanceAnalysis};
 use crate::error::Result;
-use crate::output::{csv_records, csv_table, Files};
+use crate::output::{csv_records, Files};
 use crate::plot::{render, Chart};
 
 /// The numbers of `receptance.json`.
@@ -83,7 +83,7 @@ pub fn write(
         names.push(format!("{name}_magnitude_m_per_n"));
         names.push(format!("{name}_phase_deg"));
     }
-    let rows = (0..n).map(|k| {
+    let mut rows = (0..n).map(|k| {
         let mut r = vec![freqs[k]];
         for (_, hs) in series {
             r.push(hs[k].norm());
@@ -91,7 +91,7 @@ pub fn write(
         }
         r
     });
-    dir.write("receptance.csv", &csv_table(&names, rows)?)?;
+    dir.write_table("receptance", &names, &mut rows)?;
     let mut rows = Vec::new();
     for (name, ps) in all_peaks {
         for p in ps {

@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::analysis::spectrum::welch_psd;
 use crate::error::Result;
 use crate::model::excitation::profile::{Generation, SampledProfile};
-use crate::output::{csv_table, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 
 /// The numbers of a generated profile's `summary.json`.
@@ -48,14 +48,15 @@ pub fn write(
     dir: &mut dyn Files,
 ) -> Result<RoughnessSummary> {
     let n = profile.depth.len();
-    let rows = profile
+    let mut rows = profile
         .depth
         .iter()
         .enumerate()
         .map(|(i, z)| vec![profile.start + i as f64 * profile.spacing, *z]);
-    dir.write(
-        "profile.csv",
-        &csv_table(&["x_m".to_string(), "z_m".to_string()], rows)?,
+    dir.write_table(
+        "profile",
+        &["x_m".to_string(), "z_m".to_string()],
+        &mut rows,
     )?;
     let seg = welch_segment(n, profile.spacing, gen.max_wavelength_m);
     let summary = RoughnessSummary {

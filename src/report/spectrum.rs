@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
 use crate::analysis::spectrum::Reference;
 use crate::error::Result;
-use crate::output::{csv_records, csv_table, Files};
+use crate::output::{csv_records, Files};
 use crate::plot::{render, Chart};
 use crate::results::channel::Channel;
 
@@ -66,16 +66,14 @@ pub fn write(
     let ks: Vec<usize> = (0..f.len()).filter(|&k| f[k] >= f0 && f[k] <= f1).collect();
     let mut names = vec!["frequency_hz".to_string()];
     names.extend(s.iter().map(|x| x.psd_name.clone()));
-    dir.write(
-        "spectrum.csv",
-        &csv_table(
-            &names,
-            ks.iter().map(|&k| {
-                let mut row = vec![f[k]];
-                row.extend(s.iter().map(|x| x.psd.psd[k]));
-                row
-            }),
-        )?,
+    dir.write_table(
+        "spectrum",
+        &names,
+        &mut ks.iter().map(|&k| {
+            let mut row = vec![f[k]];
+            row.extend(s.iter().map(|x| x.psd.psd[k]));
+            row
+        }),
     )?;
     // bands.csv: one row per band, one level column per signal.
     let mut bnames = vec![
@@ -94,16 +92,14 @@ pub fn write(
                 .replace("/s²", "_per_s2")
         )
     }));
-    dir.write(
-        "bands.csv",
-        &csv_table(
-            &bnames,
-            first.bands.iter().enumerate().map(|(i, b)| {
-                let mut row = vec![b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz];
-                row.extend(s.iter().map(|x| x.bands[i].level_db));
-                row
-            }),
-        )?,
+    dir.write_table(
+        "bands",
+        &bnames,
+        &mut first.bands.iter().enumerate().map(|(i, b)| {
+            let mut row = vec![b.nominal_hz, b.centre_hz, b.lower_hz, b.upper_hz];
+            row.extend(s.iter().map(|x| x.bands[i].level_db));
+            row
+        }),
     )?;
     #[derive(Serialize)]
     struct PeaksOf<'a> {
@@ -199,24 +195,22 @@ pub fn write(
                 j + 1
             ));
         }
-        dir.write(
-            "prediction.csv",
-            &csv_table(
-                &names,
-                (0..p.frequency_hz.len()).map(|k| {
-                    let mut row = vec![p.frequency_hz[k], p.roughness_m2_per_hz[k]];
-                    for j in 0..nw {
-                        row.extend([
-                            p.contact_force[j][k],
-                            p.wheel_displacement[j][k],
-                            p.wheel_acceleration[j][k],
-                            p.rail_displacement[j][k],
-                            p.rail_acceleration[j][k],
-                        ]);
-                    }
-                    row
-                }),
-            )?,
+        dir.write_table(
+            "prediction",
+            &names,
+            &mut (0..p.frequency_hz.len()).map(|k| {
+                let mut row = vec![p.frequency_hz[k], p.roughness_m2_per_hz[k]];
+                for j in 0..nw {
+                    row.extend([
+                        p.contact_force[j][k],
+                        p.wheel_displacement[j][k],
+                        p.wheel_acceleration[j][k],
+                        p.rail_displacement[j][k],
+                        p.rail_acceleration[j][k],
+                    ]);
+                }
+                row
+            }),
         )?;
         let mut rows = Vec::new();
         for c in &spectra.comparisons {
