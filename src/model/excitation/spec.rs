@@ -244,39 +244,21 @@ impl ExcitationSpec {
     /// The start of a discrete defect marked at `p` by its `position_at`:
     /// `p` itself, or `p` less the distance from the start (the joint, for
     /// a dipped joint) to the middle of its extent.
-    fn start_from(&self, p: f64) -> f64 {
-        let to_middle = match self {
-            ExcitationSpec::RailIndentation {
-                position_at: Anchor::Centre,
-                length_m,
-                ..
-            }
-            | ExcitationSpec::WheelFlat {
-                position_at: Anchor::Centre,
-                length_m,
-                ..
-            } => 0.5 * length_m,
-            ExcitationSpec::WeldedJoint {
-                position_at: Anchor::Centre,
-                model: DefectModel::Geometry,
-                length_m,
-                ..
-            } => 0.5 * length_m,
-            ExcitationSpec::DippedJoint {
-                position_at: Anchor::Centre,
-                model: DefectModel::Geometry,
-                ramp_length_m,
-                total_angle_rad,
-                angle_in_rad,
-                ..
-            } => {
-                let a_in = angle_in_rad.unwrap_or(total_angle_rad / 2.0);
-                let out = a_in * ramp_length_m / (total_angle_rad - a_in);
-                0.5 * (out - ramp_length_m)
-            }
-            _ => 0.0,
+    fn start_from(&self, p: f64, ctx: &Context) -> f64 {
+        let anchor = match self {
+            ExcitationSpec::RailIndentation { position_at, .. }
+            | ExcitationSpec::WheelFlat { position_at, .. }
+            | ExcitationSpec::DippedJoint { position_at, .. }
+            | ExcitationSpec::WeldedJoint { position_at, .. } => *position_at,
+            _ => Anchor::Start,
         };
-        p - to_middle
+        match anchor {
+            Anchor::Start => p,
+            Anchor::Centre => {
+                let (a, b) = self.extent_from(0.0, ctx);
+                p - 0.5 * (a + b)
+            }
+        }
     }
 
     /// Position (m on the line) of a discrete defect: as given, or the
@@ -288,13 +270,17 @@ impl ExcitationSpec {
                 offset_m, points, ..
             } => offset_m + points.first().map_or(0.0, |p| p.0),
             ExcitationSpec::WheelRoughness { .. } => ctx.path_m.0,
-            _ => self.start_from(self.given_position().unwrap_or(ctx.default_position_m)),
+            _ => self.start_from(self.given_position().unwrap_or(ctx.default_position_m), ctx),
         }
     }
 
     /// The stretch of the line (m) the excitation occupies.
     pub fn extent(&self, ctx: &Context) -> (f64, f64) {
-        let p = self.position(ctx);
+        self.extent_from(self.position(ctx), ctx)
+    }
+
+    /// The stretch it occupies when its position is `p`.
+    fn extent_from(&self, p: f64, ctx: &Context) -> (f64, f64) {
         match self {
             ExcitationSpec::RailIndentation { length_m, .. }
             | ExcitationSpec::WheelFlat { length_m, .. } => (p, p + length_m),

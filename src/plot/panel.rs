@@ -1,0 +1,475 @@
+//! One panel of a line chart: its axes, data, bands and reference lines,
+//! and (given a plan) its legend and annotations.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::layout::{self, Rect};
+use super::style::{self, FigureStyle, Preset};
+use super::{
+    clipped_segments, draw_err, text_size, Chart, DrawResult, Series, COLORS, FAMILY, FRAME,
+};
+
+const GRID: RGBColor = RGBColor(225, 225, 225);
+const SHADE: RGBColor = RGBColor(238, 238, 238);
+const REFERENCE: RGBColor = RGBColor(110, 110, 110);
+
+pub(super) fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (if log { 1.0 } else { 0.0 }, if log { 10.0 } else { 1.0 });
+    }
+    if log {
+        return (lo / 1.2, hi * 1.2);
+    }
+    // A constant: ±50 % of it, or ±1 around zero.
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else if hi == 0.0 {
+        1.0
+    } else {
+        0.5 * hi.abs()
+    };
+    (lo - pad, hi + pad)
+}
+
+/// The finite points of a series as runs broken at every non-finite value
+/// (a NaN is a deliberate gap, e.g. at a phase wrap).
+pub(super) fn runs(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for (x, y) in s.x.iter().zip(&s.y) {
+        let ok = x.is_finite() && y.is_finite() && (!log_x || *x > 0.0) && (!log_y || *y > 0.0);
+        if ok {
+            out.last_mut().expect("non-empty").push((*x, *y));
+        } else if !out.last().expect("non-empty").is_empty() {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
+/// Decisions of the measuring pass for one panel.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Plan {
+    /// Extra room above the data, as a fraction of the y span.
+    pub(super) headroom: f64,
+    /// The legend's box (device units).
+    pub(super) legend: Option<Rect>,
+    /// Each annotation's text box (device units), in order.
+    pub(super) labels: Vec<Rect>,
+    /// The y label area's least width (device units): the widest of the
+    /// figure's panels, so that stacked frames line up.
+    pub(super) y_area: f64,
+}
+
+/// What the measuring pass found for one panel.
+#[derive(Debug, Clone)]
+pub(super) struct Measured {
+    pub(super) frame: Rect,
+    /// Data points and points along the drawn lines (device units).
+    pub(super) points: Vec<(f64, f64)>,
+    /// Annotation anchors (device units), in order.
+    pub(super) anchors: Vec<(f64, f64)>,
+    /// The y label area's width it needs (device units).
+    pub(super) y_area: f64,
+}
+
+/// Text labels of the chart's bands and reference lines, as annotations
+/// (anchored at the band's top left, the line's left end).
+pub(super) fn extra_annotations(c: &Chart, x0: f64, y1: f64) -> Vec<(f64, f64, String)> {
+    let mut a = c.annotations.clone();
+    for (from, _, l) in c.bands.iter().filter(|b| !b.2.is_empty()) {
+        a.push((from.max(x0), y1, l.clone()));
+    }
+    for (_, to, l) in c.y_bands.iter().filter(|b| !b.2.is_empty()) {
+        a.push((x0, *to, l.clone()));
+    }
+    for (y, l) in c.hlines.iter().filter(|h| !h.1.is_empty()) {
+        a.push((x0, *y, l.clone()));
+    }
+    a
+}
+
+pub(super) struct Legend {
+    pub(super) entries: Vec<(String, bool, RGBColor)>,
+    pub(super) size: (f64, f64),
+    pub(super) line_h: f64,
+    pub(super) pad: f64,
+    pub(super) sample: f64,
+}
+
+pub(super) fn legend(c: &Chart, st: &FigureStyle) -> Option<Legend> {
+    let entries: Vec<(String, bool, RGBColor)> = c
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.label.is_empty())
+        .map(|(k, s)| (s.label.clone(), s.points, COLORS[k % COLORS.len()]))
+        .collect();
+    if entries.is_empty() || (c.series.len() == 1 && !c.series[0].points) {
+        return None;
+    }
+    let size = st.font(st.tick_pt);
+    let line_h = 1.25 * st.px(st.tick_pt);
+    let (pad, sample) = (st.px(3.0), st.px(14.0));
+    let w = entries
+        .iter()
+        .map(|e| text_size(&e.0, size).0)
+        .fold(0.0, f64::max);
+    Some(Legend {
+        size: (
+            2.0 * pad + sample + st.px(4.0) + w,
+            2.0 * pad + line_h * entries.len() as f64,
+        ),
+        entries,
+        line_h,
+        pad,
+        sample,
+    })
+}
+
+/// Draw one panel into `area`; overlays (legend, annotations) on `canvas`
+/// in device coordinates. `vector`: the SVG pass (unclipped runs drawn as
+/// one polyline, which the SVG gives round joins).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn draw_panel<DB: DrawingBackend>(
+    canvas: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    st: &FigureStyle,
+    plan: Option<&Plan>,
+    x_label: bool,
+    vector: bool,
+) -> DrawResult<Measured>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = c
+        .x_range
+        .unwrap_or_else(|| range(c.series.iter().flat_map(|s| s.x.iter().copied()), c.log_x));
+    let (y0, y1) = c.y_range.unwrap_or_else(|| {
+        let inside = |s: &Series| {
+            s.x.iter()
+                .zip(&s.y)
+                .filter(|(x, _)| **x >= x0.min(x1) && **x <= x0.max(x1))
+                .map(|(_, y)| *y)
+                .collect::<Vec<_>>()
+        };
+        range(
+            c.series
+                .iter()
+                .flat_map(inside)
+                .chain(c.hlines.iter().map(|h| h.0))
+                .chain(c.y_bands.iter().flat_map(|b| [b.0, b.1])),
+            c.log_y,
+        )
+    });
+    let head = plan.map_or(0.0, |p| p.headroom);
+    let y1 = if c.log_y {
+        y1 * (y1 / y0).powf(head)
+    } else {
+        y1 + head * (y1 - y0)
+    };
+    let tick = st.font(st.tick_pt);
+    let label = st.font(st.label_pt);
+    let fmt = |log: bool, span: f64| {
+        let f = st.ticks;
+        move |v: &f64| -> String { style::tick_label(*v, if log { 0.0 } else { span }, f) }
+    };
+    let (fx, fy) = (fmt(c.log_x, (x1 - x0).abs()), fmt(c.log_y, (y1 - y0).abs()));
+    // The y label area holds the widest tick label and the rotated label.
+    let samples = [y0, 0.5 * (y0 + y1), y1, -(y1 - y0).abs()];
+    let widest = samples
+        .iter()
+        .map(|v| text_size(&fy(v), tick).0)
+        .fold(0.0, f64::max);
+    // Room at the right for half the last x tick label.
+    let right = [x0, x1]
+        .iter()
+        .map(|v| 0.5 * text_size(&fx(v), tick).0 + st.px(1.5))
+        .fold(st.px(6.0), f64::max);
+    let y_area_needed = widest + st.px(st.label_pt) * 1.25 + st.px(6.0);
+    let y_area = y_area_needed.max(plan.map_or(0.0, |p| p.y_area));
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin_top(st.px(4.0) as i32)
+        .margin_right(right as i32)
+        .margin_left(st.px(1.0) as i32)
+        .margin_bottom(st.px(1.0) as i32)
+        .x_label_area_size(
+            (st.px(st.tick_pt) * 1.6
+                + if x_label {
+                    st.px(st.label_pt) * 1.5
+                } else {
+                    0.0
+                }) as i32,
+        )
+        .y_label_area_size(y_area as i32);
+    let n_ticks = match st.preset {
+        Preset::Single => 5,
+        Preset::Double => 7,
+        Preset::Slide => 6,
+    };
+    let line = st.px(st.line_pt).round().max(1.0) as u32;
+    let axis = st.px(st.axis_pt).round().max(1.0) as u32;
+    let grid = st.px(0.3).round().max(1.0) as u32;
+    let measured: Option<Measured>;
+    macro_rules! body {
+        ($ctx:expr) => {{
+            let mut ctx = $ctx;
+            let mut mesh = ctx.configure_mesh();
+            mesh.x_labels(n_ticks)
+                .y_labels(n_ticks)
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fy)
+                .label_style((FAMILY, tick))
+                .axis_desc_style((FAMILY, label))
+                .axis_style(BLACK.stroke_width(axis))
+                .bold_line_style(GRID.stroke_width(grid))
+                .light_line_style(TRANSPARENT)
+                .max_light_lines(0)
+                .set_all_tick_mark_size(st.px(2.5) as i32)
+                .y_desc(&c.y_label);
+            if x_label {
+                mesh.x_desc(&c.x_label);
+            }
+            mesh.draw().map_err(draw_err)?;
+            let (lo_x, hi_x) = (x0.min(x1), x0.max(x1));
+            let (lo_y, hi_y) = (y0.min(y1), y0.max(y1));
+            for (a, b, _) in &c.bands {
+                let (a, b) = (a.max(lo_x), b.min(hi_x));
+                if a < b {
+                    ctx.draw_series(std::iter::once(Rectangle::new(
+                        [(a, lo_y), (b, hi_y)],
+                        SHADE.filled(),
+                    )))
+                    .map_err(draw_err)?;
+                }
+            }
+            for (a, b, _) in &c.y_bands {
+                let (a, b) = (a.max(lo_y), b.min(hi_y));
+                if a < b {
+                    ctx.draw_series(std::iter::once(Rectangle::new(
+                        [(lo_x, a), (hi_x, b)],
+                        SHADE.filled(),
+                    )))
+                    .map_err(draw_err)?;
+                }
+            }
+            for (y, _) in c.hlines.iter().filter(|h| h.0 >= lo_y && h.0 <= hi_y) {
+                ctx.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
+                    vec![(lo_x, *y), (hi_x, *y)],
+                    st.px(3.0) as u32,
+                    st.px(2.0) as u32,
+                    REFERENCE.stroke_width(axis),
+                )))
+                .map_err(draw_err)?;
+            }
+            let mut points = Vec::new();
+            let dev = |ctx: &ChartContext<DB, _>, p: (f64, f64)| {
+                let (u, v) = ctx.backend_coord(&p);
+                (u as f64, v as f64)
+            };
+            for (k, s) in c.series.iter().enumerate() {
+                let color = COLORS[k % COLORS.len()];
+                if s.points {
+                    let r = st.px(1.5) as u32;
+                    let pts: Vec<(f64, f64)> = runs(s, c.log_x, c.log_y)
+                        .concat()
+                        .into_iter()
+                        .filter(|(x, y)| *x >= lo_x && *x <= hi_x && *y >= lo_y && *y <= hi_y)
+                        .collect();
+                    points.extend(pts.iter().map(|p| dev(&ctx, *p)));
+                    ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, r, color.filled())))
+                        .map_err(draw_err)?;
+                    continue;
+                }
+                for run in runs(s, c.log_x, c.log_y) {
+                    // Clipped to the frame in data space: plotters draws
+                    // coordinates outside the frame into the margins.
+                    let segs = clipped_segments(&run, (x0, x1, y0, y1), c.log_x, c.log_y);
+                    let dsegs: Vec<_> = segs
+                        .iter()
+                        .map(|(a, b)| (dev(&ctx, *a), dev(&ctx, *b)))
+                        .collect();
+                    points.extend(layout::sample_segments(&dsegs, st.px(2.0)));
+                    let style = color.stroke_width(line);
+                    if vector {
+                        // Consecutive segments sharing ends as one polyline.
+                        let mut paths: Vec<Vec<(f64, f64)>> = Vec::new();
+                        for (a, b) in &segs {
+                            match paths.last_mut() {
+                                Some(p) if p.last() == Some(a) => p.push(*b),
+                                _ => paths.push(vec![*a, *b]),
+                            }
+                        }
+                        ctx.draw_series(paths.into_iter().map(|p| PathElement::new(p, style)))
+                            .map_err(draw_err)?;
+                    } else {
+                        // Segment by segment with round joints: plotters'
+                        // raster polyline has mitre joins without a limit
+                        // and drew spikes far outside the data.
+                        ctx.draw_series(
+                            segs.iter()
+                                .map(|(a, b)| PathElement::new(vec![*a, *b], style)),
+                        )
+                        .map_err(draw_err)?;
+                        ctx.draw_series(
+                            segs.windows(2)
+                                .filter(|w| w[0].1 == w[1].0)
+                                .map(|w| Circle::new(w[0].1, line / 2, color.filled())),
+                        )
+                        .map_err(draw_err)?;
+                    }
+                }
+            }
+            // The frame, drawn last over the data's ends.
+            ctx.draw_series(std::iter::once(PathElement::new(
+                vec![
+                    (lo_x, lo_y),
+                    (hi_x, lo_y),
+                    (hi_x, hi_y),
+                    (lo_x, hi_y),
+                    (lo_x, lo_y),
+                ],
+                FRAME.stroke_width(axis),
+            )))
+            .map_err(draw_err)?;
+            let (px, py) = ctx.plotting_area().get_pixel_range();
+            let frame = Rect {
+                x0: px.start as f64,
+                y0: py.start as f64,
+                x1: px.end as f64,
+                y1: py.end as f64,
+            };
+            let anchors = extra_annotations(c, lo_x, hi_y)
+                .iter()
+                .map(|(x, y, _)| dev(&ctx, (x.clamp(lo_x, hi_x), y.clamp(lo_y, hi_y))))
+                .collect();
+            measured = Some(Measured {
+                frame,
+                points,
+                anchors,
+                y_area: y_area_needed,
+            });
+        }};
+    }
+    match (c.log_x, c.log_y) {
+        (false, false) => body!(builder
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(draw_err)?),
+        (true, true) => body!(builder
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(draw_err)?),
+        (true, false) => body!(builder
+            .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+            .map_err(draw_err)?),
+        (false, true) => body!(builder
+            .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+            .map_err(draw_err)?),
+    }
+    let m = measured.expect("drawn");
+    if let Some(p) = plan {
+        if let (Some(r), Some(l)) = (p.legend, legend(c, st)) {
+            canvas
+                .draw(&Rectangle::new(
+                    [(r.x0 as i32, r.y0 as i32), (r.x1 as i32, r.y1 as i32)],
+                    WHITE.mix(0.9).filled(),
+                ))
+                .map_err(draw_err)?;
+            canvas
+                .draw(&PathElement::new(
+                    vec![
+                        (r.x0 as i32, r.y0 as i32),
+                        (r.x1 as i32, r.y0 as i32),
+                        (r.x1 as i32, r.y1 as i32),
+                        (r.x0 as i32, r.y1 as i32),
+                        (r.x0 as i32, r.y0 as i32),
+                    ],
+                    RGBColor(150, 150, 150).stroke_width(axis),
+                ))
+                .map_err(draw_err)?;
+            for (k, (text, pts, color)) in l.entries.iter().enumerate() {
+                let yc = r.y0 + l.pad + l.line_h * (k as f64 + 0.5);
+                let xs = r.x0 + l.pad;
+                if *pts {
+                    canvas
+                        .draw(&Circle::new(
+                            ((xs + 0.5 * l.sample) as i32, yc as i32),
+                            st.px(1.5) as u32,
+                            color.filled(),
+                        ))
+                        .map_err(draw_err)?;
+                } else {
+                    // Thicker than a data line: the figure check tells
+                    // them apart by width.
+                    canvas
+                        .draw(&PathElement::new(
+                            vec![(xs as i32, yc as i32), ((xs + l.sample) as i32, yc as i32)],
+                            color.stroke_width(line + 1),
+                        ))
+                        .map_err(draw_err)?;
+                }
+                canvas
+                    .draw(&Text::new(
+                        text.clone(),
+                        ((xs + l.sample + st.px(4.0)) as i32, yc as i32),
+                        (FAMILY, tick)
+                            .into_font()
+                            .color(&BLACK)
+                            .pos(Pos::new(HPos::Left, VPos::Center)),
+                    ))
+                    .map_err(draw_err)?;
+            }
+        }
+        for (((_, _, text), r), a) in extra_annotations(c, x0, y1)
+            .iter()
+            .zip(&p.labels)
+            .zip(&m.anchors)
+        {
+            // A leader line to a label placed away from its point.
+            let near = (a.0.clamp(r.x0, r.x1), a.1.clamp(r.y0, r.y1));
+            if ((near.0 - a.0).powi(2) + (near.1 - a.1).powi(2)).sqrt() > st.px(6.0) {
+                canvas
+                    .draw(&PathElement::new(
+                        vec![(a.0 as i32, a.1 as i32), (near.0 as i32, near.1 as i32)],
+                        REFERENCE.stroke_width(grid),
+                    ))
+                    .map_err(draw_err)?;
+            }
+            canvas
+                .draw(&Text::new(
+                    fit_label(text, tick, m.frame.width() - st.px(4.0)),
+                    (r.x0 as i32, r.y0 as i32),
+                    (FAMILY, tick)
+                        .into_font()
+                        .color(&BLACK)
+                        .pos(Pos::new(HPos::Left, VPos::Top)),
+                ))
+                .map_err(draw_err)?;
+        }
+    }
+    Ok(m)
+}
+
+/// `text` cut at a word (with an ellipsis) to at most `max_w` wide at
+/// `size`: a label wider than its frame cannot be placed inside it.
+pub(super) fn fit_label(text: &str, size: f64, max_w: f64) -> String {
+    if text_size(text, size).0 <= max_w {
+        return text.to_string();
+    }
+    let words: Vec<&str> = text.split_whitespace().collect();
+    for n in (1..words.len()).rev() {
+        let t = format!("{}…", words[..n].join(" "));
+        if text_size(&t, size).0 <= max_w {
+            return t;
+        }
+    }
+    "…".into()
+}
