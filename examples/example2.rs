@@ -37,7 +37,9 @@ pub fn example2_model() -> ModelSpec {
             wheelset_base_m: 1.675,
             wheel_radius_m: 0.5,
             rail_share: 0.5,
-            static_wheel_load_n: None,
+            // The footnote of Table 4: "body mass adjusted to have a static
+            // wheel force of 82 kN".
+            static_wheel_load_n: Some(82_000.0),
         }),
         single_wheel: None,
         track: TrackSpec {

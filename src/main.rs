@@ -27,7 +27,8 @@ pub struct Common {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Override a scenario value by its dotted path, e.g. run.speed_kmh=80,
-    /// excitation.0.depth_m=1e-3, 'excitation=[]'. Repeatable.
+    /// excitation.0.depth_m=1e-3, 'excitation=[]'. Repeatable. Setting
+    /// run.duration_s drops the file's run.distance_m, and the reverse.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// No progress bar and no summary on the console.

@@ -94,7 +94,7 @@ fn a_run_is_fixed_by_its_index() {
 /// run's value is fixed by the seed and its index, is the scenario's pad
 /// stiffness, and a stiffer pad gives a larger P1 (the run's largest
 /// force): its correlation with the draw over 6 runs exceeds 0.9, as
-/// `stats.json` reports it. P2 hardly moves (121.0–121.1 kN: the 44 MN/m
+/// `stats.json` reports it. P2 hardly moves (114.4–114.5 kN: the 44 MN/m
 /// pad sits in series with the 98 MN/m sleeper support). On rough
 /// track the roughness seeds do not change when a parameter is sampled.
 #[test]
@@ -125,10 +125,14 @@ fn sampled_parameters() {
     let p1: Vec<f64> = runs.iter().map(|r| r.max_contact_force_n).collect();
     let k: Vec<f64> = runs.iter().map(|r| r.parameters[0]).collect();
     let c = trackdyn::batch::sample::correlation(&k, &p1);
+    let p2: Vec<f64> = runs.iter().filter_map(|r| r.p2_max_n).collect();
     eprintln!(
-        "pad stiffness {:?} MN/m; largest force {:?} kN; correlation {c:.3}",
+        "pad stiffness {:?} MN/m; largest force {:?} kN; correlation {c:.3}; P2 {:?} kN",
         k.iter().map(|v| (v / 1e6).round()).collect::<Vec<_>>(),
         p1.iter()
+            .map(|v| (v / 1e2).round() / 10.0)
+            .collect::<Vec<_>>(),
+        p2.iter()
             .map(|v| (v / 1e2).round() / 10.0)
             .collect::<Vec<_>>(),
     );

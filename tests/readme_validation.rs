@@ -50,10 +50,10 @@ fn example1_dong() {
 #[test]
 fn example2_newton_clark() {
     let s = summary("newton-clark-1979");
-    printed(f(&s, &["peak_factor", "3"]), 4.25, 1e-2);
-    printed(f(&s, &["max_contact_force_n", "3"]) / 1e3, 362.6, 0.1);
-    printed(f(&s, &["static_wheel_load_n", "3"]) / 1e3, 85.3, 0.1);
-    printed(f(&s, &["contact_loss_duration_s", "3"]) * 1e3, 3.70, 1e-2);
+    printed(f(&s, &["peak_factor", "3"]), 4.35, 1e-2);
+    printed(f(&s, &["max_contact_force_n", "3"]) / 1e3, 356.3, 0.1);
+    printed(f(&s, &["static_wheel_load_n", "3"]) / 1e3, 82.0, 0.1);
+    printed(f(&s, &["contact_loss_duration_s", "3"]) * 1e3, 4.00, 1e-2);
     printed(f(&s, &["first_contact_loss_s", "3"]), 0.0505, 1e-4);
     let ranges = s["readings"]["suspension_force_range"].as_array().unwrap();
     let secondary: Vec<f64> = ranges
@@ -69,19 +69,21 @@ fn example2_newton_clark() {
 fn example3_fermer_nielsen() {
     let s = summary("fermer-nielsen-1995");
     let p0 = f(&s, &["static_wheel_load_n", "3"]);
-    printed(f(&s, &["first_positive_peak", "3", "1"]) / p0, 1.504, 1e-3);
+    printed(p0 / 1e3, 106.0, 0.1);
+    printed(f(&s, &["first_positive_peak", "3", "1"]) / p0, 1.533, 1e-3);
     printed(
         100.0 * f(&s, &["readings", "wheel_displacement_rise", "3"]),
-        3.3,
+        3.5,
         0.1,
     );
-    printed(f(&s, &["peak_factor", "3"]), 1.723, 1e-3);
+    printed(f(&s, &["peak_factor", "3"]), 1.774, 1e-3);
 }
 
 #[test]
 fn example4_zhai() {
     let s = summary("zhai-1996");
-    printed(f(&s, &["peak_factor", "3"]), 1.436, 1e-3);
+    printed(f(&s, &["static_wheel_load_n", "3"]) / 1e3, 100.0, 0.1);
+    printed(f(&s, &["peak_factor", "3"]), 1.464, 1e-3);
     for j in 0..4 {
         assert_eq!(f(&s, &["contact_loss_duration_s", &j.to_string()]), 0.0);
     }

@@ -3,6 +3,7 @@
 mod common;
 
 /// Example 2's tables give 85.347 kN per wheel; asking for the footnote's
+/// (as `analyses/newton-clark-1979.toml` does)
 /// 82 kN gives 82 kN in the model's own statics (`summary.json`), the
 /// body mass `4 (P/(s g) − M_b/2 − M_w)` = 55 670.5 kg against 58 400 kg
 /// tabulated, and the pitch inertia scaled by the same ratio (J/M as

@@ -42,14 +42,28 @@ fn rigid_track_frequencies_match_closed_form() {
 
 #[test]
 fn static_wheel_loads_by_hand() {
-    // One rail carries half of body, bogies and wheelsets:
-    // P = ½ (M_c/4 + M_b/2 + M_ws) g.
+    // The examples give the footnotes' loads (82 / 106 / 100 kN): every
+    // wheel of the model's own statics carries that load.
+    for (name, p0) in [
+        ("newton-clark-1979", 82e3),
+        ("fermer-nielsen-1995", 106e3),
+        ("zhai-1996", 100e3),
+    ] {
+        let model = common::load(name, &[]).build().unwrap();
+        for p in model.system.vehicle.static_wheel_loads() {
+            assert!(common::rel(p, p0) < 1e-12, "{name}: {p} vs {p0}");
+        }
+    }
+    // The tabulated masses without the footnote: one rail carries half of
+    // body, bogies and wheelsets, P = ½ (M_c/4 + M_b/2 + M_ws) g.
     for (name, mc, mb) in [
         ("newton-clark-1979", 58400.0, 3600.0),
         ("fermer-nielsen-1995", 80600.0, 3600.0),
         ("zhai-1996", 75300.0, 3823.0),
     ] {
-        let model = common::load(name, &[]).build().unwrap();
+        let mut sc = common::load(name, &[]);
+        sc.model.wagon.as_mut().unwrap().static_wheel_load_n = None;
+        let model = sc.build().unwrap();
         let hand = 0.5 * (mc / 4.0 + mb / 2.0 + 1000.0) * 9.81;
         for p in model.system.vehicle.static_wheel_loads() {
             assert!(common::rel(p, hand) < 1e-12, "{name}: {p} vs {hand}");

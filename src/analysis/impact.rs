@@ -231,10 +231,13 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
             continue;
         }
         // The first landing: the wheel drops into the defect, lands (P1),
-        // and may bounce; later landings within the span belong to it.
+        // and may bounce; later landings within the span belong to it. A
+        // loss that began before the span and ends inside it (a wheel
+        // already in the air; the landing that opens a "contact restored"
+        // span) is that span's landing too, not an event of its own.
         let mut landing = None;
         for (k, (a, _)) in losses.iter().enumerate() {
-            if *a >= sp.from_s && *a <= sp.to_s + s.p1_window_s {
+            if ends[k] >= sp.from_s && *a <= sp.to_s + s.p1_window_s {
                 landing.get_or_insert(ends[k]);
                 used[k] = true;
             }
@@ -473,6 +476,47 @@ mod tests {
         let zeta = 100e3 / (2.0 * (100e6f64 * 1500.0).sqrt());
         let (mt, ct) = equivalent_track(100e6, 1000.0, f, zeta);
         assert!((mt - 500.0).abs() < 1e-6 && (ct - 100e3).abs() < 1e-6);
+    }
+
+    /// A landing that opens a "contact restored" span (the recorder's
+    /// segment for a loss outside every defect) is one impact, not two;
+    /// a loss that starts before a defect and lands in it is the defect's.
+    #[test]
+    fn a_landing_is_one_impact() {
+        let dt = 1e-4;
+        let t: Vec<f64> = (0..400).map(|i| i as f64 * dt).collect();
+        // In the air from 10 ms to 14 ms, then a 1 ms spike of 300 kN.
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&x| {
+                if (0.010..0.014).contains(&x) {
+                    0.0
+                } else if (0.014..0.015).contains(&x) {
+                    100e3 + 200e3 * ((x - 0.014) / 1e-3 * PI).sin()
+                } else {
+                    100e3
+                }
+            })
+            .collect();
+        let settings = ImpactOptions::default().resolve(Some(50.0));
+        let restored = [Span {
+            from_s: 0.014,
+            to_s: 0.014,
+            cause: "contact restored".into(),
+        }];
+        let got = impacts(&t, &f, &restored, &settings);
+        assert_eq!(got.len(), 1, "{got:?}");
+        assert!((got[0].impact_s - 0.014).abs() < 1e-9);
+        assert!(got[0].p1_n > 290e3);
+        let defect = [Span {
+            from_s: 0.012,
+            to_s: 0.013,
+            cause: "excitation 1".into(),
+        }];
+        let got = impacts(&t, &f, &defect, &settings);
+        assert_eq!(got.len(), 1, "{got:?}");
+        assert_eq!(got[0].cause, "excitation 1");
+        assert!((got[0].impact_s - 0.014).abs() < 1e-9, "{got:?}");
     }
 
     #[test]

@@ -69,9 +69,22 @@ pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
             _ => return Err(err(format!("`{part}` is not a table"))),
         };
     }
-    node.insert(parts[parts.len() - 1].to_string(), value);
+    let last = parts[parts.len() - 1];
+    // The run's length is given one way: an override of one form replaces
+    // the other form the file gives (validation refuses both).
+    if let Some((_, other)) = ALTERNATIVES.iter().find(|(k, _)| *k == key) {
+        node.remove(*other);
+    }
+    node.insert(last.to_string(), value);
     Ok(())
 }
+
+/// Keys of which a scenario gives one: setting the first drops the second
+/// (`--set run.duration_s=0.1` on a file with `run.distance_m`).
+const ALTERNATIVES: [(&str, &str); 2] = [
+    ("run.duration_s", "distance_m"),
+    ("run.distance_m", "duration_s"),
+];
 
 fn set_in(table: &mut toml::Table, parts: &[&str], value: toml::Value) -> Result<(), String> {
     let mut node = table;
@@ -107,6 +120,18 @@ mod tests {
         assert_eq!(t["excitation"][0]["depth_m"].as_float(), Some(2e-3));
         apply_override(&mut t, "excitation=[]").unwrap();
         assert_eq!(t["excitation"].as_array().map(|a| a.len()), Some(0));
+    }
+
+    #[test]
+    fn the_run_length_is_given_one_way() {
+        let mut t = table();
+        apply_override(&mut t, "run.distance_m=12").unwrap();
+        apply_override(&mut t, "run.duration_s=0.1").unwrap();
+        assert_eq!(t["run"]["duration_s"].as_float(), Some(0.1));
+        assert!(t["run"].get("distance_m").is_none());
+        apply_override(&mut t, "run.distance_m=5").unwrap();
+        assert!(t["run"].get("duration_s").is_none());
+        assert_eq!(t["run"]["speed_kmh"].as_float(), Some(1.0));
     }
 
     #[test]

@@ -70,9 +70,13 @@ pub fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
 /// (two 2-DOF systems) and the two bogie pitch modes.
 pub fn rigid_track_omega2(w: &trackdyn::model::wagon::WagonSpec) -> [f64; 6] {
     let s = w.rail_share;
+    // The body mass the model carries (set by `static_wheel_load_n` where
+    // the scenario gives it, tests/static_load.rs), the pitch inertia
+    // scaled with it; g = 9.81 m/s², the scenarios' default.
+    let body = w.body_mass_for(9.81).unwrap();
     let (mc, jc, mb, jb) = (
-        s * w.body_mass_kg,
-        s * w.body_pitch_inertia_kg_m2,
+        s * body,
+        s * w.body_pitch_inertia_kg_m2 * body / w.body_mass_kg,
         s * w.bogie_mass_kg,
         s * w.bogie_pitch_inertia_kg_m2,
     );
