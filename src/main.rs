@@ -143,7 +143,8 @@ enum Command {
     /// into the outputs of the whole study.
     Merge(cli::merge::Args),
     /// Print the fully resolved scenario: every key with its value, its
-    /// unit, and `default` where the file and the overrides left it out.
+    /// unit, `default` where the file and the overrides left it out (or
+    /// what it is derived from), and the rule its value must keep.
     Config {
         /// Scenario file (TOML).
         scenario: PathBuf,

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::rail::RailSpec;
-use super::rules::{between, field, MAX_HERTZ_N_PER_M1_5};
+use super::rules::{between, field, note, MAX_HERTZ_N_PER_M1_5};
 use crate::error::{Error, Result};
 
 /// How the contact constant is obtained: given (the tables), or Eq. (6).
@@ -32,6 +32,9 @@ impl ContactSpec {
             )?;
         }
         if let Some(r) = self.wheel_profile_radius_m {
+            note(&field(prefix, "wheel_profile_radius_m"), || {
+                "finite, non-zero, |x| <= 1e4 (negative = concave)".into()
+            });
             if !r.is_finite() || r == 0.0 || r.abs() > 1e4 {
                 return Err(Error::invalid(
                     field(prefix, "wheel_profile_radius_m"),

@@ -282,6 +282,9 @@ impl SupportSpec {
                 positive("rail_seat.width_m", self.rail_seat.width_m, MAX_LENGTH_M)?;
             }
             Layers::Two => {
+                for f in ["rail_seat.length_m", "rail_seat.width_m"] {
+                    super::rules::note(f, || "unused with track.layers = \"two\"".into());
+                }
                 for (name, present) in [
                     ("[ballast]", self.ballast.is_some()),
                     ("[subballast]", self.subballast.is_some()),

@@ -35,7 +35,7 @@ use contact::ContactSpec;
 use excitation::{Context, ExcitationSpec};
 use foundation::{SupportSpec, TrackBed};
 use rail::{ModalRail, RailSpec};
-use rules::{finite, non_negative};
+use rules::{finite, non_negative, note};
 use system::System;
 use track::{Track, TrackSpec};
 use wagon::{SingleWheelSpec, VehicleSpec, WagonSpec};
@@ -168,8 +168,18 @@ impl ModelSpec {
         self.rail.validate("rail")?;
         self.support.validate(self.track.layers)?;
         self.contact.validate("contact")?;
+        // Rules serde enforces when it reads the file, stated for `config`.
+        note("track.layers", || "\"four\" or \"two\"".into());
         let ctx = self.excitation_context(None)?;
         for (k, e) in self.excitations.iter().enumerate() {
+            note(&format!("excitation[{k}].kind"), || {
+                "rail_indentation, wheel_flat, dipped_joint, welded_joint, roughness, profile or wheel_roughness".into()
+            });
+            if e.is_discrete() {
+                note(&format!("excitation[{k}].model"), || {
+                    "\"impulse\" (Table 2) or \"geometry\"".into()
+                });
+            }
             if e.is_discrete() || !self.track.window {
                 e.validate(&format!("excitation[{k}]"), &ctx)?;
             }

@@ -5,7 +5,45 @@
 //! they exist so that a typo such as `1e300` is an error at once instead of
 //! an overflow deep inside a factorisation.
 
+use std::cell::RefCell;
+
 use crate::error::{Error, Result};
+
+thread_local! {
+    /// The rules met while [`collect_rules`] runs on this thread, as
+    /// `(field, rule)`. Each rule is written once, where it is checked: the
+    /// check records its own text, so `trackdyn config` prints the rules
+    /// the validation applies and the two cannot drift apart.
+    static RULES: RefCell<Option<Vec<(String, String)>>> = const { RefCell::new(None) };
+}
+
+/// Record `rule` for `field` if [`collect_rules`] is running; a second
+/// rule of the same field is appended after a `;`, a repeated one kept once.
+pub fn note(field: &str, rule: impl FnOnce() -> String) {
+    RULES.with(|r| {
+        if let Some(list) = r.borrow_mut().as_mut() {
+            let rule = rule();
+            match list.iter_mut().find(|(f, _)| f == field) {
+                Some((_, text)) if text.split("; ").any(|t| t == rule) => {}
+                Some((_, text)) => {
+                    text.push_str("; ");
+                    text.push_str(&rule);
+                }
+                None => list.push((field.to_string(), rule)),
+            }
+        }
+    });
+}
+
+/// Run `f` (a validation) and return, beside its result, the rule of
+/// every field it checked, fields as the messages name them
+/// (`excitation[0].depth_m`).
+pub fn collect_rules<T>(f: impl FnOnce() -> T) -> (T, Vec<(String, String)>) {
+    RULES.with(|r| *r.borrow_mut() = Some(Vec::new()));
+    let out = f();
+    let rules = RULES.with(|r| r.borrow_mut().take()).unwrap_or_default();
+    (out, rules)
+}
 
 /// Largest mass (kg) of one body.
 pub const MAX_MASS_KG: f64 = 1e8;
@@ -35,6 +73,16 @@ pub fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// A limit as a rule states it: plain between 1e-3 and 1e5 (`0.05`,
+/// `1000`), an exponent outside (`1e14`).
+fn limit(v: f64) -> String {
+    if (1e-3..1e5).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// `prefix.name`.
 pub fn field(prefix: &str, name: &str) -> String {
     if prefix.is_empty() {
@@ -46,7 +94,8 @@ pub fn field(prefix: &str, name: &str) -> String {
 
 /// Finite and strictly positive, at most `max`.
 pub fn positive(field: &str, v: f64, max: f64) -> Result<()> {
-    finite(field, v)?;
+    note(field, || format!("> 0, <= {}", limit(max)));
+    check_finite(field, v)?;
     if v <= 0.0 {
         return Err(Error::invalid(field, num(v), "must be positive"));
     }
@@ -58,7 +107,8 @@ pub fn positive(field: &str, v: f64, max: f64) -> Result<()> {
 /// the contact solution resolve: a 1e-300 kg bogie passes "positive" but
 /// gives NaN at the first step.
 pub fn between(field: &str, v: f64, min: f64, max: f64) -> Result<()> {
-    finite(field, v)?;
+    note(field, || format!("{} <= x <= {}", limit(min), limit(max)));
+    check_finite(field, v)?;
     if v <= 0.0 && min > 0.0 {
         return Err(Error::invalid(
             field,
@@ -83,7 +133,8 @@ pub const MIN_INERTIA_KG_M2: f64 = 0.1;
 
 /// Finite and `>= 0`, at most `max`.
 pub fn non_negative(field: &str, v: f64, max: f64) -> Result<()> {
-    finite(field, v)?;
+    note(field, || format!(">= 0, <= {}", limit(max)));
+    check_finite(field, v)?;
     if v < 0.0 {
         return Err(Error::invalid(
             field,
@@ -96,6 +147,11 @@ pub fn non_negative(field: &str, v: f64, max: f64) -> Result<()> {
 
 /// A finite number.
 pub fn finite(field: &str, v: f64) -> Result<()> {
+    note(field, || "finite".into());
+    check_finite(field, v)
+}
+
+fn check_finite(field: &str, v: f64) -> Result<()> {
     if !v.is_finite() {
         return Err(Error::invalid(field, num(v), "must be a finite number"));
     }
@@ -115,6 +171,7 @@ fn at_most(field: &str, v: f64, max: f64) -> Result<()> {
 
 /// Finite and inside the open interval `(lo, hi)`.
 pub fn open_interval(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<()> {
+    note(field, || format!("{what} in ({lo}, {hi})"));
     if !(v.is_finite() && v > lo && v < hi) {
         return Err(Error::invalid(
             field,
@@ -127,6 +184,7 @@ pub fn open_interval(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Resul
 
 /// An integer count in `lo..=hi`.
 pub fn count(field: &str, n: usize, lo: usize, hi: usize) -> Result<()> {
+    note(field, || format!("integer in {lo}..={hi}"));
     if n < lo {
         return Err(Error::invalid(field, n, format!("must be at least {lo}")));
     }
@@ -163,5 +221,29 @@ mod tests {
         assert!(open_interval("x", 0.5, -1.0, 0.5, "a ratio").is_err());
         assert!(count("n", 0, 1, 10).is_err() && count("n", 11, 1, 10).is_err());
         assert!(count("n", 5, 1, 10).is_ok());
+    }
+
+    #[test]
+    fn checks_record_their_rules_only_when_asked() {
+        let (r, rules) = collect_rules(|| {
+            positive("a", 1.0, 1e3)?;
+            between("b", 2.0, 0.1, 10.0)?;
+            count("c", 3, 1, 9)?;
+            positive("a", 2.0, 1e3)?;
+            note("c", || "odd".into());
+            Ok::<(), Error>(())
+        });
+        assert!(r.is_ok());
+        assert_eq!(
+            rules,
+            vec![
+                ("a".to_string(), "> 0, <= 1000".to_string()),
+                ("b".to_string(), "0.1 <= x <= 10".to_string()),
+                ("c".to_string(), "integer in 1..=9; odd".to_string()),
+            ]
+        );
+        // Outside collect_rules nothing is kept.
+        positive("d", 1.0, 1.0).unwrap();
+        assert!(collect_rules(|| ()).1.is_empty());
     }
 }

@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 
 use super::defaults as d;
 use super::rules::{
-    between, field, non_negative, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2, MAX_LENGTH_M,
-    MAX_MASS_KG, MAX_STIFFNESS_N_PER_M, MIN_INERTIA_KG_M2, MIN_MASS_KG,
+    between, field, non_negative, note, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2,
+    MAX_LENGTH_M, MAX_MASS_KG, MAX_STIFFNESS_N_PER_M, MIN_INERTIA_KG_M2, MIN_MASS_KG,
 };
 use crate::error::{Error, Result};
 
@@ -153,6 +153,9 @@ impl WagonSpec {
             MAX_LENGTH_M,
         )?;
         positive(&f("wheelset_base_m"), self.wheelset_base_m, MAX_LENGTH_M)?;
+        note(&f("wheelset_base_m"), || {
+            format!("1e-3 x {0} <= x < {0}", f("bogie_centre_distance_m"))
+        });
         if self.wheelset_base_m >= self.bogie_centre_distance_m {
             return Err(Error::invalid(
                 f("wheelset_base_m"),
@@ -176,6 +179,9 @@ impl WagonSpec {
         between(&f("rail_share"), self.rail_share, 0.01, 1.0)?;
         if let Some(p) = self.static_wheel_load_n {
             positive(&f("static_wheel_load_n"), p, 1e7)?;
+            note(&f("static_wheel_load_n"), || {
+                "above what half a bogie and a wheelset carry alone".into()
+            });
         }
         Ok(())
     }

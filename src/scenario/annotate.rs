@@ -68,6 +68,26 @@ impl Scenario {
             let _ = super::overrides::apply_override(&mut table, arg);
         }
         let text = self.resolved().to_toml()?;
+        // The rules as the validation applies them (recorded by the checks
+        // themselves), keyed by the dotted path.
+        let resolved = self.resolved();
+        let (_, rules) = crate::model::rules::collect_rules(|| {
+            resolved.validate()?;
+            // On a moving window the excitations are checked against the
+            // run's path when the model is built: check them so here too.
+            let ctx = resolved
+                .model
+                .excitation_context(Some(&resolved.operation()))?;
+            for (k, e) in resolved.model.excitations.iter().enumerate() {
+                e.validate(&format!("excitation[{k}]"), &ctx)?;
+            }
+            Ok::<(), crate::Error>(())
+        });
+        let rules: std::collections::HashMap<String, String> = rules
+            .into_iter()
+            .map(|(f, r)| (f.replace('[', ".").replace(']', ""), r))
+            .collect();
+        let derived = self.derived_notes();
         let mut section: Vec<String> = Vec::new();
         let mut counts: std::collections::HashMap<String, usize> = Default::default();
         let mut out = String::new();
@@ -89,12 +109,28 @@ impl Scenario {
                 if let Some(u) = unit_of(key.trim()) {
                     notes.push(u.to_string());
                 }
-                if !given_in(&table, &path) {
+                let dotted = path.join(".");
+                if dotted == "run.duration_s"
+                    && given_in(&table, &["run".into(), "distance_m".into()])
+                {
+                    notes.push("from run.distance_m / run.speed_kmh".into());
+                } else if !given_in(&table, &path) {
                     notes.push("default".into());
                 }
+                if let Some(d) = derived.get(dotted.as_str()) {
+                    notes.push(d.clone());
+                }
+                let mut comment = notes.join(", ");
+                if let Some(r) = rules.get(&dotted) {
+                    if !comment.is_empty() {
+                        comment.push_str(" — ");
+                    }
+                    comment.push_str("rule: ");
+                    comment.push_str(r);
+                }
                 out.push_str(line);
-                if !notes.is_empty() {
-                    out.push_str(&format!("  # {}", notes.join(", ")));
+                if !comment.is_empty() {
+                    out.push_str(&format!("  # {comment}"));
                 }
             } else {
                 out.push_str(line);
@@ -102,6 +138,32 @@ impl Scenario {
             out.push('\n');
         }
         Ok(out)
+    }
+}
+
+impl Scenario {
+    /// Values the model derives from a given one, by dotted key: the body
+    /// mass and pitch inertia that `wagon.static_wheel_load_n` sets.
+    fn derived_notes(&self) -> std::collections::HashMap<&'static str, String> {
+        let mut out = std::collections::HashMap::new();
+        if let Some(w) = &self.model.wagon {
+            if w.static_wheel_load_n.is_some() {
+                if let Ok(m) = w.body_mass_for(self.run.gravity_m_per_s2) {
+                    out.insert(
+                        "wagon.body_mass_kg",
+                        format!("the model uses {m:.1} kg (from static_wheel_load_n)"),
+                    );
+                    out.insert(
+                        "wagon.body_pitch_inertia_kg_m2",
+                        format!(
+                            "the model uses {:.1} kg·m² (scaled with the body mass)",
+                            w.body_pitch_inertia_kg_m2 * m / w.body_mass_kg
+                        ),
+                    );
+                }
+            }
+        }
+        out
     }
 }
 

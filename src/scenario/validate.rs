@@ -4,7 +4,7 @@
 
 use super::Scenario;
 use crate::error::{Error, Result};
-use crate::model::rules::{non_negative, positive, MAX_SPEED_KMH};
+use crate::model::rules::{non_negative, note, positive, MAX_SPEED_KMH};
 
 /// Longest time step accepted (s): beyond it the model's dynamics are not
 /// resolved at all.
@@ -49,6 +49,10 @@ impl Scenario {
         non_negative("run.gravity_m_per_s2", r.gravity_m_per_s2, 1e3)?;
         positive("run.newmark_gamma", r.newmark_gamma, 10.0)?;
         positive("run.newmark_beta", r.newmark_beta, 10.0)?;
+        note("run.newmark_gamma", || ">= 0.5".into());
+        note("run.newmark_beta", || {
+            ">= (newmark_gamma + 0.5)^2 / 4 (unconditionally stable)".into()
+        });
         if r.newmark_gamma < 0.5 || r.newmark_beta < 0.25 * (0.5 + r.newmark_gamma).powi(2) {
             return Err(Error::invalid(
                 "run.newmark_beta",
@@ -58,6 +62,7 @@ impl Scenario {
         }
         positive("run.contact_tolerance", r.contact_tolerance, 1e-2)?;
         self.model.validate()?;
+        note("run.dt_s", || "<= run.duration_s".into());
         if r.dt_s > self.duration_s() {
             return Err(Error::invalid(
                 "run.dt_s",
@@ -65,6 +70,7 @@ impl Scenario {
                 "must not exceed run.duration_s",
             ));
         }
+        note("output.record_every", || "integer >= 1".into());
         if self.output.record_every == 0 {
             return Err(Error::invalid(
                 "output.record_every",
@@ -92,6 +98,7 @@ impl Scenario {
         let ns = self.n_sleepers();
         if let Some(s) = self.output.settle_s {
             let t = self.duration_s();
+            note("output.settle_s", || "0 <= x < run.duration_s".into());
             if !(s.is_finite() && s >= 0.0 && s < t) {
                 return Err(Error::invalid(
                     "output.settle_s",
@@ -101,6 +108,9 @@ impl Scenario {
             }
         }
         if let Some([a, b]) = self.output.impact_window_s {
+            note("output.impact_window_s", || {
+                "[before >= 0, after > 0] s around the impact".into()
+            });
             if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > 0.0) {
                 return Err(Error::invalid(
                     "output.impact_window_s",
@@ -110,6 +120,7 @@ impl Scenario {
             }
         }
         if let Some(m) = self.output.monitor_sleeper {
+            note("output.monitor_sleeper", || "in 1..=track.sleepers".into());
             if m == 0 || (!self.is_window() && m > ns) {
                 return Err(Error::invalid(
                     "output.monitor_sleeper",
@@ -137,6 +148,12 @@ impl Scenario {
         let offsets = self.wheel_offsets();
         let rear = x0 + offsets[0] - offsets[offsets.len() - 1];
         let lead_end = x0 + self.speed_m_per_s() * self.duration_s();
+        note("run.start_position_m", || {
+            "the rear wheel at least track.end_margin_m from the track start".into()
+        });
+        note("run.duration_s", || {
+            "the leading wheel ends at least track.end_margin_m from the track end".into()
+        });
         if !x0.is_finite() || rear < margin {
             return Err(Error::invalid(
                 "run.start_position_m",

@@ -296,6 +296,19 @@ impl Generation {
     /// Check the values (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
+        use crate::model::rules::note;
+        note(&f("spacing_m"), || {
+            "> 0, <= half the shortest wavelength (Nyquist)".into()
+        });
+        note(&f("band_m"), || {
+            "[shortest, longest] wavelength, 0 < shortest < longest".into()
+        });
+        note(&f("start_m"), || "finite".into());
+        note(&f("length_m"), || {
+            format!("> 0, at most {MAX_PROFILE_SAMPLES} samples of spacing_m")
+        });
+        note(&f("method"), || "\"fft\" or \"cosines\"".into());
+        note(&f("seed"), || "integer 0..=2^64 - 1".into());
         if !(self.spacing_m.is_finite() && self.spacing_m > 0.0) {
             return Err(Error::invalid(
                 f("spacing_m"),
@@ -344,6 +357,9 @@ impl Generation {
                 hint: "; use a coarser spacing_m or a shorter run".into(),
             });
         }
+        note(&f("cosines"), || {
+            "integer in 1..=100000 (method = \"cosines\")".into()
+        });
         if self.method == Method::Cosines && !(1..=100_000).contains(&self.cosines) {
             return Err(Error::invalid(
                 f("cosines"),

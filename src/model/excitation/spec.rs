@@ -14,7 +14,7 @@ use super::roughness::{Spectrum, TablePsd};
 use super::{fmt_g, Anchor, Context, DefectModel, Excitation, MAX_DEFECT_DEPTH_M};
 use crate::error::{Error, Result};
 use crate::model::defaults as d;
-use crate::model::rules::{field, positive, MAX_LENGTH_M};
+use crate::model::rules::{field, note, positive, MAX_LENGTH_M};
 
 /// One spectrum name or table file, or several to be summed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +44,9 @@ impl SpectrumNames {
 
     /// The spectrum, tables taken from `tables` (file name → loaded table).
     pub fn spectrum(&self, tables: &[(String, TablePsd)], field_name: &str) -> Result<Spectrum> {
+        note(field_name, || {
+            "fra1 … fra6, german_low, german_high, iso3095 or a .csv table; or a list of them (summed)".into()
+        });
         let mut parts = Vec::new();
         for e in self.entries() {
             if e.to_ascii_lowercase().ends_with(".csv") {
@@ -330,6 +333,9 @@ impl ExcitationSpec {
         let (lo, hi) = ctx.path_m;
         if self.is_discrete() {
             let p = self.position(ctx);
+            note(&f("position_m"), || {
+                format!("on the track, {lo:.3}..{hi:.3} m")
+            });
             if !p.is_finite() || p < lo || p > hi {
                 return Err(Error::invalid(
                     f("position_m"),
@@ -853,6 +859,9 @@ impl ExcitationSpec {
 }
 
 fn check_wheel(field: &str, wheel: Option<usize>, wheels: usize) -> Result<()> {
+    note(field, || {
+        format!("in 1..={wheels} (1 the rear wheel); none: every wheel")
+    });
     if let Some(w) = wheel {
         if w == 0 || w > wheels {
             return Err(Error::invalid(field, w, format!("must be in 1..={wheels}")));
