@@ -376,6 +376,17 @@ pub trait Files {
             .map_err(|e| Error::write(&self.shown(&name), e.to_string()))
     }
 
+    /// A table with text columns as `<stem>.csv` and as `<stem>.npy`, a
+    /// numpy structured array with one named field per column (numbers,
+    /// integers, booleans, strings: [`npy::record_table`](crate::report::npy::record_table)).
+    fn write_records(&mut self, stem: &str, header: &[&str], rows: &[Vec<String>]) -> Result<()> {
+        self.write(&format!("{stem}.csv"), &csv_records(header, rows)?)?;
+        self.write(
+            &format!("{stem}.npy"),
+            &crate::report::npy::record_table(header, rows),
+        )
+    }
+
     /// Pretty JSON of `value`, with a final newline. Every number in it
     /// must be finite (JSON would write NaN and ±∞ as `null`, silently).
     fn write_json(&mut self, rel: &str, value: &dyn erased::Json) -> Result<()> {

@@ -98,3 +98,111 @@ fn tables_have_npy_twins() {
     npy_matches_csv(&out, "receptance");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A structured NPY read by hand (format 1.0): field names and types from
+/// the header, then each record's cells as text, to compare with the CSV.
+fn read_records(bytes: &[u8]) -> (Vec<(String, String)>, Vec<Vec<String>>) {
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let h = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + h]).unwrap();
+    let descr = &header[header.find('[').unwrap() + 1..header.find(']').unwrap()];
+    let fields: Vec<(String, String)> = descr
+        .split("), (")
+        .map(|f| {
+            let parts: Vec<&str> = f
+                .trim_matches(|c| c == '(' || c == ')')
+                .split("', '")
+                .collect();
+            (
+                parts[0].trim_matches('\'').to_string(),
+                parts[1].trim_matches('\'').to_string(),
+            )
+        })
+        .collect();
+    let width = |t: &str| match t {
+        "<i8" | "<u8" | "<f8" => 8,
+        "|b1" => 1,
+        u => 4 * u[2..].parse::<usize>().unwrap(),
+    };
+    let size: usize = fields.iter().map(|(_, t)| width(t)).sum();
+    let data = &bytes[10 + h..];
+    assert_eq!(data.len() % size, 0);
+    let rows = data
+        .chunks(size)
+        .map(|rec| {
+            let mut at = 0;
+            fields
+                .iter()
+                .map(|(_, t)| {
+                    let b = &rec[at..at + width(t)];
+                    at += width(t);
+                    let w8 = || <[u8; 8]>::try_from(b).unwrap();
+                    match t.as_str() {
+                        "<i8" => i64::from_le_bytes(w8()).to_string(),
+                        "<u8" => u64::from_le_bytes(w8()).to_string(),
+                        "<f8" => format!("{:e}", f64::from_le_bytes(w8())),
+                        "|b1" => (b[0] == 1).to_string(),
+                        _ => b
+                            .chunks(4)
+                            .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+                            .take_while(|&c| c != 0)
+                            .map(|c| char::from_u32(c).unwrap())
+                            .collect(),
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    (fields, rows)
+}
+
+/// The tables with text columns (`modes`, `damped_modes`, `dofs`) are
+/// numpy structured arrays beside their CSVs: one field per CSV column,
+/// named as in the header, typed (mode numbers integers, frequencies
+/// floats, labels strings, the overdamped flag boolean), every cell equal.
+#[test]
+fn text_tables_are_structured_npy_equal_to_the_csv() {
+    let out = common::cli_into(
+        "modes",
+        "newton-clark-1979",
+        &["--max-frequency-hz", "700"],
+        "records",
+    );
+    for (stem, typed) in [
+        (
+            "modes",
+            &[("mode", "<i8"), ("frequency_hz", "<f8"), ("label", "<U")][..],
+        ),
+        (
+            "damped_modes",
+            &[("overdamped", "|b1"), ("nearest_undamped_mode", "<i8")][..],
+        ),
+        (
+            "dofs",
+            &[("dof", "<i8"), ("kind", "<U"), ("position_m", "<f8")][..],
+        ),
+    ] {
+        let (fields, rows) = read_records(&std::fs::read(out.join(format!("{stem}.npy"))).unwrap());
+        let mut csv = csv::Reader::from_path(out.join(format!("{stem}.csv"))).unwrap();
+        let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+        let names: Vec<String> = fields.iter().map(|(n, _)| n.clone()).collect();
+        assert_eq!(names, header, "{stem}");
+        for (name, t) in typed {
+            let (_, got) = fields.iter().find(|(n, _)| n == name).unwrap();
+            assert!(got.starts_with(t), "{stem}.{name}: {got}");
+        }
+        let body: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), body.len(), "{stem}");
+        for (r, rec) in rows.iter().zip(&body) {
+            for ((cell, csv_cell), (name, t)) in r.iter().zip(rec.iter()).zip(&fields) {
+                let same = match t.as_str() {
+                    "<f8" if csv_cell.is_empty() => cell == "NaN",
+                    "<f8" => cell.parse::<f64>().unwrap() == csv_cell.parse::<f64>().unwrap(),
+                    _ => cell == csv_cell,
+                };
+                assert!(same, "{stem}.{name}: {cell} vs {csv_cell}");
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

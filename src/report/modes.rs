@@ -9,7 +9,7 @@ use crate::analysis::modes::{
 use crate::error::Result;
 use crate::model::system::System;
 use crate::numeric::dot;
-use crate::output::{csv_records, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 
 /// The numbers of `modes.json`.
@@ -78,7 +78,7 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
         row.push(format!("{:.5}", m.sleeper_node_ratio));
         rows.push(row);
     }
-    dir.write("modes.csv", &csv_records(&header, &rows)?)?;
+    dir.write_records("modes", &header, &rows)?;
     if let Some(d) = &res.damped {
         let mut h = vec![
             "root".to_string(),
@@ -113,7 +113,7 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
             row.extend(r.kinetic.iter().map(|v| format!("{v:.5}")));
             rows.push(row);
         }
-        dir.write("damped_modes.csv", &csv_records(&h, &rows)?)?;
+        dir.write_records("damped_modes", &h, &rows)?;
     }
     write_shapes(sys, res, dir)?;
     dir.write_json("modes.json", &ModalSummary::new(sys, title, res))?;
@@ -198,10 +198,7 @@ fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Resul
         r.insert(0, k.to_string());
         rows.push(r);
     }
-    dir.write(
-        "dofs.csv",
-        &csv_records(&["dof", "kind", "name", "position_m"], &rows)?,
-    )
+    dir.write_records("dofs", &["dof", "kind", "name", "position_m"], &rows)
 }
 
 fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)> {

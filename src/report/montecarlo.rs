@@ -6,7 +6,7 @@
 use statrs::distribution::{Continuous, ContinuousCDF, Gumbel, Normal};
 
 use crate::batch::{MonteCarloStats, Realisation};
-use crate::output::{csv_records, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 use crate::Result;
 
@@ -58,7 +58,7 @@ pub fn write(
         .map(String::from),
     );
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    dir.write("runs.csv", &csv_records(&header, &rows)?)?;
+    dir.write_records("runs", &header, &rows)?;
     dir.write_json("stats.json", stats)?;
     let Some(s) = &stats.max_contact_force_n else {
         return Ok(());

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::analysis::receptance::{Peak, ReceptanceAnalysis};
 use crate::error::Result;
-use crate::output::{csv_records, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 
 /// The numbers of `receptance.json`.
@@ -103,12 +103,10 @@ pub fn write(
             ]);
         }
     }
-    dir.write(
-        "receptance_peaks.csv",
-        &csv_records(
-            &["response", "frequency_hz", "magnitude_m_per_n", "label"],
-            &rows,
-        )?,
+    dir.write_records(
+        "receptance_peaks",
+        &["response", "frequency_hz", "magnitude_m_per_n", "label"],
+        &rows,
     )?;
     let track_peaks: Vec<&Peak> = all_peaks
         .iter()

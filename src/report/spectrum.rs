@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
 use crate::analysis::spectrum::Reference;
 use crate::error::Result;
-use crate::output::{csv_records, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 use crate::results::channel::Channel;
 
@@ -227,20 +227,18 @@ pub fn write(
                 ]);
             }
         }
-        dir.write(
-            "comparison.csv",
-            &csv_records(
-                &[
-                    "signal",
-                    "band_nominal_hz",
-                    "time_domain_band_power",
-                    "predicted_band_power",
-                    "ratio",
-                    "holds_sleeper_passing_harmonic",
-                    "ratio_off_sleeper_passing_lines",
-                ],
-                &rows,
-            )?,
+        dir.write_records(
+            "comparison",
+            &[
+                "signal",
+                "band_nominal_hz",
+                "time_domain_band_power",
+                "predicted_band_power",
+                "ratio",
+                "holds_sleeper_passing_harmonic",
+                "ratio_off_sleeper_passing_lines",
+            ],
+            &rows,
         )?;
         for x in s {
             let Some(c) = Channel::parse_name(&x.signal) else {

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::batch::{Analysis, Point, Sweep};
-use crate::output::{csv_records, Files};
+use crate::output::Files;
 use crate::plot::{render, Chart};
 use crate::Result;
 
@@ -128,7 +128,7 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
         rows.push(row);
     }
     let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    dir.write("sweep.csv", &csv_records(&h, &rows)?)?;
+    dir.write_records("sweep", &h, &rows)?;
     dir.write_json(
         "sweep.json",
         &SweepJson {
