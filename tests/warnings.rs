@@ -105,3 +105,33 @@ fn warnings_reach_summary_json() {
     assert!(w[0].as_str().unwrap().starts_with("run.dt_s = 6e-5 s"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `spectrum` writes no `summary.json`: its warnings go to stderr,
+/// `spectrum.json` `warnings` and a section of `report.md`.
+#[test]
+fn spectrum_reports_its_warnings() {
+    let out = std::env::temp_dir().join(format!("trackdyn-warn-spec-{}", std::process::id()));
+    let scenario = common::analysis("dong-1994");
+    let status = common::trackdyn(&[
+        "spectrum",
+        scenario.to_str().unwrap(),
+        "--set",
+        "run.dt_s=6e-5",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&status.stderr);
+    assert!(stderr.contains("warning: run.dt_s = 6e-5 s"), "{stderr}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("spectrum.json")).unwrap()).unwrap();
+    let w = s["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("5.4 steps per period"));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("## Warnings\n\n- run.dt_s = 6e-5 s"),
+        "{report}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -84,8 +84,9 @@ pub fn main(
         1,
         WelchParams::new(settings.nperseg),
     )?;
-    let result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec))
+    let mut result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec))
         .with_context(|| format!("simulation of {} failed", rough.display()))?;
+    super::add_warnings(&sc, &mut result);
     let (spectra, _) = complete(&sim.system, &inputs, &options, settings, rec.finish())?;
     let mut dir = create(&out.join("rough-track-fra4"))?;
     dir.write_json("summary.json", &result.summary)?;
@@ -104,6 +105,7 @@ pub fn main(
         &spectra,
         &sim.title,
         &sim.subtitle,
+        &result.summary.warnings,
         &mut dir.subdir("spectrum"),
     )?;
     files += dir.file_count();

@@ -92,6 +92,24 @@ pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simul
     out.summary.warnings = w;
 }
 
+/// The warnings of a scenario and of its built model (the time step
+/// against the highest rail mode), printed to stderr, for the commands
+/// that run it without a `summary.json` (`spectrum`, `figures`).
+pub fn warnings_of(
+    sc: &trackdyn::scenario::Scenario,
+    sim: &trackdyn::simulation::Simulation,
+) -> Vec<String> {
+    let mut w = sc.warnings();
+    w.extend(trackdyn::scenario::warnings::time_step_warning(
+        sim.system.track.rail.highest_bending_frequency_hz(),
+        sim.settings.newmark.dt,
+    ));
+    for line in &w {
+        eprintln!("warning: {line}");
+    }
+    w
+}
+
 /// `trackdyn config`: the resolved scenario, annotated, on stdout.
 pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
     let sc = trackdyn::scenario::Scenario::load(path, set)?;

@@ -99,6 +99,7 @@ pub fn main(a: &Args) -> Result<()> {
     let mut dir = OutputDir::create(&target)?;
     dir.set_figure_style(a.figure.style());
     let sim = sc.build()?;
+    let warnings = super::warnings_of(&sc, &sim);
     let sys = &sim.system;
     let inputs = sc.spectral_inputs()?;
     let signals = a
@@ -155,7 +156,7 @@ pub fn main(a: &Args) -> Result<()> {
     let run_s = clock.elapsed().as_secs_f64();
     let (spectra, timing) = complete(sys, &inputs, &options, settings, recorded)?;
     let clock = std::time::Instant::now();
-    report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &mut dir)?;
+    report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &warnings, &mut dir)?;
     dir.write_json(
         "timing.json",
         &serde_json::json!({

@@ -30,6 +30,8 @@ pub struct SpectrumSummary<'a> {
     pub comparisons: &'a [SignalComparison],
     /// Wheel positions within a bay the prediction averages over.
     pub prediction_positions: Option<usize>,
+    /// The scenario's warnings (as `summary.json` of a run has them).
+    pub warnings: &'a [String],
 }
 
 /// Per signal: its rms over the analysis range and its unit.
@@ -48,11 +50,13 @@ fn short(name: &str) -> String {
 }
 
 /// Write every output of a spectral analysis into `dir`; `heading` titles
-/// the figures and the report.
+/// the figures and the report; `warnings` (the scenario's) go into
+/// `spectrum.json` and `report.md`.
 pub fn write(
     spectra: &ResponseSpectra,
     title: &str,
     subtitle: &str,
+    warnings: &[String],
     dir: &mut dyn Files,
 ) -> Result<()> {
     let heading = super::heading(title, subtitle);
@@ -137,6 +141,7 @@ pub fn write(
             .collect(),
         comparisons: &spectra.comparisons,
         prediction_positions: spectra.prediction.as_ref().map(|p| p.positions),
+        warnings,
     };
     dir.write_json("spectrum.json", &summary)?;
 
@@ -267,10 +272,13 @@ pub fn write(
             render(&chart, &format!("prediction_{}", short(&x.signal)), dir)?;
         }
     }
-    dir.write("report.md", report_md(spectra, title, subtitle).as_bytes())
+    dir.write(
+        "report.md",
+        report_md(spectra, title, subtitle, warnings).as_bytes(),
+    )
 }
 
-fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str) -> String {
+fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[String]) -> String {
     let st = &r.settings;
     let mut m = String::new();
     let first = &r.signals[0];
@@ -290,6 +298,13 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str) -> String {
         st.prominence_db,
         st.max_peaks
     );
+    if !warnings.is_empty() {
+        let _ = writeln!(m, "## Warnings\n");
+        for w in warnings {
+            let _ = writeln!(m, "- {w}");
+        }
+        let _ = writeln!(m);
+    }
     let _ = writeln!(m, "## Signals\n");
     let _ = writeln!(m, "| signal | rms | largest named peaks |");
     let _ = writeln!(m, "|---|---|---|");
