@@ -26,7 +26,7 @@ fn kinds() -> Vec<(&'static str, Figure)> {
     let lines = Chart::new(
         "A long title of a chart with four lines that has to wrap or shrink to fit the column",
         "Time (s)",
-        "Contact force factor P / P_static (-)",
+        "Contact force factor P/P₀ (-)",
     )
     .with("wheel 1 (leading)", &t, &y)
     .with("wheel 2", &t, &z)

@@ -157,7 +157,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     let mut cf = Chart::new(
         &format!("{}: contact force", super::heading(&s.title, &s.subtitle)),
         "Time (s)",
-        "Contact force factor P / P_static (-)",
+        "Contact force factor P/P₀ (-)",
     );
     for j in 1..=nw {
         let p: Vec<f64> = col(Channel::ContactForce { wheel: j - 1 })
@@ -224,9 +224,9 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     let scaled =
         |c: Channel, f: f64| -> Vec<f64> { col(c)[r.clone()].iter().map(|v| v * f).collect() };
     let suffix = if impact {
-        format!(" ({}, first impact)", name(j))
+        format!(": {}, first impact", name(j))
     } else {
-        format!(" ({})", name(j))
+        format!(": {}", name(j))
     };
     if impact {
         let p = scaled(
@@ -241,7 +241,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         let mut cfi = Chart::new(
             &format!("Contact force factor{suffix}"),
             "Time (s)",
-            "P / P_static (-)",
+            "P/P₀ (-)",
         )
         .with(&name(j), tw, &p);
         if let Some(tk) = tw.get(k) {
@@ -358,7 +358,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         // Secondary and primary forces differ by about 2×: a panel each.
         let mut panels = Vec::new();
         for level in ["secondary", "primary"] {
-            let mut c = Chart::new("", "Time (s)", &format!("{level} / P_static (-)"));
+            let mut c = Chart::new("", "Time (s)", &format!("{level} / P₀ (-)"));
             for ch in &h.channels {
                 if let Channel::SuspensionForce { name } = ch {
                     if name.starts_with(level) {
