@@ -152,6 +152,14 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Every key a scenario file may hold: type, unit, default and
+    /// description, from the scenario types themselves; with --json the
+    /// JSON Schema, for editors that check TOML against one.
+    Schema {
+        /// Print the JSON Schema (draft 2020-12) instead of the listing.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -194,6 +202,7 @@ fn main() -> ExitCode {
             figure,
         } => cli::figures::main(&analyses, &out, quiet, figure.style()),
         Command::Config { scenario, set } => cli::config(&scenario, &set),
+        Command::Schema { json } => cli::schema(json),
         Command::Bench {
             scenario,
             set,

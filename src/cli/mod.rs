@@ -110,6 +110,17 @@ pub fn warnings_of(
     w
 }
 
+/// `trackdyn schema`: every scenario key, or the JSON Schema, on stdout.
+pub fn schema(json: bool) -> Result<()> {
+    if json {
+        let s = trackdyn::scenario::keys::json_schema();
+        println!("{}", serde_json::to_string_pretty(&s)?);
+    } else {
+        print!("{}", trackdyn::scenario::keys::listing());
+    }
+    Ok(())
+}
+
 /// `trackdyn config`: the resolved scenario, annotated, on stdout.
 pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
     let sc = trackdyn::scenario::Scenario::load(path, set)?;

@@ -10,7 +10,7 @@ use super::rules::{between, field, note, MAX_HERTZ_N_PER_M1_5};
 use crate::error::{Error, Result};
 
 /// How the contact constant is obtained: given (the tables), or Eq. (6).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     /// C_H (N/m^1.5); computed from Eq. (6) when absent.

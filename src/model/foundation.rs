@@ -18,7 +18,9 @@ use super::rules::{
 use crate::error::{Error, Result};
 
 /// Which bed layers are modelled below the sleepers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Layers {
     /// Sleeper, ballast, subballast, subgrade (the paper's full model).
@@ -29,7 +31,7 @@ pub enum Layers {
 }
 
 /// A massless spring-damper (Kelvin–Voigt element).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ElementSpec {
     /// Stiffness (N/m).
@@ -57,7 +59,7 @@ impl ElementSpec {
 
 /// The sleeper (per rail seat) and, four layers only, the sleeper element
 /// K_s, C_s in series with the ballast (Eq. 12).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SleeperSpec {
     /// Sleeper mass per rail seat (kg).
@@ -70,7 +72,7 @@ pub struct SleeperSpec {
 }
 
 /// Ballast layer of the pyramid model, Eqs. (7), (9).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BallastSpec {
     /// Elastic modulus E_b (Pa).
@@ -93,7 +95,7 @@ pub struct BallastSpec {
 }
 
 /// Subballast layer of the pyramid model, Eqs. (8), (10).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SubballastSpec {
     /// Elastic modulus E_sb (Pa).
@@ -115,7 +117,7 @@ pub struct SubballastSpec {
 }
 
 /// Subgrade spring-damper to ground, Eq. (11).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SubgradeSpec {
     /// Subgrade modulus E_sg (N/m³).
@@ -126,7 +128,7 @@ pub struct SubgradeSpec {
 }
 
 /// Effective rail-seat support area under one rail (Fig. 3).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RailSeatSpec {
     /// L_s (m). Default [`d::SEAT_LENGTH_M`].
@@ -149,7 +151,7 @@ impl Default for RailSeatSpec {
 /// Everything between the rail and the ground, as a scenario gives it: the
 /// four-layer model needs `ballast`, `subballast`, `subgrade` and the sleeper
 /// element; the two-layer model needs `ballast_support`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SupportSpec {
     /// Rail pad (Eq. 4).
     pub pad: ElementSpec,

@@ -43,7 +43,7 @@ use wagon::{SingleWheelSpec, VehicleSpec, WagonSpec};
 /// Every physical parameter of a wagon–track model. Exactly one of
 /// `wagon` and `single_wheel` is given; the bed tables of `support` match
 /// `track.layers`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ModelSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wagon: Option<WagonSpec>,

@@ -31,7 +31,7 @@ use super::rules::{between, field, open_interval, positive, MAX_MODULUS_PA, MAX_
 use crate::error::Result;
 
 /// The rail as a scenario gives it (Tables 3–6), SI units in the names.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RailSpec {
     /// Mass per unit length ρA (kg/m).

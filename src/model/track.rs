@@ -29,7 +29,7 @@ pub fn window_sleepers(span_m: f64, margin_m: f64, spacing_m: f64) -> usize {
 }
 
 /// Layout of the modelled track.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSpec {
     /// `"four"` (sleeper, ballast, subballast, subgrade) or `"two"` (sleeper

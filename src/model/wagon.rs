@@ -27,7 +27,7 @@ use crate::error::{Error, Result};
 
 /// The full wagon as the paper's tables list it (whole-wagon masses, full
 /// distances). SI units, in the names.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WagonSpec {
     /// Car body mass, whole wagon (kg).
@@ -219,7 +219,7 @@ impl WagonSpec {
 }
 
 /// One wheel carrying a static load (the paper's Example 1).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SingleWheelSpec {
     /// Unsprung mass of the wheel (kg).

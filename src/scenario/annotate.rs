@@ -7,8 +7,10 @@ use crate::Result;
 /// The unit of a key, from its name's suffix (the scenario's convention:
 /// SI units spelled in the name).
 pub fn unit_of(key: &str) -> Option<&'static str> {
-    const SUFFIXES: [(&str, &str); 24] = [
+    const SUFFIXES: [(&str, &str); 26] = [
         ("_n_s_per_m", "N·s/m"),
+        ("_kg_per_m3", "kg/m³"),
+        ("_n_per_m3", "N/m³"),
         ("_n_per_m1_5", "N/m^1.5"),
         ("_n_per_m", "N/m"),
         ("_kg_per_m", "kg/m"),
@@ -180,5 +182,7 @@ mod tests {
         assert_eq!(unit_of("dt_s"), Some("s"));
         assert_eq!(unit_of("gravity_m_per_s2"), Some("m/s²"));
         assert_eq!(unit_of("sleepers"), None);
+        assert_eq!(unit_of("density_kg_per_m3"), Some("kg/m³"));
+        assert_eq!(unit_of("modulus_n_per_m3"), Some("N/m³"));
     }
 }

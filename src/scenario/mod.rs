@@ -17,6 +17,7 @@ pub mod annotate;
 mod build;
 pub mod defaults;
 mod estimate;
+pub mod keys;
 pub mod overrides;
 mod plan;
 pub mod schema;

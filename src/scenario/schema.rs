@@ -11,7 +11,7 @@ use crate::model::ModelSpec;
 /// A complete study of one run: what to model, how to run it, what to record.
 /// (Deserialized section by section by [`Scenario::from_toml_str`], so that
 /// every error names its key path; serialized as one file.)
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Scenario {
     /// Free text naming the study; the resolved values are added to it in
     /// reports (see [`Scenario::subtitle`]).
@@ -30,7 +30,7 @@ pub struct Scenario {
 
 /// `[impact]`: windows and cut-off of the P1/P2 extraction (see
 /// [`crate::analysis::impact`]; each left out takes its default).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ImpactSpec {
     /// P1 search window after the impact (s), default 2e-3.
@@ -67,7 +67,7 @@ pub const TOP_LEVEL_KEYS: [&str; 18] = [
 ];
 
 /// How to run: speed, time, integrator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// Running speed (km/h).
@@ -106,7 +106,7 @@ pub struct RunSpec {
 }
 
 /// What to record.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     /// Record every n-th step in `history.csv`. Default [`d::RECORD_EVERY`].

@@ -69,7 +69,9 @@ pub struct Impulse {
 }
 
 /// What a discrete defect's `position_m` (or its default) marks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Anchor {
     /// Where the defect starts (a dipped joint: the joint itself).
@@ -86,7 +88,9 @@ impl Anchor {
 }
 
 /// How a joint defect enters the model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum DefectModel {
     /// Table 2: an impact velocity at the instant the wheel meets the defect.

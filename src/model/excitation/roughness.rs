@@ -66,7 +66,7 @@ pub const ISO3095_LIMIT_DB: [f64; 22] = [
 ];
 
 /// Disturbance level of the German spectra.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Disturbance {
     Low,
@@ -74,7 +74,7 @@ pub enum Disturbance {
 }
 
 /// The abscissa of a table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Abscissa {
     /// λ (m).
@@ -86,7 +86,7 @@ pub enum Abscissa {
 }
 
 /// The ordinate of a table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Ordinate {
     /// One-sided S(Ω), m²/(rad/m).
@@ -101,14 +101,14 @@ pub enum Ordinate {
 
 /// A spectrum given as points, interpolated log-log between them and zero
 /// outside their range (points: Ω in rad/m ascending, S one-sided m²/(rad/m)).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct TablePsd {
     pub omega: Vec<f64>,
     pub psd: Vec<f64>,
 }
 
 /// A roughness spectrum.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Spectrum {
     /// US FRA class 1–6, vertical profile.

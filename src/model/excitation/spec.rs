@@ -17,7 +17,7 @@ use crate::model::defaults as d;
 use crate::model::rules::{field, note, positive, MAX_LENGTH_M};
 
 /// One spectrum name or table file, or several to be summed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum SpectrumNames {
     One(String),
@@ -100,50 +100,80 @@ impl SpectrumNames {
 /// `position_m` (m along the line) defaults to the mid-span point nearest the
 /// centre of the modelled track; it is the *start* of an indentation, a weld
 /// bump or the first contact of a flat, and the joint itself for a dipped joint.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ExcitationSpec {
     /// Table 1 cosine dip on the rail of `depth_m` over `length_m`.
     RailIndentation {
+        /// Where the defect lies on the line (m): its start, or its middle
+        /// with `position_at = "centre"`; default: the mid-span point
+        /// nearest the centre of the modelled track.
         position_m: Option<f64>,
+        /// What `position_m` marks: `"start"` (default) or `"centre"`.
         #[serde(default, skip_serializing_if = "Anchor::is_start")]
         position_at: Anchor,
+        /// Length of the dip along the rail (m).
         length_m: f64,
+        /// Depth of the dip (m).
         depth_m: f64,
     },
     /// Table 1 cosine dip on one wheel (1-based; default the leading one),
     /// repeating every revolution.
     WheelFlat {
+        /// The wheel (1-based, 1 the rear); default the leading one.
         wheel: Option<usize>,
+        /// Where the defect lies on the line (m): its start, or its middle
+        /// with `position_at = "centre"`; default: the mid-span point
+        /// nearest the centre of the modelled track.
         position_m: Option<f64>,
+        /// What `position_m` marks: `"start"` (default) or `"centre"`.
         #[serde(default, skip_serializing_if = "Anchor::is_start")]
         position_at: Anchor,
+        /// Length of the flat along the tread (m), shorter than the
+        /// circumference.
         length_m: f64,
+        /// Depth of the flat (m).
         depth_m: f64,
     },
     /// Dipped joint of total angle α1+α2: `impulse` (Table 2, `V0 = (α1+α2) V`)
     /// or `geometry` (two ramps, α1 = α2 unless `angle_in_rad`, falling over
     /// `ramp_length_m`).
     DippedJoint {
+        /// Where the defect lies on the line (m): its start, or its middle
+        /// with `position_at = "centre"`; default: the mid-span point
+        /// nearest the centre of the modelled track.
         position_m: Option<f64>,
+        /// What `position_m` marks: `"start"` (default) or `"centre"`.
         #[serde(default, skip_serializing_if = "Anchor::is_start")]
         position_at: Anchor,
+        /// Total dip angle α1 + α2 (rad).
         total_angle_rad: f64,
+        /// `"impulse"` (Table 2) or `"geometry"` (two ramps).
         #[serde(default)]
         model: DefectModel,
+        /// Length of each ramp of the geometry (m).
         #[serde(default = "d::ramp_length")]
         ramp_length_m: f64,
+        /// The falling ramp's angle α1 (rad), less than `total_angle_rad`;
+        /// default half of it.
         angle_in_rad: Option<f64>,
     },
     /// Raised weld of `height_m`: `impulse` (Table 2, `V0 = V sqrt(2H/r)`) or
     /// `geometry` (cosine bump over `length_m`).
     WeldedJoint {
+        /// Where the defect lies on the line (m): its start, or its middle
+        /// with `position_at = "centre"`; default: the mid-span point
+        /// nearest the centre of the modelled track.
         position_m: Option<f64>,
+        /// What `position_m` marks: `"start"` (default) or `"centre"`.
         #[serde(default, skip_serializing_if = "Anchor::is_start")]
         position_at: Anchor,
+        /// Height of the weld above the rail (m).
         height_m: f64,
+        /// `"impulse"` (Table 2) or `"geometry"` (a cosine bump).
         #[serde(default)]
         model: DefectModel,
+        /// Length of the bump of the geometry (m).
         #[serde(default = "d::weld_length")]
         length_m: f64,
     },
@@ -151,9 +181,14 @@ pub enum ExcitationSpec {
     /// if several), kept over `band_m` = [shortest, longest] wavelength (m),
     /// the same rail under every wheel.
     Roughness {
+        /// `fra1` … `fra6`, `german_low`, `german_high`, `iso3095` or a CSV
+        /// table `wavelength_m, psd` file; a list is summed.
         spectrum: SpectrumNames,
-        /// Default: the spectrum's stated band.
+        /// [shortest, longest] wavelength kept (m). Default: the spectrum's
+        /// stated band.
         band_m: Option<[f64; 2]>,
+        /// Seed of the random phases (ChaCha8): the same seed, the same
+        /// profile.
         #[serde(default = "d::seed")]
         seed: u64,
         /// Sample spacing (m); default: a tenth of the shortest wavelength,
@@ -162,7 +197,10 @@ pub enum ExcitationSpec {
         /// Where the profile starts and how long it is (m); default: the
         /// stretch the wheels run over.
         start_m: Option<f64>,
+        /// Length of the profile (m); default: the stretch the wheels run
+        /// over.
         length_m: Option<f64>,
+        /// `"fft"` (inverse FFT) or `"cosines"` (a direct sum).
         #[serde(default)]
         method: Method,
         /// Number of cosines of `method = "cosines"`.
@@ -181,11 +219,14 @@ pub enum ExcitationSpec {
     /// w_d) or `x_m, height_m` (positive up), resampled to `spacing_m`, laid
     /// at `offset_m` + x on the line.
     Profile {
+        /// The CSV file, relative to the scenario file.
         file: String,
         /// Resampling spacing (m); default: the file's median spacing.
         spacing_m: Option<f64>,
+        /// Where the file's x = 0 lies on the line (m).
         #[serde(default)]
         offset_m: f64,
+        /// Length (m) of the contact-patch averaging filter; none by default.
         contact_filter_m: Option<f64>,
         /// The file's points, loaded.
         #[serde(skip)]
@@ -194,13 +235,19 @@ pub enum ExcitationSpec {
     /// Random wheel roughness, periodic with the circumference, on `wheel`
     /// (1-based; default every wheel, each its own realisation).
     WheelRoughness {
+        /// As for `roughness`.
         spectrum: SpectrumNames,
-        /// Default: the spectrum's band, up to the circumference.
+        /// [shortest, longest] wavelength kept (m). Default: the spectrum's
+        /// band, up to the circumference.
         band_m: Option<[f64; 2]>,
+        /// Seed of the random phases; each wheel its own stream.
         #[serde(default = "d::seed")]
         seed: u64,
+        /// Sample spacing round the tread (m); default as for `roughness`.
         spacing_m: Option<f64>,
+        /// The wheel (1-based, 1 the rear); default every wheel.
         wheel: Option<usize>,
+        /// Gaussian amplitudes as well as random phases.
         #[serde(default)]
         random_amplitudes: bool,
         #[serde(skip)]
