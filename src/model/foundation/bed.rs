@@ -1,0 +1,218 @@
+//! The bed of every sleeper assembled: elements, per-support properties,
+//! the banded mass, stiffness and damping ([`TrackBed`]).
+
+use super::pyramid::series;
+
+/// A massless spring-damper on bed DOFs: between `a` and `b`, or between `a`
+/// and fixed ground when `b` is `None`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BedElement {
+    pub a: usize,
+    pub b: Option<usize>,
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+/// Properties of one support (the same at every sleeper).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportProperties {
+    /// Pad + fastener stiffness in parallel (N/m).
+    pub pad_stiffness: f64,
+    /// Pad + fastener damping in parallel (N·s/m).
+    pub pad_damping: f64,
+    /// Sleeper mass (kg), per rail seat.
+    pub sleeper_mass: f64,
+    pub layers: LayerProperties,
+}
+
+/// Below-sleeper properties of one support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LayerProperties {
+    Two {
+        /// Stiffness of sleeper element and ballast spring in series (N/m).
+        stiffness: f64,
+        /// Damping of sleeper element and ballast damper in series (N·s/m).
+        damping: f64,
+    },
+    Four {
+        /// Sleeper element K_s (N/m) and C_s (N·s/m).
+        sleeper_stiffness: f64,
+        sleeper_damping: f64,
+        ballast_mass: f64,
+        ballast_stiffness: f64,
+        ballast_damping: f64,
+        subballast_mass: f64,
+        subballast_stiffness: f64,
+        subballast_damping: f64,
+        subgrade_stiffness: f64,
+        subgrade_damping: f64,
+        /// Ratio of the longitudinal shear coupling to the vertical values (0.3),
+        /// for the ballast and for the subballast layer.
+        shear_factor: f64,
+        subballast_shear_factor: f64,
+    },
+}
+
+/// The discrete track bed: masses and massless elements on layer DOFs.
+#[derive(Debug, Clone)]
+pub struct TrackBed {
+    pub n_sleepers: usize,
+    pub layers: usize,
+    /// Lumped mass of each bed DOF (kg).
+    pub mass: Vec<f64>,
+    pub elements: Vec<BedElement>,
+    /// The support the bed was built from (the same at every sleeper).
+    pub properties: SupportProperties,
+}
+
+impl TrackBed {
+    /// Assemble Eqs. (12)–(14) (four layers) or their two-layer reduction.
+    /// Shear springs join neighbouring blocks only; the end blocks have one
+    /// neighbour (the paper's `2 K_j` at every block would tie the end blocks
+    /// to a fixed virtual neighbour; the ends are far from the wheels either way).
+    pub fn new(n_sleepers: usize, p: &SupportProperties) -> Self {
+        match p.layers {
+            LayerProperties::Two { stiffness, damping } => TrackBed {
+                n_sleepers,
+                layers: 1,
+                mass: vec![p.sleeper_mass; n_sleepers],
+                elements: (0..n_sleepers)
+                    .map(|i| BedElement {
+                        a: i,
+                        b: None,
+                        stiffness,
+                        damping,
+                    })
+                    .collect(),
+                properties: *p,
+            },
+            LayerProperties::Four {
+                sleeper_stiffness,
+                sleeper_damping,
+                ballast_mass,
+                ballast_stiffness,
+                ballast_damping,
+                subballast_mass,
+                subballast_stiffness,
+                subballast_damping,
+                subgrade_stiffness,
+                subgrade_damping,
+                shear_factor,
+                subballast_shear_factor,
+            } => {
+                let mut mass = Vec::with_capacity(3 * n_sleepers);
+                let mut elements = Vec::new();
+                let k_sl = series(sleeper_stiffness, ballast_stiffness);
+                let c_sl = series(sleeper_damping, ballast_damping);
+                for i in 0..n_sleepers {
+                    mass.extend_from_slice(&[p.sleeper_mass, ballast_mass, subballast_mass]);
+                    let (s, b, sb) = (3 * i, 3 * i + 1, 3 * i + 2);
+                    elements.push(BedElement {
+                        a: s,
+                        b: Some(b),
+                        stiffness: k_sl,
+                        damping: c_sl,
+                    });
+                    elements.push(BedElement {
+                        a: b,
+                        b: Some(sb),
+                        stiffness: subballast_stiffness,
+                        damping: subballast_damping,
+                    });
+                    elements.push(BedElement {
+                        a: sb,
+                        b: None,
+                        stiffness: subgrade_stiffness,
+                        damping: subgrade_damping,
+                    });
+                    if i + 1 < n_sleepers && shear_factor > 0.0 {
+                        elements.push(BedElement {
+                            a: b,
+                            b: Some(b + 3),
+                            stiffness: shear_factor * ballast_stiffness,
+                            damping: shear_factor * ballast_damping,
+                        });
+                    }
+                    if i + 1 < n_sleepers && subballast_shear_factor > 0.0 {
+                        elements.push(BedElement {
+                            a: sb,
+                            b: Some(sb + 3),
+                            stiffness: subballast_shear_factor * subballast_stiffness,
+                            damping: subballast_shear_factor * subballast_damping,
+                        });
+                    }
+                }
+                TrackBed {
+                    n_sleepers,
+                    layers: 3,
+                    mass,
+                    elements,
+                    properties: *p,
+                }
+            }
+        }
+    }
+
+    /// Stiffness and damping of the element below each sleeper (sleeper
+    /// element and ballast in series, Eq. 12; or the two-layer support).
+    pub fn sleeper_element(&self) -> (f64, f64) {
+        self.elements
+            .first()
+            .map_or((0.0, 0.0), |e| (e.stiffness, e.damping))
+    }
+
+    pub fn n_dofs(&self) -> usize {
+        self.mass.len()
+    }
+
+    /// Lower band (half-bandwidth = `layers`, row-wise, `(i, j)` at
+    /// `i (p+1) + j + p − i`) of `Σ mass(m_k) e_k e_kᵀ + Σ element(e) g gᵀ`,
+    /// e.g. `c_m M + c_c C + c_k K` (real) or `K + iωC − ω²M` (complex).
+    pub fn band<T>(&self, mass: impl Fn(f64) -> T, element: impl Fn(&BedElement) -> T) -> Vec<T>
+    where
+        T: Copy + Default + std::ops::AddAssign + std::ops::SubAssign,
+    {
+        let p = self.layers;
+        let idx = |i: usize, j: usize| i * (p + 1) + (j + p - i);
+        let mut band = vec![T::default(); self.n_dofs() * (p + 1)];
+        for (k, m) in self.mass.iter().enumerate() {
+            band[idx(k, k)] += mass(*m);
+        }
+        for e in &self.elements {
+            let v = element(e);
+            band[idx(e.a, e.a)] += v;
+            if let Some(b) = e.b {
+                band[idx(b, b)] += v;
+                let (i, j) = if b > e.a { (b, e.a) } else { (e.a, b) };
+                band[idx(i, j)] -= v;
+            }
+        }
+        band
+    }
+
+    /// Index of the sleeper DOF of sleeper i.
+    pub fn sleeper_dof(&self, i: usize) -> usize {
+        i * self.layers
+    }
+
+    /// Static stiffness (N/m) of one support column below the rail with all
+    /// springs in series (pad excluded): sleeper element, ballast, subballast,
+    /// subgrade (four layers) or the single support spring (two layers).
+    pub fn series_stiffness(p: &SupportProperties) -> f64 {
+        match p.layers {
+            LayerProperties::Two { stiffness, .. } => stiffness,
+            LayerProperties::Four {
+                sleeper_stiffness,
+                ballast_stiffness,
+                subballast_stiffness,
+                subgrade_stiffness,
+                ..
+            } => {
+                1.0 / (1.0 / sleeper_stiffness
+                    + 1.0 / ballast_stiffness
+                    + 1.0 / subballast_stiffness
+                    + 1.0 / subgrade_stiffness)
+            }
+        }
+    }
+}
