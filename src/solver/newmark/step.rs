@@ -1,0 +1,392 @@
+//! One Newmark step: the factorisations and scratch space ([`Work`]), the
+//! predictor, the condensed contact solve and the corrector ([`advance`]),
+//! and the Table 2 impulses.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::{contact, NewmarkParams, SolverState, MAX_WHEEL_LIFT_M};
+use crate::error::{Error, Result};
+use crate::model::system::System;
+use crate::numeric::dot;
+use crate::solver::modal::{
+    Combination, ModalOperator, ModalTrack, Scratch, WheelLoad, MAX_CORRECTIONS,
+};
+use crate::solver::window::EndCorrection;
+use crate::solver::State;
+
+/// Factorisations and scratch space of one step.
+pub(crate) struct Work {
+    pub(crate) track: ModalTrack,
+    op: ModalOperator,
+    /// `A_v⁻¹ (−e_wheel_j)`, constant.
+    vehicle_g: Vec<DVector<f64>>,
+    /// `A_v⁻¹ F`, `A_v⁻¹ K`, `A_v⁻¹ C` (row-major), for the vehicle predictor.
+    vehicle_f: Vec<f64>,
+    vehicle_k: Vec<f64>,
+    vehicle_c: Vec<f64>,
+    /// Track scratch: `z = A_d⁻¹ r₀`, the internal force.
+    z: Vec<f64>,
+    force: Vec<f64>,
+    scratch: Vec<f64>,
+    solve_scratch: Scratch,
+    shapes: Vec<Vec<f64>>,
+    loads: Vec<WheelLoad>,
+    force_scale: f64,
+    tangent_ref: f64,
+    pending_impulses: Vec<(usize, f64, f64)>,
+    steps_done: u64,
+    /// The end correction of a moving window (see [`EndCorrection`]).
+    pub(super) end: Option<EndCorrection>,
+}
+
+impl Work {
+    pub(super) fn new(sys: &System, p: &NewmarkParams) -> Result<Self> {
+        let c = Combination {
+            mass: 1.0,
+            damping: p.gamma * p.dt,
+            stiffness: p.beta * p.dt * p.dt,
+        };
+        let track = ModalTrack::new(&sys.track)?;
+        let op = ModalOperator::new(&track, c)?;
+        let veh = &sys.vehicle;
+        let nv = veh.n_dofs();
+        let nw = sys.n_wheels();
+        if nv > 16 {
+            return Err(Error::Capacity {
+                what: "the vehicle".into(),
+                requested: format!("{nv} DOFs"),
+                limit: "16".into(),
+                hint: String::new(),
+            });
+        }
+        if nw > 8 {
+            return Err(Error::Capacity {
+                what: "the vehicle".into(),
+                requested: format!("{nw} wheels"),
+                limit: "8".into(),
+                hint: String::new(),
+            });
+        }
+        let mut av = &veh.damping * c.damping + &veh.stiffness * c.stiffness;
+        for i in 0..nv {
+            av[(i, i)] += veh.mass[i];
+        }
+        let vehicle_inv = av.try_inverse().ok_or_else(|| Error::Factorisation {
+            matrix: "vehicle step matrix M + γΔt C + βΔt² K".into(),
+            pivot: "a singular pivot".into(),
+        })?;
+        let vehicle_g = (0..nw)
+            .map(|j| -vehicle_inv.column(veh.wheel_dofs[j]).into_owned())
+            .collect();
+        let vehicle_f: Vec<f64> = (&vehicle_inv * &veh.load).iter().copied().collect();
+        let vehicle_k = row_major(&(&vehicle_inv * &veh.stiffness));
+        let vehicle_c = row_major(&(&vehicle_inv * &veh.damping));
+        let nt = track.n_dofs();
+        let ns = track.basis.ns;
+        let nc = track.basis.nc;
+        let loads = veh.static_wheel_loads();
+        let pmax = loads.iter().cloned().fold(0.0, f64::max);
+        let pending = sys
+            .impulses()
+            .iter()
+            .flat_map(|imp| (0..nw).map(move |j| (j, imp.position, imp.velocity)))
+            .collect();
+        Ok(Work {
+            op,
+            vehicle_g,
+            vehicle_f,
+            vehicle_k,
+            vehicle_c,
+            z: vec![0.0; nt],
+            force: vec![0.0; nt],
+            scratch: vec![0.0; 2 * ns + nc],
+            solve_scratch: Scratch::new(&track.basis),
+            shapes: vec![vec![0.0; nc]; nw],
+            loads: (0..nw).map(|_| WheelLoad::new(nc, ns)).collect(),
+            force_scale: pmax.max(1.0),
+            tangent_ref: sys.hertz.tangent_at_force(pmax.max(1.0)),
+            pending_impulses: pending,
+            steps_done: 0,
+            end: None,
+            track,
+        })
+    }
+
+    pub(super) fn to_solver(&self, s: &State, nv: usize) -> SolverState {
+        let b = &self.track.basis;
+        let conv = |v: &[f64]| {
+            let mut out = v[..nv].to_vec();
+            out.extend(b.to_solver(&v[nv..]));
+            out
+        };
+        SolverState {
+            t0: s.t,
+            t: s.t,
+            x: conv(&s.x),
+            v: conv(&s.v),
+            a: conv(&s.a),
+            contact: s.contact.clone(),
+        }
+    }
+
+    pub(super) fn to_physical(&self, s: &SolverState, nv: usize) -> State {
+        let b = &self.track.basis;
+        let conv = |v: &[f64]| {
+            let mut out = v[..nv].to_vec();
+            out.extend(b.to_physical(&v[nv..]));
+            out
+        };
+        State {
+            t: s.t,
+            x: conv(&s.x),
+            v: conv(&s.v),
+            a: conv(&s.a),
+            contact: s.contact.clone(),
+        }
+    }
+}
+
+/// One step from `s` (time t) to `t1` = t + Δt; `xw`, `rail`, `depth`
+/// receive the wheel positions, rails under the wheels and irregularities
+/// at t1.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn advance(
+    sys: &System,
+    prm: &NewmarkParams,
+    w: &mut Work,
+    s: &mut SolverState,
+    t1: f64,
+    xw: &mut [f64],
+    rail: &mut [f64],
+    depth: &mut [f64],
+) -> Result<()> {
+    let veh = &sys.vehicle;
+    let track = &sys.track;
+    let nv = veh.n_dofs();
+    let nc = track.n_modes();
+    let nw = sys.n_wheels();
+    let (dt, beta, gamma) = (prm.dt, prm.beta, prm.gamma);
+    apply_impulses(sys, w, s, t1);
+
+    // Predictors.
+    let c1 = dt * dt * (0.5 - beta);
+    let c2 = dt * (1.0 - gamma);
+    for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
+        *x += dt * *v + c1 * a;
+        *v += c2 * a;
+    }
+
+    // Wheel positions (line and local) and mode shapes at t1.
+    for j in 0..nw {
+        xw[j] = sys.wheel_position(j, t1);
+        let local = xw[j] - sys.track_origin;
+        if !(0.0..=track.rail.length).contains(&local) {
+            return Err(Error::LeftTrack {
+                time: t1,
+                wheel: j + 1,
+                position: local,
+                length: track.rail.length,
+            });
+        }
+        track.rail.deflection_shapes(local, &mut w.shapes[j]);
+        depth[j] = sys.irregularity_at(j, xw[j]);
+    }
+
+    // z = A_d⁻¹ (F − K x̃ − C ṽ) and its end-correction amplitudes: the
+    // track accelerations without contact are z + Y zc.
+    let (wz, zc) = {
+        let (xt, vt) = (&s.x[nv..], &s.v[nv..]);
+        w.track.internal_force(xt, vt, &mut w.force, &mut w.scratch);
+        for ((z, g), f) in w.z.iter_mut().zip(&w.track.gravity).zip(&w.force) {
+            *z = g - f;
+        }
+        w.op.solve_diagonal(&mut w.z, &mut w.solve_scratch);
+        let wz = w.op.correction_weights(&w.z);
+        (wz, w.op.correction_amplitudes(&wz))
+    };
+
+    // Vehicle: a_v0 = A_v⁻¹F − (A_v⁻¹K) x̃ − (A_v⁻¹C) ṽ, precomputed row-major.
+    let mut av0 = [0.0f64; 16];
+    for i in 0..nv {
+        let (rk, rc) = (
+            &w.vehicle_k[i * nv..(i + 1) * nv],
+            &w.vehicle_c[i * nv..(i + 1) * nv],
+        );
+        av0[i] = w.vehicle_f[i] - dot(rk, &s.x[..nv]) - dot(rc, &s.v[..nv]);
+    }
+
+    // Contact: δ = c − F p.
+    for j in 0..nw {
+        w.op.wheel_load(&w.shapes[j], &mut w.loads[j]);
+    }
+    let bdt2 = beta * dt * dt;
+    let mut cvec = [0.0f64; 8];
+    let mut fmat = [[0.0f64; 8]; 8];
+    let mut rail_acc = [0.0f64; 8];
+    for j in 0..nw {
+        let wd = veh.wheel_dofs[j];
+        let sh = &w.shapes[j];
+        rail[j] = dot(sh, &s.x[nv..nv + nc]);
+        rail_acc[j] = w.op.rail_response(sh, &w.loads[j], &w.z, &zc);
+        cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc[j]);
+        for k in j..nw {
+            // b_jᵀ A⁻¹ b_k (symmetric in j, k).
+            let flex = w.op.flexibility(sh, &w.loads[j], &w.loads[k]);
+            fmat[j][k] = flex;
+            fmat[k][j] = flex;
+        }
+    }
+    // The rail under each wheel moves by βΔt² s_j·a_W, and
+    // s_j·a_W = s_j·a₀,W + Σ_k p_k b_jᵀA⁻¹b_k: kept to update `rail` after the step.
+    let flex = fmat;
+    for j in 0..nw {
+        let wd = veh.wheel_dofs[j];
+        for k in 0..nw {
+            fmat[j][k] = -bdt2 * (w.vehicle_g[k][wd] - fmat[j][k]);
+        }
+    }
+    // The window's end correction: u_j + γ_j + Σ_k E_jk p_k under the
+    // wheels (δ = c − γ − (F + E) p).
+    let mut end_e = [[0.0f64; 8]; 8];
+    let mut end_g = [0.0f64; 8];
+    if let Some(end) = &w.end {
+        let s_lead = xw[end.lead()] - sys.track_origin;
+        end.at(s_lead, &mut end_e, &mut end_g, None);
+        for j in 0..nw {
+            cvec[j] -= end_g[j];
+            for k in 0..nw {
+                fmat[j][k] += end_e[j][k];
+            }
+        }
+    }
+    for j in 0..nw {
+        if !cvec[j].is_finite() || !fmat[j][..nw].iter().all(|v| v.is_finite()) {
+            return Err(Error::Unstable {
+                time: t1,
+                quantity: format!("contact compression predictor of wheel {} (m)", j + 1),
+                value: cvec[j],
+            });
+        }
+    }
+    let p = contact::solve(
+        sys.hertz,
+        prm,
+        w.force_scale,
+        w.tangent_ref,
+        &cvec[..nw],
+        &fmat,
+        nw,
+        t1,
+    )?;
+
+    // Track accelerations: A⁻¹ (r₀ + Σ p_k b_k) = z + A_d⁻¹ Σ p_k b_k + Y H (w_z + w_p).
+    s.a[nv..].copy_from_slice(&w.z);
+    let wp = w.op.rail_loads_response(
+        &p,
+        &w.shapes,
+        &w.loads,
+        &mut s.a[nv..],
+        &mut w.solve_scratch,
+    );
+    let mut wt = [0.0f64; MAX_CORRECTIONS];
+    for q in 0..MAX_CORRECTIONS {
+        wt[q] = wz[q] + wp[q];
+    }
+    let zt = w.op.correction_amplitudes(&wt);
+
+    // Vehicle accelerations, then x, v.
+    for i in 0..nv {
+        let mut a = av0[i];
+        for k in 0..nw {
+            a += p[k] * w.vehicle_g[k][i];
+        }
+        s.a[i] = a;
+    }
+    w.op.add_correction(&zt, &mut s.a[nv..], &mut w.solve_scratch);
+    let c3 = gamma * dt;
+    for ((x, v), a) in s.x.iter_mut().zip(s.v.iter_mut()).zip(&s.a) {
+        *x += bdt2 * a;
+        *v += c3 * a;
+    }
+    s.t = t1;
+    for j in 0..nw {
+        let mut acc_j = rail_acc[j];
+        for k in 0..nw {
+            acc_j += p[k] * flex[j][k];
+        }
+        rail[j] += bdt2 * acc_j + end_g[j] + dot(&end_e[j][..nw], &p[..nw]);
+        s.contact[j] = p[j];
+        let wx = s.x[veh.wheel_dofs[j]];
+        if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
+            return Err(Error::Unstable {
+                time: t1,
+                quantity: format!("wheel {} displacement (m; bound ±1 m)", j + 1),
+                value: wx,
+            });
+        }
+        let lift = rail[j] + depth[j] - wx;
+        if lift > MAX_WHEEL_LIFT_M {
+            return Err(Error::Unphysical {
+                time: t1,
+                quantity: format!("lift of wheel {} above the rail (m)", j + 1),
+                value: lift,
+                rule: format!(
+                    "more than {MAX_WHEEL_LIFT_M} m, beyond any flange height: a real wheel would derail, and the vertical model no longer applies"
+                ),
+            });
+        }
+    }
+    // The wheels and contact forces are checked every step above; the
+    // whole state every 64 steps.
+    w.steps_done += 1;
+    if !w.steps_done.is_multiple_of(64) {
+        return Ok(());
+    }
+    if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Unstable {
+            time: t1,
+            quantity: format!("displacement of DOF {i}"),
+            value: s.x[i],
+        });
+    }
+    Ok(())
+}
+
+/// Table 2 impulses: add the closing velocity to a wheel when it reaches
+/// the impulse position during this step, and make its acceleration
+/// consistent again.
+fn apply_impulses(sys: &System, w: &mut Work, s: &mut SolverState, t1: f64) {
+    if w.pending_impulses.is_empty() {
+        return;
+    }
+    let mut fired = false;
+    w.pending_impulses.retain(|&(j, pos, vel)| {
+        let (x0, x1) = (sys.wheel_position(j, s.t), sys.wheel_position(j, t1));
+        if x0 < pos && pos <= x1 {
+            s.v[sys.vehicle.wheel_dofs[j]] += vel;
+            fired = true;
+            false
+        } else {
+            true
+        }
+    });
+    if fired {
+        let veh = &sys.vehicle;
+        let nv = veh.n_dofs();
+        let xv = DVector::from_column_slice(&s.x[..nv]);
+        let vv = DVector::from_column_slice(&s.v[..nv]);
+        let mut f = &veh.load - &veh.stiffness * &xv - &veh.damping * &vv;
+        for (j, p) in s.contact.iter().enumerate() {
+            f[veh.wheel_dofs[j]] -= p;
+        }
+        for i in 0..nv {
+            s.a[i] = f[i] / veh.mass[i];
+        }
+    }
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
+}
