@@ -1,0 +1,334 @@
+//! What a mode is, from its energy shares: kinds, families, labels, the
+//! named modes and the contact band.
+
+use serde::Serialize;
+
+use super::eigen::UndampedModes;
+use super::energy::{dof_groups, shares, sleeper_node_ratio, strain_energies};
+use super::energy::{KINETIC_GROUPS, STRAIN_GROUPS};
+use crate::model::linear::LinearSystem;
+use crate::model::system::System;
+use crate::numeric::dot;
+
+/// One labelled mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeInfo {
+    pub mode: usize,
+    pub frequency_hz: f64,
+    /// Modal (diagonal) damping ratio `φᵀCφ / (2ω)`; the state-space roots
+    /// are reported separately.
+    pub damping_ratio: f64,
+    pub kind: ModeKind,
+    pub label: String,
+    /// Kinetic-energy share per [`KINETIC_GROUPS`] entry.
+    pub kinetic: Vec<f64>,
+    /// Strain-energy share per [`STRAIN_GROUPS`] entry.
+    pub strain: Vec<f64>,
+    pub contact_share: f64,
+    pub sleeper_node_ratio: f64,
+}
+
+/// Label of the pinned-pinned mode.
+pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
+
+/// What a mode is, from its energy shares (the rules of README, "Labels").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeKind {
+    CarBodyBounce,
+    CarBodyPitch,
+    BogieBounce,
+    BogiePitch,
+    /// The unsprung mass on the track stiffness.
+    P2,
+    WheelsetsOnPrimary,
+    PinnedPinned,
+    RailOnPads,
+    RailShear,
+    RailBending,
+    SleepersOnBallast,
+    Ballast,
+    Subballast,
+    RailAndSleepers,
+    /// The two largest bed layers (kinetic group indices).
+    TrackBed(usize, usize),
+    /// The two largest kinetic groups.
+    Mixed(usize, usize),
+    /// A real root of the damped system.
+    Overdamped,
+}
+
+/// The families a chart groups modes into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModeFamily {
+    Wagon,
+    Wheelsets,
+    Rail,
+    Bed,
+}
+
+impl ModeFamily {
+    pub const ALL: [ModeFamily; 4] = [
+        ModeFamily::Wagon,
+        ModeFamily::Wheelsets,
+        ModeFamily::Rail,
+        ModeFamily::Bed,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeFamily::Wagon => "wagon body and bogies",
+            ModeFamily::Wheelsets => "wheelsets on track",
+            ModeFamily::Rail => "rail",
+            ModeFamily::Bed => "track bed",
+        }
+    }
+}
+
+impl ModeKind {
+    /// The label text (as in `modes.csv`).
+    pub fn label(self) -> String {
+        match self {
+            ModeKind::CarBodyBounce => "car body bounce".into(),
+            ModeKind::CarBodyPitch => "car body pitch".into(),
+            ModeKind::BogieBounce => "bogie bounce".into(),
+            ModeKind::BogiePitch => "bogie pitch".into(),
+            ModeKind::P2 => "P2: wheelset on track".into(),
+            ModeKind::WheelsetsOnPrimary => "wheelsets on primary suspension".into(),
+            ModeKind::PinnedPinned => PINNED_PINNED.into(),
+            ModeKind::RailOnPads => "rail on pads".into(),
+            ModeKind::RailShear => "rail shear/rotation".into(),
+            ModeKind::RailBending => "rail bending".into(),
+            ModeKind::SleepersOnBallast => "sleepers on ballast".into(),
+            ModeKind::Ballast => "ballast".into(),
+            ModeKind::Subballast => "subballast".into(),
+            ModeKind::RailAndSleepers => "rail and sleepers in phase on ballast".into(),
+            ModeKind::TrackBed(a, b) => {
+                format!("track bed ({} + {})", bed_layer_name(a), bed_layer_name(b))
+            }
+            ModeKind::Mixed(a, b) => format!(
+                "{} + {}",
+                KINETIC_GROUPS[a].replace('_', " "),
+                KINETIC_GROUPS[b].replace('_', " ")
+            ),
+            ModeKind::Overdamped => "overdamped".into(),
+        }
+    }
+
+    /// The chart family of the mode.
+    pub fn family(self) -> ModeFamily {
+        match self {
+            ModeKind::CarBodyBounce
+            | ModeKind::CarBodyPitch
+            | ModeKind::BogieBounce
+            | ModeKind::BogiePitch => ModeFamily::Wagon,
+            ModeKind::P2 | ModeKind::WheelsetsOnPrimary => ModeFamily::Wheelsets,
+            ModeKind::PinnedPinned
+            | ModeKind::RailOnPads
+            | ModeKind::RailShear
+            | ModeKind::RailBending
+            | ModeKind::RailAndSleepers => ModeFamily::Rail,
+            _ => ModeFamily::Bed,
+        }
+    }
+}
+
+fn bed_layer_name(group: usize) -> &'static str {
+    match group {
+        7 => "sleepers",
+        8 => "ballast",
+        _ => "subballast",
+    }
+}
+
+/// Classify a mode from its energy shares: the dominant kinetic group,
+/// refined by the strain groups and the shape (nodes at the sleepers).
+pub fn classify(kin: &[f64], strain: &[f64], node_ratio: f64) -> ModeKind {
+    let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
+    let s = |name: &str| STRAIN_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
+    let rail = kin[g("rail_bending")] + kin[g("rail_rotation")];
+    let bed = kin[g("sleepers")] + kin[g("ballast")] + kin[g("subballast")];
+    if kin[g("body_bounce")] > 0.5 {
+        return ModeKind::CarBodyBounce;
+    }
+    if kin[g("body_pitch")] > 0.5 {
+        return ModeKind::CarBodyPitch;
+    }
+    if kin[g("bogie_bounce")] > 0.5 {
+        return ModeKind::BogieBounce;
+    }
+    if kin[g("bogie_pitch")] > 0.5 {
+        return ModeKind::BogiePitch;
+    }
+    if kin[g("wheelsets")] > 0.25 && rail + bed > 0.1 {
+        return ModeKind::P2;
+    }
+    if kin[g("wheelsets")] > 0.5 {
+        return ModeKind::WheelsetsOnPrimary;
+    }
+    if rail > 0.6 {
+        if node_ratio < 0.1 {
+            return ModeKind::PinnedPinned;
+        }
+        if strain[s("pads")] > 0.35 {
+            return ModeKind::RailOnPads;
+        }
+        if kin[g("rail_rotation")] > kin[g("rail_bending")] {
+            return ModeKind::RailShear;
+        }
+        return ModeKind::RailBending;
+    }
+    if kin[g("sleepers")] > 0.5 {
+        return ModeKind::SleepersOnBallast;
+    }
+    if kin[g("ballast")] > 0.5 {
+        return ModeKind::Ballast;
+    }
+    if kin[g("subballast")] > 0.5 {
+        return ModeKind::Subballast;
+    }
+    if rail + kin[g("sleepers")] > 0.6 && strain[s("pads")] < 0.35 {
+        return ModeKind::RailAndSleepers;
+    }
+    if bed > 0.5 {
+        let mut layers = [
+            (g("sleepers"), kin[g("sleepers")]),
+            (g("ballast"), kin[g("ballast")]),
+            (g("subballast"), kin[g("subballast")]),
+        ];
+        layers.sort_by(|a, b| b.1.total_cmp(&a.1));
+        return ModeKind::TrackBed(layers[0].0, layers[1].0);
+    }
+    let mut idx: Vec<usize> = (0..kin.len()).collect();
+    idx.sort_by(|&a, &b| kin[b].total_cmp(&kin[a]));
+    ModeKind::Mixed(idx[0], idx[1])
+}
+
+/// The label text of [`classify`].
+pub fn label(kin: &[f64], strain: &[f64], node_ratio: f64) -> String {
+    classify(kin, strain, node_ratio).label()
+}
+
+/// Energy shares and labels of the undamped modes up to `max_hz`.
+pub fn describe(
+    sys: &System,
+    lin: &LinearSystem,
+    modes: &UndampedModes,
+    max_hz: f64,
+) -> Vec<ModeInfo> {
+    let groups = dof_groups(sys);
+    let n = lin.n_dofs();
+    let kmax = (0..n)
+        .take_while(|&k| modes.frequency_hz(k) <= max_hz)
+        .count();
+    // C Φ for the modes described, in one product.
+    let sub = modes.shapes.as_ref().subcols(0, kmax);
+    let cp = &lin.damping * sub;
+    let cphi_cols: Vec<Vec<f64>> = (0..kmax)
+        .map(|k| (0..n).map(|i| cp[(i, k)]).collect())
+        .collect();
+    let mut out: Vec<ModeInfo> = Vec::new();
+    let mut phi = vec![0.0; n];
+    for k in 0..n {
+        let f = modes.frequency_hz(k);
+        if f > max_hz {
+            break;
+        }
+        for i in 0..n {
+            phi[i] = modes.shapes[(i, k)];
+        }
+        let kin = shares(&groups, KINETIC_GROUPS.len(), |i| {
+            lin.mass[i] * phi[i] * phi[i]
+        });
+        let se = strain_energies(sys, lin, &phi);
+        let total: f64 = se.iter().sum();
+        let strain: Vec<f64> = se.iter().map(|e| e / total.max(1e-300)).collect();
+        let cphi = dot(&phi, &cphi_cols[k]);
+        let omega = modes.omega2[k].max(0.0).sqrt();
+        let node = sleeper_node_ratio(sys, &phi);
+        out.push(ModeInfo {
+            mode: k + 1,
+            frequency_hz: f,
+            damping_ratio: if omega > 0.0 {
+                cphi / (2.0 * omega)
+            } else {
+                0.0
+            },
+            kind: classify(&kin, &strain, node),
+            label: classify(&kin, &strain, node).label(),
+            contact_share: strain[2],
+            kinetic: kin,
+            strain,
+            sleeper_node_ratio: node,
+        });
+    }
+    // On realistic (flexible) supports the pinned-pinned mode keeps some
+    // motion at the sleepers: it is the rail-dominated mode with the
+    // smallest sleeper/mid-span ratio, if that ratio is clearly below 1.
+    if !out.iter().any(|m| m.kind == ModeKind::PinnedPinned) {
+        let rail = |m: &ModeInfo| m.kinetic[5] + m.kinetic[6] > 0.6;
+        if let Some(best) = out
+            .iter_mut()
+            .filter(|m| rail(m))
+            .min_by(|a, b| a.sleeper_node_ratio.total_cmp(&b.sleeper_node_ratio))
+        {
+            if best.sleeper_node_ratio < 0.5 {
+                best.kind = ModeKind::PinnedPinned;
+                best.label = PINNED_PINNED.into();
+            }
+        }
+    }
+    out
+}
+
+/// The named modes a railway engineer looks for: the lowest mode of each
+/// named label (body, bogie, P2, rail on pads, pinned-pinned).
+pub fn named_modes(modes: &[ModeInfo]) -> Vec<&ModeInfo> {
+    NAMED
+        .iter()
+        .filter_map(|k| modes.iter().find(|m| m.kind == *k))
+        .collect()
+}
+
+/// The kinds [`named_modes`] looks for, in order.
+pub const NAMED: [ModeKind; 7] = [
+    ModeKind::CarBodyBounce,
+    ModeKind::CarBodyPitch,
+    ModeKind::BogieBounce,
+    ModeKind::BogiePitch,
+    ModeKind::P2,
+    ModeKind::RailOnPads,
+    ModeKind::PinnedPinned,
+];
+
+/// Frequency band (Hz) that holds the central `fraction` of the summed
+/// contact-spring strain shares: where the "P1" contact energy concentrates.
+pub fn contact_band(modes: &[ModeInfo], fraction: f64) -> Option<(f64, f64, f64)> {
+    let total: f64 = modes.iter().map(|m| m.contact_share).sum();
+    if total <= 0.0 {
+        return None;
+    }
+    let lo_t = 0.5 * (1.0 - fraction) * total;
+    let hi_t = total - lo_t;
+    let (mut acc, mut lo, mut hi) = (0.0, None, None);
+    let mut mean = 0.0;
+    for m in modes {
+        acc += m.contact_share;
+        mean += m.contact_share * m.frequency_hz;
+        if lo.is_none() && acc >= lo_t {
+            lo = Some(m.frequency_hz);
+        }
+        if hi.is_none() && acc >= hi_t {
+            hi = Some(m.frequency_hz);
+        }
+    }
+    Some((lo?, hi?, mean / total))
+}
+
+/// A labelled natural frequency.
+#[derive(Debug, Clone, Serialize)]
+pub struct NamedMode {
+    pub label: String,
+    pub mode: usize,
+    pub frequency_hz: f64,
+    pub damping_ratio: f64,
+}
