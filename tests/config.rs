@@ -68,13 +68,7 @@ fn every_value_with_its_unit_and_defaults_marked() {
 /// that is not a switch or the title states its rule.
 #[test]
 fn every_value_of_every_example_states_its_rule() {
-    for name in [
-        "dong-1994",
-        "newton-clark-1979",
-        "fermer-nielsen-1995",
-        "zhai-1996",
-        "rough-track-fra4",
-    ] {
+    for name in common::EXAMPLES {
         let path = common::analysis(name).display().to_string();
         let out = common::trackdyn(&["config", &path]);
         let text = String::from_utf8(out.stdout).unwrap();

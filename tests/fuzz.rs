@@ -14,13 +14,7 @@ use proptest::test_runner::{Config, TestRunner};
 use trackdyn::resources::{Limits, GIB};
 use trackdyn::scenario::Scenario;
 
-const EXAMPLES: [&str; 5] = [
-    "dong-1994",
-    "newton-clark-1979",
-    "fermer-nielsen-1995",
-    "zhai-1996",
-    "rough-track-fra4",
-];
+use common::EXAMPLES;
 
 /// Dotted paths (array elements by index) of every value in a table.
 fn leaves(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {

@@ -8,13 +8,7 @@ use std::collections::BTreeMap;
 
 use trackdyn::scenario::keys::{keys, Key};
 
-const EXAMPLES: [&str; 5] = [
-    "dong-1994",
-    "newton-clark-1979",
-    "fermer-nielsen-1995",
-    "zhai-1996",
-    "rough-track-fra4",
-];
+use common::EXAMPLES;
 
 /// Dotted paths of a TOML table's values; an excitation as
 /// `excitation[kind = "…"].key`, as the listing names it.

@@ -3,6 +3,8 @@
 //! passes its defect, and the warnings carried into `summary.json`.
 mod common;
 
+use std::path::PathBuf;
+
 use trackdyn::scenario::warnings::time_step_warning;
 
 fn warnings(name: &str, set: &[&str]) -> Vec<String> {
@@ -79,30 +81,42 @@ fn a_time_step_too_coarse_for_the_highest_rail_mode() {
     );
 }
 
-/// A run writes its warnings into summary.json (and prints them).
-#[test]
-fn warnings_reach_summary_json() {
-    let out = std::env::temp_dir().join(format!("trackdyn-warn-{}", std::process::id()));
+/// `command` on Example 1 with Δt = 6e-5 s (5.4 steps per period of the
+/// highest rail mode): its stderr, the `warnings` of the JSON file `json`
+/// it writes, and its output folder.
+fn coarse_step(command: &str, json: &str, extra: &[&str]) -> (String, Vec<String>, PathBuf) {
+    let out = std::env::temp_dir().join(format!("trackdyn-warn-{command}-{}", std::process::id()));
     let scenario = common::analysis("dong-1994");
-    let status = common::trackdyn(&[
-        "run",
+    let mut args = vec![
+        command,
         scenario.to_str().unwrap(),
         "--set",
         "run.dt_s=6e-5",
-        "--set",
-        "run.duration_s=0.02",
         "--quiet",
         "--out",
         out.to_str().unwrap(),
-    ]);
-    assert!(status.status.success());
-    let stderr = String::from_utf8_lossy(&status.stderr);
+    ];
+    args.extend_from_slice(extra);
+    let status = common::trackdyn(&args);
+    let stderr = String::from_utf8_lossy(&status.stderr).to_string();
     assert!(stderr.contains("warning: run.dt_s = 6e-5 s"), "{stderr}");
     let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let w = s["warnings"].as_array().unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join(json)).unwrap()).unwrap();
+    let w = s["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    (stderr, w, out)
+}
+
+/// A run writes its warnings into summary.json (and prints them).
+#[test]
+fn warnings_reach_summary_json() {
+    let (_, w, out) = coarse_step("run", "summary.json", &["--set", "run.duration_s=0.02"]);
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].as_str().unwrap().starts_with("run.dt_s = 6e-5 s"));
+    assert!(w[0].starts_with("run.dt_s = 6e-5 s"));
     let _ = std::fs::remove_dir_all(&out);
 }
 
@@ -110,24 +124,9 @@ fn warnings_reach_summary_json() {
 /// `spectrum.json` `warnings` and a section of `report.md`.
 #[test]
 fn spectrum_reports_its_warnings() {
-    let out = std::env::temp_dir().join(format!("trackdyn-warn-spec-{}", std::process::id()));
-    let scenario = common::analysis("dong-1994");
-    let status = common::trackdyn(&[
-        "spectrum",
-        scenario.to_str().unwrap(),
-        "--set",
-        "run.dt_s=6e-5",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let stderr = String::from_utf8_lossy(&status.stderr);
-    assert!(stderr.contains("warning: run.dt_s = 6e-5 s"), "{stderr}");
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("spectrum.json")).unwrap()).unwrap();
-    let w = s["warnings"].as_array().unwrap();
+    let (_, w, out) = coarse_step("spectrum", "spectrum.json", &[]);
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].as_str().unwrap().contains("5.4 steps per period"));
+    assert!(w[0].contains("5.4 steps per period"));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         report.contains("## Warnings\n\n- run.dt_s = 6e-5 s"),

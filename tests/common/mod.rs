@@ -5,6 +5,15 @@ use std::path::PathBuf;
 use trackdyn::scenario::Scenario;
 use trackdyn::simulation::RunOutput;
 
+/// Every example scenario of `analyses/`.
+pub const EXAMPLES: [&str; 5] = [
+    "dong-1994",
+    "newton-clark-1979",
+    "fermer-nielsen-1995",
+    "zhai-1996",
+    "rough-track-fra4",
+];
+
 pub fn analysis(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("analyses")
