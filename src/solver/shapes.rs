@@ -44,23 +44,7 @@ impl ShapeMatrix {
         if !uniform {
             return ShapeMatrix::Dense(dense.to_owned());
         }
-        let mut index = Vec::with_capacity(nc);
-        let mut sign = Vec::with_capacity(nc);
-        for h in 1..=nc {
-            let r = h % (2 * ns);
-            let k = h / (2 * ns);
-            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
-            if r == 0 {
-                index.push(0);
-                sign.push(0.0);
-            } else if r <= ns {
-                index.push(r - 1);
-                sign.push(s);
-            } else {
-                index.push(2 * ns - r - 1);
-                sign.push(s);
-            }
-        }
+        let (index, sign) = super::modal::alias(nc, ns);
         let c = Mat::from_fn(ns, ns, |i, m| {
             ((m + 1) as f64 * std::f64::consts::PI * (i as f64 + 0.5) / ns as f64).sin()
         });

@@ -18,29 +18,33 @@ pub struct TrackBasis {
     pub chat: Vec<f64>,
 }
 
-impl TrackBasis {
-    /// The basis of `nc` rail modes over `ns` sleepers at `(i+½)d`.
-    pub fn new(nc: usize, ns: usize, layers: usize) -> Self {
-        let mut class = Vec::with_capacity(nc);
-        let mut sign = Vec::with_capacity(nc);
-        for h in 1..=nc {
+/// The DST class `m(h)` and sign `σ_h` of each rail mode `h = 1..=nc` on
+/// `ns` sleepers at `(i+½)d`: `sin(hπx_i/L) = σ_h sin((m+1)π x_i/L)`, the
+/// modes repeating with period `2 ns` in h, mirrored in each half period
+/// and changing sign every period; `σ = 0` where `h` is a multiple of
+/// `2 ns` (the mode vanishes at every sleeper).
+pub(crate) fn alias(nc: usize, ns: usize) -> (Vec<usize>, Vec<f64>) {
+    (1..=nc)
+        .map(|h| {
             let r = h % (2 * ns);
             let s = if (h / (2 * ns)).is_multiple_of(2) {
                 1.0
             } else {
                 -1.0
             };
-            if r == 0 {
-                class.push(0);
-                sign.push(0.0);
-            } else if r <= ns {
-                class.push(r - 1);
-                sign.push(s);
-            } else {
-                class.push(2 * ns - r - 1);
-                sign.push(s);
+            match r {
+                0 => (0, 0.0),
+                r if r <= ns => (r - 1, s),
+                r => (2 * ns - r - 1, s),
             }
-        }
+        })
+        .unzip()
+}
+
+impl TrackBasis {
+    /// The basis of `nc` rail modes over `ns` sleepers at `(i+½)d`.
+    pub fn new(nc: usize, ns: usize, layers: usize) -> Self {
+        let (class, sign) = alias(nc, ns);
         let c = |m: usize| {
             if m + 1 == ns {
                 ns as f64

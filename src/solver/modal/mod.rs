@@ -38,7 +38,7 @@ mod operator;
 mod track;
 
 pub use basis::TrackBasis;
-pub(crate) use basis::{fold_into, unfold_from};
+pub(crate) use basis::{alias, fold_into, unfold_from};
 pub use operator::{ModalOperator, Scratch, WheelLoad, MAX_CORRECTIONS};
 pub use track::{EndCorrection, ModalTrack};
 
