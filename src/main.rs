@@ -104,9 +104,10 @@ enum Command {
         /// Lowest frequency of the log-spaced grid (Hz).
         #[arg(long, default_value_t = 1.0)]
         f_min_hz: f64,
-        /// Highest frequency of the grid (Hz).
-        #[arg(long, default_value_t = 5000.0)]
-        f_max_hz: f64,
+        /// Highest frequency of the grid (Hz) [default: 5000 Hz or 80 % of
+        /// the highest rail mode kept, whichever is lower].
+        #[arg(long)]
+        f_max_hz: Option<f64>,
         /// Number of log-spaced frequencies.
         #[arg(long, default_value_t = 2000)]
         points: usize,

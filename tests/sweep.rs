@@ -186,11 +186,11 @@ fn receptance_sweeps_give_the_labelled_peaks() {
     );
     let res = s.run(&path, &|| {}).unwrap();
     let sc = common::load("zhai-1996", &["pad.stiffness_n_per_m=100e6"]);
-    let r = trackdyn::analysis::receptance::ReceptanceAnalysis::compute(
-        &sc.build().unwrap().system,
-        trackdyn::batch::RECEPTANCE_GRID,
-    )
-    .unwrap();
+    let sys = sc.build().unwrap().system;
+    let (f0, n) = trackdyn::batch::RECEPTANCE_GRID;
+    let top = trackdyn::analysis::receptance::default_max_frequency_hz(&sys);
+    let r =
+        trackdyn::analysis::receptance::ReceptanceAnalysis::compute(&sys, (f0, top, n)).unwrap();
     let want: Vec<(String, String, f64)> = r
         .peaks
         .iter()

@@ -134,3 +134,41 @@ fn spectrum_reports_its_warnings() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `receptance` stops its default grid at 80 % of the highest rail mode
+/// kept (Example 2: 3107 Hz → 2485 Hz), and warns, in stderr and
+/// `receptance.json`, when `--f-max-hz` asks for more.
+#[test]
+fn receptance_keeps_to_the_resolved_range() {
+    let sc = common::load("newton-clark-1979", &[]).build().unwrap();
+    let highest = sc.system.track.rail.highest_bending_frequency_hz();
+    let read = |out: &PathBuf| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("receptance.json")).unwrap())
+            .unwrap()
+    };
+    let out = common::cli_into(
+        "receptance",
+        "newton-clark-1979",
+        &["--points", "50"],
+        "rdef",
+    );
+    let s = read(&out);
+    assert!(common::rel(s["f_max_hz"].as_f64().unwrap(), 0.8 * highest) < 1e-12);
+    assert!(s["warnings"].as_array().unwrap().is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+    let (out, run) = common::cli_output(
+        "receptance",
+        "newton-clark-1979",
+        &["--points", "50", "--f-max-hz", "5000"],
+        "rwarn",
+    );
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("warning: --f-max-hz = 5000 Hz is above 2485 Hz"),
+        "{stderr}"
+    );
+    let s = read(&out);
+    assert_eq!(s["f_max_hz"], 5000.0);
+    assert_eq!(s["warnings"].as_array().unwrap().len(), 1);
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -24,6 +24,18 @@ use crate::model::system::System;
 use crate::model::track::Track;
 use crate::solver::shapes::ShapeMatrix;
 
+/// Highest frequency of the default grid (Hz), before the rail's limit.
+pub const DEFAULT_F_MAX_HZ: f64 = 5000.0;
+
+/// The default top of the grid (Hz): [`DEFAULT_F_MAX_HZ`], or the highest
+/// frequency the truncated modal rail resolves
+/// ([`ModalRail::resolved_frequency_hz`](crate::model::rail::ModalRail::resolved_frequency_hz)),
+/// whichever is lower. Above it the rail lacks the modes that shape the
+/// response.
+pub fn default_max_frequency_hz(sys: &System) -> f64 {
+    DEFAULT_F_MAX_HZ.min(sys.track.rail.resolved_frequency_hz())
+}
+
 /// Complex symmetric banded `A = L D Lᵀ` (no pivoting; the damped bed
 /// matrix has a dominant diagonal).
 struct ComplexBand {

@@ -70,7 +70,9 @@ impl SpectralSettings {
             nperseg,
             segment_s: nperseg as f64 * dt_s,
             f_min_hz: (2.0 * df).max(0.5),
-            f_max_hz: 2000f64.min(0.8 * f_rail_hz).min(0.5 / dt_s),
+            f_max_hz: 2000f64
+                .min(crate::model::rail::RESOLVED_FRACTION * f_rail_hz)
+                .min(0.5 / dt_s),
             prominence_db: 6.0,
             max_peaks: 12,
         }

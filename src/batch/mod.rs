@@ -94,9 +94,10 @@ pub enum Analysis {
     Receptance,
 }
 
-/// The grid of a receptance sweep point (Hz, Hz, points): the defaults of
-/// `trackdyn receptance`.
-pub const RECEPTANCE_GRID: (f64, f64, usize) = (1.0, 5000.0, 2000);
+/// The grid of a receptance sweep point (lowest frequency in Hz, points):
+/// the defaults of `trackdyn receptance`, whose top is the point's own
+/// [`default_max_frequency_hz`](crate::analysis::receptance::default_max_frequency_hz).
+pub const RECEPTANCE_GRID: (f64, usize) = (1.0, 2000);
 
 /// A labelled receptance peak of one point.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
@@ -286,9 +287,10 @@ impl Sweep {
                 })
             }
             Analysis::Receptance => {
+                let top = crate::analysis::receptance::default_max_frequency_hz(&sim.system);
                 let r = crate::analysis::receptance::ReceptanceAnalysis::compute(
                     &sim.system,
-                    RECEPTANCE_GRID,
+                    (RECEPTANCE_GRID.0, top, RECEPTANCE_GRID.1),
                 )
                 .map_err(at)?;
                 Ok(Point {

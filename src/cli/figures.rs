@@ -50,8 +50,9 @@ pub fn main(
         let heading = report::heading(&sim.title, &sim.subtitle);
         let modal = ModalAnalysis::compute(&sim.system, 2000.0, false)?;
         report::modes::write(&sim.system, &heading, &modal, &mut dir.subdir("modes"))?;
-        let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, 5000.0, 2000))?;
-        report::receptance::write(&heading, &rec, &mut dir.subdir("receptance"))?;
+        let f_max = trackdyn::analysis::receptance::default_max_frequency_hz(&sim.system);
+        let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, f_max, 2000))?;
+        report::receptance::write(&heading, &rec, &[], &mut dir.subdir("receptance"))?;
         if !quiet {
             let s = &result.summary;
             let k = s.peak_factor.iter().cloned().fold(f64::MIN, f64::max);

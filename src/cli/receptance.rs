@@ -8,13 +8,30 @@ use trackdyn::report;
 
 use crate::Common;
 
-pub fn main(c: &Common, grid: (f64, f64, usize)) -> Result<()> {
-    let (sc, mut dir) = super::open(c, super::Job::Receptance { points: grid.2 })?;
+pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Result<()> {
+    let (sc, mut dir) = super::open(c, super::Job::Receptance { points })?;
     let sim = sc.build()?;
     let _ = super::interrupt_flag(false);
-    let res = ReceptanceAnalysis::compute(&sim.system, grid)?;
-    let summary =
-        report::receptance::write(&report::heading(&sim.title, &sim.subtitle), &res, &mut dir)?;
+    let resolved = sim.system.track.rail.resolved_frequency_hz();
+    let f_max = f_max.unwrap_or(trackdyn::analysis::receptance::default_max_frequency_hz(
+        &sim.system,
+    ));
+    let mut warnings = Vec::new();
+    if f_max > resolved {
+        let w = format!(
+            "--f-max-hz = {f_max} Hz is above {resolved:.0} Hz, 80 % of the highest rail mode kept ({:.0} Hz): the receptance there lacks the modes beyond it; raise track.modes_per_bay",
+            sim.system.track.rail.highest_bending_frequency_hz()
+        );
+        eprintln!("warning: {w}");
+        warnings.push(w);
+    }
+    let res = ReceptanceAnalysis::compute(&sim.system, (f_min, f_max, points))?;
+    let summary = report::receptance::write(
+        &report::heading(&sim.title, &sim.subtitle),
+        &res,
+        &warnings,
+        &mut dir,
+    )?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();
     let path = dir.publish()?;

@@ -75,7 +75,7 @@ pub fn main(args: &Args) -> Result<()> {
         let e = match sweep.analysis {
             Analysis::Run => sc.estimate_run(),
             Analysis::Modes => sc.estimate_modes(false),
-            Analysis::Receptance => sc.estimate_receptance(trackdyn::batch::RECEPTANCE_GRID.2),
+            Analysis::Receptance => sc.estimate_receptance(trackdyn::batch::RECEPTANCE_GRID.1),
         };
         total.memory_bytes = total.memory_bytes.max(e.memory_bytes * threads);
         total.steps += e.steps;

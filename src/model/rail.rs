@@ -305,7 +305,19 @@ impl ModalRail {
     pub fn highest_bending_frequency_hz(&self) -> f64 {
         self.free_mode_frequencies(self.n_modes() - 1).0 / (2.0 * PI)
     }
+
+    /// Highest frequency (Hz) a response of the truncated modal rail is
+    /// taken to resolve: [`RESOLVED_FRACTION`] of the highest mode kept.
+    /// Above it the response lacks the modes beyond the truncation.
+    pub fn resolved_frequency_hz(&self) -> f64 {
+        RESOLVED_FRACTION * self.highest_bending_frequency_hz()
+    }
 }
+
+/// Share of the highest rail mode's frequency up to which spectra and
+/// receptances are reported by default: a response near the highest mode
+/// kept misses the modes beyond it.
+pub const RESOLVED_FRACTION: f64 = 0.8;
 
 /// Pinned-pinned frequency (Hz) of a Timoshenko rail between rigid pinned
 /// supports at `spacing`: the bending branch at wavelength `2 × spacing`

@@ -18,6 +18,8 @@ pub struct ReceptanceSummary {
     pub f_max_hz: f64,
     pub pinned_pinned_estimate_hz: f64,
     pub peaks: Vec<(String, Vec<Peak>)>,
+    /// What the command warned of (a grid beyond the resolved frequency).
+    pub warnings: Vec<String>,
 }
 
 /// Log-log magnitude and semi-log phase charts of several responses, the
@@ -67,10 +69,12 @@ fn magnitude_phase(
     (m, p)
 }
 
-/// Write the tables and figures of `res` into `dir`.
+/// Write the tables and figures of `res` into `dir`; `warnings` go into
+/// `receptance.json`.
 pub fn write(
     title: &str,
     res: &ReceptanceAnalysis,
+    warnings: &[String],
     dir: &mut dyn Files,
 ) -> Result<ReceptanceSummary> {
     let freqs = &res.freqs;
@@ -146,6 +150,7 @@ pub fn write(
         f_max_hz: res.grid.1,
         pinned_pinned_estimate_hz: res.pinned_pinned_estimate_hz,
         peaks: all_peaks.clone(),
+        warnings: warnings.to_vec(),
     };
     dir.write_json("receptance.json", &summary)?;
     dir.write_json(

@@ -28,13 +28,23 @@ pub fn load(name: &str, set: &[&str]) -> Scenario {
 /// Run `trackdyn <command> <analysis> <extra…> --quiet --out <temp dir>`
 /// (which must succeed); the output directory.
 pub fn cli_into(command: &str, name: &str, extra: &[&str], tag: &str) -> PathBuf {
+    cli_output(command, name, extra, tag).0
+}
+
+/// As [`cli_into`], with the command's output (stdout, stderr).
+pub fn cli_output(
+    command: &str,
+    name: &str,
+    extra: &[&str],
+    tag: &str,
+) -> (PathBuf, std::process::Output) {
     let out = std::env::temp_dir().join(format!("trackdyn-{tag}-{}", std::process::id()));
     let scenario = analysis(name);
     let mut args = vec![command, scenario.to_str().unwrap()];
     args.extend_from_slice(extra);
     args.extend(["--quiet", "--out", out.to_str().unwrap()]);
-    trackdyn(&args);
-    out
+    let o = trackdyn(&args);
+    (out, o)
 }
 
 /// The error message of loading `name` with `set` (which must fail).
