@@ -117,6 +117,8 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
     let frame_colour = hex(&super::FRAME);
     let palette: Vec<String> = super::COLORS.iter().map(hex).collect();
     let mut frames: Vec<Rect> = Vec::new();
+    // Each frame's border: the band its stroke covers.
+    let mut borders: Vec<(Rect, f64)> = Vec::new();
     let mut legends: Vec<(usize, Rect)> = Vec::new();
     let mut data: Vec<Drawn> = Vec::new();
     let mut texts: Vec<(Rect, String)> = Vec::new();
@@ -148,6 +150,7 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
                         r.y1 = r.y1.max(q.1);
                     }
                     frames.push(r);
+                    borders.push((r, 0.5 * width.max(1.0)));
                 } else if palette.contains(&stroke) {
                     data.push(Drawn {
                         index: k,
@@ -236,6 +239,14 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
         if !canvas.holds(a, 1.0) {
             out.push(Defect(format!("text '{ta}' leaves the canvas")));
         }
+        // A text on a frame's border line: neither clear outside the
+        // stroke nor clear inside it.
+        if borders
+            .iter()
+            .any(|(f, half)| a.overlaps(&f.grown(*half)) && !f.grown(-*half).holds(a, 0.0))
+        {
+            out.push(Defect(format!("text '{ta}' lies on a frame's border")));
+        }
         for (b, tb) in &texts[i + 1..] {
             if a.overlaps(b) {
                 out.push(Defect(format!("texts '{ta}' and '{tb}' overlap")));
@@ -249,8 +260,9 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
 mod tests {
     use super::*;
 
-    /// A line leaving the frame, a marker under the legend, and two texts
-    /// on top of each other are each reported; the clean parts are not.
+    /// A line leaving the frame, a marker under the legend, two texts on
+    /// top of each other and a text on the frame's border line are each
+    /// reported; the clean parts are not.
     #[test]
     fn finds_planted_defects() {
         let svg = r##"<svg width="10mm" height="10mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
@@ -263,11 +275,14 @@ mod tests {
 <text x="100" y="280" dy="0.76em" text-anchor="middle" font-size="12">Time (s)</text>
 <text x="104" y="282" dy="0.76em" text-anchor="middle" font-size="12">Force</text>
 <text x="300" y="262" dy="0.76em" text-anchor="middle" font-size="12">far</text>
+<text x="52" y="150" dy="0.76em" text-anchor="middle" font-size="12">edge</text>
+<text x="120" y="150" dy="0.76em" text-anchor="middle" font-size="12">inside</text>
 </svg>"##;
         let d: Vec<String> = check_svg(svg).into_iter().map(|d| d.0).collect();
-        assert_eq!(d.len(), 3, "{d:#?}");
+        assert_eq!(d.len(), 4, "{d:#?}");
         assert!(d[0].contains("outside every frame") && d[0].contains("390"));
         assert!(d[1].contains("hidden under the legend"));
         assert!(d[2].contains("'Time (s)' and 'Force' overlap"));
+        assert!(d[3].contains("'edge' lies on a frame's border"));
     }
 }

@@ -319,11 +319,12 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                 .zip(&m.anchors)
                 .map(|((_, _, text), a)| {
                     let text = &fit_label(text, size, m.frame.width() - st.px(4.0));
+                    // Labels keep clear of the frame line, as of each other.
                     let r = layout::place_label(
                         *a,
                         text_size(text, size),
                         st.px(2.0),
-                        &m.frame,
+                        &m.frame.grown(-st.px(2.0)),
                         &taken,
                         &m.points,
                     );
