@@ -66,6 +66,17 @@ impl Simulation {
         Ok(nm)
     }
 
+    /// Warnings of the built model (the time step against the highest rail
+    /// mode kept), as `summary.json` `warnings` carries them.
+    pub fn model_warnings(&self) -> Vec<String> {
+        crate::scenario::warnings::time_step_warning(
+            self.system.track.rail.highest_bending_frequency_hz(),
+            self.settings.newmark.dt,
+        )
+        .into_iter()
+        .collect()
+    }
+
     /// Static equilibrium, then the time loop. `observers` see the initial
     /// state and every step, after the built-in recorders (history and
     /// contact statistics); any of them can stop the run early.
@@ -186,12 +197,7 @@ impl Simulation {
             speed_m_per_s: sys.speed,
             stopped_early: outcome.stopped,
             readings,
-            warnings: crate::scenario::warnings::time_step_warning(
-                sys.track.rail.highest_bending_frequency_hz(),
-                set.newmark.dt,
-            )
-            .into_iter()
-            .collect(),
+            warnings: self.model_warnings(),
             derived: sys.derived.clone(),
         };
         let wall = start.elapsed().as_secs_f64();

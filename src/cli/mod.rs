@@ -79,35 +79,31 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
     .clone()
 }
 
-/// Run a simulation with a progress bar (unless `quiet`) and the interrupt
-/// flag; an interrupted run is an error.
-/// Put the scenario's warnings before the run's own in `out`'s summary
-/// and print them all (to stderr, also with `--quiet`).
-pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simulation::RunOutput) {
+/// The scenario's warnings before `model` (the model's own), all printed
+/// to stderr (also with `--quiet`).
+fn report_warnings(sc: &trackdyn::scenario::Scenario, mut model: Vec<String>) -> Vec<String> {
     let mut w = sc.warnings();
-    w.append(&mut out.summary.warnings);
-    for line in &w {
-        eprintln!("warning: {line}");
-    }
-    out.summary.warnings = w;
-}
-
-/// The warnings of a scenario and of its built model (the time step
-/// against the highest rail mode), printed to stderr, for the commands
-/// that run it without a `summary.json` (`spectrum`, `figures`).
-pub fn warnings_of(
-    sc: &trackdyn::scenario::Scenario,
-    sim: &trackdyn::simulation::Simulation,
-) -> Vec<String> {
-    let mut w = sc.warnings();
-    w.extend(trackdyn::scenario::warnings::time_step_warning(
-        sim.system.track.rail.highest_bending_frequency_hz(),
-        sim.settings.newmark.dt,
-    ));
+    w.append(&mut model);
     for line in &w {
         eprintln!("warning: {line}");
     }
     w
+}
+
+/// Put the scenario's warnings before the run's own in `out`'s summary
+/// and print them all.
+pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simulation::RunOutput) {
+    let run = std::mem::take(&mut out.summary.warnings);
+    out.summary.warnings = report_warnings(sc, run);
+}
+
+/// The warnings of a scenario and of its built model, printed, for the
+/// commands that run it without a `summary.json` (`spectrum`).
+pub fn warnings_of(
+    sc: &trackdyn::scenario::Scenario,
+    sim: &trackdyn::simulation::Simulation,
+) -> Vec<String> {
+    report_warnings(sc, sim.model_warnings())
 }
 
 /// `trackdyn schema`: every scenario key, or the JSON Schema, on stdout.
@@ -132,6 +128,8 @@ pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// Run a simulation with a progress bar (unless `quiet`) and the interrupt
+/// flag; an interrupted run is an error.
 pub fn simulate(
     sim: &trackdyn::simulation::Simulation,
     quiet: bool,

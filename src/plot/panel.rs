@@ -242,26 +242,24 @@ where
             mesh.draw().map_err(draw_err)?;
             let (lo_x, hi_x) = (x0.min(x1), x0.max(x1));
             let (lo_y, hi_y) = (y0.min(y1), y0.max(y1));
-            for (a, b, _) in &c.bands {
-                let (a, b) = (a.max(lo_x), b.min(hi_x));
-                if a < b {
-                    ctx.draw_series(std::iter::once(Rectangle::new(
-                        [(a, lo_y), (b, hi_y)],
-                        SHADE.filled(),
-                    )))
-                    .map_err(draw_err)?;
-                }
-            }
-            for (a, b, _) in &c.y_bands {
-                let (a, b) = (a.max(lo_y), b.min(hi_y));
-                if a < b {
-                    ctx.draw_series(std::iter::once(Rectangle::new(
-                        [(lo_x, a), (hi_x, b)],
-                        SHADE.filled(),
-                    )))
-                    .map_err(draw_err)?;
-                }
-            }
+            // Shaded bands of x, then of y, cut to the axes.
+            let cut = |(a, b): (f64, f64), (lo, hi): (f64, f64)| {
+                let (a, b) = (a.max(lo), b.min(hi));
+                (a < b).then_some((a, b))
+            };
+            let shaded = c
+                .bands
+                .iter()
+                .filter_map(|(a, b, _)| cut((*a, *b), (lo_x, hi_x)))
+                .map(|(a, b)| [(a, lo_y), (b, hi_y)])
+                .chain(
+                    c.y_bands
+                        .iter()
+                        .filter_map(|(a, b, _)| cut((*a, *b), (lo_y, hi_y)))
+                        .map(|(a, b)| [(lo_x, a), (hi_x, b)]),
+                );
+            ctx.draw_series(shaded.map(|r| Rectangle::new(r, SHADE.filled())))
+                .map_err(draw_err)?;
             for (y, _) in c.hlines.iter().filter(|h| h.0 >= lo_y && h.0 <= hi_y) {
                 ctx.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
                     vec![(lo_x, *y), (hi_x, *y)],

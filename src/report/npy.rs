@@ -16,11 +16,28 @@ const PREAMBLE: usize = 128;
 
 fn preamble(rows: usize, cols: usize) -> Vec<u8> {
     let dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
-    let mut h = Vec::with_capacity(PREAMBLE);
-    h.extend_from_slice(b"\x93NUMPY\x01\x00");
-    h.extend_from_slice(&((PREAMBLE - 10) as u16).to_le_bytes());
+    npy_header(&dict, PREAMBLE)
+}
+
+/// Magic, version, header length and the header dict padded with spaces
+/// and ended by `\n` to a multiple of 64 bytes, at least `at_least` long.
+/// Version 1.0 holds a header of up to 65535 bytes, 2.0 a u32 length.
+fn npy_header(dict: &str, at_least: usize) -> Vec<u8> {
+    let v1 = dict.len() + 11 <= u16::MAX as usize;
+    let fixed = if v1 { 10 } else { 12 };
+    let total = ((fixed + dict.len() + 1).div_ceil(64) * 64).max(at_least);
+    let hlen = total - fixed;
+    let mut h = Vec::with_capacity(total);
+    h.extend_from_slice(b"\x93NUMPY");
+    if v1 {
+        h.extend_from_slice(&[1, 0]);
+        h.extend_from_slice(&(hlen as u16).to_le_bytes());
+    } else {
+        h.extend_from_slice(&[2, 0]);
+        h.extend_from_slice(&(hlen as u32).to_le_bytes());
+    }
     h.extend_from_slice(dict.as_bytes());
-    h.resize(PREAMBLE - 1, b' ');
+    h.resize(total - 1, b' ');
     h.push(b'\n');
     h
 }
@@ -164,23 +181,8 @@ pub fn record_table(header: &[&str], rows: &[Vec<String>]) -> Vec<u8> {
         fields.join(", "),
         rows.len()
     );
-    // Version 1.0 holds a header of up to 65535 bytes, 2.0 a u32 length.
-    let v1 = dict.len() + 11 <= u16::MAX as usize;
-    let fixed = if v1 { 10 } else { 12 };
-    let total = (fixed + dict.len() + 1).div_ceil(64) * 64;
-    let hlen = total - fixed;
-    let mut out = Vec::with_capacity(total + rows.len() * 8 * header.len());
-    out.extend_from_slice(b"\x93NUMPY");
-    if v1 {
-        out.extend_from_slice(&[1, 0]);
-        out.extend_from_slice(&(hlen as u16).to_le_bytes());
-    } else {
-        out.extend_from_slice(&[2, 0]);
-        out.extend_from_slice(&(hlen as u32).to_le_bytes());
-    }
-    out.extend_from_slice(dict.as_bytes());
-    out.resize(total - 1, b' ');
-    out.push(b'\n');
+    let mut out = npy_header(&dict, 0);
+    out.reserve(rows.len() * 8 * header.len());
     for r in rows {
         for (j, k) in kinds.iter().enumerate() {
             k.push(r.get(j).map_or("", |s| s.as_str()), &mut out);

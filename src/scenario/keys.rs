@@ -98,16 +98,18 @@ fn names(v: &Value) -> Vec<String> {
         .unwrap_or_default()
 }
 
+/// The definition `p`'s `$ref` names, if it has one.
+fn referenced<'a>(p: &Value, defs: &'a Map<String, Value>) -> Option<&'a Value> {
+    p["$ref"]
+        .as_str()
+        .and_then(|s| s.strip_prefix("#/$defs/"))
+        .and_then(|n| defs.get(n))
+}
+
 /// The definition a property refers to, if it is a table (a section):
 /// `$ref`, an optional `$ref` (`anyOf` with null) or an array of them.
 fn section_of(p: &Value, defs: &Map<String, Value>) -> Option<Value> {
-    let target = |r: &Value| {
-        r["$ref"]
-            .as_str()
-            .and_then(|s| s.strip_prefix("#/$defs/"))
-            .and_then(|n| defs.get(n))
-            .cloned()
-    };
+    let target = |r: &Value| referenced(r, defs).cloned();
     let direct = target(p)
         .or_else(|| {
             p["anyOf"]
@@ -122,10 +124,7 @@ fn section_of(p: &Value, defs: &Map<String, Value>) -> Option<Value> {
 fn key(path: &str, p: &Value, defs: &Map<String, Value>, required: bool) -> Key {
     let name = path.rsplit('.').next().unwrap_or(path);
     let mut description = p["description"].as_str().map(clean).unwrap_or_default();
-    let resolved = p["$ref"]
-        .as_str()
-        .and_then(|s| s.strip_prefix("#/$defs/"))
-        .and_then(|n| defs.get(n));
+    let resolved = referenced(p, defs);
     if description.is_empty() {
         if let Some(r) = resolved {
             description = r["description"].as_str().map(clean).unwrap_or_default();

@@ -125,21 +125,25 @@ impl TrackBed {
                         stiffness: subgrade_stiffness,
                         damping: subgrade_damping,
                     });
-                    if i + 1 < n_sleepers && shear_factor > 0.0 {
-                        elements.push(BedElement {
-                            a: b,
-                            b: Some(b + 3),
-                            stiffness: shear_factor * ballast_stiffness,
-                            damping: shear_factor * ballast_damping,
-                        });
-                    }
-                    if i + 1 < n_sleepers && subballast_shear_factor > 0.0 {
-                        elements.push(BedElement {
-                            a: sb,
-                            b: Some(sb + 3),
-                            stiffness: subballast_shear_factor * subballast_stiffness,
-                            damping: subballast_shear_factor * subballast_damping,
-                        });
+                    // Shear springs to the next sleeper's block of the same layer.
+                    let shear = [
+                        (b, shear_factor, ballast_stiffness, ballast_damping),
+                        (
+                            sb,
+                            subballast_shear_factor,
+                            subballast_stiffness,
+                            subballast_damping,
+                        ),
+                    ];
+                    for (dof, factor, k, c) in shear {
+                        if i + 1 < n_sleepers && factor > 0.0 {
+                            elements.push(BedElement {
+                                a: dof,
+                                b: Some(dof + 3),
+                                stiffness: factor * k,
+                                damping: factor * c,
+                            });
+                        }
                     }
                 }
                 TrackBed {
