@@ -101,6 +101,10 @@ pub fn p2_mode(
         .find(|m| m.label.starts_with("P2")))
 }
 
+/// The cause of an impact that is a wheel landing after a contact loss
+/// rather than a strike on a defect.
+pub const LANDING: &str = "contact restored";
+
 /// One impact of one wheel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Impact {
@@ -251,7 +255,7 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
     }
     for (k, e) in ends.iter().enumerate() {
         if !used[k] && *e < t[t.len() - 1] {
-            events.push((*e, *e, *e, "contact restored".into()));
+            events.push((*e, *e, *e, LANDING.into()));
         }
     }
     events.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -502,7 +506,7 @@ mod tests {
         let restored = [Span {
             from_s: 0.014,
             to_s: 0.014,
-            cause: "contact restored".into(),
+            cause: LANDING.into(),
         }];
         let got = impacts(&t, &f, &restored, &settings);
         assert_eq!(got.len(), 1, "{got:?}");

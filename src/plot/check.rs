@@ -1,7 +1,7 @@
 //! A figure check that needs no human: read an SVG written by
 //! [`super::render_figure`] back and report what is drawn outside its
-//! frame, data hidden under a legend, and text boxes that overlap or leave
-//! the canvas.
+//! frame, data hidden under a legend, text boxes that overlap or leave
+//! the canvas, and leader lines through a text or a legend.
 //!
 //! What is what, from the drawing's conventions: a frame is a closed
 //! polyline in [`super::FRAME`]; data are lines and circles in one of
@@ -122,6 +122,8 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
     let mut legends: Vec<(usize, Rect)> = Vec::new();
     let mut data: Vec<Drawn> = Vec::new();
     let mut texts: Vec<(Rect, String)> = Vec::new();
+    let mut leaders: Vec<((f64, f64), (f64, f64))> = Vec::new();
+    let leader_colour = hex(&super::panel::LEADER);
     let mut out = Vec::new();
     for (k, n) in root.descendants().filter(|n| n.is_element()).enumerate() {
         let stroke = n.attribute("stroke").unwrap_or("none").to_uppercase();
@@ -137,7 +139,9 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
                 } else {
                     points(n.attribute("points").unwrap_or(""))
                 };
-                if stroke == frame_colour && p.len() >= 5 {
+                if stroke == leader_colour {
+                    leaders.extend(p.windows(2).map(|w| (w[0], w[1])));
+                } else if stroke == frame_colour && p.len() >= 5 {
                     let (mut r, mut first) = (Rect::new(0.0, 0.0, 0.0, 0.0), true);
                     for q in &p {
                         if first {
@@ -235,6 +239,28 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
             }
         }
     }
+    // A leader line runs from its point to the edge of its own label: it
+    // may end on a text box but not pass through one, nor a legend.
+    for (a, b) in &leaders {
+        if let Some((_, t)) = texts
+            .iter()
+            .find(|(r, _)| super::layout::segment_crosses(*a, *b, &r.grown(-1.0)))
+        {
+            out.push(Defect(format!(
+                "a leader line from ({:.0}, {:.0}) crosses the text '{t}'",
+                a.0, a.1
+            )));
+        }
+        if legends
+            .iter()
+            .any(|(_, r)| super::layout::segment_crosses(*a, *b, r))
+        {
+            out.push(Defect(format!(
+                "a leader line from ({:.0}, {:.0}) crosses a legend",
+                a.0, a.1
+            )));
+        }
+    }
     for (i, (a, ta)) in texts.iter().enumerate() {
         if !canvas.holds(a, 1.0) {
             out.push(Defect(format!("text '{ta}' leaves the canvas")));
@@ -260,9 +286,10 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
 mod tests {
     use super::*;
 
-    /// A line leaving the frame, a marker under the legend, two texts on
-    /// top of each other and a text on the frame's border line are each
-    /// reported; the clean parts are not.
+    /// A line leaving the frame, a marker under the legend, a leader line
+    /// through the legend, two texts on top of each other and a text on
+    /// the frame's border line are each reported; the clean parts (a
+    /// leader line ending at the edge of its label 'inside') are not.
     #[test]
     fn finds_planted_defects() {
         let svg = r##"<svg width="10mm" height="10mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
@@ -277,12 +304,15 @@ mod tests {
 <text x="300" y="262" dy="0.76em" text-anchor="middle" font-size="12">far</text>
 <text x="52" y="150" dy="0.76em" text-anchor="middle" font-size="12">edge</text>
 <text x="120" y="150" dy="0.76em" text-anchor="middle" font-size="12">inside</text>
+<polyline fill="none" stroke="#6E6E6F" stroke-width="1" points="310,40 310,100 "/>
+<polyline fill="none" stroke="#6E6E6F" stroke-width="1" points="100,130 110,150 "/>
 </svg>"##;
         let d: Vec<String> = check_svg(svg).into_iter().map(|d| d.0).collect();
-        assert_eq!(d.len(), 4, "{d:#?}");
+        assert_eq!(d.len(), 5, "{d:#?}");
         assert!(d[0].contains("outside every frame") && d[0].contains("390"));
         assert!(d[1].contains("hidden under the legend"));
-        assert!(d[2].contains("'Time (s)' and 'Force' overlap"));
-        assert!(d[3].contains("'edge' lies on a frame's border"));
+        assert!(d[2].contains("leader line from (310, 40) crosses a legend"));
+        assert!(d[3].contains("'Time (s)' and 'Force' overlap"));
+        assert!(d[4].contains("'edge' lies on a frame's border"));
     }
 }

@@ -67,10 +67,11 @@ pub fn sample_segments(segs: &[Segment], step: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// The legend's box of size `(w, h)` inside `frame` (inset by `pad`): the
-/// one of the six positions (corners, then top and bottom centre) that
-/// covers the fewest of `points` and `avoid` boxes, the first on a tie.
-/// Returns the box and how many points it covers.
+/// The legend's box of size `(w, h)` inside `frame` (inset by `pad`): of
+/// the corners, the top and bottom centre, then positions along the top
+/// and bottom edges and down the sides (a twelfth of the free travel
+/// apart), the one that covers the fewest of `points` and `avoid` boxes,
+/// the first on a tie. Returns the box and how many points it covers.
 pub fn place_legend(
     frame: &Rect,
     size: (f64, f64),
@@ -79,20 +80,26 @@ pub fn place_legend(
     avoid: &[Rect],
 ) -> (Rect, usize) {
     let (w, h) = size;
-    let xs = [
-        frame.x1 - pad - w,
-        frame.x0 + pad,
-        0.5 * (frame.x0 + frame.x1 - w),
+    let (left, right) = (frame.x0 + pad, frame.x1 - pad - w);
+    let (top, bottom) = (frame.y0 + pad, frame.y1 - pad - h);
+    let mut candidates = vec![
+        (right, top),
+        (left, top),
+        (right, bottom),
+        (left, bottom),
+        (0.5 * (left + right), top),
+        (0.5 * (left + right), bottom),
     ];
-    let ys = [frame.y0 + pad, frame.y1 - pad - h];
-    let candidates = [
-        (xs[0], ys[0]),
-        (xs[1], ys[0]),
-        (xs[0], ys[1]),
-        (xs[1], ys[1]),
-        (xs[2], ys[0]),
-        (xs[2], ys[1]),
-    ];
+    const STEPS: usize = 12;
+    for k in 1..STEPS {
+        let f = k as f64 / STEPS as f64;
+        let x = right + f * (left - right);
+        candidates.extend([(x, top), (x, bottom)]);
+    }
+    for k in 1..STEPS {
+        let y = top + k as f64 / STEPS as f64 * (bottom - top);
+        candidates.extend([(right, y), (left, y)]);
+    }
     candidates
         .iter()
         .map(|&(x, y)| {
@@ -105,24 +112,73 @@ pub fn place_legend(
             (r, hidden)
         })
         .min_by_key(|(_, n)| *n)
-        .expect("six candidates")
+        .expect("candidates")
 }
 
-/// The text box of an annotation of size `(w, h)` for the marker at `p`:
-/// the first of eight offsets (right-above, right-below, left-above,
-/// left-below, above, below, right, left) that lies inside `frame` and
-/// overlaps none of `taken`, preferring those that cover none of
-/// `points`. Failing that, the candidate inside the frame covering the
-/// fewest, clamped into the frame.
+/// Whether the segment `a`–`b` passes through the inside of `r`
+/// (Liang–Barsky clipping).
+pub fn segment_crosses(a: (f64, f64), b: (f64, f64), r: &Rect) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - r.x0),
+        (dx, r.x1 - a.0),
+        (-dy, a.1 - r.y0),
+        (dy, r.y1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q <= 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    t0 < t1
+}
+
+/// The leader line from `anchor` (a point as an empty box, or a band's
+/// box) to the box `r`: the anchor's point nearest to the box's centre and
+/// the box's point nearest to that.
+pub fn leader(anchor: &Rect, r: &Rect) -> ((f64, f64), (f64, f64)) {
+    let x = (0.5 * (r.x0 + r.x1)).clamp(anchor.x0, anchor.x1);
+    let y = (0.5 * (r.y0 + r.y1)).clamp(anchor.y0, anchor.y1);
+    ((x, y), (x.clamp(r.x0, r.x1), y.clamp(r.y0, r.y1)))
+}
+
+/// The text box of an annotation of size `(w, h)` for `anchor` (a point
+/// as an empty box, or a band's box): the first of eight offsets
+/// (right-above, right-below, left-above, left-below, above, below,
+/// right, left) from the anchor's point (for a band, from each point down
+/// its left edge, then its right edge, a row apart) that lies inside
+/// `frame` and overlaps none of
+/// `taken` and is crossed by none of the leader `lines`, preferring those
+/// that cover none of `points`. Failing that, the free position inside the
+/// frame nearest to the anchor whose leader line crosses none of `taken`.
 pub fn place_label(
-    p: (f64, f64),
+    anchor: Rect,
     size: (f64, f64),
     gap: f64,
     frame: &Rect,
     taken: &[Rect],
+    lines: &[Segment],
     points: &[(f64, f64)],
 ) -> Rect {
     let (w, h) = size;
+    let p = (anchor.x0, anchor.y0);
+    // Another label's box, or another label's leader line through it.
+    let clashes = |r: &Rect| {
+        taken.iter().filter(|t| t.overlaps(r)).count()
+            + lines
+                .iter()
+                .filter(|(a, b)| segment_crosses(*a, *b, &r.grown(-1.0)))
+                .count()
+    };
     let offsets = [
         (gap, -gap - h),
         (gap, gap),
@@ -138,42 +194,59 @@ pub fn place_label(
         let dy = (frame.y0 - r.y0).max(0.0) - (r.y1 - frame.y1).max(0.0);
         Rect::new(r.x0 + dx, r.y0 + dy, w, h)
     };
+    // Points down a band's edges, a row apart.
+    let rows = (anchor.height() / (h + gap)).floor() as usize;
+    let edges = if anchor.width() > 0.0 {
+        vec![anchor.x0, anchor.x1]
+    } else {
+        vec![anchor.x0]
+    };
+    let starts = edges
+        .iter()
+        .flat_map(|&x| (0..=rows).map(move |k| (x, anchor.y0 + k as f64 * (h + gap))));
     let mut best: Option<(Rect, usize)> = None;
-    for (dx, dy) in offsets {
-        let r = Rect::new(p.0 + dx, p.1 + dy, w, h);
-        if !frame.holds(&r, 0.0) {
-            continue;
-        }
-        let clash = taken.iter().filter(|t| t.overlaps(&r)).count();
-        let covered = points.iter().filter(|q| r.contains(**q)).count();
-        let score = 10_000 * clash + covered;
-        if score == 0 {
-            return r;
-        }
-        if best.is_none_or(|(_, s)| score < s) {
-            best = Some((r, score));
-        }
-    }
-    if let Some((r, sc)) = best.filter(|(_, sc)| *sc < 10_000) {
-        if sc == 0 {
-            return r;
+    for q in starts {
+        for (dx, dy) in offsets {
+            let r = Rect::new(q.0 + dx, q.1 + dy, w, h);
+            if !frame.holds(&r, 0.0) {
+                continue;
+            }
+            let clash = clashes(&r);
+            let covered = points.iter().filter(|q| r.contains(**q)).count();
+            let score = 10_000 * clash + covered;
+            if score == 0 {
+                return r;
+            }
+            if best.is_none_or(|(_, s)| score < s) {
+                best = Some((r, score));
+            }
         }
     }
     // Further away: the free position inside the frame nearest to the
-    // point (rows of one label height up and down, at the right, left and
-    // centre), fewest covered points first among equals. The caller draws
-    // a leader line when the box ends up far from the point.
+    // anchor (rows of one label height up and down; centred, then right
+    // and left of it in steps of a quarter of the label's width), fewest
+    // covered points first among equals, whose leader line crosses no
+    // other box. The caller draws the leader line when the box
+    // ends up far from the anchor.
     let mut far: Option<(Rect, f64)> = None;
     for k in 0..=24i32 {
         for sign in [-1.0, 1.0] {
             let dy = sign * k as f64 * (h + 0.5 * gap);
-            for dx in [gap, -gap - w, -0.5 * w] {
+            let sideways = (0..=8).flat_map(|j| {
+                let shift = 0.25 * j as f64 * w;
+                [gap + shift, -gap - w - shift]
+            });
+            for dx in std::iter::once(-0.5 * w).chain(sideways) {
                 let r = clamp(Rect::new(p.0 + dx, p.1 - 0.5 * h + dy, w, h));
-                if !frame.holds(&r, 0.5) || taken.iter().any(|t| t.overlaps(&r)) {
+                if !frame.holds(&r, 0.5) || clashes(&r) > 0 {
+                    continue;
+                }
+                let (a, b) = leader(&anchor, &r);
+                if taken.iter().any(|t| segment_crosses(a, b, t)) {
                     continue;
                 }
                 let covered = points.iter().filter(|q| r.contains(**q)).count() as f64;
-                let d = ((r.x0 + 0.5 * w - p.0).powi(2) + (r.y0 + 0.5 * h - p.1).powi(2)).sqrt();
+                let d = ((r.x0 + 0.5 * w - a.0).powi(2) + (r.y0 + 0.5 * h - a.1).powi(2)).sqrt();
                 let score = d + 4.0 * h * covered;
                 if far.is_none_or(|(_, s)| score < s) {
                     far = Some((r, score));
@@ -220,9 +293,61 @@ mod tests {
     #[test]
     fn labels_stay_apart_and_inside() {
         let frame = Rect::new(0.0, 0.0, 100.0, 100.0);
-        let a = place_label((98.0, 2.0), (20.0, 6.0), 1.0, &frame, &[], &[]);
+        let a = place_label(
+            Rect::new(98.0, 2.0, 0.0, 0.0),
+            (20.0, 6.0),
+            1.0,
+            &frame,
+            &[],
+            &[],
+            &[],
+        );
         assert!(frame.holds(&a, 0.0));
-        let b = place_label((98.0, 2.0), (20.0, 6.0), 1.0, &frame, &[a], &[]);
+        let b = place_label(
+            Rect::new(98.0, 2.0, 0.0, 0.0),
+            (20.0, 6.0),
+            1.0,
+            &frame,
+            &[a],
+            &[],
+            &[],
+        );
         assert!(frame.holds(&b, 0.0) && !a.overlaps(&b), "{a:?} {b:?}");
+    }
+
+    /// Through the box, along its edge, and short of it.
+    #[test]
+    fn segments_and_boxes() {
+        let r = Rect::new(10.0, 10.0, 10.0, 10.0);
+        assert!(segment_crosses((0.0, 0.0), (30.0, 30.0), &r));
+        assert!(segment_crosses((15.0, 0.0), (15.0, 12.0), &r));
+        assert!(!segment_crosses((0.0, 10.0), (30.0, 10.0), &r));
+        assert!(!segment_crosses((0.0, 0.0), (9.0, 30.0), &r));
+        assert!(!segment_crosses((15.0, 0.0), (15.0, 10.0), &r));
+    }
+
+    /// A band's label whose top is taken goes beside the band further
+    /// down, without a leader line; a point's label does not cross an
+    /// earlier leader line.
+    #[test]
+    fn band_labels_slide_down_the_band() {
+        let frame = Rect::new(0.0, 0.0, 100.0, 100.0);
+        let legend = Rect::new(40.0, 0.0, 60.0, 30.0);
+        let band = Rect::new(50.0, 0.0, 0.0, 100.0);
+        let r = place_label(band, (20.0, 6.0), 1.0, &frame, &[legend], &[], &[]);
+        assert!(!r.overlaps(&legend) && r.y0 >= 30.0, "{r:?}");
+        let (a, b) = leader(&band, &r);
+        assert!(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt() <= 1.0 + 1e-9);
+        let line = ((0.0, 50.0), (100.0, 50.0));
+        let q = place_label(
+            Rect::new(60.0, 50.0, 0.0, 0.0),
+            (20.0, 6.0),
+            1.0,
+            &frame,
+            &[],
+            &[line],
+            &[],
+        );
+        assert!(!segment_crosses(line.0, line.1, &q.grown(-1.0)), "{q:?}");
     }
 }

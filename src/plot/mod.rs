@@ -29,7 +29,7 @@ pub use geometry::{clipped_segments, decimate};
 pub use heatmap::{render_heatmap, HeatMap};
 pub use style::{FigureStyle, Preset, TickFormat};
 
-use panel::{draw_panel, extra_annotations, fit_label, legend, Measured, Plan};
+use panel::{draw_panel, extra_annotations, fit_label, leader_min, legend, Measured, Plan};
 
 /// A drawing failure, as text (plotters' errors are generic over the backend).
 type DrawResult<T = ()> = std::result::Result<T, String>;
@@ -270,7 +270,7 @@ where
 fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
     let size = st.canvas();
     let mut plans: Vec<Plan> = vec![Plan::default(); fig.panels.len()];
-    for attempt in 0..4 {
+    for attempt in 0..5 {
         let mut scratch = String::new();
         let measured: Vec<Measured> = {
             let root = SVGBackend::with_string(&mut scratch, size).into_drawing_area();
@@ -292,20 +292,25 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                 .collect::<DrawResult<_>>()?
         };
         let y_area = measured.iter().map(|m| m.y_area).fold(0.0, f64::max);
-        let mut again = false;
+        let mut area_changed = false;
         for p in plans.iter_mut() {
-            if p.y_area < y_area {
+            if (p.y_area - y_area).abs() > 0.5 {
                 p.y_area = y_area;
-                again = true;
+                area_changed = true;
             }
         }
+        let mut again = area_changed;
         for ((c, m), p) in fig.panels.iter().zip(&measured).zip(plans.iter_mut()) {
             let pad = st.px(3.0);
             let mut taken = Vec::new();
+            let mut lines = Vec::new();
             p.legend = None;
             if let Some(l) = legend(c, st) {
                 let (r, hidden) = layout::place_legend(&m.frame, l.size, pad, &m.points, &[]);
-                if hidden > 0 && attempt < 3 && c.y_range.is_none() {
+                // Headroom only once the frame's width is settled: a
+                // legend that fits beside the data in the final frame
+                // needs none.
+                if hidden > 0 && !area_changed && attempt < 4 && c.y_range.is_none() {
                     // No free corner: make room above the data for it.
                     p.headroom += 1.15 * (l.size.1 + pad) / m.frame.height().max(1.0);
                     again = true;
@@ -314,11 +319,11 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                 taken.push(r);
             }
             let size = st.font(st.tick_pt);
-            p.labels = extra_annotations(c, 0.0, 0.0)
+            p.labels = extra_annotations(c, (0.0, 0.0, 0.0, 0.0))
                 .iter()
                 .zip(&m.anchors)
-                .map(|((_, _, text), a)| {
-                    let text = &fit_label(text, size, m.frame.width() - st.px(4.0));
+                .map(|(n, a)| {
+                    let text = &fit_label(&n.text, size, m.frame.width() - st.px(4.0));
                     // Labels keep clear of the frame line, as of each other.
                     let r = layout::place_label(
                         *a,
@@ -326,9 +331,14 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                         st.px(2.0),
                         &m.frame.grown(-st.px(2.0)),
                         &taken,
+                        &lines,
                         &m.points,
                     );
                     taken.push(r);
+                    let (from, to) = layout::leader(a, &r);
+                    if ((to.0 - from.0).powi(2) + (to.1 - from.1).powi(2)).sqrt() > leader_min(st) {
+                        lines.push((from, to));
+                    }
                     r
                 })
                 .collect();

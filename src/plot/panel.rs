@@ -14,6 +14,9 @@ use super::{
 const GRID: RGBColor = RGBColor(225, 225, 225);
 const SHADE: RGBColor = RGBColor(238, 238, 238);
 const REFERENCE: RGBColor = RGBColor(110, 110, 110);
+/// A leader line from an annotation to its point: its own grey, which the
+/// figure check knows.
+pub const LEADER: RGBColor = RGBColor(110, 110, 111);
 
 pub(super) fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -74,24 +77,60 @@ pub(super) struct Measured {
     pub(super) frame: Rect,
     /// Data points and points along the drawn lines (device units).
     pub(super) points: Vec<(f64, f64)>,
-    /// Annotation anchors (device units), in order.
-    pub(super) anchors: Vec<(f64, f64)>,
+    /// Annotation anchors (device units, y down), in order: a point (an
+    /// empty box), or a band.
+    pub(super) anchors: Vec<Rect>,
     /// The y label area's width it needs (device units).
     pub(super) y_area: f64,
 }
 
-/// Text labels of the chart's bands and reference lines, as annotations
-/// (anchored at the band's top left, the line's left end).
-pub(super) fn extra_annotations(c: &Chart, x0: f64, y1: f64) -> Vec<(f64, f64, String)> {
-    let mut a = c.annotations.clone();
-    for (from, _, l) in c.bands.iter().filter(|b| !b.2.is_empty()) {
-        a.push((from.max(x0), y1, l.clone()));
+/// The distance (device units) beyond which a label gets a leader line
+/// to its anchor: 6 pt.
+pub(super) fn leader_min(st: &FigureStyle) -> f64 {
+    st.px(6.0)
+}
+
+/// An annotation's text and its anchor in data coordinates: a point
+/// (`x`, `y`), or for a band's label the band itself, from `x` to `x_end`
+/// and from `y` down to `y_end` (beside it anywhere is beside the band).
+pub(super) struct Note {
+    pub(super) x: f64,
+    pub(super) x_end: f64,
+    pub(super) y: f64,
+    pub(super) y_end: f64,
+    pub(super) text: String,
+}
+
+/// The chart's annotations, then the text labels of its bands and
+/// reference lines (anchored on the band, at the line's left end).
+/// `(x0, x1, y0, y1)`: the axes' ranges.
+pub(super) fn extra_annotations(c: &Chart, (x0, x1, y0, y1): (f64, f64, f64, f64)) -> Vec<Note> {
+    let point = |x: f64, y: f64, t: &str| Note {
+        x,
+        x_end: x,
+        y,
+        y_end: y,
+        text: t.to_string(),
+    };
+    let mut a: Vec<Note> = c
+        .annotations
+        .iter()
+        .map(|(x, y, t)| point(*x, *y, t))
+        .collect();
+    for (from, to, l) in c.bands.iter().filter(|b| !b.2.is_empty()) {
+        a.push(Note {
+            x: from.max(x0),
+            x_end: to.min(x1),
+            y: y1,
+            y_end: y0,
+            text: l.clone(),
+        });
     }
     for (_, to, l) in c.y_bands.iter().filter(|b| !b.2.is_empty()) {
-        a.push((x0, *to, l.clone()));
+        a.push(point(x0, *to, l));
     }
     for (y, l) in c.hlines.iter().filter(|h| !h.1.is_empty()) {
-        a.push((x0, *y, l.clone()));
+        a.push(point(x0, *y, l));
     }
     a
 }
@@ -182,20 +221,34 @@ where
         let f = st.ticks;
         move |v: &f64| -> String { style::tick_label(*v, if log { 0.0 } else { span }, f) }
     };
-    let (fx, fy) = (fmt(c.log_x, (x1 - x0).abs()), fmt(c.log_y, (y1 - y0).abs()));
+    let (fx, fy0) = (fmt(c.log_x, (x1 - x0).abs()), fmt(c.log_y, (y1 - y0).abs()));
     // The y label area holds the widest tick label and the rotated label.
-    let samples = [y0, 0.5 * (y0 + y1), y1, -(y1 - y0).abs()];
-    let widest = samples
+    // The labels plotters asks for are recorded as they are formatted; the
+    // measuring pass reports their width and the drawing pass uses it
+    // (ticks depend on the range only, not on the area's size). Before
+    // any measurement, the ends and the middle of the range stand in.
+    let seen = std::cell::Cell::new(0.0f64);
+    let fy = |v: &f64| -> String {
+        let s = fy0(v);
+        seen.set(seen.get().max(text_size(&s, tick).0));
+        s
+    };
+    let widest = [y0, 0.5 * (y0 + y1), y1, -(y1 - y0).abs()]
         .iter()
-        .map(|v| text_size(&fy(v), tick).0)
+        .map(|v| text_size(&fy0(v), tick).0)
         .fold(0.0, f64::max);
     // Room at the right for half the last x tick label.
     let right = [x0, x1]
         .iter()
         .map(|v| 0.5 * text_size(&fx(v), tick).0 + st.px(1.5))
         .fold(st.px(6.0), f64::max);
-    let y_area_needed = widest + st.px(st.label_pt) * 1.25 + st.px(6.0);
-    let y_area = y_area_needed.max(plan.map_or(0.0, |p| p.y_area));
+    let desc = st.px(st.label_pt) * 1.25 + st.px(6.0);
+    let planned = plan.map_or(0.0, |p| p.y_area);
+    let y_area = if planned > 0.0 {
+        planned
+    } else {
+        widest + desc
+    };
     let mut builder = ChartBuilder::on(area);
     builder
         .margin_top(st.px(4.0) as i32)
@@ -346,15 +399,28 @@ where
                 x1: px.end as f64,
                 y1: py.end as f64,
             };
-            let anchors = extra_annotations(c, lo_x, hi_y)
+            let anchors = extra_annotations(c, (lo_x, hi_x, lo_y, hi_y))
                 .iter()
-                .map(|(x, y, _)| dev(&ctx, (x.clamp(lo_x, hi_x), y.clamp(lo_y, hi_y))))
+                .map(|n| {
+                    let a = dev(&ctx, (n.x.clamp(lo_x, hi_x), n.y.clamp(lo_y, hi_y)));
+                    let b = dev(&ctx, (n.x_end.clamp(lo_x, hi_x), n.y_end.clamp(lo_y, hi_y)));
+                    Rect {
+                        x0: a.0.min(b.0),
+                        y0: a.1.min(b.1),
+                        x1: a.0.max(b.0),
+                        y1: a.1.max(b.1),
+                    }
+                })
                 .collect();
             measured = Some(Measured {
                 frame,
                 points,
                 anchors,
-                y_area: y_area_needed,
+                y_area: if seen.get() > 0.0 {
+                    seen.get() + desc
+                } else {
+                    widest + desc
+                },
             });
         }};
     }
@@ -426,24 +492,24 @@ where
                     .map_err(draw_err)?;
             }
         }
-        for (((_, _, text), r), a) in extra_annotations(c, x0, y1)
+        for ((n, r), anchor) in extra_annotations(c, (x0, x1, y0, y1))
             .iter()
             .zip(&p.labels)
             .zip(&m.anchors)
         {
-            // A leader line to a label placed away from its point.
-            let near = (a.0.clamp(r.x0, r.x1), a.1.clamp(r.y0, r.y1));
-            if ((near.0 - a.0).powi(2) + (near.1 - a.1).powi(2)).sqrt() > st.px(6.0) {
+            // A leader line to a label placed away from its anchor.
+            let (a, near) = layout::leader(anchor, r);
+            if ((near.0 - a.0).powi(2) + (near.1 - a.1).powi(2)).sqrt() > leader_min(st) {
                 canvas
                     .draw(&PathElement::new(
                         vec![(a.0 as i32, a.1 as i32), (near.0 as i32, near.1 as i32)],
-                        REFERENCE.stroke_width(grid),
+                        LEADER.stroke_width(grid),
                     ))
                     .map_err(draw_err)?;
             }
             canvas
                 .draw(&Text::new(
-                    fit_label(text, tick, m.frame.width() - st.px(4.0)),
+                    fit_label(&n.text, tick, m.frame.width() - st.px(4.0)),
                     (r.x0 as i32, r.y0 as i32),
                     (FAMILY, tick)
                         .into_font()

@@ -22,6 +22,19 @@ pub struct ReceptanceSummary {
     pub warnings: Vec<String>,
 }
 
+/// A column name as a legend entry: words apart, a trailing wheel number
+/// apart ("rail_under_wheel4" → "rail under wheel 4").
+fn legend_name(name: &str) -> String {
+    let words = name.replace('_', " ");
+    let digits = words.len() - words.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if digits > 0 && digits < words.len() {
+        let (a, b) = words.split_at(words.len() - digits);
+        format!("{a} {b}")
+    } else {
+        words
+    }
+}
+
 /// Log-log magnitude and semi-log phase charts of several responses, the
 /// magnitude annotated at the given peaks (with their labels if `labels`).
 fn magnitude_phase(
@@ -35,7 +48,7 @@ fn magnitude_phase(
     let mut m = Chart::new(title, "Frequency (Hz)", "Receptance (m/N)").log(true, true);
     let mut p = Chart::new(phase_title, "Frequency (Hz)", "Phase (deg)").log(true, false);
     for (name, hs) in series {
-        let label = name.replace('_', " ");
+        let label = legend_name(name);
         m = m.with(
             &label,
             freqs,
@@ -161,4 +174,17 @@ pub fn write(
         }),
     )?;
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn legend_names() {
+        assert_eq!(
+            super::legend_name("rail_under_wheel4"),
+            "rail under wheel 4"
+        );
+        assert_eq!(super::legend_name("wheel12"), "wheel 12");
+        assert_eq!(super::legend_name("rail_midspan"), "rail midspan");
+    }
 }

@@ -177,20 +177,39 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             s.peak_factor[jmax], s.time_of_max_contact_force_s[jmax]
         ),
     );
+    // The losses of `wheels` within [from, to] shaded; one label: their
+    // durations when three or fewer (at the last), else their count and
+    // the longest (at the longest: "10 losses, longest 2.28 ms").
     let loss_bands = |mut c: Chart, wheels: &[usize], from: f64, to: f64| {
-        let mut first = true;
-        for &j in wheels {
-            for (a, d) in s.impacts[j].contact_losses.iter().take(20) {
-                if a + d >= from && *a <= to {
-                    let label = if first {
-                        format!("contact loss {:.2} ms", d * 1e3)
-                    } else {
-                        String::new()
-                    };
-                    c = c.band(*a, a + d, &label);
-                    first = false;
-                }
-            }
+        let shown: Vec<(f64, f64)> = wheels
+            .iter()
+            .flat_map(|&j| s.impacts[j].contact_losses.iter().copied())
+            .filter(|(a, d)| a + d >= from && *a <= to)
+            .collect();
+        let longest = (0..shown.len()).max_by(|&a, &b| shown[a].1.total_cmp(&shown[b].1));
+        let at = if shown.len() <= 3 {
+            shown.len().checked_sub(1)
+        } else {
+            longest
+        };
+        let label = match shown.len() {
+            0 => String::new(),
+            1..=3 => format!(
+                "contact loss {} ms",
+                shown
+                    .iter()
+                    .map(|(_, d)| format!("{:.2}", d * 1e3))
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            ),
+            n => format!(
+                "{n} losses, longest {:.2} ms",
+                shown[longest.unwrap_or(0)].1 * 1e3
+            ),
+        };
+        for (k, (a, d)) in shown.iter().enumerate() {
+            let text = if Some(k) == at { label.as_str() } else { "" };
+            c = c.band(*a, a + d, text);
         }
         c
     };
@@ -253,16 +272,21 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         );
         charts.push(("contact_force_impact", one(loss_bands(cfi, &[j - 1], a, b))));
     }
-    // P1/P2: the first impact of the wheel with the most, the raw force,
+    // P1/P2 of the run's first impact on a defect (a landing after a
+    // loss only when there is none; a trailing wheel's landing while the
+    // leading one strikes is not what the chart is for): the raw force,
     // the force low-passed for P2 (the same filter, on the history's
     // samples) and the picked points.
-    if let Some(w) = s
-        .impacts
-        .iter()
-        .filter(|w| !w.impacts.is_empty())
-        .max_by_key(|w| w.impacts.len())
-    {
-        let i = &w.impacts[0];
+    let on_defect =
+        |i: &&crate::analysis::impact::Impact| i.cause != crate::analysis::impact::LANDING;
+    let pick = |strike: bool| {
+        s.impacts
+            .iter()
+            .flat_map(|w| w.impacts.iter().map(move |i| (w, i)))
+            .filter(|(_, i)| !strike || on_defect(i))
+            .min_by(|a, b| a.1.impact_s.total_cmp(&b.1.impact_s))
+    };
+    if let Some((w, i)) = pick(true).or_else(|| pick(false)) {
         let raw = col(Channel::ContactForce { wheel: w.wheel - 1 });
         let set = &s.impact_settings;
         let fs = if t.len() > 1 {

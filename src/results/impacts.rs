@@ -177,7 +177,7 @@ impl Observer for ImpactRecorder {
                             spans: vec![Span {
                                 from_s: t,
                                 to_s: t,
-                                cause: "contact restored".into(),
+                                cause: crate::analysis::impact::LANDING.into(),
                             }],
                             window: None,
                         });
