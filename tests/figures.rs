@@ -189,3 +189,27 @@ fn the_impact_window_follows_the_first_impact() {
         "{e}"
     );
 }
+
+/// The impact chart's peak label is the peak taken at every step, as in
+/// `summary.json` and `impacts.csv` (Example 2: P1 356.3 kN on 82.0 kN,
+/// 4.345 × static), not the largest of every `record_every`-th sample
+/// (4.317), which the drawn line shows.
+#[test]
+fn the_impact_peak_label_is_taken_at_every_step() {
+    let out = common::run("newton-clark-1979", &[]);
+    let i = &out.summary.impacts[3].impacts[0];
+    let p0 = out.summary.static_wheel_load_n[3];
+    let charts = trackdyn::report::run::charts(&out, None);
+    let (_, fig) = charts
+        .iter()
+        .find(|(n, _)| *n == "contact_force_impact")
+        .unwrap();
+    let c = &fig.panels[0];
+    let sampled = c.series[0].y.iter().cloned().fold(f64::MIN, f64::max);
+    let (x, y, text) = &c.annotations[0];
+    assert!((y - i.p1_n / p0).abs() < 1e-12, "{y} vs {}", i.p1_n / p0);
+    assert!((x - (i.impact_s + i.p1_after_s)).abs() < 1e-12);
+    assert!((y - 4.345).abs() < 0.001, "{y}");
+    assert!(*y > sampled + 0.01, "{y} vs the samples' {sampled}");
+    assert_eq!(text, &format!("peak {y:.3} at {x:.4} s"));
+}

@@ -59,6 +59,38 @@ pub fn decimate(x: &[f64], y: &[f64], max: usize, log_x: bool) -> (Vec<f64>, Vec
     (xo, yo)
 }
 
+/// The part of the segment `a`–`b` inside the closed box
+/// `(x0, x1, y0, y1)` (`x0 ≤ x1`, `y0 ≤ y1`) as the parameters `t0 ≤ t1`
+/// of `a + t (b − a)`, `None` when it misses the box (Liang–Barsky).
+pub fn clip_parameters(
+    a: (f64, f64),
+    b: (f64, f64),
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> Option<(f64, f64)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - x0),
+        (dx, x1 - a.0),
+        (-dy, a.1 - y0),
+        (dy, y1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
 /// The segments of the polyline `pts` inside the frame `(x0, x1, y0, y1)`,
 /// clipped where they cross it (Liang–Barsky, in axis space: log10 on a log
 /// axis, so a clipped segment keeps its drawn direction). Written here
@@ -84,25 +116,9 @@ pub fn clipped_segments(
         let (ax, ay) = (to(w[0].0, log_x), to(w[0].1, log_y));
         let (bx, by) = (to(w[1].0, log_x), to(w[1].1, log_y));
         let (dx, dy) = (bx - ax, by - ay);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let mut inside = true;
-        for (p, q) in [(-dx, ax - x0), (dx, x1 - ax), (-dy, ay - y0), (dy, y1 - ay)] {
-            if p == 0.0 {
-                if q < 0.0 {
-                    inside = false;
-                }
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-            }
-        }
-        if !inside || t0 > t1 {
+        let Some((t0, t1)) = clip_parameters((ax, ay), (bx, by), (x0, x1, y0, y1)) else {
             continue;
-        }
+        };
         let at = |t: f64| {
             if t == 0.0 {
                 w[0]

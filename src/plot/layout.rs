@@ -115,31 +115,15 @@ pub fn place_legend(
         .expect("candidates")
 }
 
-/// Whether the segment `a`–`b` passes through the inside of `r`
-/// (Liang–Barsky clipping).
+/// Whether the segment `a`–`b` passes through the inside of `r`: the
+/// middle of its part in the closed box lies strictly inside (a box is
+/// convex, so only a part along an edge has its middle on the edge).
 pub fn segment_crosses(a: (f64, f64), b: (f64, f64), r: &Rect) -> bool {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, a.0 - r.x0),
-        (dx, r.x1 - a.0),
-        (-dy, a.1 - r.y0),
-        (dy, r.y1 - a.1),
-    ] {
-        if p == 0.0 {
-            if q <= 0.0 {
-                return false;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    t0 < t1
+    super::geometry::clip_parameters(a, b, (r.x0, r.x1, r.y0, r.y1)).is_some_and(|(t0, t1)| {
+        let t = 0.5 * (t0 + t1);
+        let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        t0 < t1 && r.x0 < x && x < r.x1 && r.y0 < y && y < r.y1
+    })
 }
 
 /// The leader line from `anchor` (a point as an empty box, or a band's

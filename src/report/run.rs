@@ -252,24 +252,42 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             Channel::ContactForce { wheel: j - 1 },
             1.0 / s.static_wheel_load_n[j - 1],
         );
-        let (k, pk) = p
+        // The peak from the history's samples, or a P1 in the window taken
+        // at every step (the impact recorder's) when that is higher: the
+        // label agrees with `summary.json` and `impacts.csv`, not with
+        // every `record_every`-th step (Ex2: 4.345, the samples 4.317).
+        let sampled = p
             .iter()
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1))
-            .map_or((0, f64::NAN), |(k, v)| (k, *v));
+            .map(|(k, v)| (tw[k], *v));
+        let (a, b) = (
+            tw.first().copied().unwrap_or(0.0),
+            tw.last().copied().unwrap_or(0.0),
+        );
+        let stepped = s.impacts[j - 1]
+            .impacts
+            .iter()
+            .map(|i| {
+                (
+                    i.impact_s + i.p1_after_s,
+                    i.p1_n / s.static_wheel_load_n[j - 1],
+                )
+            })
+            .filter(|(tk, pk)| (a..=b).contains(tk) && pk.is_finite());
+        let peak = sampled
+            .into_iter()
+            .chain(stepped)
+            .max_by(|x, y| x.1.total_cmp(&y.1));
         let mut cfi = Chart::new(
             &format!("Contact force factor{suffix}"),
             "Time (s)",
             "P/P₀ (-)",
         )
         .with(&name(j), tw, &p);
-        if let Some(tk) = tw.get(k) {
-            cfi = cfi.annotate(*tk, pk, &format!("peak {pk:.3} at {tk:.4} s"));
+        if let Some((tk, pk)) = peak {
+            cfi = cfi.annotate(tk, pk, &format!("peak {pk:.3} at {tk:.4} s"));
         }
-        let (a, b) = (
-            tw.first().copied().unwrap_or(0.0),
-            tw.last().copied().unwrap_or(0.0),
-        );
         charts.push(("contact_force_impact", one(loss_bands(cfi, &[j - 1], a, b))));
     }
     // P1/P2 of the run's first impact on a defect (a landing after a
