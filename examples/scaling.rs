@@ -3,7 +3,8 @@
 //! core. Writes `figures/performance/step_scaling.{csv,png,svg}` and prints
 //! the fitted exponent of time per step against the number of DOFs.
 //!
-//! `cargo run --release --example scaling` (about a minute).
+//! `cargo run --release --example scaling` (about a minute); with
+//! `-- --replot` the figure is drawn again from the CSV without timing.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -44,32 +45,64 @@ fn exponent(pts: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-fn main() -> trackdyn::Result<()> {
+/// The rows of a `step_scaling.csv` written before (`--replot`).
+fn read_rows(path: &std::path::Path) -> trackdyn::Result<Vec<Vec<f64>>> {
+    let text = std::fs::read_to_string(path).map_err(|cause| trackdyn::Error::Read {
+        path: path.display().to_string(),
+        cause,
+    })?;
     let mut rows = Vec::new();
-    let mut by_ns = Vec::new();
-    for ns in [25usize, 50, 100, 200, 400, 800] {
-        let (dofs, t) = time_per_step(ns, 3 * ns)?;
-        println!(
-            "N_s = {ns:4}, N_c = {:5}: {dofs:5} DOF, {:.2} us per step",
-            3 * ns,
-            t * 1e6
-        );
-        rows.push(vec![ns as f64, (3 * ns) as f64, dofs as f64, t * 1e6]);
-        by_ns.push((dofs as f64, t * 1e6));
+    for (k, line) in text.lines().skip(1).enumerate() {
+        let row: Vec<f64> = line.split(',').filter_map(|v| v.parse().ok()).collect();
+        if row.len() != 4 {
+            return Err(trackdyn::Error::invalid(
+                format!("{}: line {}", path.display(), k + 2),
+                line,
+                "four numbers: sleepers, rail_modes, dofs, us_per_step",
+            ));
+        }
+        rows.push(row);
     }
-    let mut by_nc = Vec::new();
-    for nc in [100usize, 200, 300, 400, 600, 800, 1600] {
-        let (dofs, t) = time_per_step(100, nc)?;
-        println!(
-            "N_s =  100, N_c = {nc:5}: {dofs:5} DOF, {:.2} us per step",
-            t * 1e6
-        );
-        rows.push(vec![100.0, nc as f64, dofs as f64, t * 1e6]);
-        by_nc.push((dofs as f64, t * 1e6));
-    }
+    Ok(rows)
+}
+
+fn main() -> trackdyn::Result<()> {
+    let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("figures/performance");
+    // `--replot`: the figure again from the committed timings (a change
+    // of the figure style need not re-time the machine).
+    let rows = if std::env::args().any(|a| a == "--replot") {
+        read_rows(&out.join("step_scaling.csv"))?
+    } else {
+        let mut rows = Vec::new();
+        for ns in [25usize, 50, 100, 200, 400, 800] {
+            let (dofs, t) = time_per_step(ns, 3 * ns)?;
+            println!(
+                "N_s = {ns:4}, N_c = {:5}: {dofs:5} DOF, {:.2} us per step",
+                3 * ns,
+                t * 1e6
+            );
+            rows.push(vec![ns as f64, (3 * ns) as f64, dofs as f64, t * 1e6]);
+        }
+        for nc in [100usize, 200, 300, 400, 600, 800, 1600] {
+            let (dofs, t) = time_per_step(100, nc)?;
+            println!(
+                "N_s =  100, N_c = {nc:5}: {dofs:5} DOF, {:.2} us per step",
+                t * 1e6
+            );
+            rows.push(vec![100.0, nc as f64, dofs as f64, t * 1e6]);
+        }
+        rows
+    };
+    // The first block varies N_s with N_c = 3 N_s, the second N_c at 100
+    // sleepers.
+    let split = rows
+        .iter()
+        .position(|r| r[1] != 3.0 * r[0])
+        .unwrap_or(rows.len());
+    let pts = |rs: &[Vec<f64>]| -> Vec<(f64, f64)> { rs.iter().map(|r| (r[2], r[3])).collect() };
+    let (by_ns, by_nc) = (pts(&rows[..split]), pts(&rows[split..]));
     let (e1, e2) = (exponent(&by_ns), exponent(&by_nc));
     println!("time per step ~ DOF^{e1:.2} (N_s varied, N_c = 3 N_s), ~ DOF^{e2:.2} (N_c varied, N_s = 100)");
-    let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("figures/performance");
     let mut dir = OutputDir::create(&out)?;
     dir.write(
         "step_scaling.csv",
@@ -81,13 +114,15 @@ fn main() -> trackdyn::Result<()> {
     let (x1, y1): (Vec<f64>, Vec<f64>) = by_ns.iter().cloned().unzip();
     let (x2, y2): (Vec<f64>, Vec<f64>) = by_nc.iter().cloned().unzip();
     let chart = Chart::new(
-        &format!("Cost of a time step (one core): ~ DOF^{e1:.2} with N_s, ~ DOF^{e2:.2} with N_c"),
+        &format!(
+            "Cost of a time step (one core): log-log slope {e1:.2} with the track, {e2:.2} with the rail modes"
+        ),
         "Degrees of freedom",
         "Time per step (µs)",
     )
     .log(true, true)
-    .with_points("N_s = 25 … 800, N_c = 3 N_s", &x1, &y1)
-    .with_points("N_s = 100, N_c = 100 … 1600", &x2, &y2);
+    .with_points("25 … 800 sleepers, 3 rail modes per sleeper", &x1, &y1)
+    .with_points("100 sleepers, 100 … 1600 rail modes", &x2, &y2);
     render(&chart, "step_scaling", &mut dir)?;
     dir.publish()?;
     Ok(())

@@ -185,3 +185,40 @@ fn the_model_against_jenkins_over_speed() {
     eprintln!("correlation of the model's P2 − P0 with V: {corr:.5}");
     assert!(corr > 0.99, "{corr}");
 }
+
+/// The P2 mode is the lowest with the wheelsets on the track, also on
+/// stiff pads where the sleepers carry most of its energy (Example 4 on
+/// 400 MN/m pads: the wheelsets' share 23.4 %, below the 25 % of the
+/// label rule; a 204 Hz bed mode took the label, the cut-off became
+/// 394 Hz and "P2" was 220 kN, 0.98 P1). Over the sweep's pads, 100–400
+/// MN/m at 80 km/h: the P2 frequency rises with the pad stiffness but
+/// barely (the ballast, in series, dominates: within 0.5 %), P2 stays
+/// well below P1 and within 10 % of the Jenkins formula on the same mode.
+#[test]
+fn the_p2_mode_follows_the_pad_stiffness() {
+    let mut f = Vec::new();
+    for k in ["1e8", "2e8", "4e8"] {
+        let o = common::run(
+            "zhai-1996",
+            &[&format!("pad.stiffness_n_per_m={k}"), "run.speed_kmh=80"],
+        );
+        let i = impacts_of(&o, 3)[0].clone();
+        let j = o.summary.jenkins.clone().unwrap();
+        let fp2 = o.summary.impact_settings.p2_mode_hz.unwrap();
+        eprintln!(
+            "pads {k} N/m: P2 mode {fp2:.3} Hz, P1 {:.1} kN, P2 {:.1} kN, Jenkins {:.1} kN",
+            i.p1_n / 1e3,
+            i.p2_n / 1e3,
+            j.p2_n / 1e3
+        );
+        assert!(i.p2_n < 0.7 * i.p1_n, "{k}: P2 {} P1 {}", i.p2_n, i.p1_n);
+        assert!(
+            (i.p2_n / j.p2_n - 0.95).abs() < 0.05,
+            "{k}: {}",
+            i.p2_n / j.p2_n
+        );
+        f.push(fp2);
+    }
+    assert!(f.windows(2).all(|w| w[1] > w[0]), "{f:?}");
+    assert!(f[2] / f[0] - 1.0 < 0.005, "{f:?}");
+}

@@ -477,7 +477,8 @@ pub struct Reference {
 }
 
 /// The name of a peak at `f` (Hz) in a spectrum of resolution `df` (Hz):
-/// the nearest kinematic reference within `max(1.5 Δf, tolerance f_ref)`,
+/// the nearest kinematic reference within `max(1.5 Δf, tolerance f_ref)`
+/// (the k-th harmonic's tolerance `min(1 %, 0.1/k)`),
 /// and the nearest resonance within its tolerance. A peak at a kinematic
 /// frequency close to a resonance gets both (`"24 × sleeper passing …, near
 /// pinned-pinned …"`): the excitation line amplified by the resonance is the
@@ -530,27 +531,39 @@ pub fn kinematic_references(
             format!("{k} × ")
         }
     };
-    let mut push = |f: f64, name: String| {
+    // 1 % of the frequency, but for the k-th harmonic at most a tenth of
+    // the base frequency (0.1/k): with 1 % the window of the 60th
+    // sleeper-passing harmonic (±19 Hz at 80 km/h) was wider than the
+    // 32 Hz between harmonics, and any peak above 1.6 kHz got a name.
+    let mut push = |f: f64, name: String, k: usize| {
         if f <= f_max {
             refs.push(Reference {
                 frequency_hz: f,
                 name,
-                tolerance: 0.01,
+                tolerance: 0.01f64.min(0.1 / k as f64),
                 resonance: false,
             });
         }
     };
     for k in 1..=harmonics {
         let f = k as f64 * v / sleeper_spacing_m;
-        push(f, format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)));
+        push(f, format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)), k);
         if let Some(r) = wheel_radius_m {
             let f = k as f64 * v / (2.0 * PI * r);
-            push(f, format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)));
+            push(
+                f,
+                format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
+                k,
+            );
         }
     }
     for (lambda, label) in wavelengths {
         let f = v / lambda;
-        push(f, format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"));
+        push(
+            f,
+            format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"),
+            1,
+        );
     }
     refs
 }

@@ -73,7 +73,10 @@ pub struct Series {
     pub label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    /// Markers only, no line (a scatter).
     pub points: bool,
+    /// A line with a marker at each point (a sweep's grid points).
+    pub markers: bool,
 }
 
 /// A chart (one panel): title, axis labels (with units), curves, and what
@@ -97,6 +100,9 @@ pub struct Chart {
     /// Axis limits; the data's range (with a 5 % margin) when `None`.
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
+    /// The lowest the data's y range may start (with `y_range` unset): a
+    /// PSD's noise floor left out, the top still found from the data.
+    pub y_floor: Option<f64>,
 }
 
 impl Chart {
@@ -114,6 +120,18 @@ impl Chart {
             x: x.to_vec(),
             y: y.to_vec(),
             points: false,
+            markers: false,
+        });
+        self
+    }
+    /// A line with a marker at each of its points.
+    pub fn with_markers(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
+        self.series.push(Series {
+            label: label.into(),
+            x: x.to_vec(),
+            y: y.to_vec(),
+            points: false,
+            markers: true,
         });
         self
     }
@@ -123,6 +141,7 @@ impl Chart {
             x: x.to_vec(),
             y: y.to_vec(),
             points: true,
+            markers: false,
         });
         self
     }
@@ -154,6 +173,10 @@ impl Chart {
     }
     pub fn y_range(mut self, from: f64, to: f64) -> Self {
         self.y_range = Some((from, to));
+        self
+    }
+    pub fn y_floor(mut self, floor: f64) -> Self {
+        self.y_floor = Some(floor);
         self
     }
 }
@@ -400,7 +423,7 @@ pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()
     let mut f = fig.clone();
     for c in f.panels.iter_mut() {
         let log_x = c.log_x;
-        for s in c.series.iter_mut().filter(|s| !s.points) {
+        for s in c.series.iter_mut().filter(|s| !s.points && !s.markers) {
             let (x, y) = decimate(&s.x, &s.y, 3000, log_x);
             s.x = x;
             s.y = y;

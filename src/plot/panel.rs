@@ -135,8 +135,17 @@ pub(super) fn extra_annotations(c: &Chart, (x0, x1, y0, y1): (f64, f64, f64, f64
     a
 }
 
+/// One legend row: its text, and whether its sample is a line, a
+/// marker, or both.
+pub(super) struct LegendEntry {
+    pub(super) text: String,
+    pub(super) line: bool,
+    pub(super) marker: bool,
+    pub(super) color: RGBColor,
+}
+
 pub(super) struct Legend {
-    pub(super) entries: Vec<(String, bool, RGBColor)>,
+    pub(super) entries: Vec<LegendEntry>,
     pub(super) size: (f64, f64),
     pub(super) line_h: f64,
     pub(super) pad: f64,
@@ -144,12 +153,17 @@ pub(super) struct Legend {
 }
 
 pub(super) fn legend(c: &Chart, st: &FigureStyle) -> Option<Legend> {
-    let entries: Vec<(String, bool, RGBColor)> = c
+    let entries: Vec<LegendEntry> = c
         .series
         .iter()
         .enumerate()
         .filter(|(_, s)| !s.label.is_empty())
-        .map(|(k, s)| (s.label.clone(), s.points, COLORS[k % COLORS.len()]))
+        .map(|(k, s)| LegendEntry {
+            text: s.label.clone(),
+            line: !s.points,
+            marker: s.points || s.markers,
+            color: COLORS[k % COLORS.len()],
+        })
         .collect();
     if entries.is_empty() || (c.series.len() == 1 && !c.series[0].points) {
         return None;
@@ -159,7 +173,7 @@ pub(super) fn legend(c: &Chart, st: &FigureStyle) -> Option<Legend> {
     let (pad, sample) = (st.px(3.0), st.px(14.0));
     let w = entries
         .iter()
-        .map(|e| text_size(&e.0, size).0)
+        .map(|e| text_size(&e.text, size).0)
         .fold(0.0, f64::max);
     Some(Legend {
         size: (
@@ -193,11 +207,12 @@ where
         .x_range
         .unwrap_or_else(|| range(c.series.iter().flat_map(|s| s.x.iter().copied()), c.log_x));
     let (y0, y1) = c.y_range.unwrap_or_else(|| {
+        let floor = c.y_floor.unwrap_or(f64::NEG_INFINITY);
         let inside = |s: &Series| {
             s.x.iter()
                 .zip(&s.y)
                 .filter(|(x, _)| **x >= x0.min(x1) && **x <= x0.max(x1))
-                .map(|(_, y)| *y)
+                .map(|(_, y)| y.max(floor))
                 .collect::<Vec<_>>()
         };
         range(
@@ -329,7 +344,7 @@ where
             };
             for (k, s) in c.series.iter().enumerate() {
                 let color = COLORS[k % COLORS.len()];
-                if s.points {
+                if s.points || s.markers {
                     let r = st.px(1.5) as u32;
                     let pts: Vec<(f64, f64)> = runs(s, c.log_x, c.log_y)
                         .concat()
@@ -339,6 +354,8 @@ where
                     points.extend(pts.iter().map(|p| dev(&ctx, *p)));
                     ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, r, color.filled())))
                         .map_err(draw_err)?;
+                }
+                if s.points {
                     continue;
                 }
                 for run in runs(s, c.log_x, c.log_y) {
@@ -424,18 +441,24 @@ where
             });
         }};
     }
+    // A log axis with the ticks of `log_ticks`.
+    let log_axis = |a: f64, b: f64| {
+        (a..b)
+            .log_scale()
+            .with_key_points(super::style::log_ticks(a.min(b), a.max(b), n_ticks))
+    };
     match (c.log_x, c.log_y) {
         (false, false) => body!(builder
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?),
         (true, true) => body!(builder
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1))
             .map_err(draw_err)?),
         (true, false) => body!(builder
-            .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+            .build_cartesian_2d(log_axis(x0, x1), y0..y1)
             .map_err(draw_err)?),
         (false, true) => body!(builder
-            .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+            .build_cartesian_2d(x0..x1, log_axis(y0, y1))
             .map_err(draw_err)?),
     }
     let m = measured.expect("drawn");
@@ -459,30 +482,31 @@ where
                     RGBColor(150, 150, 150).stroke_width(axis),
                 ))
                 .map_err(draw_err)?;
-            for (k, (text, pts, color)) in l.entries.iter().enumerate() {
+            for (k, e) in l.entries.iter().enumerate() {
                 let yc = r.y0 + l.pad + l.line_h * (k as f64 + 0.5);
                 let xs = r.x0 + l.pad;
-                if *pts {
-                    canvas
-                        .draw(&Circle::new(
-                            ((xs + 0.5 * l.sample) as i32, yc as i32),
-                            st.px(1.5) as u32,
-                            color.filled(),
-                        ))
-                        .map_err(draw_err)?;
-                } else {
+                if e.line {
                     // Thicker than a data line: the figure check tells
                     // them apart by width.
                     canvas
                         .draw(&PathElement::new(
                             vec![(xs as i32, yc as i32), ((xs + l.sample) as i32, yc as i32)],
-                            color.stroke_width(line + 1),
+                            e.color.stroke_width(line + 1),
+                        ))
+                        .map_err(draw_err)?;
+                }
+                if e.marker {
+                    canvas
+                        .draw(&Circle::new(
+                            ((xs + 0.5 * l.sample) as i32, yc as i32),
+                            st.px(1.5) as u32,
+                            e.color.filled(),
                         ))
                         .map_err(draw_err)?;
                 }
                 canvas
                     .draw(&Text::new(
-                        text.clone(),
+                        e.text.clone(),
                         ((xs + l.sample + st.px(4.0)) as i32, yc as i32),
                         (FAMILY, tick)
                             .into_font()

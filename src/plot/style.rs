@@ -212,9 +212,63 @@ pub fn tick_label(v: f64, span: f64, format: TickFormat) -> String {
     format!("{ms}×10{}", superscript(n))
 }
 
+/// Ticks of a log axis over `[lo, hi]` (`0 < lo < hi`): the finest of
+/// 1…9 × 10ⁿ (under one decade), 1, 2, 5 × 10ⁿ (under three decades) and
+/// the decades that gives at most `max` ticks; decades thinned to every
+/// k-th beyond that. Written here because plotters' log axis puts one or
+/// no labelled tick on a range of less than two decades (a step time of
+/// 4–40 µs read "10" alone).
+pub fn log_ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return Vec::new();
+    }
+    let (n0, n1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let decades = hi.log10() - lo.log10();
+    let inside = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
+    let with = |mantissas: &[f64]| -> Vec<f64> {
+        (n0..=n1)
+            .flat_map(|n| mantissas.iter().map(move |m| m * 10f64.powi(n)))
+            .filter(inside)
+            .collect()
+    };
+    let max = max.max(2);
+    let mut sets: Vec<&[f64]> = Vec::new();
+    if decades < 1.0 {
+        sets.push(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0]);
+    }
+    if decades < 3.0 {
+        sets.push(&[1.0, 2.0, 5.0]);
+    }
+    for m in sets {
+        let t = with(m);
+        if t.len() <= max {
+            return t;
+        }
+    }
+    let t = with(&[1.0]);
+    let k = t.len().div_ceil(max);
+    t.into_iter().step_by(k.max(1)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_axis_ticks() {
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x / y - 1.0).abs() < 1e-12)
+        };
+        let t = log_ticks(4.0, 40.0, 5);
+        assert!(close(&t, &[5.0, 10.0, 20.0]), "{t:?}");
+        let t = log_ticks(300.0, 5000.0, 5);
+        assert!(close(&t, &[500.0, 1000.0, 2000.0, 5000.0]), "{t:?}");
+        let t = log_ticks(1.0, 1e8, 5);
+        assert!(close(&t, &[1.0, 1e2, 1e4, 1e6, 1e8]), "{t:?}");
+        let t = log_ticks(1.2, 3.5, 5);
+        assert!(close(&t, &[2.0, 3.0]), "{t:?}");
+        assert!(log_ticks(0.0, 1.0, 5).is_empty());
+    }
 
     #[test]
     fn tick_labels() {

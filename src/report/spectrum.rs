@@ -49,6 +49,42 @@ fn short(name: &str) -> String {
         .replace("_m", "")
 }
 
+/// PSD charts show at most 12 decades below the largest value (an
+/// amplitude ratio of 10⁶): the rough-track study's rail displacement
+/// spans 24, and the 15 decades of its floor squeezed the roughness band
+/// into the top quarter. The data keep their full range in `spectrum.csv`.
+const PSD_DECADES: f64 = 12.0;
+
+/// Most peaks labelled on a PSD chart, by prominence.
+const PSD_LABELS: usize = 6;
+
+/// The lowest y of a PSD chart of `ys` (positive values), `None` when they
+/// span less than [`PSD_DECADES`].
+fn psd_floor(ys: &[f64]) -> Option<f64> {
+    let pos = ys.iter().copied().filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = pos.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    let floor = hi * 10f64.powf(-PSD_DECADES);
+    (hi > 0.0 && lo < floor).then_some(floor)
+}
+
+/// A signal's name in words for a figure title: the unit suffix dropped,
+/// a trailing `_w<N>` read as the wheel (`wheel_acceleration_m_per_s2_w4`
+/// → "wheel acceleration at wheel 4", `sleeper_acceleration_m_per_s2` →
+/// "sleeper acceleration").
+fn words(name: &str) -> String {
+    let (stem, wheel) = match name.rsplit_once("_w") {
+        Some((a, n)) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => (a, Some(n)),
+        _ => (name, None),
+    };
+    let stem = crate::scenario::annotate::unit_suffix(stem)
+        .map_or(stem, |(suffix, _)| &stem[..stem.len() - suffix.len()]);
+    let text = stem.replace('_', " ");
+    match wheel {
+        Some(n) => format!("{text} at wheel {n}"),
+        None => text,
+    }
+}
+
 /// Write every output of a spectral analysis into `dir`; `heading` titles
 /// the figures and the report; `warnings` (the scenario's) go into
 /// `spectrum.json` and `report.md`.
@@ -150,18 +186,39 @@ pub fn write(
         let y: Vec<f64> = ks.iter().map(|&k| x.psd.psd[k]).collect();
         let xs: Vec<f64> = ks.iter().map(|&k| f[k]).collect();
         let mut chart = Chart::new(
-            &format!("{heading}: PSD of {}", x.signal),
+            &format!("{heading}: PSD of the {}", words(&x.signal)),
             "Frequency (Hz)",
             &format!("PSD ({})", x.psd_unit),
         )
         .log(true, true)
         .with("time domain (Welch)", &xs, &y);
+        if let Some(floor) = psd_floor(&y) {
+            chart = chart.y_floor(floor);
+        }
         let (pf, pv): (Vec<f64>, Vec<f64>) =
             x.peaks.iter().map(|p| (p.frequency_hz, p.psd)).unzip();
         if !pf.is_empty() {
             chart = chart.with_points("peaks", &pf, &pv);
         }
-        for p in x.peaks.iter().filter(|p| p.name.is_some()) {
+        // At most PSD_LABELS named peaks labelled (all are marked, and
+        // named in peaks.json): eleven labels with their leaders hid the
+        // rail acceleration's spectrum. Resonances and the first three
+        // harmonics first, then by prominence.
+        let high_harmonic = |name: &str| {
+            name.split_once(" × ")
+                .and_then(|(k, _)| k.parse::<usize>().ok())
+                .is_some_and(|k| k > 3)
+        };
+        let mut named: Vec<_> = x.peaks.iter().filter(|p| p.name.is_some()).collect();
+        named.sort_by(|a, b| {
+            let rank = |p: &&crate::analysis::response_spectra::NamedPeak| {
+                high_harmonic(p.name.as_deref().unwrap_or(""))
+            };
+            rank(a)
+                .cmp(&rank(b))
+                .then(b.prominence_db.total_cmp(&a.prominence_db))
+        });
+        for p in named.into_iter().take(PSD_LABELS) {
             let label = p.name.as_deref().unwrap_or("");
             let label = label.split(" (").next().unwrap_or(label);
             chart = chart.annotate(p.frequency_hz, p.psd, label);
@@ -261,14 +318,20 @@ pub fn write(
                 .filter(|(_, v)| **v > 0.0)
                 .map(|(a, b)| (*a, *b))
                 .unzip();
-            let chart = Chart::new(
-                &format!("{heading}: {} in time and frequency domain", x.signal),
+            let mut chart = Chart::new(
+                &format!(
+                    "{heading}: the {} in time and frequency domain",
+                    words(&x.signal)
+                ),
                 "Frequency (Hz)",
                 &format!("PSD ({})", x.psd_unit),
             )
             .log(true, true)
             .with("time domain (Welch)", &xs, &y)
             .with("frequency-domain prediction", &pf, &pp);
+            if let Some(floor) = psd_floor(&[y.as_slice(), pp.as_slice()].concat()) {
+                chart = chart.y_floor(floor);
+            }
             render(&chart, &format!("prediction_{}", short(&x.signal)), dir)?;
         }
     }
@@ -398,4 +461,32 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[Strin
         }
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn psd_floors() {
+        assert_eq!(super::psd_floor(&[1e-3, 1e-9, 0.0]), None);
+        let a = super::psd_floor(&[1e-3, 1e-20, 1e-9]).unwrap();
+        assert!((a / 1e-15 - 1.0).abs() < 1e-12, "{a}");
+    }
+
+    #[test]
+    fn signal_names_in_words() {
+        use super::words;
+        assert_eq!(
+            words("wheel_acceleration_m_per_s2_w4"),
+            "wheel acceleration at wheel 4"
+        );
+        assert_eq!(
+            words("rail_displacement_m_w12"),
+            "rail displacement at wheel 12"
+        );
+        assert_eq!(
+            words("sleeper_acceleration_m_per_s2"),
+            "sleeper acceleration"
+        );
+        assert_eq!(words("contact_force_n_w1"), "contact force at wheel 1");
+    }
 }

@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::batch::{Analysis, Point, Sweep};
 use crate::output::Files;
 use crate::plot::{render, Chart};
+use crate::scenario::annotate::{axis_label, unit_of};
 use crate::Result;
 
 /// A column name from a mode label ("P2: wheelset on track" → "p2_wheelset_on_track").
@@ -146,20 +147,34 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
         // The second key is named once, in the title: a curve is labelled
         // by its value only.
         let g = match (keys.get(1), p.values.get(1)) {
-            (Some(_), Some(v)) => format!(
-                ", {}",
-                crate::plot::style::tick_label(*v, 0.0, crate::plot::TickFormat::Power)
+            (Some(k), Some(v)) => format!(
+                ", {}{}",
+                crate::plot::style::tick_label(*v, 0.0, crate::plot::TickFormat::Power),
+                unit_of(k).map_or(String::new(), |u| format!(" {u}"))
             ),
             _ => String::new(),
         };
         groups.entry(g).or_default().push(p);
     }
-    let x_label = keys[0].clone();
+    // Axes in words and units ("Speed (km/h)"); the keys themselves are
+    // the columns of sweep.csv.
+    let x_label = axis_label(&keys[0]);
     match sweep.analysis {
         Analysis::Run => {
             let several = groups.len() > 1;
             let heading = match keys.get(1) {
-                Some(k) if several => format!("{title}: impact forces (curves by {k})"),
+                Some(k) if several => {
+                    // "Pad stiffness (N/m)" → "pad stiffness": the unit is
+                    // in the legend.
+                    let words = axis_label(k);
+                    let words = words.split(" (").next().unwrap_or("");
+                    let mut c = words.chars();
+                    let words: String = c
+                        .next()
+                        .map(|f| f.to_lowercase().chain(c).collect())
+                        .unwrap_or_default();
+                    format!("{title}: impact forces (curves by {words})")
+                }
                 _ => format!("{title}: impact forces"),
             };
             let mut forces = Chart::new(&heading, &x_label, "Force (kN)");
@@ -170,9 +185,24 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                         .map(|p| p.run.as_ref().and_then(f).map_or(f64::NAN, |v| v / 1e3))
                         .collect()
                 };
-                forces = forces
-                    .with(&format!("P1{g}"), &x, &col(&|r| r.p1_max_n))
-                    .with(&format!("P2{g}"), &x, &col(&|r| r.p2_max_n));
+                // The largest force is drawn apart from P1 only where it
+                // differs (elsewhere the two lines would lie on each other
+                // and hide P1).
+                let (p1, max) = (col(&|r| r.p1_max_n), col(&|r| Some(r.max_contact_force_n)));
+                let p1_is_max = p1
+                    .iter()
+                    .zip(&max)
+                    .all(|(a, b)| (a - b).abs() <= 1e-3 * b.abs());
+                let p1_name = if p1_is_max && !several {
+                    format!("P1 (the largest force){g}")
+                } else {
+                    format!("P1{g}")
+                };
+                forces = forces.with_markers(&p1_name, &x, &p1).with_markers(
+                    &format!("P2{g}"),
+                    &x,
+                    &col(&|r| r.p2_max_n),
+                );
                 // With curves by a second key, P1 and P2 only (the heat map
                 // holds the largest force): fewer curves than colours.
                 if several {
@@ -182,13 +212,15 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                     .iter()
                     .any(|p| p.run.as_ref().is_some_and(|r| r.jenkins_p2_n.is_some()))
                 {
-                    forces = forces.with(&format!("Jenkins P2{g}"), &x, &col(&|r| r.jenkins_p2_n));
+                    forces = forces.with_markers(
+                        &format!("Jenkins P2{g}"),
+                        &x,
+                        &col(&|r| r.jenkins_p2_n),
+                    );
                 }
-                forces = forces.with(
-                    &format!("max contact force{g}"),
-                    &x,
-                    &col(&|r| Some(r.max_contact_force_n)),
-                );
+                if !p1_is_max {
+                    forces = forces.with_markers(&format!("largest force{g}"), &x, &max);
+                }
             }
             render(&forces, "sweep_forces", dir)?;
             // Two keys (each given in increasing order): the largest contact
@@ -210,8 +242,8 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                     .collect();
                 let map = crate::plot::HeatMap {
                     title: format!("{title}: largest contact force"),
-                    x_label: keys[0].clone(),
-                    y_label: keys[1].clone(),
+                    x_label: axis_label(&keys[0]),
+                    y_label: axis_label(&keys[1]),
                     z_label: "Largest contact force (kN)".into(),
                     x: xs.clone(),
                     y: ys.clone(),
@@ -239,7 +271,7 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                                 .map_or(f64::NAN, |m| m.1)
                         })
                         .collect();
-                    chart = chart.with(&format!("{l}{g}"), &x, &y);
+                    chart = chart.with_markers(&format!("{l}{g}"), &x, &y);
                 }
             }
             render(&chart, "sweep_frequencies", dir)?;

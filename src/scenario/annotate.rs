@@ -7,6 +7,11 @@ use crate::Result;
 /// The unit of a key, from its name's suffix (the scenario's convention:
 /// SI units spelled in the name).
 pub fn unit_of(key: &str) -> Option<&'static str> {
+    unit_suffix(key).map(|(_, u)| u)
+}
+
+/// A key's unit suffix and the unit it spells (`"_n_per_m"`, `"N/m"`).
+pub fn unit_suffix(key: &str) -> Option<(&'static str, &'static str)> {
     const SUFFIXES: [(&str, &str); 26] = [
         ("_n_s_per_m", "N·s/m"),
         ("_kg_per_m3", "kg/m³"),
@@ -35,10 +40,37 @@ pub fn unit_of(key: &str) -> Option<&'static str> {
         ("_db", "dB"),
         ("_j", "J"),
     ];
-    SUFFIXES
-        .iter()
-        .find(|(s, _)| key.ends_with(s))
-        .map(|(_, u)| *u)
+    SUFFIXES.iter().find(|(s, _)| key.ends_with(s)).copied()
+}
+
+/// An axis label from a dotted key: the words of its path without the
+/// unit suffix and without the `run` section, an excitation counted from
+/// 1 (as in the impacts' causes), the unit in parentheses
+/// (`run.speed_kmh` → "Speed (km/h)", `pad.stiffness_n_per_m` → "Pad
+/// stiffness (N/m)", `excitation.0.depth_m` → "Excitation 1 depth (m)").
+pub fn axis_label(key: &str) -> String {
+    let (stem, unit) = match unit_suffix(key) {
+        Some((suffix, unit)) => (&key[..key.len() - suffix.len()], Some(unit)),
+        None => (key, None),
+    };
+    let words: Vec<String> = stem
+        .split('.')
+        .filter(|p| *p != "run")
+        .map(|p| match p.parse::<usize>() {
+            Ok(i) => (i + 1).to_string(),
+            Err(_) => p.replace('_', " "),
+        })
+        .collect();
+    let text = words.join(" ");
+    let mut c = text.chars();
+    let text = match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
+    };
+    match unit {
+        Some(u) => format!("{text} ({u})"),
+        None => text,
+    }
 }
 
 /// Whether the dotted `path` is given in `given` (the file's table after
@@ -172,6 +204,14 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn axis_labels_from_keys() {
+        assert_eq!(axis_label("run.speed_kmh"), "Speed (km/h)");
+        assert_eq!(axis_label("pad.stiffness_n_per_m"), "Pad stiffness (N/m)");
+        assert_eq!(axis_label("excitation.0.depth_m"), "Excitation 1 depth (m)");
+        assert_eq!(axis_label("rail.modes_per_bay"), "Rail modes per bay");
+    }
 
     #[test]
     fn units_from_suffixes() {

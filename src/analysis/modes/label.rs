@@ -203,6 +203,32 @@ pub fn classify(kin: &[f64], strain: &[f64], node_ratio: f64) -> ModeKind {
     ModeKind::Mixed(idx[0], idx[1])
 }
 
+/// Smallest wheelset share of the kinetic energy of the P2 mode when it
+/// is the lowest with the wheelsets on the track ([`describe`]).
+pub const P2_WHEELSET_MIN: f64 = 0.1;
+
+/// Whether the wheelsets move on the track in a mode of these kinetic
+/// shares: no wagon group above 50 %, the wheelsets above
+/// [`P2_WHEELSET_MIN`], the rail and the bed above 10 %.
+fn wheelsets_on_track(kin: &[f64]) -> bool {
+    let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
+    let track: f64 = [
+        "rail_bending",
+        "rail_rotation",
+        "sleepers",
+        "ballast",
+        "subballast",
+    ]
+    .iter()
+    .map(|n| kin[g(n)])
+    .sum();
+    ["body_bounce", "body_pitch", "bogie_bounce", "bogie_pitch"]
+        .iter()
+        .all(|n| kin[g(n)] <= 0.5)
+        && kin[g("wheelsets")] > P2_WHEELSET_MIN
+        && track > 0.1
+}
+
 /// The label text of [`classify`].
 pub fn label(kin: &[f64], strain: &[f64], node_ratio: f64) -> String {
     classify(kin, strain, node_ratio).label()
@@ -260,6 +286,18 @@ pub fn describe(
             strain,
             sleeper_node_ratio: node,
         });
+    }
+    // The P2 resonance is the lowest mode in which the wheelsets move on
+    // the track. On stiff pads the sleepers carry most of its kinetic
+    // energy and the wheelsets' share falls below `classify`'s 25 %
+    // (Example 4's track on 400 MN/m pads: 23.4 % at 27.6 Hz) while a
+    // 204 Hz bed mode passes it; the P2 read off impacts then took a
+    // 394 Hz cut-off for 55 Hz and reported P1 as P2.
+    if let Some(first) = out.iter_mut().find(|m| wheelsets_on_track(&m.kinetic)) {
+        if first.kind != ModeKind::P2 {
+            first.kind = ModeKind::P2;
+            first.label = ModeKind::P2.label();
+        }
     }
     // On realistic (flexible) supports the pinned-pinned mode keeps some
     // motion at the sleepers: it is the rail-dominated mode with the
