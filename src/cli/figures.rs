@@ -99,7 +99,9 @@ pub fn main(
     for e in &sc.model.excitations {
         if let Some(gen) = e.rail_generation(&ctx)? {
             let profile = gen.generate();
-            report::roughness::write(&e.describe(), &gen, &profile, &mut dir.subdir("profile"))?;
+            // Named by its spectrum and band; the title adds the seed.
+            let name = e.roughness_spectrum().unwrap_or_else(|| e.describe());
+            report::roughness::write(&name, &gen, &profile, &mut dir.subdir("profile"))?;
         }
     }
     report::spectrum::write(

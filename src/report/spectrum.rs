@@ -230,7 +230,10 @@ pub fn write(
             .flat_map(|b| [(b.lower_hz, b.level_db), (b.upper_hz, b.level_db)])
             .unzip();
         let bands = Chart::new(
-            &format!("{heading}: one-third-octave bands of {}", x.signal),
+            &format!(
+                "{heading}: one-third-octave bands of the {}",
+                words(&x.signal)
+            ),
             "Frequency (Hz)",
             &format!("Band level (dB re {})", x.reference_words),
         )

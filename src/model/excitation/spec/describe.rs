@@ -37,17 +37,9 @@ impl ExcitationSpec {
             ExcitationSpec::WeldedJoint {
                 height_m, model, ..
             } => format!("raised weld {} ({})", mm(*height_m), model.name()),
-            ExcitationSpec::Roughness {
-                spectrum,
-                band_m,
-                seed,
-                ..
-            } => format!(
-                "roughness {}{}, seed {seed}",
-                spectrum.describe(),
-                band_m
-                    .map(|[a, b]| format!(" {}–{} m", fmt_g(a), fmt_g(b)))
-                    .unwrap_or_default()
+            ExcitationSpec::Roughness { seed, .. } => format!(
+                "roughness {}, seed {seed}",
+                self.roughness_spectrum().unwrap_or_default()
             ),
             ExcitationSpec::Profile { file, .. } => format!(
                 "measured profile {}",
@@ -66,6 +58,23 @@ impl ExcitationSpec {
                 spectrum.describe(),
                 wheel.map(|w| format!(" on wheel {w}")).unwrap_or_default()
             ),
+        }
+    }
+
+    /// A rail roughness's spectrum and band without the seed ("fra4
+    /// 1.5–30 m"), `None` for other excitations.
+    pub fn roughness_spectrum(&self) -> Option<String> {
+        match self {
+            ExcitationSpec::Roughness {
+                spectrum, band_m, ..
+            } => Some(format!(
+                "{}{}",
+                spectrum.describe(),
+                band_m
+                    .map(|[a, b]| format!(" {}–{} m", fmt_g(a), fmt_g(b)))
+                    .unwrap_or_default()
+            )),
+            _ => None,
         }
     }
 
