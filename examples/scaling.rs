@@ -52,14 +52,16 @@ fn read_rows(path: &std::path::Path) -> trackdyn::Result<Vec<Vec<f64>>> {
         cause,
     })?;
     let mut rows = Vec::new();
-    for (k, line) in text.lines().skip(1).enumerate() {
-        let row: Vec<f64> = line.split(',').filter_map(|v| v.parse().ok()).collect();
+    for (k, rec) in csv::Reader::from_reader(text.as_bytes())
+        .records()
+        .enumerate()
+    {
+        let rule = "four numbers: sleepers, rail_modes, dofs, us_per_step";
+        let at = || format!("{}: line {}", path.display(), k + 2);
+        let rec = rec.map_err(|e| trackdyn::Error::invalid(at(), e, rule))?;
+        let row: Vec<f64> = rec.iter().filter_map(|v| v.parse().ok()).collect();
         if row.len() != 4 {
-            return Err(trackdyn::Error::invalid(
-                format!("{}: line {}", path.display(), k + 2),
-                line,
-                "four numbers: sleepers, rail_modes, dofs, us_per_step",
-            ));
+            return Err(trackdyn::Error::invalid(at(), rec.as_slice(), rule));
         }
         rows.push(row);
     }

@@ -20,6 +20,15 @@ impl Rect {
             y1: y0 + h,
         }
     }
+    /// The smallest box holding the points `a` and `b`.
+    pub fn spanning(a: (f64, f64), b: (f64, f64)) -> Self {
+        Rect {
+            x0: a.0.min(b.0),
+            y0: a.1.min(b.1),
+            x1: a.0.max(b.0),
+            y1: a.1.max(b.1),
+        }
+    }
     pub fn overlaps(&self, o: &Rect) -> bool {
         self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
     }

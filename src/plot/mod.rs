@@ -29,7 +29,7 @@ pub use geometry::{clipped_segments, decimate};
 pub use heatmap::{render_heatmap, HeatMap};
 pub use style::{FigureStyle, Preset, TickFormat};
 
-use panel::{draw_panel, extra_annotations, fit_label, leader_min, legend, Measured, Plan};
+use panel::{draw_panel, drawn_leader, extra_annotations, fit_label, legend, Measured, Plan};
 
 /// A drawing failure, as text (plotters' errors are generic over the backend).
 type DrawResult<T = ()> = std::result::Result<T, String>;
@@ -73,10 +73,28 @@ pub struct Series {
     pub label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
-    /// Markers only, no line (a scatter).
-    pub points: bool,
+    pub mark: Mark,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Mark {
+    /// A line through the points.
+    #[default]
+    Line,
+    /// Markers only (a scatter).
+    Points,
     /// A line with a marker at each point (a sweep's grid points).
-    pub markers: bool,
+    LineAndMarkers,
+}
+
+impl Mark {
+    pub fn line(self) -> bool {
+        self != Mark::Points
+    }
+    pub fn markers(self) -> bool {
+        self != Mark::Line
+    }
 }
 
 /// A chart (one panel): title, axis labels (with units), curves, and what
@@ -114,36 +132,24 @@ impl Chart {
             ..Default::default()
         }
     }
-    pub fn with(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
+    fn push_series(mut self, label: &str, x: &[f64], y: &[f64], mark: Mark) -> Self {
         self.series.push(Series {
             label: label.into(),
             x: x.to_vec(),
             y: y.to_vec(),
-            points: false,
-            markers: false,
+            mark,
         });
         self
+    }
+    pub fn with(self, label: &str, x: &[f64], y: &[f64]) -> Self {
+        self.push_series(label, x, y, Mark::Line)
     }
     /// A line with a marker at each of its points.
-    pub fn with_markers(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
-        self.series.push(Series {
-            label: label.into(),
-            x: x.to_vec(),
-            y: y.to_vec(),
-            points: false,
-            markers: true,
-        });
-        self
+    pub fn with_markers(self, label: &str, x: &[f64], y: &[f64]) -> Self {
+        self.push_series(label, x, y, Mark::LineAndMarkers)
     }
-    pub fn with_points(mut self, label: &str, x: &[f64], y: &[f64]) -> Self {
-        self.series.push(Series {
-            label: label.into(),
-            x: x.to_vec(),
-            y: y.to_vec(),
-            points: true,
-            markers: false,
-        });
-        self
+    pub fn with_points(self, label: &str, x: &[f64], y: &[f64]) -> Self {
+        self.push_series(label, x, y, Mark::Points)
     }
     pub fn log(mut self, x: bool, y: bool) -> Self {
         self.log_x = x;
@@ -358,10 +364,7 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                         &m.points,
                     );
                     taken.push(r);
-                    let (from, to) = layout::leader(a, &r);
-                    if ((to.0 - from.0).powi(2) + (to.1 - from.1).powi(2)).sqrt() > leader_min(st) {
-                        lines.push((from, to));
-                    }
+                    lines.extend(drawn_leader(a, &r, st));
                     r
                 })
                 .collect();
@@ -423,7 +426,7 @@ pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()
     let mut f = fig.clone();
     for c in f.panels.iter_mut() {
         let log_x = c.log_x;
-        for s in c.series.iter_mut().filter(|s| !s.points && !s.markers) {
+        for s in c.series.iter_mut().filter(|s| s.mark == Mark::Line) {
             let (x, y) = decimate(&s.x, &s.y, 3000, log_x);
             s.x = x;
             s.y = y;

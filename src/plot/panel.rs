@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::layout::{self, Rect};
 use super::style::{self, FigureStyle, Preset};
 use super::{
-    clipped_segments, draw_err, text_size, Chart, DrawResult, Series, COLORS, FAMILY, FRAME,
+    clipped_segments, draw_err, text_size, Chart, DrawResult, Mark, Series, COLORS, FAMILY, FRAME,
 };
 
 const GRID: RGBColor = RGBColor(225, 225, 225);
@@ -84,10 +84,12 @@ pub(super) struct Measured {
     pub(super) y_area: f64,
 }
 
-/// The distance (device units) beyond which a label gets a leader line
-/// to its anchor: 6 pt.
-pub(super) fn leader_min(st: &FigureStyle) -> f64 {
-    st.px(6.0)
+/// The leader line drawn from `anchor` to its label's box `r`: the one of
+/// [`layout::leader`] when it is longer than 6 pt, else none (the label
+/// sits beside its point).
+pub(super) fn drawn_leader(anchor: &Rect, r: &Rect, st: &FigureStyle) -> Option<layout::Segment> {
+    let (a, b) = layout::leader(anchor, r);
+    (((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt() > st.px(6.0)).then_some((a, b))
 }
 
 /// An annotation's text and its anchor in data coordinates: a point
@@ -160,12 +162,12 @@ pub(super) fn legend(c: &Chart, st: &FigureStyle) -> Option<Legend> {
         .filter(|(_, s)| !s.label.is_empty())
         .map(|(k, s)| LegendEntry {
             text: s.label.clone(),
-            line: !s.points,
-            marker: s.points || s.markers,
+            line: s.mark.line(),
+            marker: s.mark.markers(),
             color: COLORS[k % COLORS.len()],
         })
         .collect();
-    if entries.is_empty() || (c.series.len() == 1 && !c.series[0].points) {
+    if entries.is_empty() || (c.series.len() == 1 && c.series[0].mark == Mark::Line) {
         return None;
     }
     let size = st.font(st.tick_pt);
@@ -344,7 +346,7 @@ where
             };
             for (k, s) in c.series.iter().enumerate() {
                 let color = COLORS[k % COLORS.len()];
-                if s.points || s.markers {
+                if s.mark.markers() {
                     let r = st.px(1.5) as u32;
                     let pts: Vec<(f64, f64)> = runs(s, c.log_x, c.log_y)
                         .concat()
@@ -355,7 +357,7 @@ where
                     ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, r, color.filled())))
                         .map_err(draw_err)?;
                 }
-                if s.points {
+                if !s.mark.line() {
                     continue;
                 }
                 for run in runs(s, c.log_x, c.log_y) {
@@ -421,23 +423,14 @@ where
                 .map(|n| {
                     let a = dev(&ctx, (n.x.clamp(lo_x, hi_x), n.y.clamp(lo_y, hi_y)));
                     let b = dev(&ctx, (n.x_end.clamp(lo_x, hi_x), n.y_end.clamp(lo_y, hi_y)));
-                    Rect {
-                        x0: a.0.min(b.0),
-                        y0: a.1.min(b.1),
-                        x1: a.0.max(b.0),
-                        y1: a.1.max(b.1),
-                    }
+                    Rect::spanning(a, b)
                 })
                 .collect();
             measured = Some(Measured {
                 frame,
                 points,
                 anchors,
-                y_area: if seen.get() > 0.0 {
-                    seen.get() + desc
-                } else {
-                    widest + desc
-                },
+                y_area: if seen.get() > 0.0 { seen.get() } else { widest } + desc,
             });
         }};
     }
@@ -522,8 +515,7 @@ where
             .zip(&m.anchors)
         {
             // A leader line to a label placed away from its anchor.
-            let (a, near) = layout::leader(anchor, r);
-            if ((near.0 - a.0).powi(2) + (near.1 - a.1).powi(2)).sqrt() > leader_min(st) {
+            if let Some((a, near)) = drawn_leader(anchor, r, st) {
                 canvas
                     .draw(&PathElement::new(
                         vec![(a.0 as i32, a.1 as i32), (near.0 as i32, near.1 as i32)],

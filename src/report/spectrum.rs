@@ -76,9 +76,7 @@ fn words(name: &str) -> String {
         Some((a, n)) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => (a, Some(n)),
         _ => (name, None),
     };
-    let stem = crate::scenario::annotate::unit_suffix(stem)
-        .map_or(stem, |(suffix, _)| &stem[..stem.len() - suffix.len()]);
-    let text = stem.replace('_', " ");
+    let text = crate::scenario::annotate::key_words(stem);
     match wheel {
         Some(n) => format!("{text} at wheel {n}"),
         None => text,

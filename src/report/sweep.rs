@@ -10,7 +10,7 @@ use serde::Serialize;
 use crate::batch::{Analysis, Point, Sweep};
 use crate::output::Files;
 use crate::plot::{render, Chart};
-use crate::scenario::annotate::{axis_label, unit_of};
+use crate::scenario::annotate::{axis_label, key_words, unit_of};
 use crate::Result;
 
 /// A column name from a mode label ("P2: wheelset on track" → "p2_wheelset_on_track").
@@ -163,17 +163,9 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
         Analysis::Run => {
             let several = groups.len() > 1;
             let heading = match keys.get(1) {
+                // The unit is in the legend.
                 Some(k) if several => {
-                    // "Pad stiffness (N/m)" → "pad stiffness": the unit is
-                    // in the legend.
-                    let words = axis_label(k);
-                    let words = words.split(" (").next().unwrap_or("");
-                    let mut c = words.chars();
-                    let words: String = c
-                        .next()
-                        .map(|f| f.to_lowercase().chain(c).collect())
-                        .unwrap_or_default();
-                    format!("{title}: impact forces (curves by {words})")
+                    format!("{title}: impact forces (curves by {})", key_words(k))
                 }
                 _ => format!("{title}: impact forces"),
             };

@@ -43,31 +43,33 @@ pub fn unit_suffix(key: &str) -> Option<(&'static str, &'static str)> {
     SUFFIXES.iter().find(|(s, _)| key.ends_with(s)).copied()
 }
 
-/// An axis label from a dotted key: the words of its path without the
-/// unit suffix and without the `run` section, an excitation counted from
-/// 1 (as in the impacts' causes), the unit in parentheses
-/// (`run.speed_kmh` → "Speed (km/h)", `pad.stiffness_n_per_m` → "Pad
-/// stiffness (N/m)", `excitation.0.depth_m` → "Excitation 1 depth (m)").
-pub fn axis_label(key: &str) -> String {
-    let (stem, unit) = match unit_suffix(key) {
-        Some((suffix, unit)) => (&key[..key.len() - suffix.len()], Some(unit)),
-        None => (key, None),
-    };
-    let words: Vec<String> = stem
-        .split('.')
+/// The quantity a dotted key names, in words: its path without the unit
+/// suffix and without the `run` section, an excitation counted from 1 (as
+/// in the impacts' causes) (`pad.stiffness_n_per_m` → "pad stiffness",
+/// `excitation.0.depth_m` → "excitation 1 depth").
+pub fn key_words(key: &str) -> String {
+    let stem = unit_suffix(key).map_or(key, |(suffix, _)| &key[..key.len() - suffix.len()]);
+    stem.split('.')
         .filter(|p| *p != "run")
         .map(|p| match p.parse::<usize>() {
             Ok(i) => (i + 1).to_string(),
             Err(_) => p.replace('_', " "),
         })
-        .collect();
-    let text = words.join(" ");
-    let mut c = text.chars();
-    let text = match c.next() {
-        Some(f) => f.to_uppercase().chain(c).collect(),
-        None => String::new(),
-    };
-    match unit {
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// An axis label from a dotted key: [`key_words`] capitalised, the unit in
+/// parentheses (`run.speed_kmh` → "Speed (km/h)", `pad.stiffness_n_per_m`
+/// → "Pad stiffness (N/m)").
+pub fn axis_label(key: &str) -> String {
+    let words = key_words(key);
+    let mut c = words.chars();
+    let text: String = c
+        .next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default();
+    match unit_of(key) {
         Some(u) => format!("{text} ({u})"),
         None => text,
     }

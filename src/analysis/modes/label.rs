@@ -159,7 +159,7 @@ pub fn classify(kin: &[f64], strain: &[f64], node_ratio: f64) -> ModeKind {
     if kin[g("bogie_pitch")] > 0.5 {
         return ModeKind::BogiePitch;
     }
-    if kin[g("wheelsets")] > 0.25 && rail + bed > 0.1 {
+    if wheelsets_on_track(kin, 0.25) {
         return ModeKind::P2;
     }
     if kin[g("wheelsets")] > 0.5 {
@@ -204,13 +204,14 @@ pub fn classify(kin: &[f64], strain: &[f64], node_ratio: f64) -> ModeKind {
 }
 
 /// Smallest wheelset share of the kinetic energy of the P2 mode when it
-/// is the lowest with the wheelsets on the track ([`describe`]).
+/// is the lowest with the wheelsets on the track ([`describe`]); any mode
+/// above 25 % is P2 ([`classify`]).
 pub const P2_WHEELSET_MIN: f64 = 0.1;
 
 /// Whether the wheelsets move on the track in a mode of these kinetic
-/// shares: no wagon group above 50 %, the wheelsets above
-/// [`P2_WHEELSET_MIN`], the rail and the bed above 10 %.
-fn wheelsets_on_track(kin: &[f64]) -> bool {
+/// shares: no wagon group above 50 %, the wheelsets above `min_share`,
+/// the rail and the bed above 10 %.
+fn wheelsets_on_track(kin: &[f64], min_share: f64) -> bool {
     let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
     let track: f64 = [
         "rail_bending",
@@ -225,7 +226,7 @@ fn wheelsets_on_track(kin: &[f64]) -> bool {
     ["body_bounce", "body_pitch", "bogie_bounce", "bogie_pitch"]
         .iter()
         .all(|n| kin[g(n)] <= 0.5)
-        && kin[g("wheelsets")] > P2_WHEELSET_MIN
+        && kin[g("wheelsets")] > min_share
         && track > 0.1
 }
 
@@ -293,7 +294,10 @@ pub fn describe(
     // (Example 4's track on 400 MN/m pads: 23.4 % at 27.6 Hz) while a
     // 204 Hz bed mode passes it; the P2 read off impacts then took a
     // 394 Hz cut-off for 55 Hz and reported P1 as P2.
-    if let Some(first) = out.iter_mut().find(|m| wheelsets_on_track(&m.kinetic)) {
+    if let Some(first) = out
+        .iter_mut()
+        .find(|m| wheelsets_on_track(&m.kinetic, P2_WHEELSET_MIN))
+    {
         if first.kind != ModeKind::P2 {
             first.kind = ModeKind::P2;
             first.label = ModeKind::P2.label();
