@@ -49,11 +49,12 @@ fn two_damped_sines(f2: f64, zeta: f64) {
     let p2_t = (wd / sigma).atan() / wd;
     let p2 = p0 + damped(40e3, f2, zeta, p2_t);
     eprintln!(
-        "f2 {f2} Hz, zeta {zeta}: P1 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms); P2 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms)",
+        "f2 {f2} Hz, zeta {zeta}: P1 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms); P1 pulse end {:.3} ms; P2 {:.1} kN at {:.3} ms (exact {:.1} kN at {:.3} ms)",
         i.p1_n / 1e3,
         i.p1_after_s * 1e3,
         p1 / 1e3,
         p1_t * 1e3,
+        i.p1_end_after_s * 1e3,
         i.p2_n / 1e3,
         i.p2_after_s * 1e3,
         p2 / 1e3,
@@ -189,36 +190,134 @@ fn the_model_against_jenkins_over_speed() {
 /// The P2 mode is the lowest with the wheelsets on the track, also on
 /// stiff pads where the sleepers carry most of its energy (Example 4 on
 /// 400 MN/m pads: the wheelsets' share 23.4 %, below the 25 % of the
-/// label rule; a 204 Hz bed mode took the label, the cut-off became
-/// 394 Hz and "P2" was 220 kN, 0.98 P1). Over the sweep's pads, 100–400
-/// MN/m at 80 km/h: the P2 frequency rises with the pad stiffness but
-/// barely (the ballast, in series, dominates: within 0.5 %), P2 stays
-/// well below P1 and within 10 % of the Jenkins formula on the same mode.
+/// label rule; a 204 Hz bed mode took the label and "P2" was 220 kN, 0.98
+/// P1). Over 20–400 MN/m pads on Example 4: the P2 frequency rises with
+/// the pad stiffness but barely (the ballast, in series, dominates:
+/// within 2 %); P2 rises with the pad (track) stiffness as the Jenkins
+/// formula's does, and stays well below P1. Before P2 was read after the
+/// P1 pulse it did not (114.22 / 114.43 / 114.48 / 114.45 / 114.35 kN at
+/// 20 / 30 / 44 / 60 / 100 MN/m: the low-passed P1 pulse, not the P2
+/// response). The ratios are printed for the record.
 #[test]
-fn the_p2_mode_follows_the_pad_stiffness() {
-    let mut f = Vec::new();
-    for k in ["1e8", "2e8", "4e8"] {
-        let o = common::run(
-            "zhai-1996",
-            &[&format!("pad.stiffness_n_per_m={k}"), "run.speed_kmh=80"],
-        );
+fn p2_follows_the_pad_stiffness() {
+    let mut rows = Vec::new();
+    for k in ["2e7", "4.4e7", "1e8", "4e8"] {
+        let o = common::run("zhai-1996", &[&format!("pad.stiffness_n_per_m={k}")]);
         let i = impacts_of(&o, 3)[0].clone();
         let j = o.summary.jenkins.clone().unwrap();
         let fp2 = o.summary.impact_settings.p2_mode_hz.unwrap();
         eprintln!(
-            "pads {k} N/m: P2 mode {fp2:.3} Hz, P1 {:.1} kN, P2 {:.1} kN, Jenkins {:.1} kN",
+            "pads {k} N/m: P2 mode {fp2:.3} Hz, Kt {:.2} MN/m, P1 {:.1} kN, P2 {:.2} kN at +{:.2} ms, Jenkins {:.2} kN, ratio {:.3}",
+            j.track_stiffness_n_per_m / 1e6,
             i.p1_n / 1e3,
             i.p2_n / 1e3,
-            j.p2_n / 1e3
-        );
-        assert!(i.p2_n < 0.7 * i.p1_n, "{k}: P2 {} P1 {}", i.p2_n, i.p1_n);
-        assert!(
-            (i.p2_n / j.p2_n - 0.95).abs() < 0.05,
-            "{k}: {}",
+            i.p2_after_s * 1e3,
+            j.p2_n / 1e3,
             i.p2_n / j.p2_n
         );
-        f.push(fp2);
+        assert!(i.p2_n < 0.8 * i.p1_n, "{k}: P2 {} P1 {}", i.p2_n, i.p1_n);
+        rows.push((fp2, i.p2_n, j.p2_n, j.track_stiffness_n_per_m));
     }
-    assert!(f.windows(2).all(|w| w[1] > w[0]), "{f:?}");
-    assert!(f[2] / f[0] - 1.0 < 0.005, "{f:?}");
+    let rising = |f: fn(&(f64, f64, f64, f64)) -> f64| rows.windows(2).all(|w| f(&w[1]) > f(&w[0]));
+    assert!(rising(|r| r.0) && rows[3].0 / rows[0].0 - 1.0 < 0.02, "{rows:?}");
+    assert!(rising(|r| r.1), "model P2 not rising: {rows:?}");
+    assert!(rising(|r| r.2) && rising(|r| r.3), "Jenkins: {rows:?}");
+    // The dynamic part rises by a sizeable amount, not within noise.
+    let p0 = 100e3;
+    assert!((rows[3].1 - p0) / (rows[0].1 - p0) > 2.0, "{rows:?}");
+}
+
+/// The P2 time on Example 4 (Table 2 impulse, a broad P1 pulse, every
+/// step recorded) against the P2 mode's closed form: a pulse short against
+/// the P2 period excites the mode as an impulse at the pulse's centroid
+/// `t_c = ∫(F − P0) t dt / ∫(F − P0) dt` (over the P1 pulse, up to
+/// `p1_end_after_s`), so the P2 peak comes `τ* = atan(ω_d/σ)/ω_d` after
+/// it (27.4 Hz, ζ 0.111: 8.53 ms). Within 25 %. Measured from the impact
+/// instant itself (the pulse's start) the time is longer by `t_c`.
+#[test]
+fn the_p2_time_is_the_p2_modes_peak_after_the_p1_pulse() {
+    let o = common::run("zhai-1996", &["output.record_every=1", "run.distance_m=1.5"]);
+    let i = impacts_of(&o, 3)[0].clone();
+    let j = o.summary.jenkins.clone().unwrap();
+    let tau = trackdyn::analysis::impact::p2_peak_time_s(j.p2_mode_hz, j.p2_mode_damping_ratio);
+    let t = o.history.column("time_s").unwrap();
+    let f = o.history.column("contact_force_n_w4").unwrap();
+    let p0 = j.static_wheel_load_n;
+    let (mut m0, mut m1) = (0.0, 0.0);
+    for (tk, fk) in t.iter().zip(&f) {
+        let after = tk - i.impact_s;
+        if (0.0..=i.p1_end_after_s).contains(&after) {
+            m0 += fk - p0;
+            m1 += (fk - p0) * after;
+        }
+    }
+    let tc = m1 / m0;
+    let after_pulse = i.p2_after_s - tc;
+    eprintln!(
+        "P1 pulse ends +{:.2} ms, centroid +{:.2} ms; P2 {:.2} kN at +{:.2} ms from the impact, +{:.2} ms from the centroid; closed form {:.2} ms ({:+.1} %)",
+        i.p1_end_after_s * 1e3,
+        tc * 1e3,
+        i.p2_n / 1e3,
+        i.p2_after_s * 1e3,
+        after_pulse * 1e3,
+        tau * 1e3,
+        (after_pulse / tau - 1.0) * 100.0
+    );
+    assert!(i.p1_end_after_s > i.p1_after_s && i.p2_after_s > i.p1_end_after_s);
+    assert!(common::rel(after_pulse, tau) < 0.25, "{after_pulse} vs {tau}");
+    // The P2 read at every step (the impact recorder) equals the one from
+    // this every-step history.
+    let spans = [Span {
+        from_s: i.meets_defect_s,
+        to_s: i.meets_defect_s,
+        cause: i.cause.clone(),
+    }];
+    let again = impacts(&t, &f, &spans, &o.summary.impact_settings);
+    assert!(common::rel(again[0].p2_n, i.p2_n) < 1e-9, "{again:?} vs {i:?}");
+}
+
+/// A broad P1 pulse (a half-sine of 4 ms, 40 kN, as Table 2's impulse
+/// gives on Example 4) followed by the P2 response of a 30 Hz, ζ 0.1 mode
+/// to its impulse: P2 is that response's peak (closed form), not the
+/// low-passed pulse. Filtering the whole window (the earlier rule) put
+/// the peak on the pulse's flank.
+#[test]
+fn p2_after_a_broad_pulse() {
+    let (p0, t0, fs) = (100e3, 0.05, 50e3);
+    let (width, a1) = (4e-3, 40e3);
+    let (f2, zeta, a2) = (30.0, 0.1, 8e3);
+    let tc = width / 2.0; // the half-sine's centroid
+    let signal = |t: f64| {
+        let tau = t - t0;
+        let pulse = if (0.0..width).contains(&tau) {
+            a1 * (PI * tau / width).sin()
+        } else {
+            0.0
+        };
+        p0 + pulse + damped(a2, f2, zeta, tau - tc)
+    };
+    let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
+    let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
+    let settings = ImpactOptions::default().resolve(Some(f2));
+    let spans = [Span {
+        from_s: t0,
+        to_s: t0,
+        cause: "synthetic".into(),
+    }];
+    let i = impacts(&t, &f, &spans, &settings)[0].clone();
+    let tau = trackdyn::analysis::impact::p2_peak_time_s(f2, zeta);
+    let p2 = p0 + damped(a2, f2, zeta, tau);
+    eprintln!(
+        "broad pulse: P1 {:.1} kN at {:.2} ms, pulse end {:.2} ms, P2 {:.2} kN at {:.2} ms (exact {:.2} kN at {:.2} ms)",
+        i.p1_n / 1e3,
+        i.p1_after_s * 1e3,
+        i.p1_end_after_s * 1e3,
+        i.p2_n / 1e3,
+        i.p2_after_s * 1e3,
+        p2 / 1e3,
+        (tau + tc) * 1e3
+    );
+    assert!(common::rel(i.p1_n, p0 + a1 + damped(a2, f2, zeta, i.p1_after_s - tc)) < 0.01);
+    assert!(common::rel(i.p2_n - p0, p2 - p0) < 0.05, "{} vs {}", i.p2_n, p2);
+    assert!(common::rel(i.p2_after_s, tau + tc) < 0.05, "{}", i.p2_after_s);
 }

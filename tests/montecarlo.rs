@@ -94,8 +94,9 @@ fn a_run_is_fixed_by_its_index() {
 /// run's value is fixed by the seed and its index, is the scenario's pad
 /// stiffness, and a stiffer pad gives a larger P1 (the run's largest
 /// force): its correlation with the draw over 6 runs exceeds 0.9, as
-/// `stats.json` reports it. P2 hardly moves (114.4–114.5 kN: the 44 MN/m
-/// pad sits in series with the 98 MN/m sleeper support). On rough
+/// `stats.json` reports it. P2, read after the P1 pulse, rises with the
+/// pad too (correlation above 0.9; before December 2026 it was read on
+/// the P1 pulse and stayed at 114.4–114.5 kN). On rough
 /// track the roughness seeds do not change when a parameter is sampled.
 #[test]
 fn sampled_parameters() {
@@ -137,6 +138,9 @@ fn sampled_parameters() {
             .collect::<Vec<_>>(),
     );
     assert!(c > 0.9, "{c}");
+    assert_eq!(p2.len(), k.len());
+    let c2 = trackdyn::batch::sample::correlation(&k, &p2);
+    assert!(c2 > 0.9, "P2 against the pad stiffness: {c2}");
     assert_eq!(p.correlation_with_max_contact_force, Some(c));
     assert_eq!(p.sample.as_ref().unwrap().n, 6);
 

@@ -121,12 +121,32 @@ fn warnings_reach_summary_json() {
 }
 
 /// `spectrum` writes no `summary.json`: its warnings go to stderr,
-/// `spectrum.json` `warnings` and a section of `report.md`.
+/// `spectrum.json` `warnings` and a section of `report.md`. Its own: the
+/// monitored sleeper's signals are a passage, not a steady state (the
+/// wheel passes the sleeper once), the contact force under the wheel is.
 #[test]
 fn spectrum_reports_its_warnings() {
-    let (_, w, out) = coarse_step("spectrum", "spectrum.json", &[]);
-    assert_eq!(w.len(), 1, "{w:?}");
+    let (stderr, w, out) = coarse_step("spectrum", "spectrum.json", &[]);
+    assert_eq!(w.len(), 2, "{w:?}");
     assert!(w[0].contains("5.4 steps per period"));
+    assert!(w[1].starts_with("not a steady state: "), "{w:?}");
+    assert!(w[1].contains("pad_force_n") && w[1].contains("sleeper_support_force_n"));
+    assert!(!w[1].contains("contact_force_n_w1"), "{w:?}");
+    assert!(stderr.contains("warning: not a steady state"), "{stderr}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("spectrum.json")).unwrap()).unwrap();
+    let signal = |name: &str| {
+        s["signals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["signal"] == name)
+            .unwrap()
+            .clone()
+    };
+    assert_eq!(signal("pad_force_n")["stationary"], false);
+    assert_eq!(signal("contact_force_n_w1")["stationary"], true);
+    assert!(signal("contact_force_n_w1")["rms_above_range"].as_f64().unwrap() >= 0.0);
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         report.contains("## Warnings\n\n- run.dt_s = 6e-5 s"),
@@ -171,4 +191,46 @@ fn receptance_keeps_to_the_resolved_range() {
     assert_eq!(s["f_max_hz"], 5000.0);
     assert_eq!(s["warnings"].as_array().unwrap().len(), 1);
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `spectrum --from` a history decimated without an anti-alias filter
+/// below the run's content is refused: Example 1 recorded every 10th step
+/// of 20 µs (Nyquist 2500 Hz) against its highest rail mode (3107 Hz).
+/// Every 5th step (Nyquist 5000 Hz) is read.
+#[test]
+fn spectrum_from_a_decimated_history_is_refused() {
+    let base = std::env::temp_dir().join(format!("trackdyn-alias-{}", std::process::id()));
+    let scenario = common::analysis("dong-1994");
+    for (every, ok) in [("10", false), ("5", true)] {
+        let run = base.join(format!("run{every}"));
+        let set = format!("output.record_every={every}");
+        let status = common::trackdyn(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--set",
+            &set,
+            "--quiet",
+            "--out",
+            run.to_str().unwrap(),
+        ]);
+        assert!(status.status.success());
+        let spec = base.join(format!("spec{every}"));
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+            .args(["spectrum", "--from", run.to_str().unwrap(), "--quiet", "--out"])
+            .arg(&spec)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&status.stderr);
+        assert_eq!(status.status.success(), ok, "{stderr}");
+        if !ok {
+            assert!(
+                stderr.contains("output.record_every = 10")
+                    && stderr.contains("Nyquist 2500 Hz")
+                    && stderr.contains("3107 Hz"),
+                "{stderr}"
+            );
+            assert!(!spec.exists());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&base);
 }

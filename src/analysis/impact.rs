@@ -16,25 +16,49 @@
 //!    Contact restored after a loss outside every defect span is an event
 //!    of its own (`t_a = t_b = t_i`).
 //! 2. *P1* = the largest raw force in `[t_i, max(t_i, t_b) + p1_window]`.
-//! 3. *P2* = the largest force, low-passed at `cutoff_hz` by a 4th-order
-//!    Butterworth filter run forward and backward (zero phase, so the time
-//!    of the peak is right; the magnitude response is `1/(1 + (f/f_c)^8)`),
-//!    in `[t_i, max(t_i, t_b) + p2_window]`. Its time is the nearest local
-//!    maximum of the force low-passed at [`P2_TIME_CUTOFF_RATIO`]` ×
+//! 3. *The end of the P1 pulse* `t_e`: from the P1 peak, uphill and then
+//!    downhill on the force low-passed at [`P1_END_CUTOFF_RATIO`]` ×
+//!    cutoff_hz` (the P1 ringing, 500–1500 Hz, removed) to its first local
+//!    minimum within the P2 window. Where the force has no such minimum
+//!    (the P1 and P2 responses merge) there is no pulse to cut out and
+//!    `t_e = t_i`.
+//! 4. *P2* = the largest force of the P2 window after the P1 pulse,
+//!    `[t_e, max(t_i, t_b) + p2_window]`, low-passed at `cutoff_hz` by a
+//!    4th-order Butterworth filter run forward and backward over that
+//!    segment alone (zero phase, so the time of the peak is right; the gain
+//!    is `1/(1 + (f/f_c)^8)`; the segment's ends are extended by their odd
+//!    reflection, as `scipy.signal.filtfilt` does, the start's about the
+//!    step-3 force at `t_e`). P2 is thus the
+//!    low-frequency peak of the response *after* P1, as Jenkins et al.
+//!    (1974) define it: "P2 … occurs a few milliseconds after P1, when the
+//!    unsprung mass and the track move together". Filtering the whole
+//!    window instead (as before 2026-12) carried the P1 pulse's own low
+//!    frequencies into the window: on Example 4 "P2" was read 1.8 ms after
+//!    the impact, on the P1 pulse's flank, and hardly depended on the pads
+//!    (114.2–114.5 kN over 20–200 MN/m). Its time is the nearest local
+//!    maximum of the same segment low-passed at [`P2_TIME_CUTOFF_RATIO`]` ×
 //!    cutoff_hz`, if that lies within a quarter period of the finer cut-off
 //!    (else the P2 peak's own): the filter smooths the abrupt start of the
-//!    P2 response and delays its peak (6 % of the time on two damped sines,
-//!    1.8 % after this step).
+//!    P2 response and delays its peak.
+//!
+//! The P2 time is counted from the impact instant like P1's. A force pulse
+//! short against the P2 period excites the P2 mode as an impulse at the
+//! pulse's centroid (the first-moment expansion of the convolution
+//! `∫F(s) h(t − s) ds = I h(t − t_c) + O(width²)`), so the P2 peak comes
+//! `atan(ω_d/σ)/ω_d` after the P1 pulse's centroid
+//! ([`p2_peak_time_s`]); `tests/impact.rs` checks that on Example 4.
 //!
 //! Defaults ([`ImpactOptions`] resolved by [`ImpactOptions::resolve`]):
 //! `p1_window` 2 ms (two periods of a 1 kHz P1); from the model's coupled
 //! P2 mode of frequency `f_P2` (the unsprung mass on the track, from
-//! [`p2_mode`]), `cutoff = 2 f_P2` (the P2 keeps 99.6 % of its amplitude,
-//! a response at 5 f_P2 0.03 %) and `p2_window = 1/f_P2` (one period: the
-//! P2 peak comes a quarter to a half period after the impact). On the
-//! Example 4 track (f_P2 = 27.4 Hz) a fixed 200 Hz cut-off took a 150 Hz
-//! hump 1.4 ms after the impact for P2. Without a P2 mode (or a defect):
-//! 100 Hz and 20 ms.
+//! [`p2_mode`]), `cutoff = 4 f_P2` ([`CUTOFF_PER_P2_MODE`]: a response at
+//! f_P2 keeps 99.998 % of its amplitude, one at 2 f_P2 99.6 %, the P1 band
+//! at 500 Hz and more under 10⁻⁴ on the 27 Hz Example 4 track; the P2
+//! response of a discretely supported track is not a single mode, and on
+//! stiff pads its hump carries 100–200 Hz, which `2 f_P2` cut to half)
+//! and `p2_window = 1/f_P2` (one period: the P2 peak comes a quarter to a
+//! half period after the impact). Without a P2 mode (or a defect): 100 Hz
+//! and 20 ms.
 
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -66,6 +90,11 @@ pub const P1_WINDOW_S: f64 = 2e-3;
 /// Cut-off and P2 window without a P2 mode (Hz, s).
 pub const FALLBACK_CUTOFF_HZ: f64 = 100.0;
 pub const FALLBACK_P2_WINDOW_S: f64 = 20e-3;
+/// The default P2 cut-off as a multiple of the P2 mode's frequency.
+pub const CUTOFF_PER_P2_MODE: f64 = 4.0;
+/// The end of the P1 pulse is found on the force low-passed at this
+/// multiple of the P2 cut-off (see the module's step 3).
+pub const P1_END_CUTOFF_RATIO: f64 = 4.0;
 
 impl ImpactOptions {
     /// Resolved with the model's P2 mode frequency `f_p2` (Hz), if known.
@@ -78,7 +107,7 @@ impl ImpactOptions {
                 .unwrap_or_else(|| f.map_or(FALLBACK_P2_WINDOW_S, |f| 1.0 / f)),
             cutoff_hz: self
                 .cutoff_hz
-                .unwrap_or_else(|| f.map_or(FALLBACK_CUTOFF_HZ, |f| 2.0 * f)),
+                .unwrap_or_else(|| f.map_or(FALLBACK_CUTOFF_HZ, |f| CUTOFF_PER_P2_MODE * f)),
             p2_mode_hz: f,
         }
     }
@@ -101,6 +130,15 @@ pub fn p2_mode(
         .find(|m| m.label.starts_with("P2")))
 }
 
+/// The closed-form time of the peak of a damped oscillator's impulse
+/// response `e^{−σt} sin(ω_d t)`: `atan(ω_d/σ)/ω_d` (s), with `ω = 2πf`,
+/// `σ = ζω`, `ω_d = ω√(1 − ζ²)`; the P2 mode's peak after an impulse.
+pub fn p2_peak_time_s(f_hz: f64, zeta: f64) -> f64 {
+    let w = 2.0 * PI * f_hz;
+    let (sigma, wd) = (zeta * w, w * (1.0 - zeta * zeta).sqrt());
+    (wd / sigma).atan() / wd
+}
+
 /// The cause of an impact that is a wheel landing after a contact loss
 /// rather than a strike on a defect.
 pub const LANDING: &str = "contact restored";
@@ -116,6 +154,9 @@ pub struct Impact {
     /// P1 (N) and its time after the impact (s).
     pub p1_n: f64,
     pub p1_after_s: f64,
+    /// The end of the P1 pulse after the impact (s): P2 is read after it
+    /// (0 where the P1 and P2 responses merge; module step 3).
+    pub p1_end_after_s: f64,
     /// P2 (N, from the low-passed force) and its time after the impact (s).
     pub p2_n: f64,
     pub p2_after_s: f64,
@@ -200,13 +241,24 @@ fn run_sections(sos: &[[f64; 5]; 2], x: &mut [f64]) {
 /// reflection (as `scipy.signal.filtfilt`), `3 fs/fc` samples long (at
 /// most the signal's length − 1).
 pub fn low_pass_zero_phase(x: &[f64], fs: f64, fc: f64) -> Vec<f64> {
+    low_pass_zero_phase_from(x, fs, fc, x.first().copied().unwrap_or(0.0))
+}
+
+/// [`low_pass_zero_phase`] with the start's odd reflection taken about
+/// `start_level` instead of `x[0]`: for a segment cut out of a longer
+/// signal at a point where a smoother version of it is known (the P2
+/// segment starts where the P1 ringing may still put a sample kilonewtons
+/// off the trend; reflecting about that sample puts a kink into the
+/// extension whose ringing moved the flat P2 peak of a ζ = 0.3 response by
+/// 2.6 %, against 0.6 % reflected about the smoothed force).
+pub fn low_pass_zero_phase_from(x: &[f64], fs: f64, fc: f64, start_level: f64) -> Vec<f64> {
     let n = x.len();
     if n < 2 || !(fc > 0.0 && fc < 0.5 * fs) {
         return x.to_vec();
     }
     let pad = ((3.0 * fs / fc).ceil() as usize).min(n - 1);
     let mut y = Vec::with_capacity(n + 2 * pad);
-    y.extend((1..=pad).rev().map(|k| 2.0 * x[0] - x[k]));
+    y.extend((1..=pad).rev().map(|k| 2.0 * start_level - x[k]));
     y.extend_from_slice(x);
     y.extend((1..=pad).map(|k| 2.0 * x[n - 1] - x[n - 1 - k]));
     let sos = butterworth4(fc, fs);
@@ -218,14 +270,13 @@ pub fn low_pass_zero_phase(x: &[f64], fs: f64, fc: f64) -> Vec<f64> {
 }
 
 /// The impacts of one wheel: `t` (s, uniform), `force` (N), its defect
-/// `spans` (time order).
+/// `spans` (time order). Steps 1–4 of the module's description.
 pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> Vec<Impact> {
     if t.len() < 3 {
         return Vec::new();
     }
     let fs = 1.0 / (t[1] - t[0]);
-    let filtered = low_pass_zero_phase(force, fs, s.cutoff_hz);
-    let fine = low_pass_zero_phase(force, fs, P2_TIME_CUTOFF_RATIO * s.cutoff_hz);
+    let smooth = low_pass_zero_phase(force, fs, P1_END_CUTOFF_RATIO * s.cutoff_hz);
     let losses = contact_losses(t, force);
     let ends: Vec<f64> = losses.iter().map(|(a, d)| a + d).collect();
     let mut used = vec![false; losses.len()];
@@ -271,31 +322,64 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
         .filter_map(|(meet, ti, tb, cause)| {
             let end = ti.max(tb);
             let (t1, p1) = peak(force, ti, end + s.p1_window_s)?;
-            let (t2, p2) = peak(&filtered, ti, end + s.p2_window_s)?;
-            // The nearest maximum of the finer signal, if it is the same
-            // peak (within a quarter period at the finer cut-off).
-            let k2 = climb(&fine, index(t2), index(ti), index(end + s.p2_window_s));
-            let quarter = 0.25 / (P2_TIME_CUTOFF_RATIO * s.cutoff_hz);
-            let t2 = if (t[k2] - t2).abs() <= quarter {
-                t[k2]
-            } else {
-                t2
+            let (i_start, i_stop) = (index(ti), index(end + s.p2_window_s));
+            let (i_end, level) = match p1_pulse_end(&smooth, index(t1), i_stop) {
+                Some(k) => (k, smooth[k]),
+                None => (i_start, force[i_start]),
             };
+            let segment = &force[i_end..=i_stop.max(i_end)];
+            let (k2, p2) = p2_peak(segment, level, fs, s.cutoff_hz)?;
             Some(Impact {
                 cause,
                 meets_defect_s: meet,
                 impact_s: ti,
                 p1_n: p1,
                 p1_after_s: t1 - ti,
+                p1_end_after_s: t[i_end] - ti,
                 p2_n: p2,
-                p2_after_s: t2 - ti,
+                p2_after_s: t[i_end + k2] - ti,
             })
         })
         .collect()
 }
 
+/// The end of the P1 pulse (module step 3): from sample `k1` (the P1
+/// peak) uphill on `smooth` to its local maximum, then downhill to the
+/// next local minimum, which must come before `stop` (else None: the
+/// pulse does not end within the window).
+fn p1_pulse_end(smooth: &[f64], k1: usize, stop: usize) -> Option<usize> {
+    let stop = stop.min(smooth.len() - 1);
+    let mut k = k1.min(stop);
+    while k < stop && smooth[k + 1] >= smooth[k] {
+        k += 1;
+    }
+    while k < stop && smooth[k + 1] < smooth[k] {
+        k += 1;
+    }
+    (k < stop).then_some(k)
+}
+
+/// P2 of one segment `x` sampled at `fs` (module step 4), its start
+/// reflected about `level`: the index and value of the largest sample of
+/// `x` low-passed at `cutoff`, the index
+/// moved to the nearest local maximum of `x` low-passed at
+/// [`P2_TIME_CUTOFF_RATIO`]` × cutoff` if that lies within a quarter period
+/// of the finer cut-off.
+fn p2_peak(x: &[f64], level: f64, fs: f64, cutoff: f64) -> Option<(usize, f64)> {
+    let filtered = low_pass_zero_phase_from(x, fs, cutoff, level);
+    let k = (0..filtered.len()).max_by(|&a, &b| filtered[a].total_cmp(&filtered[b]))?;
+    let fine = low_pass_zero_phase_from(x, fs, P2_TIME_CUTOFF_RATIO * cutoff, level);
+    let k_fine = climb(&fine, k, 0, x.len() - 1);
+    let quarter = 0.25 / (P2_TIME_CUTOFF_RATIO * cutoff) * fs;
+    let at = if (k_fine as f64 - k as f64).abs() <= quarter {
+        k_fine
+    } else {
+        k
+    };
+    Some((at, filtered[k]))
+}
 /// The P2 time is read from the force low-passed at this multiple of the
-/// P2 cut-off (see [`impacts`], step 3).
+/// P2 cut-off (see the module's step 4).
 pub const P2_TIME_CUTOFF_RATIO: f64 = 2.0;
 
 /// From sample `k`, uphill on `y` to the nearest local maximum within

@@ -146,12 +146,45 @@ pub struct Psd {
     pub psd: Vec<f64>,
     /// Segments averaged.
     pub segments: usize,
+    /// The rms of each segment after detrending, before the window (units):
+    /// their spread tells a steady state from a transient
+    /// ([`Psd::segment_rms_ratio`]).
+    pub segment_rms: Vec<f64>,
     /// Sampling rate (Hz).
     pub fs: f64,
     pub params: WelchParams,
 }
 
+/// A signal whose largest segment rms exceeds its smallest by more than
+/// this factor (12 dB) is not a steady state: its PSD is that of a
+/// transient (a passage, an impact) averaged with quiet segments. For a
+/// stationary Gaussian signal the ratio of two segment rms values of `N`
+/// independent samples is `1 ± O(1/√N)`; 4 is out of reach of that even
+/// for narrow-band signals and a handful of segments.
+pub const NONSTATIONARY_RMS_RATIO: f64 = 4.0;
+
 impl Psd {
+    /// The largest segment rms over the smallest (∞ when a segment is
+    /// silent, 1 with one segment or none).
+    pub fn segment_rms_ratio(&self) -> f64 {
+        let (lo, hi) = self
+            .segment_rms
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        if self.segment_rms.len() < 2 || hi == 0.0 {
+            1.0
+        } else if lo == 0.0 {
+            f64::INFINITY
+        } else {
+            hi / lo
+        }
+    }
+
+    /// Whether the segments look alike ([`NONSTATIONARY_RMS_RATIO`]).
+    pub fn stationary(&self) -> bool {
+        self.segment_rms_ratio() <= NONSTATIONARY_RMS_RATIO
+    }
+
     /// Bin width (Hz).
     pub fn df(&self) -> f64 {
         self.fs / self.params.nperseg as f64
@@ -215,6 +248,7 @@ pub struct WelchAccumulator {
     fft: std::sync::Arc<dyn realfft::RealToComplex<f64>>,
     sum: Vec<f64>,
     segments: usize,
+    segment_rms: Vec<f64>,
 }
 
 impl std::fmt::Debug for WelchAccumulator {
@@ -247,6 +281,7 @@ impl WelchAccumulator {
             spec,
             fft,
             segments: 0,
+            segment_rms: Vec::new(),
         })
     }
 
@@ -293,6 +328,7 @@ impl WelchAccumulator {
                 }
             }
         }
+        let ms = self.work.iter().map(|w| w * w).sum::<f64>() / n as f64;
         for (w, h) in self.work.iter_mut().zip(&self.window) {
             *w *= h;
         }
@@ -302,6 +338,7 @@ impl WelchAccumulator {
                 *s += c.norm_sqr();
             }
             self.segments += 1;
+            self.segment_rms.push(ms.sqrt());
         }
     }
 
@@ -331,6 +368,7 @@ impl WelchAccumulator {
             frequency_hz: (0..nbins).map(|k| k as f64 * self.fs / n as f64).collect(),
             psd,
             segments: self.segments,
+            segment_rms: self.segment_rms,
             fs: self.fs,
             params: self.params,
         }
@@ -474,11 +512,37 @@ pub struct Reference {
     /// A natural frequency of the system (rather than a kinematic
     /// frequency of the excitation).
     pub resonance: bool,
+    /// For a harmonic `k f_1` of a family of lines: the spacing `f_1`
+    /// between neighbouring lines (Hz). A peak is named after the line only
+    /// within a quarter of it, and only where the resolution can tell the
+    /// lines apart (`1.5 Δf ≤ f_1/4`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spacing_hz: Option<f64>,
+}
+
+impl Reference {
+    /// The half-width of the window (Hz) in which a peak of a spectrum of
+    /// resolution `df` is named after this reference: `max(1.5 Δf,
+    /// tolerance f_ref)`, for a harmonic at most a quarter of the line
+    /// spacing; `None` where the resolution cannot separate neighbouring
+    /// harmonics (`1.5 Δf` above a quarter of the spacing: on a 0.45 s run,
+    /// Δf 12.2 Hz, nearly every peak was "k × sleeper passing", the lines
+    /// being 42 Hz apart).
+    pub fn window_hz(&self, df: f64) -> Option<f64> {
+        let w = (1.5 * df).max(self.tolerance * self.frequency_hz);
+        match self.spacing_hz {
+            Some(sp) if 1.5 * df > 0.25 * sp => None,
+            Some(sp) => Some(w.min(0.25 * sp)),
+            None => Some(w),
+        }
+    }
 }
 
 /// The name of a peak at `f` (Hz) in a spectrum of resolution `df` (Hz):
-/// the nearest kinematic reference within `max(1.5 Δf, tolerance f_ref)`
-/// (the k-th harmonic's tolerance `min(1 %, 0.1/k)`),
+/// the nearest kinematic reference within its [`Reference::window_hz`]
+/// (`max(1.5 Δf, tolerance f_ref)`, the k-th harmonic's tolerance
+/// `min(1 %, 0.1/k)`, at most a quarter of the harmonic spacing, none where
+/// the resolution cannot tell the harmonics apart),
 /// and the nearest resonance within its tolerance. A peak at a kinematic
 /// frequency close to a resonance gets both (`"24 × sleeper passing …, near
 /// pinned-pinned …"`): the excitation line amplified by the resonance is the
@@ -487,7 +551,7 @@ pub fn name_for(f: f64, df: f64, refs: &[Reference]) -> Option<String> {
     let nearest = |resonance: bool| {
         refs.iter()
             .filter(|r| r.resonance == resonance)
-            .filter(|r| (f - r.frequency_hz).abs() <= (1.5 * df).max(r.tolerance * r.frequency_hz))
+            .filter(|r| r.window_hz(df).is_some_and(|w| (f - r.frequency_hz).abs() <= w))
             .min_by(|a, b| {
                 (f - a.frequency_hz)
                     .abs()
@@ -535,25 +599,34 @@ pub fn kinematic_references(
     // the base frequency (0.1/k): with 1 % the window of the 60th
     // sleeper-passing harmonic (±19 Hz at 80 km/h) was wider than the
     // 32 Hz between harmonics, and any peak above 1.6 kHz got a name.
-    let mut push = |f: f64, name: String, k: usize| {
+    let mut push = |f: f64, name: String, k: usize, spacing_hz: Option<f64>| {
         if f <= f_max {
             refs.push(Reference {
                 frequency_hz: f,
                 name,
                 tolerance: 0.01f64.min(0.1 / k as f64),
                 resonance: false,
+                spacing_hz,
             });
         }
     };
+    let f_sleeper = v / sleeper_spacing_m;
     for k in 1..=harmonics {
-        let f = k as f64 * v / sleeper_spacing_m;
-        push(f, format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)), k);
+        let f = k as f64 * f_sleeper;
+        push(
+            f,
+            format!("{}sleeper passing V/d ({f:.1} Hz)", ord(k)),
+            k,
+            Some(f_sleeper),
+        );
         if let Some(r) = wheel_radius_m {
-            let f = k as f64 * v / (2.0 * PI * r);
+            let f1 = v / (2.0 * PI * r);
+            let f = k as f64 * f1;
             push(
                 f,
                 format!("{}wheel revolution V/(2πr) ({f:.1} Hz)", ord(k)),
                 k,
+                Some(f1),
             );
         }
     }
@@ -561,8 +634,9 @@ pub fn kinematic_references(
         let f = v / lambda;
         push(
             f,
-            format!("V/λ of {label} (λ = {lambda:.3} m, {f:.1} Hz)"),
+            format!("{label} (λ = {lambda:.3} m, {f:.1} Hz)"),
             1,
+            None,
         );
     }
     refs
@@ -571,6 +645,55 @@ pub fn kinematic_references(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Harmonics are named within a quarter of their spacing and not at all
+    /// where the resolution cannot tell them apart: at 80 km/h on 0.6 m
+    /// bays (V/d = 37.04 Hz), a 0.45 s run's Δf of 12.2 Hz names no
+    /// harmonic (1.5 Δf = 18.3 Hz > 9.26 Hz), a 2 Hz resolution names the
+    /// 27th (1000.0 Hz) within ±3.70 Hz (0.1/27 of it, a tenth of V/d) but
+    /// not 5 Hz off.
+    #[test]
+    fn harmonics_are_named_only_where_the_resolution_allows() {
+        let v = 80.0 / 3.6;
+        let refs = kinematic_references(v, 0.6, None, &[], None, 2000.0);
+        let f27 = 27.0 * v / 0.6;
+        assert!(name_for(f27, 12.2, &refs).is_none());
+        assert_eq!(
+            name_for(f27 + 2.9, 2.0, &refs).as_deref(),
+            Some("27 × sleeper passing V/d (1000.0 Hz)")
+        );
+        assert!(name_for(f27 + 5.0, 2.0, &refs).is_none());
+        let r27 = refs.iter().find(|r| (r.frequency_hz - f27).abs() < 1e-9).unwrap();
+        assert!((r27.window_hz(2.0).unwrap() - 0.1 * v / 0.6).abs() < 1e-9);
+        assert_eq!(r27.window_hz(6.2), None);
+        // The 1st harmonic: 1 % of 37 Hz is below 1.5 Δf (3 Hz), a quarter
+        // of the spacing (9.26 Hz) above it.
+        assert_eq!(refs[0].window_hz(2.0), Some(3.0));
+    }
+
+    /// Segments alike (white noise) are a steady state; a burst in one
+    /// segment of ten is not, and a silent segment gives an infinite ratio.
+    #[test]
+    fn a_burst_is_not_a_steady_state() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let noise: Vec<f64> = (0..20_480).map(|_| rng.random::<f64>() - 0.5).collect();
+        let p = welch(&noise, 1000.0, &WelchParams::new(2048)).unwrap();
+        assert_eq!(p.segment_rms.len(), 19);
+        assert!(p.stationary() && p.segment_rms_ratio() < 1.2, "{}", p.segment_rms_ratio());
+        let burst: Vec<f64> = noise
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if (10_000..11_000).contains(&i) { 100.0 * v } else { 0.01 * v })
+            .collect();
+        let p = welch(&burst, 1000.0, &WelchParams::new(2048)).unwrap();
+        assert!(!p.stationary() && p.segment_rms_ratio() > 100.0);
+        let mut quiet = noise.clone();
+        quiet[..4096].iter_mut().for_each(|v| *v = 0.0);
+        let p = welch(&quiet, 1000.0, &WelchParams::new(2048)).unwrap();
+        assert_eq!(p.segment_rms_ratio(), f64::INFINITY);
+        assert!(!p.stationary());
+    }
 
     #[test]
     fn dominant_frequency_of_a_sinusoid() {

@@ -135,6 +135,18 @@ pub fn main(a: &Args) -> Result<()> {
     } else {
         dt_run
     };
+    if history.is_some() {
+        let content = trackdyn::analysis::response_spectra::response_content_hz(
+            &inputs,
+            sys.track.rail.highest_bending_frequency_hz(),
+        );
+        trackdyn::analysis::response_spectra::check_history_rate(
+            sim.settings.record_every,
+            dt_run,
+            content,
+        )
+        .with_context(|| format!("spectrum --from {}", a.from.as_ref().map_or(String::new(), |d| d.display().to_string())))?;
+    }
     let settings = options.settings(sys, &inputs, duration, dt)?;
     let params = WelchParams::new(settings.nperseg);
     let recorded = match &history {
@@ -155,6 +167,9 @@ pub fn main(a: &Args) -> Result<()> {
     };
     let run_s = clock.elapsed().as_secs_f64();
     let (spectra, timing) = complete(sys, &inputs, &options, settings, recorded)?;
+    for w in &spectra.warnings {
+        eprintln!("warning: {w}");
+    }
     let clock = std::time::Instant::now();
     report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &warnings, &mut dir)?;
     dir.write_json(

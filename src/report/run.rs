@@ -293,8 +293,8 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     // P1/P2 of the run's first impact on a defect (a landing after a
     // loss only when there is none; a trailing wheel's landing while the
     // leading one strikes is not what the chart is for): the raw force,
-    // the force low-passed for P2 (the same filter, on the history's
-    // samples) and the picked points.
+    // the force after the P1 pulse low-passed for P2 (the same filter on
+    // the same segment, on the history's samples) and the picked points.
     let on_defect =
         |i: &&crate::analysis::impact::Impact| i.cause != crate::analysis::impact::LANDING;
     let pick = |strike: bool| {
@@ -305,6 +305,9 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             .min_by(|a, b| a.1.impact_s.total_cmp(&b.1.impact_s))
     };
     if let Some((w, i)) = pick(true).or_else(|| pick(false)) {
+        use crate::analysis::impact::{
+            low_pass_zero_phase, low_pass_zero_phase_from, P1_END_CUTOFF_RATIO,
+        };
         let raw = col(Channel::ContactForce { wheel: w.wheel - 1 });
         let set = &s.impact_settings;
         let fs = if t.len() > 1 {
@@ -312,7 +315,6 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         } else {
             1.0
         };
-        let low = crate::analysis::impact::low_pass_zero_phase(&raw, fs, set.cutoff_hz);
         let (a, b) = (
             i.impact_s - 0.25 * set.p2_window_s,
             i.impact_s + 1.5 * set.p2_window_s,
@@ -321,6 +323,16 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         let ms = |k: &usize| (t[*k] - i.impact_s) * 1e3;
         let xs: Vec<f64> = k.iter().map(ms).collect();
         let kn = |v: &[f64]| -> Vec<f64> { k.iter().map(|&k| v[k] / 1e3).collect() };
+        // After the P1 pulse: the segment P2 is read from.
+        let after: Vec<usize> = k
+            .iter()
+            .copied()
+            .filter(|&k| t[k] >= i.impact_s + i.p1_end_after_s - 0.5 / fs)
+            .collect();
+        let segment: Vec<f64> = after.iter().map(|&k| raw[k]).collect();
+        let smooth = low_pass_zero_phase(&raw, fs, P1_END_CUTOFF_RATIO * set.cutoff_hz);
+        let level = after.first().map_or(0.0, |&k| smooth[k]);
+        let low = low_pass_zero_phase_from(&segment, fs, set.cutoff_hz, level);
         let chart = Chart::new(
             &format!(
                 "{}: P1 and P2, wheel {} ({})",
@@ -333,9 +345,9 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         )
         .with("contact force", &xs, &kn(&raw))
         .with(
-            &format!("low-passed at {:.0} Hz (zero phase)", set.cutoff_hz),
-            &xs,
-            &kn(&low),
+            &format!("after P1, low-passed at {:.0} Hz", set.cutoff_hz),
+            &after.iter().map(ms).collect::<Vec<_>>(),
+            &low.iter().map(|v| v / 1e3).collect::<Vec<_>>(),
         )
         .with_points(
             "P1, P2",

@@ -40,6 +40,13 @@ pub struct SignalNumbers {
     pub signal: String,
     pub unit: String,
     pub rms: f64,
+    /// rms from 0 to the Nyquist frequency, and above the analysis range.
+    pub rms_total: f64,
+    pub rms_above_range: f64,
+    /// The largest Welch segment rms over the smallest (`null`: a silent
+    /// segment), and whether that makes it a steady state.
+    pub segment_rms_ratio: Option<f64>,
+    pub stationary: bool,
     pub band_level_reference: String,
 }
 
@@ -84,8 +91,9 @@ fn words(name: &str) -> String {
 }
 
 /// Write every output of a spectral analysis into `dir`; `heading` titles
-/// the figures and the report; `warnings` (the scenario's) go into
-/// `spectrum.json` and `report.md`.
+/// the figures and the report; `warnings` (the scenario's) and the
+/// analysis's own ([`ResponseSpectra::warnings`]) go into `spectrum.json`
+/// and `report.md`.
 pub fn write(
     spectra: &ResponseSpectra,
     title: &str,
@@ -94,6 +102,12 @@ pub fn write(
     dir: &mut dyn Files,
 ) -> Result<()> {
     let heading = super::heading(title, subtitle);
+    let warnings: Vec<String> = warnings
+        .iter()
+        .chain(&spectra.warnings)
+        .cloned()
+        .collect();
+    let warnings = &warnings[..];
     let s = &spectra.signals;
     let Some(first) = s.first() else {
         return Ok(());
@@ -170,6 +184,10 @@ pub fn write(
                 signal: x.signal.clone(),
                 unit: x.unit.clone(),
                 rms: x.rms,
+                rms_total: x.rms_total,
+                rms_above_range: x.rms_above_range,
+                segment_rms_ratio: x.segment_rms_ratio,
+                stationary: x.stationary,
                 band_level_reference: x.reference_words.clone(),
             })
             .collect(),
@@ -350,7 +368,7 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[Strin
     let _ = writeln!(m, "{subtitle}\n");
     let _ = writeln!(
         m,
-        "Steady state from t = {:.3} s; Welch (Hann, 50 % overlap, mean removed, one-sided density, as `scipy.signal.welch`) with segments of {} samples ({:.4} s, Δf = {:.4} Hz), {} averaged, sampled at {:.0} Hz. Analysis range {:.2}–{:.0} Hz. Peaks: prominence ≥ {} dB, the {} most prominent per signal, named within max(1.5 Δf, 1 %) of a kinematic frequency or 5 % of a natural frequency.\n",
+        "Steady state from t = {:.3} s; Welch (Hann, 50 % overlap, mean removed, one-sided density, as `scipy.signal.welch`) with segments of {} samples ({:.4} s, Δf = {:.4} Hz), {} averaged, sampled at {:.0} Hz. Analysis range {:.2}–{:.0} Hz. Peaks: prominence ≥ {} dB, the {} most prominent per signal, named within max(1.5 Δf, 1 %) of a kinematic frequency (of a harmonic at most a quarter of the harmonic spacing, and not at all where 1.5 Δf exceeds that) or 5 % of a natural frequency.\n",
         st.settle_s,
         st.nperseg,
         st.segment_s,
@@ -370,8 +388,12 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[Strin
         let _ = writeln!(m);
     }
     let _ = writeln!(m, "## Signals\n");
-    let _ = writeln!(m, "| signal | rms | largest named peaks |");
-    let _ = writeln!(m, "|---|---|---|");
+    let _ = writeln!(
+        m,
+        "| signal | rms | rms above {:.0} Hz | steady state | largest named peaks |",
+        st.f_max_hz
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|");
     for x in &r.signals {
         let mut named: Vec<_> = x.peaks.iter().filter(|p| p.name.is_some()).collect();
         named.sort_by(|a, b| b.psd.total_cmp(&a.psd));
@@ -386,12 +408,22 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[Strin
                 )
             })
             .collect();
+        let steady = if x.stationary {
+            "yes".to_string()
+        } else {
+            match x.segment_rms_ratio {
+                Some(r) => format!("**no** (segment rms ×{r:.1})"),
+                None => "**no** (silent segments)".to_string(),
+            }
+        };
         let _ = writeln!(
             m,
-            "| `{}` | {:.4e} {} | {} |",
+            "| `{}` | {:.4e} {} | {:.4e} | {} | {} |",
             x.signal,
             x.rms,
             x.unit,
+            x.rms_above_range,
+            steady,
             if names.is_empty() {
                 "–".to_string()
             } else {

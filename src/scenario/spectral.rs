@@ -22,6 +22,12 @@ impl Scenario {
             VehicleSpec::SingleWheel(s) => s.wheel_radius_m,
         };
         let mut wavelengths = Vec::new();
+        // A fixed point of the track (the monitored sleeper) feels the
+        // wheels pass: the bogies every L_c, the axles of a bogie L_w apart.
+        if let VehicleSpec::Wagon(w) = self.model.vehicle()? {
+            wavelengths.push((w.bogie_centre_distance_m, "bogie passing V/L_c".to_string()));
+            wavelengths.push((w.wheelset_base_m, "axle passing V/L_w".to_string()));
+        }
         let mut spectra = Vec::new();
         let mut filter = None;
         let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -35,7 +41,8 @@ impl Scenario {
                     let dx = (x1 - x0) / (points.len() - 1) as f64;
                     let z: Vec<f64> = points.iter().map(|p| p.1).collect();
                     if let Some(n) = dominant_frequency(&z, 1.0 / dx, 1.0 / (x1 - x0)) {
-                        wavelengths.push((1.0 / n, format!("the profile of excitation {}", i + 1)));
+                        wavelengths
+                            .push((1.0 / n, format!("V/λ of the profile of excitation {}", i + 1)));
                     }
                 }
             }
