@@ -219,7 +219,10 @@ fn p2_follows_the_pad_stiffness() {
         rows.push((fp2, i.p2_n, j.p2_n, j.track_stiffness_n_per_m));
     }
     let rising = |f: fn(&(f64, f64, f64, f64)) -> f64| rows.windows(2).all(|w| f(&w[1]) > f(&w[0]));
-    assert!(rising(|r| r.0) && rows[3].0 / rows[0].0 - 1.0 < 0.02, "{rows:?}");
+    assert!(
+        rising(|r| r.0) && rows[3].0 / rows[0].0 - 1.0 < 0.02,
+        "{rows:?}"
+    );
     assert!(rising(|r| r.1), "model P2 not rising: {rows:?}");
     assert!(rising(|r| r.2) && rising(|r| r.3), "Jenkins: {rows:?}");
     // The dynamic part rises by a sizeable amount, not within noise.
@@ -236,7 +239,10 @@ fn p2_follows_the_pad_stiffness() {
 /// instant itself (the pulse's start) the time is longer by `t_c`.
 #[test]
 fn the_p2_time_is_the_p2_modes_peak_after_the_p1_pulse() {
-    let o = common::run("zhai-1996", &["output.record_every=1", "run.distance_m=1.5"]);
+    let o = common::run(
+        "zhai-1996",
+        &["output.record_every=1", "run.distance_m=1.5"],
+    );
     let i = impacts_of(&o, 3)[0].clone();
     let j = o.summary.jenkins.clone().unwrap();
     let tau = trackdyn::analysis::impact::p2_peak_time_s(j.p2_mode_hz, j.p2_mode_damping_ratio);
@@ -264,7 +270,10 @@ fn the_p2_time_is_the_p2_modes_peak_after_the_p1_pulse() {
         (after_pulse / tau - 1.0) * 100.0
     );
     assert!(i.p1_end_after_s > i.p1_after_s && i.p2_after_s > i.p1_end_after_s);
-    assert!(common::rel(after_pulse, tau) < 0.25, "{after_pulse} vs {tau}");
+    assert!(
+        common::rel(after_pulse, tau) < 0.25,
+        "{after_pulse} vs {tau}"
+    );
     // The P2 read at every step (the impact recorder) equals the one from
     // this every-step history.
     let spans = [Span {
@@ -273,7 +282,10 @@ fn the_p2_time_is_the_p2_modes_peak_after_the_p1_pulse() {
         cause: i.cause.clone(),
     }];
     let again = impacts(&t, &f, &spans, &o.summary.impact_settings);
-    assert!(common::rel(again[0].p2_n, i.p2_n) < 1e-9, "{again:?} vs {i:?}");
+    assert!(
+        common::rel(again[0].p2_n, i.p2_n) < 1e-9,
+        "{again:?} vs {i:?}"
+    );
 }
 
 /// A broad P1 pulse (a half-sine of 4 ms, 40 kN, as Table 2's impulse
@@ -318,6 +330,15 @@ fn p2_after_a_broad_pulse() {
         (tau + tc) * 1e3
     );
     assert!(common::rel(i.p1_n, p0 + a1 + damped(a2, f2, zeta, i.p1_after_s - tc)) < 0.01);
-    assert!(common::rel(i.p2_n - p0, p2 - p0) < 0.05, "{} vs {}", i.p2_n, p2);
-    assert!(common::rel(i.p2_after_s, tau + tc) < 0.05, "{}", i.p2_after_s);
+    assert!(
+        common::rel(i.p2_n - p0, p2 - p0) < 0.05,
+        "{} vs {}",
+        i.p2_n,
+        p2
+    );
+    assert!(
+        common::rel(i.p2_after_s, tau + tc) < 0.05,
+        "{}",
+        i.p2_after_s
+    );
 }

@@ -146,7 +146,12 @@ fn spectrum_reports_its_warnings() {
     };
     assert_eq!(signal("pad_force_n")["stationary"], false);
     assert_eq!(signal("contact_force_n_w1")["stationary"], true);
-    assert!(signal("contact_force_n_w1")["rms_above_range"].as_f64().unwrap() >= 0.0);
+    assert!(
+        signal("contact_force_n_w1")["rms_above_range"]
+            .as_f64()
+            .unwrap()
+            >= 0.0
+    );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         report.contains("## Warnings\n\n- run.dt_s = 6e-5 s"),
@@ -216,7 +221,13 @@ fn spectrum_from_a_decimated_history_is_refused() {
         assert!(status.status.success());
         let spec = base.join(format!("spec{every}"));
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .args(["spectrum", "--from", run.to_str().unwrap(), "--quiet", "--out"])
+            .args([
+                "spectrum",
+                "--from",
+                run.to_str().unwrap(),
+                "--quiet",
+                "--out",
+            ])
             .arg(&spec)
             .output()
             .unwrap();

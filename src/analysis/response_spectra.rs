@@ -772,7 +772,10 @@ mod tests {
     #[test]
     fn a_decimated_history_with_content_above_its_nyquist_is_refused() {
         let e = check_history_rate(5, 2e-5, 6000.0).unwrap_err().to_string();
-        assert!(e.contains("output.record_every = 5") && e.contains("Nyquist 5000 Hz"), "{e}");
+        assert!(
+            e.contains("output.record_every = 5") && e.contains("Nyquist 5000 Hz"),
+            "{e}"
+        );
         assert!(check_history_rate(5, 2e-5, 4000.0).is_ok());
         assert!(check_history_rate(1, 2e-5, 1e6).is_ok());
     }

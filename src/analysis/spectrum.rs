@@ -551,7 +551,10 @@ pub fn name_for(f: f64, df: f64, refs: &[Reference]) -> Option<String> {
     let nearest = |resonance: bool| {
         refs.iter()
             .filter(|r| r.resonance == resonance)
-            .filter(|r| r.window_hz(df).is_some_and(|w| (f - r.frequency_hz).abs() <= w))
+            .filter(|r| {
+                r.window_hz(df)
+                    .is_some_and(|w| (f - r.frequency_hz).abs() <= w)
+            })
             .min_by(|a, b| {
                 (f - a.frequency_hz)
                     .abs()
@@ -663,7 +666,10 @@ mod tests {
             Some("27 × sleeper passing V/d (1000.0 Hz)")
         );
         assert!(name_for(f27 + 5.0, 2.0, &refs).is_none());
-        let r27 = refs.iter().find(|r| (r.frequency_hz - f27).abs() < 1e-9).unwrap();
+        let r27 = refs
+            .iter()
+            .find(|r| (r.frequency_hz - f27).abs() < 1e-9)
+            .unwrap();
         assert!((r27.window_hz(2.0).unwrap() - 0.1 * v / 0.6).abs() < 1e-9);
         assert_eq!(r27.window_hz(6.2), None);
         // The 1st harmonic: 1 % of 37 Hz is below 1.5 Δf (3 Hz), a quarter
@@ -680,11 +686,21 @@ mod tests {
         let noise: Vec<f64> = (0..20_480).map(|_| rng.random::<f64>() - 0.5).collect();
         let p = welch(&noise, 1000.0, &WelchParams::new(2048)).unwrap();
         assert_eq!(p.segment_rms.len(), 19);
-        assert!(p.stationary() && p.segment_rms_ratio() < 1.2, "{}", p.segment_rms_ratio());
+        assert!(
+            p.stationary() && p.segment_rms_ratio() < 1.2,
+            "{}",
+            p.segment_rms_ratio()
+        );
         let burst: Vec<f64> = noise
             .iter()
             .enumerate()
-            .map(|(i, v)| if (10_000..11_000).contains(&i) { 100.0 * v } else { 0.01 * v })
+            .map(|(i, v)| {
+                if (10_000..11_000).contains(&i) {
+                    100.0 * v
+                } else {
+                    0.01 * v
+                }
+            })
             .collect();
         let p = welch(&burst, 1000.0, &WelchParams::new(2048)).unwrap();
         assert!(!p.stationary() && p.segment_rms_ratio() > 100.0);

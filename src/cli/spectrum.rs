@@ -145,7 +145,14 @@ pub fn main(a: &Args) -> Result<()> {
             dt_run,
             content,
         )
-        .with_context(|| format!("spectrum --from {}", a.from.as_ref().map_or(String::new(), |d| d.display().to_string())))?;
+        .with_context(|| {
+            format!(
+                "spectrum --from {}",
+                a.from
+                    .as_ref()
+                    .map_or(String::new(), |d| d.display().to_string())
+            )
+        })?;
     }
     let settings = options.settings(sys, &inputs, duration, dt)?;
     let params = WelchParams::new(settings.nperseg);

@@ -102,11 +102,7 @@ pub fn write(
     dir: &mut dyn Files,
 ) -> Result<()> {
     let heading = super::heading(title, subtitle);
-    let warnings: Vec<String> = warnings
-        .iter()
-        .chain(&spectra.warnings)
-        .cloned()
-        .collect();
+    let warnings: Vec<String> = warnings.iter().chain(&spectra.warnings).cloned().collect();
     let warnings = &warnings[..];
     let s = &spectra.signals;
     let Some(first) = s.first() else {

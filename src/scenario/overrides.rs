@@ -9,9 +9,16 @@ pub fn override_key(arg: &str) -> &str {
     arg.split_once('=').map_or(arg, |(k, _)| k).trim()
 }
 
+/// Segments a dotted key may have (the deepest scenario key has three,
+/// `excitation.0.depth_m`): a key of thousands of segments is refused
+/// rather than walked.
+pub const MAX_KEY_SEGMENTS: usize = 16;
+
 /// Apply one `key.path=value` override to a TOML table. The value is parsed
 /// as TOML (number, boolean, string, array), else taken as a bare string.
-/// Array elements are addressed by index: `defect.0.depth_m=1e-3`.
+/// Array elements are addressed by index: `defect.0.depth_m=1e-3`. An
+/// empty value (`track.sleepers=`) removes the key, so that its default
+/// applies (nothing happens where the file does not give it).
 pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
     let err = |m: String| Error::Override {
         arg: arg.into(),
@@ -30,13 +37,22 @@ pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
                 .into(),
         ));
     }
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.len() > MAX_KEY_SEGMENTS {
+        return Err(err(format!(
+            "a key has at most {MAX_KEY_SEGMENTS} dotted segments, this one {}",
+            parts.len()
+        )));
+    }
+    if raw.trim().is_empty() {
+        return remove_in(root, &parts).map_err(err);
+    }
     let value: toml::Value = match format!("v = {}", raw.trim()).parse::<toml::Table>() {
         Ok(mut t) => t
             .remove("v")
             .unwrap_or_else(|| toml::Value::String(raw.trim().to_string())),
         Err(_) => toml::Value::String(raw.trim().to_string()),
     };
-    let parts: Vec<&str> = key.split('.').collect();
     let mut node = root;
     for (depth, part) in parts[..parts.len() - 1].iter().enumerate() {
         let next = node
@@ -86,6 +102,56 @@ const ALTERNATIVES: [(&str, &str); 2] = [
     ("run.distance_m", "duration_s"),
 ];
 
+/// Remove the value at `parts` (tables by name, arrays by index); a path
+/// the table does not hold is left as it is.
+fn remove_in(root: &mut toml::Table, parts: &[&str]) -> Result<(), String> {
+    let (last, path) = parts.split_last().ok_or("empty key")?;
+    let mut node: &mut toml::Value = match path.first() {
+        None => {
+            root.remove(*last);
+            return Ok(());
+        }
+        Some(first) => match root.get_mut(*first) {
+            Some(v) => v,
+            None => return Ok(()),
+        },
+    };
+    for part in &path[1..] {
+        node = match node {
+            toml::Value::Table(t) => match t.get_mut(*part) {
+                Some(v) => v,
+                None => return Ok(()),
+            },
+            toml::Value::Array(a) => {
+                let idx: usize = part
+                    .parse()
+                    .map_err(|_| format!("`{part}`: an array element is addressed by index"))?;
+                match a.get_mut(idx) {
+                    Some(v) => v,
+                    None => return Ok(()),
+                }
+            }
+            _ => return Err(format!("`{part}`: its parent is not a table")),
+        };
+    }
+    match node {
+        toml::Value::Table(t) => {
+            t.remove(*last);
+            Ok(())
+        }
+        toml::Value::Array(a) => {
+            let idx: usize = last
+                .parse()
+                .map_err(|_| format!("`{last}`: an array element is addressed by index"))?;
+            if idx < a.len() {
+                a.remove(idx);
+            }
+            Ok(())
+        }
+        _ => Err(format!("`{last}`: its parent is not a table")),
+    }
+}
+
 fn set_in(table: &mut toml::Table, parts: &[&str], value: toml::Value) -> Result<(), String> {
     let mut node = table;
     for part in &parts[..parts.len() - 1] {
@@ -120,6 +186,41 @@ mod tests {
         assert_eq!(t["excitation"][0]["depth_m"].as_float(), Some(2e-3));
         apply_override(&mut t, "excitation=[]").unwrap();
         assert_eq!(t["excitation"].as_array().map(|a| a.len()), Some(0));
+    }
+
+    /// `key=` removes the key (the default applies); a missing one is left
+    /// alone; an array element goes by index.
+    #[test]
+    fn an_empty_value_removes_the_key() {
+        let mut t = table();
+        apply_override(&mut t, "run.speed_kmh=").unwrap();
+        assert!(t["run"].get("speed_kmh").is_none());
+        apply_override(&mut t, "track.sleepers=").unwrap();
+        assert!(t.get("track").is_none());
+        apply_override(&mut t, "excitation.0.depth_m=").unwrap();
+        assert!(t["excitation"][0].get("depth_m").is_none());
+        assert_eq!(
+            t["excitation"][0]["kind"].as_str(),
+            Some("rail_indentation")
+        );
+        apply_override(&mut t, "excitation.0=").unwrap();
+        assert_eq!(t["excitation"].as_array().map(|a| a.len()), Some(0));
+    }
+
+    /// A key of thousands of segments is refused by its length, not walked
+    /// (it overflowed the stack).
+    #[test]
+    fn a_deep_key_is_refused() {
+        let mut t = table();
+        let key = vec!["a"; 5000].join(".");
+        let e = apply_override(&mut t, &format!("{key}=1"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("at most 16 dotted segments, this one 5000"),
+            "{e}"
+        );
+        assert!(apply_override(&mut t, &format!("{}=1", vec!["a"; 16].join("."))).is_ok());
     }
 
     #[test]

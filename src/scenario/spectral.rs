@@ -41,8 +41,10 @@ impl Scenario {
                     let dx = (x1 - x0) / (points.len() - 1) as f64;
                     let z: Vec<f64> = points.iter().map(|p| p.1).collect();
                     if let Some(n) = dominant_frequency(&z, 1.0 / dx, 1.0 / (x1 - x0)) {
-                        wavelengths
-                            .push((1.0 / n, format!("V/λ of the profile of excitation {}", i + 1)));
+                        wavelengths.push((
+                            1.0 / n,
+                            format!("V/λ of the profile of excitation {}", i + 1),
+                        ));
                     }
                 }
             }
