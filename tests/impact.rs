@@ -16,6 +16,25 @@ fn damped(a: f64, f: f64, zeta: f64, tau: f64) -> f64 {
     a * (-zeta * w * tau).exp() * (wd * tau).sin()
 }
 
+/// The impacts of `signal` sampled at `fs` for 5000 samples, one event at
+/// `t0`, settings from a P2 mode at `f2`.
+fn synthetic_impacts(
+    signal: &dyn Fn(f64) -> f64,
+    t0: f64,
+    fs: f64,
+    f2: f64,
+) -> Vec<trackdyn::analysis::impact::Impact> {
+    let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
+    let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
+    let settings = ImpactOptions::default().resolve(Some(f2));
+    let spans = [Span {
+        from_s: t0,
+        to_s: t0,
+        cause: "synthetic".into(),
+    }];
+    impacts(&t, &f, &spans, &settings)
+}
+
 /// Two damped sines after an impact at 50 ms on a 100 kN static load: P1
 /// an 80 kN, 1 kHz one, P2 a 40 kN one at `f2` (ζ = `zeta` both),
 /// sampled at 50 kHz. P1 is the peak of the sum (closed form sampled at
@@ -25,15 +44,7 @@ fn damped(a: f64, f: f64, zeta: f64, tau: f64) -> f64 {
 fn two_damped_sines(f2: f64, zeta: f64) {
     let (p0, t0, fs) = (100e3, 0.05, 50e3);
     let signal = |t: f64| p0 + damped(80e3, 1000.0, zeta, t - t0) + damped(40e3, f2, zeta, t - t0);
-    let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
-    let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
-    let settings = ImpactOptions::default().resolve(Some(f2));
-    let spans = [Span {
-        from_s: t0,
-        to_s: t0,
-        cause: "synthetic".into(),
-    }];
-    let found = impacts(&t, &f, &spans, &settings);
+    let found = synthetic_impacts(&signal, t0, fs, f2);
     assert_eq!(found.len(), 1);
     let i = &found[0];
     // Closed-form references.
@@ -308,15 +319,7 @@ fn p2_after_a_broad_pulse() {
         };
         p0 + pulse + damped(a2, f2, zeta, tau - tc)
     };
-    let t: Vec<f64> = (0..5000).map(|i| i as f64 / fs).collect();
-    let f: Vec<f64> = t.iter().map(|&t| signal(t)).collect();
-    let settings = ImpactOptions::default().resolve(Some(f2));
-    let spans = [Span {
-        from_s: t0,
-        to_s: t0,
-        cause: "synthetic".into(),
-    }];
-    let i = impacts(&t, &f, &spans, &settings)[0].clone();
+    let i = synthetic_impacts(&signal, t0, fs, f2)[0].clone();
     let tau = trackdyn::analysis::impact::p2_peak_time_s(f2, zeta);
     let p2 = p0 + damped(a2, f2, zeta, tau);
     eprintln!(
