@@ -276,7 +276,7 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
         return Vec::new();
     }
     let fs = 1.0 / (t[1] - t[0]);
-    let smooth = low_pass_zero_phase(force, fs, P1_END_CUTOFF_RATIO * s.cutoff_hz);
+    let smooth = p1_end_smoothing(force, fs, s.cutoff_hz);
     let losses = contact_losses(t, force);
     let ends: Vec<f64> = losses.iter().map(|(a, d)| a + d).collect();
     let mut used = vec![false; losses.len()];
@@ -341,6 +341,13 @@ pub fn impacts(t: &[f64], force: &[f64], spans: &[Span], s: &ImpactSettings) -> 
             })
         })
         .collect()
+}
+
+/// The force smoothed for finding the end of the P1 pulse (module step 3):
+/// low-passed at [`P1_END_CUTOFF_RATIO`]` × cutoff_hz`. Its value where the
+/// pulse ends is the level the P2 segment's start is reflected about.
+pub fn p1_end_smoothing(force: &[f64], fs: f64, cutoff_hz: f64) -> Vec<f64> {
+    low_pass_zero_phase(force, fs, P1_END_CUTOFF_RATIO * cutoff_hz)
 }
 
 /// The end of the P1 pulse (module step 3): from sample `k1` (the P1

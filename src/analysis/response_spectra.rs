@@ -8,11 +8,11 @@
 use serde::Serialize;
 
 use super::modes::ModalAnalysis;
+use super::peak_names::{name_for, references, Reference};
 use super::prediction::{predict, Prediction, RoughnessInput};
 use super::receptance::log_grid;
-use super::spectrum::{
-    name_for, peaks_db, third_octave_bands, Band, Psd, Reference, NONSTATIONARY_RMS_RATIO,
-};
+use super::spectral_checks::{model_range_warnings, signal_warnings};
+use super::spectrum::{peaks_db, third_octave_bands, Band, Psd};
 use crate::error::{Error, Result};
 use crate::model::system::System;
 use crate::results::channel::{BedLayer, Channel};
@@ -565,142 +565,6 @@ pub fn analyse(
     }
 }
 
-/// The highest frequency a run's responses carry (Hz): the highest rail
-/// mode kept `f_rail`, or the top of the rail roughness at the run's speed
-/// when no contact filter cuts it (the wheel follows the roughness
-/// kinematically there, whatever the rail modes).
-pub fn response_content_hz(inputs: &SpectralInputs, f_rail: f64) -> f64 {
-    match (&inputs.roughness, inputs.roughness_band_hz) {
-        (Some(r), Some((_, hi))) if r.contact_filter_m.is_none() => f_rail.max(hi),
-        _ => f_rail,
-    }
-}
-
-/// Refuses a history sampled every `every` steps of `dt_run` s (a run's
-/// `output.record_every`) when its Nyquist frequency lies below the
-/// content the run can carry (`content_hz`, [`response_content_hz`]): the
-/// history is decimated without an anti-alias filter, so that content
-/// folds below the Nyquist frequency and the spectrum is wrong without a
-/// sign (Example 2 read at record_every = 5: a 500 Hz band ratio of 1.111
-/// against 1.031, the pad force rms 27 % high).
-pub fn check_history_rate(every: usize, dt_run: f64, content_hz: f64) -> Result<()> {
-    let nyquist = 0.5 / (every as f64 * dt_run);
-    if every > 1 && nyquist < content_hz {
-        return Err(crate::Error::invalid(
-            "output.record_every",
-            every,
-            format!(
-                "the history holds every {every}th step (Nyquist {nyquist:.0} Hz) without an anti-alias filter, and the run carries content up to {content_hz:.0} Hz, which folds below the Nyquist frequency: run the spectrum from the scenario (trackdyn spectrum SCENARIO, every step), or rerun with output.record_every = 1"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Power above the analysis range beyond this share of the total is
-/// warned about (an rms ratio of √0.1 = 0.32).
-pub const ABOVE_RANGE_POWER_SHARE: f64 = 0.1;
-
-/// The warnings of the analysed signals, one per kind: transients
-/// analysed as a steady state; much of a signal's power above the analysis
-/// range.
-fn signal_warnings(signals: &[SignalSpectrum]) -> Vec<String> {
-    let mut w = Vec::new();
-    let transient: Vec<String> = signals
-        .iter()
-        .filter(|x| !x.stationary)
-        .map(|x| {
-            let r = match x.segment_rms_ratio {
-                None => "silent segments".to_string(),
-                Some(r) if r > 1e3 => "over ×1000".to_string(),
-                Some(r) => format!("×{r:.1}"),
-            };
-            format!("{} ({r})", x.signal)
-        })
-        .collect();
-    if !transient.is_empty() {
-        w.push(format!(
-            "not a steady state: {}: the rms of their Welch segments differ by more than ×{NONSTATIONARY_RMS_RATIO}, so their spectra are those of transients (an impact, a wheel passing a fixed sleeper) averaged with quiet segments, not steady-state PSDs (on a moving window the monitored sleeper's signals are steady only while the wagon is over it: analyse the signals under a wheel)",
-            transient.join(", ")
-        ));
-    }
-    let above: Vec<String> = signals
-        .iter()
-        .filter(|x| {
-            let total = x.rms_total * x.rms_total;
-            total > 0.0 && x.rms_above_range.powi(2) > ABOVE_RANGE_POWER_SHARE * total
-        })
-        .map(|x| {
-            format!(
-                "{} ({:.0} %, rms {:.4e} of {:.4e} {})",
-                x.signal,
-                100.0 * (x.rms_above_range / x.rms_total).powi(2),
-                x.rms_above_range,
-                x.rms_total,
-                x.unit
-            )
-        })
-        .collect();
-    if !above.is_empty() {
-        w.push(format!(
-            "power above the analysis range ({:.0} % or more of the total) that the rms, bands and peaks leave out: {} (raise --f-max-hz, or filter the excitation)",
-            100.0 * ABOVE_RANGE_POWER_SHARE,
-            above.join(", ")
-        ));
-    }
-    w
-}
-
-/// A response with more than this share of its power above the highest
-/// rail mode kept is warned about: the model cannot resolve it.
-pub const BEYOND_RAIL_MODES_POWER_SHARE: f64 = 0.01;
-
-/// Warnings of a spectral analysis about the model's own resolved range:
-/// the roughness reaching beyond the highest rail mode kept `f_rail` (Hz)
-/// without a contact filter, and responses with power beyond it.
-pub fn model_range_warnings(
-    spectra: &ResponseSpectra,
-    inputs: &SpectralInputs,
-    f_rail: f64,
-) -> Vec<String> {
-    let mut w = Vec::new();
-    if let (Some(r), Some((_, hi))) = (&inputs.roughness, inputs.roughness_band_hz) {
-        if r.contact_filter_m.is_none() && hi > f_rail {
-            w.push(format!(
-                "the roughness reaches {hi:.0} Hz at {:.1} km/h, beyond the highest rail mode kept ({f_rail:.0} Hz), with no contact filter: the response above it is not resolved (set the roughness excitation's contact_filter_m, shorten its band, or keep more rail modes with track.rail_modes)",
-                inputs.speed_m_per_s * 3.6
-            ));
-        }
-    }
-    let beyond: Vec<String> = spectra
-        .signals
-        .iter()
-        .filter_map(|x| {
-            let nyq = x.psd.fs / 2.0;
-            let beyond = x.psd.power_between(f_rail, nyq);
-            let total = x.rms_total * x.rms_total;
-            (f_rail < nyq && total > 0.0 && beyond > BEYOND_RAIL_MODES_POWER_SHARE * total).then(
-                || {
-                    format!(
-                        "{} ({:.1} %, rms {:.4e} {})",
-                        x.signal,
-                        100.0 * beyond / total,
-                        beyond.sqrt(),
-                        x.unit
-                    )
-                },
-            )
-        })
-        .collect();
-    if !beyond.is_empty() {
-        w.push(format!(
-            "power above the highest rail mode kept ({f_rail:.0} Hz), where the model is truncated: {} (keep more rail modes with track.rail_modes, or filter the excitation)",
-            beyond.join(", ")
-        ));
-    }
-    w
-}
-
 /// Time-domain and predicted power (units²) over the Welch bins in
 /// `[lo, hi)` Hz farther than [`LINE_HALF_WIDTH_BINS`] bins from every
 /// `k f_line`: `Σ S_k Δf` both, the prediction interpolated at the bins.
@@ -723,60 +587,4 @@ fn off_lines(psd: &Psd, p: &Prediction, pred: &[f64], lo: f64, hi: f64, f_line: 
     let at: Vec<f64> = bins.iter().map(|&k| psd.frequency_hz[k]).collect();
     let predicted = p.mean_at(pred, &at) * at.len() as f64 * df;
     (time, predicted)
-}
-
-/// Everything peaks are named after, below `f_max`: the kinematic
-/// frequencies of [`kinematic_references`](super::spectrum::kinematic_references)
-/// (every harmonic below `f_max`; the wheel revolution only with a wheel
-/// excitation) and
-/// the named natural frequencies of the coupled system `(frequency, label)`
-/// (tolerance 5 %).
-pub fn references(
-    speed_m_per_s: f64,
-    sleeper_spacing_m: f64,
-    wheel_radius_m: Option<f64>,
-    wavelengths: &[(f64, String)],
-    modes: &[(f64, String)],
-    f_max: f64,
-) -> Vec<Reference> {
-    let mut r = super::spectrum::kinematic_references(
-        speed_m_per_s,
-        sleeper_spacing_m,
-        wheel_radius_m,
-        wavelengths,
-        None,
-        f_max,
-    );
-    r.extend(
-        modes
-            .iter()
-            .filter(|(f, _)| *f <= f_max)
-            .map(|(f, label)| Reference {
-                frequency_hz: *f,
-                name: format!("{label} ({f:.1} Hz)"),
-                tolerance: 0.05,
-                resonance: true,
-                spacing_hz: None,
-            }),
-    );
-    r
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A history at every 5th step of 20 µs (Nyquist 5 kHz) is refused when
-    /// the run carries content up to 6 kHz, accepted up to 4 kHz; every
-    /// step is always accepted. The message names the key and the rule.
-    #[test]
-    fn a_decimated_history_with_content_above_its_nyquist_is_refused() {
-        let e = check_history_rate(5, 2e-5, 6000.0).unwrap_err().to_string();
-        assert!(
-            e.contains("output.record_every = 5") && e.contains("Nyquist 5000 Hz"),
-            "{e}"
-        );
-        assert!(check_history_rate(5, 2e-5, 4000.0).is_ok());
-        assert!(check_history_rate(1, 2e-5, 1e6).is_ok());
-    }
 }

@@ -135,24 +135,11 @@ pub fn main(a: &Args) -> Result<()> {
     } else {
         dt_run
     };
-    if history.is_some() {
-        let content = trackdyn::analysis::response_spectra::response_content_hz(
-            &inputs,
-            sys.track.rail.highest_bending_frequency_hz(),
-        );
-        trackdyn::analysis::response_spectra::check_history_rate(
-            sim.settings.record_every,
-            dt_run,
-            content,
-        )
-        .with_context(|| {
-            format!(
-                "spectrum --from {}",
-                a.from
-                    .as_ref()
-                    .map_or(String::new(), |d| d.display().to_string())
-            )
-        })?;
+    if let Some(dir) = &a.from {
+        use trackdyn::analysis::spectral_checks::{check_history_rate, response_content_hz};
+        let content = response_content_hz(&inputs, sys.track.rail.highest_bending_frequency_hz());
+        check_history_rate(sim.settings.record_every, dt_run, content)
+            .with_context(|| format!("spectrum --from {}", dir.display()))?;
     }
     let settings = options.settings(sys, &inputs, duration, dt)?;
     let params = WelchParams::new(settings.nperseg);

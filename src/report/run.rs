@@ -305,9 +305,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             .min_by(|a, b| a.1.impact_s.total_cmp(&b.1.impact_s))
     };
     if let Some((w, i)) = pick(true).or_else(|| pick(false)) {
-        use crate::analysis::impact::{
-            low_pass_zero_phase, low_pass_zero_phase_from, P1_END_CUTOFF_RATIO,
-        };
+        use crate::analysis::impact::{low_pass_zero_phase_from, p1_end_smoothing};
         let raw = col(Channel::ContactForce { wheel: w.wheel - 1 });
         let set = &s.impact_settings;
         let fs = if t.len() > 1 {
@@ -330,7 +328,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             .filter(|&k| t[k] >= i.impact_s + i.p1_end_after_s - 0.5 / fs)
             .collect();
         let segment: Vec<f64> = after.iter().map(|&k| raw[k]).collect();
-        let smooth = low_pass_zero_phase(&raw, fs, P1_END_CUTOFF_RATIO * set.cutoff_hz);
+        let smooth = p1_end_smoothing(&raw, fs, set.cutoff_hz);
         let level = after.first().map_or(0.0, |&k| smooth[k]);
         let low = low_pass_zero_phase_from(&segment, fs, set.cutoff_hz, level);
         let chart = Chart::new(

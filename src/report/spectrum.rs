@@ -9,8 +9,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::analysis::peak_names::Reference;
 use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
-use crate::analysis::spectrum::Reference;
 use crate::error::Result;
 use crate::output::Files;
 use crate::plot::{render, Chart};

@@ -106,50 +106,48 @@ const ALTERNATIVES: [(&str, &str); 2] = [
 /// the table does not hold is left as it is.
 fn remove_in(root: &mut toml::Table, parts: &[&str]) -> Result<(), String> {
     let (last, path) = parts.split_last().ok_or("empty key")?;
-    let mut node: &mut toml::Value = match path.first() {
-        None => {
-            root.remove(*last);
-            return Ok(());
-        }
-        Some(first) => match root.get_mut(*first) {
-            Some(v) => v,
-            None => return Ok(()),
-        },
-    };
-    for part in &path[1..] {
-        node = match node {
-            toml::Value::Table(t) => match t.get_mut(*part) {
-                Some(v) => v,
-                None => return Ok(()),
-            },
-            toml::Value::Array(a) => {
-                let idx: usize = part
-                    .parse()
-                    .map_err(|_| format!("`{part}`: an array element is addressed by index"))?;
-                match a.get_mut(idx) {
-                    Some(v) => v,
-                    None => return Ok(()),
-                }
-            }
-            _ => return Err(format!("`{part}`: its parent is not a table")),
+    let node = root;
+    let mut parent: Option<&mut toml::Value> = None;
+    for part in path {
+        let here = match parent.take() {
+            None => node.get_mut(*part),
+            Some(v) => child(v, part)?,
         };
-    }
-    match node {
-        toml::Value::Table(t) => {
-            t.remove(*last);
-            Ok(())
+        match here {
+            Some(v) => parent = Some(v),
+            None => return Ok(()),
         }
-        toml::Value::Array(a) => {
-            let idx: usize = last
-                .parse()
-                .map_err(|_| format!("`{last}`: an array element is addressed by index"))?;
+    }
+    match parent {
+        None => {
+            node.remove(*last);
+        }
+        Some(toml::Value::Table(t)) => {
+            t.remove(*last);
+        }
+        Some(toml::Value::Array(a)) => {
+            let idx = index_of(last)?;
             if idx < a.len() {
                 a.remove(idx);
             }
-            Ok(())
         }
-        _ => Err(format!("`{last}`: its parent is not a table")),
+        Some(_) => return Err(format!("`{last}`: its parent is not a table")),
     }
+    Ok(())
+}
+
+/// The element `part` of a table (by name) or an array (by index).
+fn child<'a>(v: &'a mut toml::Value, part: &str) -> Result<Option<&'a mut toml::Value>, String> {
+    match v {
+        toml::Value::Table(t) => Ok(t.get_mut(part)),
+        toml::Value::Array(a) => Ok(a.get_mut(index_of(part)?)),
+        _ => Err(format!("`{part}`: its parent is not a table")),
+    }
+}
+
+fn index_of(part: &str) -> Result<usize, String> {
+    part.parse()
+        .map_err(|_| format!("`{part}`: an array element is addressed by index"))
 }
 
 fn set_in(table: &mut toml::Table, parts: &[&str], value: toml::Value) -> Result<(), String> {
