@@ -121,7 +121,12 @@ fn sampled_parameters() {
             r.parameters[0]
         );
     }
-    let stats = monte_carlo_stats(mc.seed, &mc.sample, &runs);
+    let stats = monte_carlo_stats(
+        mc.seed,
+        &mc.sample,
+        &[trackdyn::batch::Quantity::MaxContactForce],
+        &runs,
+    );
     let p = &stats.parameters[0];
     let p1: Vec<f64> = runs.iter().map(|r| r.max_contact_force_n).collect();
     let k: Vec<f64> = runs.iter().map(|r| r.parameters[0]).collect();
@@ -173,4 +178,106 @@ fn sampled_parameters() {
         "{}",
         errors[0]
     );
+}
+
+/// `--quantity p2` on Example 4's joint with a sampled pad stiffness: the
+/// statistics in `stats.json` are those of `runs.csv`'s `p2_max_n` column
+/// (mean, sample std, min, max, median computed here), `stats.md` gives
+/// them, figures `exceedance_p2_max_n` and `histogram_p2_max_n` are
+/// written, and P2 correlates with the pad stiffness. A log-normal of
+/// mean 44 (N/m: a unit slip for 44 MN/m) and a cov of 1.5 are warned
+/// about.
+#[test]
+fn a_chosen_quantity_has_the_statistics_of_its_column() {
+    let out = std::env::temp_dir().join(format!("trackdyn-mc-q-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = |sample: &str, out: &std::path::Path| {
+        Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+            .args([
+                "montecarlo",
+                common::analysis("zhai-1996").to_str().unwrap(),
+                "--runs",
+                "5",
+                "--sample",
+                sample,
+                "--quantity",
+                "p2",
+                "--quantity",
+                "max_contact_force_n",
+                "--set",
+                "run.dt_s=4e-5",
+                "--set",
+                "run.distance_m=1.5",
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap()
+    };
+    let o = run("pad.stiffness_n_per_m=lognormal:44e6:0.3", &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header.iter().position(|h| *h == "p2_max_n").unwrap();
+    let mut p2: Vec<f64> = lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect();
+    let n = p2.len() as f64;
+    let mean = p2.iter().sum::<f64>() / n;
+    let std = (p2.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    p2.sort_by(f64::total_cmp);
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
+    let q = &stats["quantities"][0];
+    assert_eq!(q["quantity"], "p2_max_n");
+    assert_eq!(q["runs_with_value"], 5);
+    let s = &q["summary"];
+    // runs.csv holds 10 significant digits: each value within 5e-10 of
+    // its size, and so are the statistics (absolutely).
+    let tol = 1e-9 * p2[4];
+    for (got, want) in [
+        (&s["mean"]["value"], mean),
+        (&s["std"], std),
+        (&s["min"], p2[0]),
+        (&s["max"], p2[4]),
+        (&s["percentiles"][0][1]["value"], p2[2]),
+    ] {
+        assert!(
+            (got.as_f64().unwrap() - want).abs() < tol,
+            "{got} vs {want}"
+        );
+    }
+    assert!(q["correlations"][0].as_f64().unwrap() > 0.9, "{q}");
+    assert_eq!(stats["quantities"][1]["quantity"], "max_contact_force_n");
+    let md = std::fs::read_to_string(out.join("stats.md")).unwrap();
+    assert!(md.contains("### largest P2 (`p2_max_n`, kN)"), "{md}");
+    assert!(
+        md.contains(&format!("| mean [95 % CI] | {:.4} [", mean / 1e3)),
+        "{md}"
+    );
+    for f in [
+        "exceedance_p2_max_n.png",
+        "histogram_p2_max_n.svg",
+        "exceedance.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // A unit slip and a wide distribution: warned (stderr, stats.json).
+    let slip = out.with_extension("slip");
+    let o = run("pad.stiffness_n_per_m=lognormal:44:1.5", &slip);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("coefficient of variation 1.500 above 1")
+            && stderr
+                .contains("5 of 5 draws lie outside 1e4–1e11, the plausible range of a stiffness"),
+        "{stderr}"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(slip.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["warnings"].as_array().unwrap().len(), 2);
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&slip);
 }

@@ -22,7 +22,9 @@ use crate::error::{Error, Result};
 use crate::results::channel::Channel;
 use crate::scenario::Scenario;
 
+pub mod quantity;
 pub mod sample;
+pub use quantity::Quantity;
 pub use sample::{Distribution, Sample};
 
 /// Most points of one sweep.
@@ -389,6 +391,14 @@ pub struct Realisation {
     pub contact_loss_max_s: f64,
     /// Largest P2 (N) where the run has impacts.
     pub p2_max_n: Option<f64>,
+    /// Largest P1 (N) where the run has impacts.
+    #[serde(default)]
+    pub p1_max_n: Option<f64>,
+    /// Largest compression of a secondary and of a primary suspension (N).
+    #[serde(default)]
+    pub secondary_force_max_n: Option<f64>,
+    #[serde(default)]
+    pub primary_force_max_n: Option<f64>,
 }
 
 impl MonteCarlo {
@@ -500,6 +510,9 @@ impl MonteCarlo {
                     contact_force_std_n: s.contact_force_std_n.iter().cloned().fold(0.0, f64::max),
                     contact_loss_max_s: row.contact_loss_max_s,
                     p2_max_n: row.p2_max_n,
+                    p1_max_n: row.p1_max_n,
+                    secondary_force_max_n: row.secondary_force_max_n,
+                    primary_force_max_n: row.primary_force_max_n,
                 })
             })
             .collect()
@@ -518,6 +531,26 @@ pub struct MonteCarloStats {
     /// Each sampled parameter: its distribution, the sample's statistics
     /// and its correlation with the largest contact force.
     pub parameters: Vec<ParameterStats>,
+    /// Each quantity asked for (`--quantity`), its statistics over the runs
+    /// that have it and its correlation with each sampled parameter.
+    pub quantities: Vec<QuantityStats>,
+    /// Samples whose coefficient of variation exceeds 1, or whose draws lie
+    /// outside the plausible range of their key
+    /// ([`sample::sample_warnings`]); quantities some runs lack.
+    pub warnings: Vec<String>,
+}
+
+/// One quantity over the study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QuantityStats {
+    pub quantity: Quantity,
+    /// Runs that have a value (P1, P2: those with an impact).
+    pub runs_with_value: usize,
+    /// Statistics over those runs.
+    pub summary: Option<crate::analysis::statistics::Summary>,
+    /// Pearson's correlation with each sampled parameter, in `--sample`
+    /// order (None where undefined).
+    pub correlations: Vec<Option<f64>>,
 }
 
 /// A sampled parameter over the study.
@@ -531,8 +564,13 @@ pub struct ParameterStats {
 }
 
 /// Statistics of the realisations (in run order, whatever the order of
-/// completion).
-pub fn monte_carlo_stats(seed: u64, sample: &[Sample], runs: &[Realisation]) -> MonteCarloStats {
+/// completion), with those of each of `quantities`.
+pub fn monte_carlo_stats(
+    seed: u64,
+    sample: &[Sample],
+    quantities: &[Quantity],
+    runs: &[Realisation],
+) -> MonteCarloStats {
     use crate::analysis::statistics::summarise;
     let col = |f: &dyn Fn(&Realisation) -> f64| -> Vec<f64> { runs.iter().map(f).collect() };
     let p2: Vec<f64> = runs.iter().filter_map(|r| r.p2_max_n).collect();
@@ -551,8 +589,52 @@ pub fn monte_carlo_stats(seed: u64, sample: &[Sample], runs: &[Realisation]) -> 
             }
         })
         .collect();
+    let mut warnings = sample::sample_warnings(
+        sample,
+        &runs
+            .iter()
+            .map(|r| r.parameters.clone())
+            .collect::<Vec<_>>(),
+    );
+    let quantities = quantities
+        .iter()
+        .map(|&q| {
+            let with: Vec<(usize, f64)> = runs
+                .iter()
+                .enumerate()
+                .filter_map(|(i, r)| q.of(r).map(|v| (i, v)))
+                .collect();
+            if with.len() < runs.len() {
+                warnings.push(format!(
+                    "--quantity {}: {} of {} runs have none (no impact), its statistics are over the other {}",
+                    q.name(),
+                    runs.len() - with.len(),
+                    runs.len(),
+                    with.len()
+                ));
+            }
+            let y: Vec<f64> = with.iter().map(|p| p.1).collect();
+            let correlations = (0..sample.len())
+                .map(|j| {
+                    let x: Vec<f64> = with
+                        .iter()
+                        .map(|&(i, _)| runs[i].parameters.get(j).copied().unwrap_or(f64::NAN))
+                        .collect();
+                    Some(sample::correlation(&x, &y)).filter(|c| c.is_finite())
+                })
+                .collect();
+            QuantityStats {
+                quantity: q,
+                runs_with_value: with.len(),
+                summary: summarise(&y),
+                correlations,
+            }
+        })
+        .collect();
     MonteCarloStats {
         parameters,
+        quantities,
+        warnings,
         runs: runs.len(),
         seed,
         max_contact_force_n: summarise(&col(&|r| r.max_contact_force_n)),

@@ -149,7 +149,12 @@ pub fn main(
         sample: Vec::new(),
     };
     let runs = mc.run(&rough, 0..mc.runs, &|| {})?;
-    let stats = trackdyn::batch::monte_carlo_stats(mc.seed, &mc.sample, &runs);
+    let stats = trackdyn::batch::monte_carlo_stats(
+        mc.seed,
+        &mc.sample,
+        &[trackdyn::batch::Quantity::MaxContactForce],
+        &runs,
+    );
     let mut dir = create(&out.join("montecarlo-rough-track-fra4"))?;
     report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
     files += dir.file_count();

@@ -108,7 +108,13 @@ pub fn main(a: &Args) -> Result<()> {
                 .collect::<std::result::Result<_, _>>()?;
             let sample: Vec<trackdyn::batch::Sample> =
                 serde_json::from_value(first.study["sample"].clone()).unwrap_or_default();
-            let stats = monte_carlo_stats(seed, &sample, &runs);
+            let quantities: Vec<trackdyn::batch::Quantity> = match first.study.get("quantity") {
+                Some(v) => trackdyn::batch::quantity::parse_list(&serde_json::from_value::<
+                    Vec<String>,
+                >(v.clone())?)?,
+                None => vec![trackdyn::batch::Quantity::MaxContactForce],
+            };
+            let stats = monte_carlo_stats(seed, &sample, &quantities, &runs);
             report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
         }
         other => {

@@ -30,6 +30,14 @@ pub struct Args {
     /// index.
     #[arg(long, value_name = "KEY=DIST")]
     pub sample: Vec<String>,
+    /// A scalar of each run to summarise (statistics in stats.json and
+    /// stats.md, exceedance and histogram figures), repeatable: a runs.csv
+    /// column (max_contact_force_n, p1_max_n, p2_max_n, dynamic_factor,
+    /// min_contact_force_n, contact_force_std_n, contact_loss_max_s,
+    /// secondary_force_max_n, primary_force_max_n) or p1, p2
+    /// [default: max_contact_force_n].
+    #[arg(long = "quantity", value_name = "NAME")]
+    pub quantities: Vec<String>,
     /// Run only the K-th of N contiguous parts of the runs and write its
     /// `part.json`; `trackdyn merge` combines the parts.
     #[arg(long, value_name = "K/N")]
@@ -48,6 +56,7 @@ pub fn main(args: &Args) -> Result<()> {
             .map(|s| trackdyn::batch::Sample::parse(s))
             .collect::<trackdyn::Result<_>>()?,
     };
+    let quantities = trackdyn::batch::quantity::parse_list(&args.quantities)?;
     let (sc, _, _) = mc.scenario(&a.scenario, 0)?;
     let target = a.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(format!("{}-montecarlo", super::stem(&a.scenario)))
@@ -75,7 +84,8 @@ pub fn main(args: &Args) -> Result<()> {
     pb.finish_and_clear();
     if args.shard.is_some() {
         let study = serde_json::json!({
-            "runs": mc.runs, "seed": mc.seed, "set": mc.set, "sample": mc.sample
+            "runs": mc.runs, "seed": mc.seed, "set": mc.set, "sample": mc.sample,
+            "quantity": quantities
         });
         let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
         return super::merge::write_part(
@@ -89,23 +99,29 @@ pub fn main(args: &Args) -> Result<()> {
             dir,
         );
     }
-    let stats = monte_carlo_stats(args.seed, &mc.sample, &runs);
+    let stats = monte_carlo_stats(args.seed, &mc.sample, &quantities, &runs);
+    for w in &stats.warnings {
+        eprintln!("warning: {w}");
+    }
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
     super::write_provenance(&mut dir, &sc, a)?;
     let files = dir.file_count();
     let path = dir.publish()?;
     if !a.quiet {
-        if let Some(s) = &stats.max_contact_force_n {
+        println!("{}: {} runs", sc.title, stats.runs);
+        for q in &stats.quantities {
+            let Some(s) = &q.summary else { continue };
+            let (k, unit) = q.quantity.display_unit();
             let ci = s.mean.ci95.unwrap_or((f64::NAN, f64::NAN));
             println!(
-                "{}: {} runs; largest contact force mean {:.1} kN (95 % CI {:.1}–{:.1}), std {:.1} kN, p99 {:.1} kN",
-                sc.title,
-                s.n,
-                s.mean.value / 1e3,
-                ci.0 / 1e3,
-                ci.1 / 1e3,
-                s.std / 1e3,
-                s.percentiles[2].1.value / 1e3
+                "  {}: mean {:.4} {unit} (95 % CI {:.4}–{:.4}), std {:.4}, p99 {:.4} ({} runs)",
+                q.quantity.words(),
+                s.mean.value * k,
+                ci.0 * k,
+                ci.1 * k,
+                s.std * k,
+                s.percentiles[2].1.value * k,
+                q.runs_with_value
             );
         }
         println!("  wrote {files} files to {}", path.display());

@@ -1,11 +1,14 @@
 //! What `montecarlo` writes: `runs.csv` (one row per realisation),
-//! `stats.json` (statistics, intervals, fits), the exceedance probability
-//! of the largest contact force with the fitted distributions, and its
+//! `stats.json` and `stats.md` (statistics, intervals, fits, warnings), and
+//! for each quantity asked for (`--quantity`, default the largest contact
+//! force) its exceedance probability with the fitted distributions and its
 //! histogram with the fitted densities.
 
 use statrs::distribution::{Continuous, ContinuousCDF, Gumbel, Normal};
 
-use crate::batch::{MonteCarloStats, Realisation};
+use std::fmt::Write as _;
+
+use crate::batch::{MonteCarloStats, Quantity, QuantityStats, Realisation};
 use crate::output::Files;
 use crate::plot::{render, Chart};
 use crate::Result;
@@ -40,6 +43,9 @@ pub fn write(
                 format!("{:.9e}", r.contact_force_std_n),
                 format!("{:.9e}", r.contact_loss_max_s),
                 opt(r.p2_max_n),
+                opt(r.p1_max_n),
+                opt(r.secondary_force_max_n),
+                opt(r.primary_force_max_n),
             ]);
             row
         })
@@ -54,16 +60,52 @@ pub fn write(
             "contact_force_std_n",
             "contact_loss_max_s",
             "p2_max_n",
+            "p1_max_n",
+            "secondary_force_max_n",
+            "primary_force_max_n",
         ]
         .map(String::from),
     );
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     dir.write_records("runs", &header, &rows)?;
     dir.write_json("stats.json", stats)?;
-    let Some(s) = &stats.max_contact_force_n else {
+    dir.write("stats.md", stats_md(stats, title).as_bytes())?;
+    for q in &stats.quantities {
+        quantity_figures(runs, q, title, dir)?;
+    }
+    Ok(())
+}
+
+/// The exceedance and histogram figures of one quantity: `exceedance` and
+/// `histogram` for the largest contact force, `exceedance_<name>` and
+/// `histogram_<name>` for the others.
+fn quantity_figures(
+    runs: &[Realisation],
+    q: &QuantityStats,
+    title: &str,
+    dir: &mut dyn Files,
+) -> Result<()> {
+    let Some(s) = &q.summary else {
         return Ok(());
     };
-    let mut x: Vec<f64> = runs.iter().map(|r| r.max_contact_force_n / 1e3).collect();
+    let quantity = q.quantity;
+    let (scale, unit) = quantity.display_unit();
+    let words = quantity.words();
+    let axis = format!(
+        "{}{} of a run ({unit})",
+        words[..1].to_uppercase(),
+        &words[1..]
+    );
+    let density = if unit == "-" {
+        "Probability density (-)".to_string()
+    } else {
+        format!("Probability density (1/{unit})")
+    };
+    let mut x: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| quantity.of(r))
+        .map(|v| v * scale)
+        .collect();
     x.sort_by(f64::total_cmp);
     let n = x.len() as f64;
     // Exceedance: the Weibull plotting position 1 − i/(n + 1).
@@ -76,19 +118,16 @@ pub fn write(
         .map(|i| lo - 0.1 * span + 1.4 * span * i as f64 / 200.0)
         .collect();
     let mut exc = Chart::new(
-        &format!(
-            "{title}: exceedance of the largest contact force ({} runs)",
-            x.len()
-        ),
-        "Largest contact force of a run (kN)",
+        &format!("{title}: exceedance of the {words} ({} runs)", x.len()),
+        &axis,
         "Probability of exceedance (-)",
     )
     .log(false, true)
     .with_points("runs", &x, &pe);
     let mut hist = Chart::new(
-        &format!("{title}: largest contact force ({} runs)", x.len()),
-        "Largest contact force of a run (kN)",
-        "Probability density (1/kN)",
+        &format!("{title}: {words} ({} runs)", x.len()),
+        &axis,
+        &density,
     );
     // Histogram: √n bins (at least 5), drawn as steps.
     let bins = (n.sqrt().round() as usize).max(5);
@@ -107,7 +146,7 @@ pub fn write(
     }
     hist = hist.with("histogram", &hx, &hy);
     if let Some(f) = s.normal {
-        if let Ok(d) = Normal::new(f.location / 1e3, f.scale / 1e3) {
+        if let Ok(d) = Normal::new(f.location * scale, f.scale * scale) {
             let e: Vec<f64> = grid.iter().map(|v| d.sf(*v)).collect();
             let p: Vec<f64> = grid.iter().map(|v| d.pdf(*v)).collect();
             let label = format!("normal (KS p = {:.2})", f.ks_p_value);
@@ -116,7 +155,7 @@ pub fn write(
         }
     }
     if let Some(f) = s.gumbel {
-        if let Ok(d) = Gumbel::new(f.location / 1e3, f.scale / 1e3) {
+        if let Ok(d) = Gumbel::new(f.location * scale, f.scale * scale) {
             let e: Vec<f64> = grid.iter().map(|v| d.sf(*v)).collect();
             let p: Vec<f64> = grid.iter().map(|v| d.pdf(*v)).collect();
             let label = format!("Gumbel (KS p = {:.2})", f.ks_p_value);
@@ -124,7 +163,98 @@ pub fn write(
             hist = hist.with(&label, &grid, &p);
         }
     }
-    render(&exc, "exceedance", dir)?;
-    render(&hist, "histogram", dir)?;
+    let suffix = match quantity {
+        Quantity::MaxContactForce => String::new(),
+        q => format!("_{}", q.name()),
+    };
+    render(&exc, &format!("exceedance{suffix}"), dir)?;
+    render(&hist, &format!("histogram{suffix}"), dir)?;
     Ok(())
+}
+
+/// `stats.md`: each quantity's statistics in its display unit, the
+/// sampled parameters, the warnings.
+fn stats_md(stats: &MonteCarloStats, title: &str) -> String {
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "# Monte Carlo: {title}
+"
+    );
+    let _ = writeln!(
+        m,
+        "{} runs, master seed {}. Means with the Student-t 95 % interval; percentiles between order statistics (numpy's default) with their distribution-free 95 % interval; normal and Gumbel fits with the Kolmogorov–Smirnov p-value (conservative: fitted on the same sample). Full precision in `stats.json`, every run in `runs.csv`.\n",
+        stats.runs, stats.seed
+    );
+    if !stats.warnings.is_empty() {
+        let _ = writeln!(m, "## Warnings\n");
+        for w in &stats.warnings {
+            let _ = writeln!(m, "- {w}");
+        }
+        let _ = writeln!(m);
+    }
+    let _ = writeln!(m, "## Quantities\n");
+    let ci = |e: &crate::analysis::statistics::Estimate, k: f64| match e.ci95 {
+        Some((a, b)) => format!("{:.4} [{:.4}, {:.4}]", e.value * k, a * k, b * k),
+        None => format!("{:.4}", e.value * k),
+    };
+    for q in &stats.quantities {
+        let (k, unit) = q.quantity.display_unit();
+        let _ = writeln!(
+            m,
+            "### {} (`{}`, {unit})\n",
+            q.quantity.words(),
+            q.quantity.name()
+        );
+        let Some(s) = &q.summary else {
+            let _ = writeln!(m, "No run has a value.\n");
+            continue;
+        };
+        let _ = writeln!(m, "| statistic | value |\n|---|---|");
+        let _ = writeln!(
+            m,
+            "| runs with a value | {} of {} |",
+            q.runs_with_value, stats.runs
+        );
+        let _ = writeln!(m, "| mean [95 % CI] | {} |", ci(&s.mean, k));
+        let _ = writeln!(m, "| standard deviation | {:.4} |", s.std * k);
+        let cov = s.std / s.mean.value.abs();
+        let _ = writeln!(m, "| coefficient of variation | {cov:.4} |");
+        let _ = writeln!(m, "| min, max | {:.4}, {:.4} |", s.min * k, s.max * k);
+        for (p, e) in &s.percentiles {
+            let _ = writeln!(m, "| percentile {p} % | {} |", ci(e, k));
+        }
+        for (name, f) in [("normal", s.normal), ("Gumbel", s.gumbel)] {
+            if let Some(f) = f {
+                let _ = writeln!(
+                    m,
+                    "| {name} fit (location, scale; KS p) | {:.4}, {:.4}; {:.3} |",
+                    f.location * k,
+                    f.scale * k,
+                    f.ks_p_value
+                );
+            }
+        }
+        for (p, c) in stats.parameters.iter().zip(&q.correlations) {
+            if let Some(c) = c {
+                let _ = writeln!(m, "| correlation with `{}` | {c:.4} |", p.key);
+            }
+        }
+        let _ = writeln!(m);
+    }
+    if !stats.parameters.is_empty() {
+        let _ = writeln!(m, "## Sampled parameters\n");
+        let _ = writeln!(
+            m,
+            "| key | distribution | sample mean | sample std |\n|---|---|---|---|"
+        );
+        for p in &stats.parameters {
+            let (mean, std) = p
+                .sample
+                .as_ref()
+                .map_or((f64::NAN, f64::NAN), |s| (s.mean.value, s.std));
+            let _ = writeln!(m, "| `{}` | {:?} | {mean:.4e} | {std:.4e} |", p.key, p.dist);
+        }
+    }
+    m
 }
