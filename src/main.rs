@@ -161,6 +161,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run the figure check on every figure of a folder (and its
+    /// subfolders): drawing outside a frame, data under a legend,
+    /// overlapping text, text off or at the canvas's edge, three-line
+    /// titles, markers on a frame, leader lines through text, ink at the
+    /// PNG's edges. Exit status 1 when a defect is found.
+    CheckFigures {
+        /// The folder (any output directory).
+        dir: PathBuf,
+    },
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -204,6 +213,7 @@ fn main() -> ExitCode {
         } => cli::figures::main(&analyses, &out, quiet, figure.style()),
         Command::Config { scenario, set } => cli::config(&scenario, &set),
         Command::Schema { json } => cli::schema(json),
+        Command::CheckFigures { dir } => cli::check_figures(&dir),
         Command::Bench {
             scenario,
             set,

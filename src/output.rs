@@ -73,6 +73,9 @@ pub struct OutputDir {
     fault: Option<Fault>,
     /// How figures written here are drawn.
     style: crate::plot::FigureStyle,
+    /// What the figure check found in the figures written here
+    /// (`figure: defect`).
+    figure_defects: Vec<String>,
 }
 
 /// A failure injected into publishing, for the fault tests: each stage of
@@ -216,6 +219,7 @@ impl OutputDir {
             _lock: lock,
             fault: None,
             style: crate::plot::FigureStyle::default(),
+            figure_defects: Vec::new(),
         };
         dir.write(
             MARKER,
@@ -227,6 +231,13 @@ impl OutputDir {
     /// The final location of the directory.
     pub fn target(&self) -> &Path {
         &self.target
+    }
+
+    /// What the figure check ([`crate::plot::check`]) found in the figures
+    /// written so far, each `path: defect`; a command reports them as
+    /// warnings.
+    pub fn figure_defects(&self) -> &[String] {
+        &self.figure_defects
     }
 
     /// Files written so far.
@@ -313,6 +324,12 @@ impl Files for OutputDir {
     fn figure_style(&self) -> crate::plot::FigureStyle {
         self.style
     }
+
+    fn figure_defect(&mut self, rel: &str, defect: String) {
+        let shown = self.shown(rel);
+        self.figure_defects
+            .push(format!("{}: {defect}", shown.display()));
+    }
 }
 
 /// Files of an [`OutputDir`] below a relative directory.
@@ -334,6 +351,11 @@ impl Files for SubDir<'_> {
     fn figure_style(&self) -> crate::plot::FigureStyle {
         self.dir.figure_style()
     }
+
+    fn figure_defect(&mut self, rel: &str, defect: String) {
+        self.dir
+            .figure_defect(&format!("{}/{rel}", self.prefix), defect);
+    }
 }
 
 /// Where report files go: an [`OutputDir`] or a [`SubDir`] of one.
@@ -345,6 +367,12 @@ pub trait Files {
     /// How figures written here are drawn.
     fn figure_style(&self) -> crate::plot::FigureStyle {
         crate::plot::FigureStyle::default()
+    }
+
+    /// Note a defect the figure check found in the figure `rel` (default:
+    /// dropped).
+    fn figure_defect(&mut self, rel: &str, defect: String) {
+        let _ = (rel, defect);
     }
 
     /// Write a whole file.

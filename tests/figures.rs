@@ -120,8 +120,8 @@ fn every_chart_kind_passes_in_every_preset() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Every SVG in `figures/` (as committed: `trackdyn figures` writes them)
-/// passes the check.
+/// Every SVG and PNG in `figures/` (as committed: `trackdyn figures`
+/// writes them) passes the check, the PNGs' edges included.
 #[test]
 fn every_committed_figure_passes() {
     // TRACKDYN_FIGURES_DIR checks another folder (e.g. a fresh `trackdyn
@@ -130,22 +130,11 @@ fn every_committed_figure_passes() {
         |_| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures"),
         std::path::PathBuf::from,
     );
-    let mut stack = vec![root.clone()];
-    let (mut n, mut failures) = (0, Vec::new());
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "svg") {
-                n += 1;
-                let svg = std::fs::read_to_string(&p).unwrap();
-                for d in check_svg(&svg) {
-                    failures.push(format!("{}: {d}", p.strip_prefix(&root).unwrap().display()));
-                }
-            }
-        }
-    }
+    let (n, defects) = trackdyn::plot::check::check_dir(&root).unwrap();
+    let failures: Vec<String> = defects
+        .iter()
+        .map(|(p, d)| format!("{}: {d}", p.strip_prefix(&root).unwrap().display()))
+        .collect();
     assert!(n > 50, "only {n} figures found");
     assert!(
         failures.is_empty(),
@@ -212,4 +201,44 @@ fn the_impact_peak_label_is_taken_at_every_step() {
     assert!((y - 4.345).abs() < 0.001, "{y}");
     assert!(*y > sampled + 0.01, "{y} vs the samples' {sampled}");
     assert_eq!(text, &format!("peak {y:.3} at {x:.4} s"));
+}
+
+/// `trackdyn check-figures` on a folder: clean figures pass (exit 0); a
+/// figure with ink at its edge (a PNG whose first column is painted) is
+/// named with the defect and the command fails.
+#[test]
+fn check_figures_names_the_defect_and_fails() {
+    let dir = std::env::temp_dir().join(format!("trackdyn-checkfig-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/zhai-1996");
+    for f in ["contact_force.png", "contact_force.svg"] {
+        std::fs::copy(src.join(f), dir.join(f)).unwrap();
+    }
+    let run = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+            .args(["check-figures", dir.to_str().unwrap()])
+            .output()
+            .unwrap()
+    };
+    let o = run();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("2 figure files"));
+    let mut img = image::open(dir.join("contact_force.png"))
+        .unwrap()
+        .to_rgb8();
+    for y in 40..img.height() - 40 {
+        img.put_pixel(0, y, image::Rgb([0, 0, 0]));
+    }
+    img.save(dir.join("contact_force.png")).unwrap();
+    let o = run();
+    assert!(!o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("contact_force.png: ink at the canvas's left edge"),
+        "{out}"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("1 defect in 2 figure files"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -124,6 +124,66 @@ pub fn correlation(x: &[f64], y: &[f64]) -> f64 {
     sxy / (sxx * syy).sqrt()
 }
 
+/// A generous range of values a key of this unit takes on a real track or
+/// wagon (by the unit suffix of its name), and what such a key is: a
+/// sampled value outside it is legal for the scenario's rules but most
+/// likely a unit slip (`lognormal:44:0.3` for a pad of 44 MN/m).
+pub fn plausible_range(key: &str) -> Option<(f64, f64, &'static str)> {
+    // Longer suffixes first: `_n_per_m3` before `_n_per_m`.
+    const RANGES: [(&str, f64, f64, &str); 10] = [
+        ("_n_per_m3", 1e5, 1e11, "a foundation modulus (N/m³)"),
+        ("_n_s_per_m", 10.0, 1e8, "a damping (N·s/m)"),
+        ("_n_per_m", 1e4, 1e11, "a stiffness (N/m)"),
+        ("_kg_per_m3", 100.0, 2e4, "a density (kg/m³)"),
+        ("_kg_per_m", 5.0, 300.0, "a mass per length (kg/m)"),
+        ("_kg_m2", 1.0, 1e8, "an inertia (kg·m²)"),
+        ("_kg", 0.1, 1e6, "a mass (kg)"),
+        ("_pa", 1e5, 1e12, "a modulus (Pa)"),
+        ("_kmh", 0.5, 600.0, "a speed (km/h)"),
+        ("_n", 100.0, 1e7, "a force (N)"),
+    ];
+    RANGES
+        .iter()
+        .find(|(suffix, ..)| key.ends_with(suffix))
+        .map(|&(_, lo, hi, what)| (lo, hi, what))
+}
+
+/// The warnings of a study's samples over its realisations: a coefficient
+/// of variation above 1 (a normal then draws negative values one time in
+/// six, a log-normal's draws are dominated by a few large ones), and drawn
+/// values outside [`plausible_range`].
+pub fn sample_warnings(samples: &[Sample], values: &[Vec<f64>]) -> Vec<String> {
+    let mut w = Vec::new();
+    for (j, s) in samples.iter().enumerate() {
+        let (mean, sd) = s.dist.moments();
+        let cov = sd / mean.abs();
+        if cov > 1.0 {
+            w.push(format!(
+                "--sample {}: coefficient of variation {cov:.3} above 1 (mean {mean:.4e}, sd {sd:.4e})",
+                s.key
+            ));
+        }
+        let Some((lo, hi, what)) = plausible_range(&s.key) else {
+            continue;
+        };
+        let drawn: Vec<f64> = values.iter().filter_map(|v| v.get(j).copied()).collect();
+        let outside = drawn.iter().filter(|v| !(lo..=hi).contains(*v)).count();
+        if outside > 0 {
+            let (a, b) = drawn
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            w.push(format!(
+                "--sample {}: {outside} of {} draws lie outside {lo:e}–{hi:e}, the plausible range of {what} (drawn {a:.4e} to {b:.4e}): a unit slip?",
+                s.key,
+                drawn.len()
+            ));
+        }
+    }
+    w
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,64 +251,4 @@ mod tests {
         let y: Vec<f64> = x.iter().map(|v| 2.0 * v + 1.0).collect();
         assert!((correlation(&x, &y) - 1.0).abs() < 1e-12);
     }
-}
-
-/// A generous range of values a key of this unit takes on a real track or
-/// wagon (by the unit suffix of its name), and what such a key is: a
-/// sampled value outside it is legal for the scenario's rules but most
-/// likely a unit slip (`lognormal:44:0.3` for a pad of 44 MN/m).
-pub fn plausible_range(key: &str) -> Option<(f64, f64, &'static str)> {
-    // Longer suffixes first: `_n_per_m3` before `_n_per_m`.
-    const RANGES: [(&str, f64, f64, &str); 10] = [
-        ("_n_per_m3", 1e5, 1e11, "a foundation modulus (N/m³)"),
-        ("_n_s_per_m", 10.0, 1e8, "a damping (N·s/m)"),
-        ("_n_per_m", 1e4, 1e11, "a stiffness (N/m)"),
-        ("_kg_per_m3", 100.0, 2e4, "a density (kg/m³)"),
-        ("_kg_per_m", 5.0, 300.0, "a mass per length (kg/m)"),
-        ("_kg_m2", 1.0, 1e8, "an inertia (kg·m²)"),
-        ("_kg", 0.1, 1e6, "a mass (kg)"),
-        ("_pa", 1e5, 1e12, "a modulus (Pa)"),
-        ("_kmh", 0.5, 600.0, "a speed (km/h)"),
-        ("_n", 100.0, 1e7, "a force (N)"),
-    ];
-    RANGES
-        .iter()
-        .find(|(suffix, ..)| key.ends_with(suffix))
-        .map(|&(_, lo, hi, what)| (lo, hi, what))
-}
-
-/// The warnings of a study's samples over its realisations: a coefficient
-/// of variation above 1 (a normal then draws negative values one time in
-/// six, a log-normal's draws are dominated by a few large ones), and drawn
-/// values outside [`plausible_range`].
-pub fn sample_warnings(samples: &[Sample], values: &[Vec<f64>]) -> Vec<String> {
-    let mut w = Vec::new();
-    for (j, s) in samples.iter().enumerate() {
-        let (mean, sd) = s.dist.moments();
-        let cov = sd / mean.abs();
-        if cov > 1.0 {
-            w.push(format!(
-                "--sample {}: coefficient of variation {cov:.3} above 1 (mean {mean:.4e}, sd {sd:.4e})",
-                s.key
-            ));
-        }
-        let Some((lo, hi, what)) = plausible_range(&s.key) else {
-            continue;
-        };
-        let drawn: Vec<f64> = values.iter().filter_map(|v| v.get(j).copied()).collect();
-        let outside = drawn.iter().filter(|v| !(lo..=hi).contains(*v)).count();
-        if outside > 0 {
-            let (a, b) = drawn
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            w.push(format!(
-                "--sample {}: {outside} of {} draws lie outside {lo:e}–{hi:e}, the plausible range of {what} (drawn {a:.4e} to {b:.4e}): a unit slip?",
-                s.key,
-                drawn.len()
-            ));
-        }
-    }
-    w
 }

@@ -62,7 +62,7 @@ pub fn main(
             );
         }
         files += dir.file_count();
-        dir.publish()?;
+        super::publish(dir)?;
     }
     // The rough-track study: the run's figures, its profile, and its
     // spectral report with the frequency-domain prediction (as `trackdyn
@@ -112,7 +112,7 @@ pub fn main(
         &mut dir.subdir("spectrum"),
     )?;
     files += dir.file_count();
-    dir.publish()?;
+    super::publish(dir)?;
     // A speed sweep of Example 4's dipped joint: P1, P2 and the Jenkins P2.
     let joint = analyses.join("zhai-1996.toml");
     let sweep = trackdyn::batch::Sweep {
@@ -125,7 +125,7 @@ pub fn main(
     let title = Scenario::load(&joint, &[])?.title;
     report::sweep::write(&sweep, &points, &title, &mut dir)?;
     files += dir.file_count();
-    dir.publish()?;
+    super::publish(dir)?;
     // Two keys: speed and pad stiffness (a heat map).
     let grid = trackdyn::batch::Sweep {
         vary: vec![
@@ -139,7 +139,7 @@ pub fn main(
     let mut dir = create(&out.join("sweep-zhai-1996-speed-pads"))?;
     report::sweep::write(&grid, &points, &title, &mut dir)?;
     files += dir.file_count();
-    dir.publish()?;
+    super::publish(dir)?;
     // A Monte Carlo study: 100 realisations of 100 m of FRA class 4 track
     // at 100 km/h (the benchmark case).
     let mc = trackdyn::batch::MonteCarlo {
@@ -158,7 +158,7 @@ pub fn main(
     let mut dir = create(&out.join("montecarlo-rough-track-fra4"))?;
     report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
     files += dir.file_count();
-    dir.publish()?;
+    super::publish(dir)?;
     if !quiet {
         println!("wrote {files} files to {}", out.display());
     }

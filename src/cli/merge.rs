@@ -35,7 +35,7 @@ pub fn write_part(
     };
     dir.write_json("part.json", &part)?;
     super::write_provenance(&mut dir, sc, c)?;
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !c.quiet {
         println!(
             "{kind} part {}..{} of {total}: wrote {}",
@@ -131,7 +131,7 @@ pub fn main(a: &Args) -> Result<()> {
     };
     super::write_provenance(&mut dir, &sc, &common)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !a.quiet {
         println!(
             "merged {} results: wrote {files} files to {}",

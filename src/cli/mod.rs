@@ -79,6 +79,15 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
     .clone()
 }
 
+/// Publish `dir` after printing, as warnings, what the figure check found
+/// in the figures written there.
+pub fn publish(dir: trackdyn::output::OutputDir) -> Result<std::path::PathBuf> {
+    for d in dir.figure_defects() {
+        eprintln!("warning: figure {d}");
+    }
+    Ok(dir.publish()?)
+}
+
 /// The scenario's warnings before `model` (the model's own), all printed
 /// to stderr (also with `--quiet`).
 fn report_warnings(sc: &trackdyn::scenario::Scenario, mut model: Vec<String>) -> Vec<String> {
@@ -104,6 +113,25 @@ pub fn warnings_of(
     sim: &trackdyn::simulation::Simulation,
 ) -> Vec<String> {
     report_warnings(sc, sim.model_warnings())
+}
+
+/// `trackdyn check-figures DIR`: every defect of every figure below `dir`,
+/// one a line; an error (exit 1) when there is one.
+pub fn check_figures(dir: &std::path::Path) -> Result<()> {
+    let (count, defects) = trackdyn::plot::check::check_dir(dir)?;
+    for (path, d) in &defects {
+        println!("{}: {d}", path.display());
+    }
+    if !defects.is_empty() {
+        anyhow::bail!(
+            "{} defect{} in {count} figure files below {}",
+            defects.len(),
+            if defects.len() == 1 { "" } else { "s" },
+            dir.display()
+        );
+    }
+    println!("{count} figure files below {}: no defect", dir.display());
+    Ok(())
 }
 
 /// `trackdyn schema`: every scenario key, or the JSON Schema, on stdout.

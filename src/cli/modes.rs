@@ -32,7 +32,7 @@ pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
     )?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !c.quiet {
         println!("{}", report::heading(&sim.title, &sim.subtitle));
         println!(

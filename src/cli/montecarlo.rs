@@ -106,7 +106,7 @@ pub fn main(args: &Args) -> Result<()> {
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
     super::write_provenance(&mut dir, &sc, a)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !a.quiet {
         println!("{}: {} runs", sc.title, stats.runs);
         for q in &stats.quantities {

@@ -34,7 +34,7 @@ pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Re
     )?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !c.quiet {
         println!("{}", report::heading(&sim.title, &sim.subtitle));
         println!(

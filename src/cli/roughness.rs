@@ -148,7 +148,7 @@ pub fn main(a: &Args) -> Result<()> {
         }),
     )?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !a.quiet {
         println!(
             "{}: {} samples at {} m over {} m, band {}–{} m, seed {}",

@@ -22,7 +22,7 @@ pub fn main(c: &Common) -> Result<()> {
     report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
     super::write_provenance(&mut dir, &sc, c)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !c.quiet {
         let s = &out.summary;
         println!("{}", report::heading(&s.title, &s.subtitle));

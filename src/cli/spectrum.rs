@@ -186,7 +186,7 @@ pub fn main(a: &Args) -> Result<()> {
     };
     super::write_provenance(&mut dir, &sc, &common)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !a.quiet {
         println!("{}", report::heading(&sim.title, &sim.subtitle));
         let s0 = &spectra.signals[0];

@@ -112,7 +112,7 @@ pub fn main(args: &Args) -> Result<()> {
     report::sweep::write(&sweep, &results, &base.title, &mut dir)?;
     super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
-    let path = dir.publish()?;
+    let path = super::publish(dir)?;
     if !a.quiet {
         println!(
             "{}: {} points ({}), wrote {files} files to {}",

@@ -1,7 +1,8 @@
 //! A figure check that needs no human: read an SVG written by
 //! [`super::render_figure`] back and report what is drawn outside its
-//! frame, data hidden under a legend, text boxes that overlap or leave
-//! the canvas, and leader lines through a text or a legend.
+//! frame, data hidden under a legend, text boxes that overlap, leave the
+//! canvas or touch its edge, titles of three lines or more, markers on a
+//! frame's border line, and leader lines through a text or a legend.
 //!
 //! What is what, from the drawing's conventions: a frame is a closed
 //! polyline in [`super::FRAME`]; data are lines and circles in one of
@@ -96,6 +97,15 @@ struct Drawn {
     tol: f64,
 }
 
+/// How close (mm) a text may come to the canvas's edge: a print's trim
+/// or a slide's border takes what touches it (the y labels had ink in the
+/// PNG's first pixel column).
+pub const EDGE_MARGIN_MM: f64 = 0.3;
+
+/// Title lines (texts above the top frame, centred) from which a title is
+/// too long: a third line, often a lone word, means a shorter title.
+pub const MAX_TITLE_LINES: usize = 2;
+
 /// Check an SVG written by this module; empty when clean.
 pub fn check_svg(svg: &str) -> Vec<Defect> {
     let doc = match roxmltree::Document::parse(svg) {
@@ -114,6 +124,13 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
     } else {
         Rect::new(0.0, 0.0, num(&root, "width"), num(&root, "height"))
     };
+    // Device units per mm: the viewBox over the width in mm.
+    let per_mm = root
+        .attribute("width")
+        .filter(|w| w.ends_with("mm"))
+        .and_then(|w| w.trim_end_matches("mm").parse::<f64>().ok())
+        .filter(|w| *w > 0.0)
+        .map_or(600.0 / 25.4, |w| canvas.width() / w);
     let frame_colour = hex(&super::FRAME);
     let palette: Vec<String> = super::COLORS.iter().map(hex).collect();
     let mut frames: Vec<Rect> = Vec::new();
@@ -122,6 +139,7 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
     let mut legends: Vec<(usize, Rect)> = Vec::new();
     let mut data: Vec<Drawn> = Vec::new();
     let mut texts: Vec<(Rect, String)> = Vec::new();
+    let mut centred: Vec<(Rect, String)> = Vec::new();
     let mut leaders: Vec<((f64, f64), (f64, f64))> = Vec::new();
     let leader_colour = hex(&super::panel::LEADER);
     let mut out = Vec::new();
@@ -187,6 +205,11 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
             }
             "text" => {
                 if let Some(t) = text_box(&n) {
+                    if n.attribute("text-anchor") == Some("middle")
+                        && n.attribute("transform").is_none()
+                    {
+                        centred.push((t.0, t.1.clone()));
+                    }
                     texts.push(t);
                 }
             }
@@ -261,9 +284,49 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
             )));
         }
     }
+    // A marker on a frame's border line (a peak drawn on the top line).
+    for d in data
+        .iter()
+        .filter(|d| d.points.len() == 1 && d.what.ends_with("marker"))
+    {
+        let p = d.points[0];
+        let r = d.tol - 1.0;
+        if borders
+            .iter()
+            .any(|(f, half)| f.grown(r + half).contains(p) && !f.grown(-(r + half)).contains(p))
+        {
+            out.push(Defect(format!(
+                "{} at ({:.0}, {:.0}) sits on a frame's border",
+                d.what, p.0, p.1
+            )));
+        }
+    }
+    // The title: the centred texts above the topmost frame, by line.
+    if let Some(top) = frames.iter().map(|f| f.y0).min_by(f64::total_cmp) {
+        let mut lines: Vec<(f64, &str)> = centred
+            .iter()
+            .filter(|(r, _)| r.y1 <= top)
+            .map(|(r, t)| (r.y0, t.as_str()))
+            .collect();
+        lines.sort_by(|a, b| a.0.total_cmp(&b.0));
+        lines.dedup_by(|a, b| (a.0 - b.0).abs() < 1.0);
+        if lines.len() > MAX_TITLE_LINES {
+            let words: Vec<&str> = lines.iter().map(|l| l.1).collect();
+            out.push(Defect(format!(
+                "the title takes {} lines ('{}')",
+                lines.len(),
+                words.join(" / ")
+            )));
+        }
+    }
+    let edge = EDGE_MARGIN_MM * per_mm;
     for (i, (a, ta)) in texts.iter().enumerate() {
         if !canvas.holds(a, 1.0) {
             out.push(Defect(format!("text '{ta}' leaves the canvas")));
+        } else if !canvas.grown(-edge).holds(a, 0.0) {
+            out.push(Defect(format!(
+                "text '{ta}' touches the canvas's edge (within {EDGE_MARGIN_MM} mm)"
+            )));
         }
         // A text on a frame's border line: neither clear outside the
         // stroke nor clear inside it.
@@ -282,6 +345,114 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
     out
 }
 
+/// Read the PNG at `path` back and check it: it decodes, has the canvas's
+/// size `(w, h)` px, and carries no ink (a pixel with a channel below 160
+/// of 255) within [`EDGE_MARGIN_MM`] of its edges at `dpi`. A file that
+/// does not decode is an error (nothing truncated is published), the rest
+/// are defects.
+pub fn check_png_edges(
+    path: &std::path::Path,
+    size: (u32, u32),
+    dpi: f64,
+) -> crate::Result<Vec<Defect>> {
+    let img = image::open(path)
+        .map_err(|e| crate::Error::write(path, format!("the PNG written does not read back: {e}")))?
+        .to_rgb8();
+    if img.dimensions() != size {
+        return Err(crate::Error::write(
+            path,
+            format!("the PNG written is {:?} px, not {size:?}", img.dimensions()),
+        ));
+    }
+    let (w, h) = size;
+    let m = ((EDGE_MARGIN_MM * dpi / 25.4).ceil() as u32).clamp(1, w.min(h) / 2);
+    let ink = |x: u32, y: u32| img.get_pixel(x, y).0.iter().any(|c| *c < 160);
+    let mut out = Vec::new();
+    let mut edge = |name: &str, hit: Option<u32>| {
+        if let Some(k) = hit {
+            out.push(Defect(format!(
+                "ink at the canvas's {name} edge ({k} px in, within {EDGE_MARGIN_MM} mm)"
+            )));
+        }
+    };
+    edge("left", (0..m).find(|&x| (0..h).any(|y| ink(x, y))));
+    edge("right", (0..m).find(|&x| (0..h).any(|y| ink(w - 1 - x, y))));
+    edge("top", (0..m).find(|&y| (0..w).any(|x| ink(x, y))));
+    edge(
+        "bottom",
+        (0..m).find(|&y| (0..w).any(|x| ink(x, h - 1 - y))),
+    );
+    Ok(out)
+}
+
+/// Every figure file below `dir` checked: each SVG by [`check_svg`], each
+/// PNG by [`check_png_edges`] at the resolution its SVG twin gives (its
+/// width in mm; 600 dpi without one). Returns the number of figure files
+/// and each defect with its file, in path order.
+pub fn check_dir(
+    dir: &std::path::Path,
+) -> crate::Result<(usize, Vec<(std::path::PathBuf, Defect)>)> {
+    let read_dir = |d: &std::path::Path| {
+        std::fs::read_dir(d).map_err(|e| crate::Error::Read {
+            path: d.display().to_string(),
+            cause: e,
+        })
+    };
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in read_dir(&d)? {
+            let p = e
+                .map_err(|e| crate::Error::Read {
+                    path: d.display().to_string(),
+                    cause: e,
+                })?
+                .path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "svg" || x == "png") {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut out = Vec::new();
+    for p in &files {
+        let svg_of = |p: &std::path::Path| {
+            std::fs::read_to_string(p).map_err(|e| crate::Error::Read {
+                path: p.display().to_string(),
+                cause: e,
+            })
+        };
+        if p.extension().is_some_and(|x| x == "svg") {
+            out.extend(check_svg(&svg_of(p)?).into_iter().map(|d| (p.clone(), d)));
+            continue;
+        }
+        let img = image::image_dimensions(p)
+            .map_err(|e| crate::Error::write(p, format!("not a readable PNG: {e}")))?;
+        let twin = p.with_extension("svg");
+        let dpi = svg_of(&twin)
+            .ok()
+            .and_then(|svg| {
+                let w = svg
+                    .split("width=\"")
+                    .nth(1)?
+                    .split("mm\"")
+                    .next()?
+                    .parse::<f64>()
+                    .ok()?;
+                Some(img.0 as f64 / (w / 25.4))
+            })
+            .unwrap_or(600.0);
+        out.extend(
+            check_png_edges(p, img, dpi)?
+                .into_iter()
+                .map(|d| (p.clone(), d)),
+        );
+    }
+    Ok((files.len(), out))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -292,7 +463,7 @@ mod tests {
     /// leader line ending at the edge of its label 'inside') are not.
     #[test]
     fn finds_planted_defects() {
-        let svg = r##"<svg width="10mm" height="10mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
+        let svg = r##"<svg width="100mm" height="75mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
 <polyline fill="none" stroke="#0072B2" stroke-width="4" points="60,60 120,80 "/>
 <polyline fill="none" stroke="#0072B2" stroke-width="4" points="120,80 390,20 "/>
 <circle cx="300" cy="60" r="5" fill="#D55E00" stroke="none"/>
@@ -314,5 +485,66 @@ mod tests {
         assert!(d[2].contains("leader line from (310, 40) crosses a legend"));
         assert!(d[3].contains("'Time (s)' and 'Force' overlap"));
         assert!(d[4].contains("'edge' lies on a frame's border"));
+    }
+
+    /// The new kinds: a marker on the frame's top line, a title of three
+    /// lines, a text within 0.3 mm of the canvas's edge (a 400-unit wide
+    /// canvas of 10 mm: 12 units); a clean marker inside and a two-line
+    /// title are not reported.
+    #[test]
+    fn finds_markers_on_the_frame_long_titles_and_text_at_the_edge() {
+        let svg = r##"<svg width="10mm" height="10mm" viewBox="0 0 400 300" xmlns="http://www.w3.org/2000/svg">
+<text x="200" y="20" dy="0.76em" text-anchor="middle" font-size="10">one</text>
+<text x="200" y="34" dy="0.76em" text-anchor="middle" font-size="10">two</text>
+<text x="200" y="48" dy="0.76em" text-anchor="middle" font-size="10">three</text>
+<polyline fill="none" stroke="#000001" stroke-width="2" points="50,250 350,250 350,80 50,80 50,250 "/>
+<circle cx="200" cy="81" r="5" fill="#D55E00" stroke="none"/>
+<circle cx="200" cy="150" r="5" fill="#D55E00" stroke="none"/>
+<text x="4" y="150" dy="0.76em" font-size="12">edge</text>
+</svg>"##;
+        let d: Vec<String> = check_svg(svg).into_iter().map(|d| d.0).collect();
+        assert_eq!(d.len(), 3, "{d:#?}");
+        assert!(
+            d[0].contains("marker at (200, 81) sits on a frame's border"),
+            "{d:?}"
+        );
+        assert!(
+            d[1].contains("the title takes 3 lines ('one / two / three')"),
+            "{d:?}"
+        );
+        assert!(d[2].contains("'edge' touches the canvas's edge"), "{d:?}");
+        let two = svg.replace(
+            r#"<text x="200" y="48" dy="0.76em" text-anchor="middle" font-size="10">three</text>"#,
+            "",
+        );
+        assert!(!check_svg(&two).iter().any(|d| d.0.contains("title")));
+    }
+
+    /// A PNG with a dark pixel in its first column, and one whose ink stays
+    /// 0.5 mm inside (at 600 dpi, 12 px): only the first is reported; a
+    /// truncated file is an error.
+    #[test]
+    fn png_edges_and_truncated_files() {
+        let dir = std::env::temp_dir().join(format!("trackdyn-png-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut img = image::RgbImage::from_pixel(100, 80, image::Rgb([255, 255, 255]));
+        img.put_pixel(20, 40, image::Rgb([0, 0, 0]));
+        let clean = dir.join("clean.png");
+        img.save(&clean).unwrap();
+        img.put_pixel(0, 10, image::Rgb([0, 0, 0]));
+        let edge = dir.join("edge.png");
+        img.save(&edge).unwrap();
+        assert!(check_png_edges(&clean, (100, 80), 600.0)
+            .unwrap()
+            .is_empty());
+        let d = check_png_edges(&edge, (100, 80), 600.0).unwrap();
+        assert_eq!(d.len(), 1);
+        assert!(d[0].0.contains("left edge (0 px in"), "{d:?}");
+        let bytes = std::fs::read(&edge).unwrap();
+        let cut = dir.join("cut.png");
+        std::fs::write(&cut, &bytes[..bytes.len() - 16]).unwrap();
+        assert!(check_png_edges(&cut, (100, 80), 600.0).is_err());
+        assert!(check_png_edges(&clean, (90, 80), 600.0).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

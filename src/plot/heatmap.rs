@@ -108,7 +108,10 @@ where
     let mut chart = ChartBuilder::on(&main)
         .margin_top(st.px(4.0) as i32)
         .margin_right(st.px(2.0) as i32)
-        .margin_left(st.px(1.0) as i32)
+        // The rotated y label's glyphs reach about 0.125 em left of its
+        // anchor: a fifth of its size keeps their ink 0.5 mm off the edge.
+        .margin_left(st.px(1.0 + 0.2 * st.label_pt) as i32)
+        .margin_bottom(st.px(1.0) as i32)
         .x_label_area_size((st.px(st.tick_pt) * 1.6 + st.px(st.label_pt) * 1.5) as i32)
         .y_label_area_size((widest + st.px(st.label_pt) * 1.25 + st.px(6.0)) as i32)
         .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])

@@ -363,9 +363,15 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                         &lines,
                         &m.points,
                     );
+                    // No place clear of the legend and the other labels:
+                    // the label is left out (fewer labels rather than
+                    // text over text; the numbers are in the tables).
+                    if taken.iter().any(|t| t.overlaps(&r)) {
+                        return None;
+                    }
                     taken.push(r);
                     lines.extend(drawn_leader(a, &r, st));
-                    r
+                    Some(r)
                 })
                 .collect();
         }
@@ -440,9 +446,19 @@ pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()
         draw_figure(root, &f, &st, &plans, false)
             .map_err(|e| Error::write(&dir.shown(&png_name), e))?;
     }
-    let svg = render_svg_with(&f, &st, &plans)
-        .map_err(|e| Error::write(&dir.shown(&format!("{stem}.svg")), e))?;
-    dir.write(&format!("{stem}.svg"), svg.as_bytes())
+    let svg_name = format!("{stem}.svg");
+    let svg =
+        render_svg_with(&f, &st, &plans).map_err(|e| Error::write(&dir.shown(&svg_name), e))?;
+    dir.write(&svg_name, svg.as_bytes())?;
+    // The figure check on every figure written: the drawing's geometry from
+    // the SVG, the ink at the edges from the PNG as written (read back).
+    for d in check::check_svg(&svg) {
+        dir.figure_defect(&svg_name, d.0);
+    }
+    for d in check::check_png_edges(&png, st.canvas(), st.dpi)? {
+        dir.figure_defect(&png_name, d.0);
+    }
+    Ok(())
 }
 
 fn render_svg_with(fig: &Figure, st: &FigureStyle, plans: &[Plan]) -> DrawResult<String> {

@@ -64,8 +64,9 @@ pub(super) struct Plan {
     pub(super) headroom: f64,
     /// The legend's box (device units).
     pub(super) legend: Option<Rect>,
-    /// Each annotation's text box (device units), in order.
-    pub(super) labels: Vec<Rect>,
+    /// Each annotation's text box (device units), in order; None where it
+    /// found no place clear of the legend and the other labels.
+    pub(super) labels: Vec<Option<Rect>>,
     /// The y label area's least width (device units): the widest of the
     /// figure's panels, so that stacked frames line up.
     pub(super) y_area: f64,
@@ -192,6 +193,10 @@ pub(super) fn legend(c: &Chart, st: &FigureStyle) -> Option<Legend> {
 /// Draw one panel into `area`; overlays (legend, annotations) on `canvas`
 /// in device coordinates. `vector`: the SVG pass (unclipped runs drawn as
 /// one polyline, which the SVG gives round joins).
+/// The share of an automatic y range's span added at each end of a chart
+/// with markers.
+const MARKER_PAD: f64 = 0.03;
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_panel<DB: DrawingBackend>(
     canvas: &DrawingArea<DB, Shift>,
@@ -226,6 +231,22 @@ where
             c.log_y,
         )
     });
+    // Markers are discs, not points: an automatic y range keeps them clear
+    // of the frame's top and bottom lines (3 % of the span each side beyond
+    // the range's own padding; on a 12-decade PSD axis ×1.2 was 0.7 % of the
+    // height and the loudest peak's marker sat on the top line).
+    let markers = c.series.iter().any(|s| s.mark != Mark::Line);
+    let (y0, y1) = if markers && c.y_range.is_none() {
+        if c.log_y {
+            let k = (y1 / y0).powf(MARKER_PAD);
+            (y0 / k, y1 * k)
+        } else {
+            let d = MARKER_PAD * (y1 - y0);
+            (y0 - d, y1 + d)
+        }
+    } else {
+        (y0, y1)
+    };
     let head = plan.map_or(0.0, |p| p.headroom);
     let y1 = if c.log_y {
         y1 * (y1 / y0).powf(head)
@@ -270,7 +291,9 @@ where
     builder
         .margin_top(st.px(4.0) as i32)
         .margin_right(right as i32)
-        .margin_left(st.px(1.0) as i32)
+        // The rotated y label's glyphs reach about 0.125 em left of its
+        // anchor: a fifth of its size keeps their ink 0.5 mm off the edge.
+        .margin_left(st.px(1.0 + 0.2 * st.label_pt) as i32)
         .margin_bottom(st.px(1.0) as i32)
         .x_label_area_size(
             (st.px(st.tick_pt) * 1.6
@@ -514,6 +537,7 @@ where
             .zip(&p.labels)
             .zip(&m.anchors)
         {
+            let Some(r) = r else { continue };
             // A leader line to a label placed away from its anchor.
             if let Some((a, near)) = drawn_leader(anchor, r, st) {
                 canvas

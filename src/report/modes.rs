@@ -372,11 +372,21 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
     )
     .with("rail", &xs, &rail.iter().map(|v| v * s).collect::<Vec<_>>());
     c = c.x_range(xa, xb);
+    // Sleepers within the window, clear of its ends by 1 % (a marker on
+    // the frame's border line is half hidden by it).
+    let clear = 0.01 * (xb - xa);
+    let shown: Vec<usize> = (0..track.sleeper_positions.len())
+        .filter(|&i| {
+            let x = track.sleeper_positions[i];
+            x > xa + clear && x < xb - clear
+        })
+        .collect();
+    let sx: Vec<f64> = shown.iter().map(|&i| track.sleeper_positions[i]).collect();
     for (l, name) in layers.iter().zip(["sleepers", "ballast", "subballast"]) {
         c = c.with_points(
             name,
-            &track.sleeper_positions,
-            &l.iter().map(|v| v * s).collect::<Vec<_>>(),
+            &sx,
+            &shown.iter().map(|&i| l[i] * s).collect::<Vec<_>>(),
         );
     }
     for (name, x, y) in wagon {

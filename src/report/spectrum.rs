@@ -334,10 +334,7 @@ pub fn write(
                 .map(|(a, b)| (*a, *b))
                 .unzip();
             let mut chart = Chart::new(
-                &format!(
-                    "{heading}: the {} in time and frequency domain",
-                    words(&x.signal)
-                ),
+                &format!("{heading}: the {} and its prediction", words(&x.signal)),
                 "Frequency (Hz)",
                 &format!("PSD ({})", x.psd_unit),
             )
