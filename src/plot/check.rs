@@ -106,6 +106,15 @@ pub const EDGE_MARGIN_MM: f64 = 0.3;
 /// too long: a third line, often a lone word, means a shorter title.
 pub const MAX_TITLE_LINES: usize = 2;
 
+/// The SVG's `width` in mm, where it is given in mm.
+fn width_mm(root: &roxmltree::Node) -> Option<f64> {
+    root.attribute("width")?
+        .strip_suffix("mm")?
+        .parse::<f64>()
+        .ok()
+        .filter(|w| *w > 0.0)
+}
+
 /// Check an SVG written by this module; empty when clean.
 pub fn check_svg(svg: &str) -> Vec<Defect> {
     let doc = match roxmltree::Document::parse(svg) {
@@ -125,12 +134,7 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
         Rect::new(0.0, 0.0, num(&root, "width"), num(&root, "height"))
     };
     // Device units per mm: the viewBox over the width in mm.
-    let per_mm = root
-        .attribute("width")
-        .filter(|w| w.ends_with("mm"))
-        .and_then(|w| w.trim_end_matches("mm").parse::<f64>().ok())
-        .filter(|w| *w > 0.0)
-        .map_or(600.0 / 25.4, |w| canvas.width() / w);
+    let per_mm = width_mm(&root).map_or(600.0 / 25.4, |w| canvas.width() / w);
     let frame_colour = hex(&super::FRAME);
     let palette: Vec<String> = super::COLORS.iter().map(hex).collect();
     let mut frames: Vec<Rect> = Vec::new();
@@ -433,17 +437,8 @@ pub fn check_dir(
         let twin = p.with_extension("svg");
         let dpi = svg_of(&twin)
             .ok()
-            .and_then(|svg| {
-                let w = svg
-                    .split("width=\"")
-                    .nth(1)?
-                    .split("mm\"")
-                    .next()?
-                    .parse::<f64>()
-                    .ok()?;
-                Some(img.0 as f64 / (w / 25.4))
-            })
-            .unwrap_or(600.0);
+            .and_then(|svg| width_mm(&roxmltree::Document::parse(&svg).ok()?.root_element()))
+            .map_or(600.0, |w| img.0 as f64 / (w / 25.4));
         out.extend(
             check_png_edges(p, img, dpi)?
                 .into_iter()
