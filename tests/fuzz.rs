@@ -10,7 +10,7 @@ mod common;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use trackdyn::resources::{Limits, GIB};
 use trackdyn::scenario::Scenario;
 
@@ -310,11 +310,24 @@ fn mutated_scenarios_never_panic_and_never_give_a_non_finite_result() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(10_000);
-    let mut runner = TestRunner::new(Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    });
+    // A fixed seed, so that a failure in CI reproduces: printed, and
+    // overridden by TRACKDYN_FUZZ_SEED (a failure also prints the minimal
+    // failing case).
+    let seed: u64 = std::env::var("TRACKDYN_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20_261_217);
+    eprintln!("fuzz seed {seed} (TRACKDYN_FUZZ_SEED), {cases} cases (TRACKDYN_FUZZ_CASES)");
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+    );
     let result = runner.run(&case(), |c| check(&c, &texts));
     let n = |a: &AtomicUsize| a.load(Ordering::Relaxed);
     eprintln!(
@@ -328,6 +341,6 @@ fn mutated_scenarios_never_panic_and_never_give_a_non_finite_result() {
         n(&RUN_ERRORS)
     );
     if let Err(e) = result {
-        panic!("{e}");
+        panic!("seed {seed}: {e}");
     }
 }
