@@ -4,6 +4,25 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+/// `println!` that never panics: a closed or full stdout (`trackdyn schema
+/// | head`, ENOSPC, EIO) loses the text, not the run.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `eprintln!` that never panics: a failing stderr (ENOSPC, EIO) must not
+/// turn a finished run into a crash (it panicked with "failed printing to
+/// stderr", exit 101).
+macro_rules! tell {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod cli;
 
 #[derive(Parser)]
@@ -224,7 +243,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            tell!("error: {e:#}");
             let interrupted = e
                 .downcast_ref::<trackdyn::Error>()
                 .is_some_and(|e| matches!(e, trackdyn::Error::Interrupted { .. }));

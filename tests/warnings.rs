@@ -245,3 +245,36 @@ fn spectrum_from_a_decimated_history_is_refused() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A full stderr and stdout (ENOSPC: /dev/full) lose the warnings and the
+/// summary, not the run: it used to panic ("failed printing to stderr",
+/// exit 101) on the first warning.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_stderr_does_not_crash_a_run() {
+    let out = std::env::temp_dir().join(format!("trackdyn-devfull-{}", std::process::id()));
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "run",
+            common::analysis("dong-1994").to_str().unwrap(),
+            "--set",
+            "run.dt_s=6e-5",
+            "--set",
+            "run.duration_s=0.02",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(full())
+        .stderr(full())
+        .status()
+        .unwrap();
+    assert!(status.success(), "{status:?}");
+    assert!(out.join("summary.json").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -39,28 +39,28 @@ pub fn main(scenario: &Path, set: &[String], repeats: usize, limits: &LimitArgs)
     let median = times[times.len() / 2];
     let per_step = median / steps.max(1) as f64;
     let dt = sim.settings.newmark.dt;
-    println!("scenario        {}", scenario.display());
-    println!(
+    say!("scenario        {}", scenario.display());
+    say!(
         "model           {} DOF, {} rail modes, {} sleepers",
         sys.n_dofs(),
         sys.track.n_modes(),
         sys.track.n_sleepers()
     );
-    println!(
+    say!(
         "steps           {} x dt = {:.1e} s ({:.3} s simulated)",
         steps,
         dt,
         steps as f64 * dt
     );
-    println!("median of {}    {:.3} s", times.len(), median);
-    println!("time per step   {:.2} us", per_step * 1e6);
-    println!("steps per s     {:.0}", 1.0 / per_step);
-    println!(
+    say!("median of {}    {:.3} s", times.len(), median);
+    say!("time per step   {:.2} us", per_step * 1e6);
+    say!("steps per s     {:.0}", 1.0 / per_step);
+    say!(
         "real-time factor {:.3} (simulated s per wall s)",
         dt / per_step
     );
     if let Some(b) = peak_rss_bytes() {
-        println!("peak memory     {:.1} MiB", b as f64 / 1048576.0);
+        say!("peak memory     {:.1} MiB", b as f64 / 1048576.0);
     }
     Ok(())
 }

@@ -56,7 +56,7 @@ pub fn main(
         if !quiet {
             let s = &result.summary;
             let k = s.peak_factor.iter().cloned().fold(f64::MIN, f64::max);
-            println!(
+            say!(
                 "{name}: peak/static {k:.3}, contact loss {:?} s",
                 s.contact_loss_duration_s
             );
@@ -160,7 +160,7 @@ pub fn main(
     files += dir.file_count();
     super::publish(dir)?;
     if !quiet {
-        println!("wrote {files} files to {}", out.display());
+        say!("wrote {files} files to {}", out.display());
     }
     Ok(())
 }

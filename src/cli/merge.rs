@@ -37,7 +37,7 @@ pub fn write_part(
     super::write_provenance(&mut dir, sc, c)?;
     let path = super::publish(dir)?;
     if !c.quiet {
-        println!(
+        say!(
             "{kind} part {}..{} of {total}: wrote {}",
             range.start,
             range.end,
@@ -133,7 +133,7 @@ pub fn main(a: &Args) -> Result<()> {
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
-        println!(
+        say!(
             "merged {} results: wrote {files} files to {}",
             first.total,
             path.display()

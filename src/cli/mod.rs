@@ -70,7 +70,7 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
             let again = f.0.swap(true, Ordering::Relaxed);
             if again || !COOPERATIVE.load(Ordering::Relaxed) {
                 trackdyn::output::abandon_all();
-                eprintln!("error: interrupted; no outputs were written");
+                tell!("error: interrupted; no outputs were written");
                 std::process::exit(130);
             }
         });
@@ -83,7 +83,7 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
 /// in the figures written there.
 pub fn publish(dir: trackdyn::output::OutputDir) -> Result<std::path::PathBuf> {
     for d in dir.figure_defects() {
-        eprintln!("warning: figure {d}");
+        tell!("warning: figure {d}");
     }
     Ok(dir.publish()?)
 }
@@ -94,7 +94,7 @@ fn report_warnings(sc: &trackdyn::scenario::Scenario, mut model: Vec<String>) ->
     let mut w = sc.warnings();
     w.append(&mut model);
     for line in &w {
-        eprintln!("warning: {line}");
+        tell!("warning: {line}");
     }
     w
 }
@@ -120,7 +120,7 @@ pub fn warnings_of(
 pub fn check_figures(dir: &std::path::Path) -> Result<()> {
     let (count, defects) = trackdyn::plot::check::check_dir(dir)?;
     for (path, d) in &defects {
-        println!("{}: {d}", path.display());
+        say!("{}: {d}", path.display());
     }
     if !defects.is_empty() {
         anyhow::bail!(
@@ -130,7 +130,7 @@ pub fn check_figures(dir: &std::path::Path) -> Result<()> {
             dir.display()
         );
     }
-    println!("{count} figure files below {}: no defect", dir.display());
+    say!("{count} figure files below {}: no defect", dir.display());
     Ok(())
 }
 
@@ -138,7 +138,7 @@ pub fn check_figures(dir: &std::path::Path) -> Result<()> {
 pub fn schema(json: bool) -> Result<()> {
     if json {
         let s = trackdyn::scenario::keys::json_schema();
-        println!("{}", serde_json::to_string_pretty(&s)?);
+        say!("{}", serde_json::to_string_pretty(&s)?);
     } else {
         print!("{}", trackdyn::scenario::keys::listing());
     }
@@ -151,7 +151,7 @@ pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
     let text = trackdyn::scenario::read_limited(path, 4 << 20)?;
     print!("{}", sc.annotated(&text, set)?);
     for w in sc.warnings() {
-        eprintln!("warning: {w}");
+        tell!("warning: {w}");
     }
     Ok(())
 }

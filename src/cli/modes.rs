@@ -13,7 +13,7 @@ pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
     let _ = super::interrupt_flag(false);
     let sys = &sim.system;
     if !c.quiet {
-        eprintln!(
+        tell!(
             "eigenanalysis of {} DOF{}...",
             sys.n_dofs(),
             if damped {
@@ -34,8 +34,8 @@ pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !c.quiet {
-        println!("{}", report::heading(&sim.title, &sim.subtitle));
-        println!(
+        say!("{}", report::heading(&sim.title, &sim.subtitle));
+        say!(
             "  {} DOF, {} modes below {max_hz} Hz (undamped: {:.2} s{})",
             res.dof_count,
             res.info.len(),
@@ -45,15 +45,18 @@ pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
                 .unwrap_or_default()
         );
         for m in res.named() {
-            println!(
+            say!(
                 "  {:>9.2} Hz  ζ = {:.3}  {} (mode {})",
-                m.frequency_hz, m.damping_ratio, m.label, m.mode
+                m.frequency_hz,
+                m.damping_ratio,
+                m.label,
+                m.mode
             );
         }
         if let Some((a, b, f)) = trackdyn::analysis::modes::contact_band(&res.info, 0.8) {
-            println!("  contact-spring energy: 80 % in {a:.0}–{b:.0} Hz (mean {f:.0} Hz)");
+            say!("  contact-spring energy: 80 % in {a:.0}–{b:.0} Hz (mean {f:.0} Hz)");
         }
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

@@ -101,19 +101,19 @@ pub fn main(args: &Args) -> Result<()> {
     }
     let stats = monte_carlo_stats(args.seed, &mc.sample, &quantities, &runs);
     for w in &stats.warnings {
-        eprintln!("warning: {w}");
+        tell!("warning: {w}");
     }
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
     super::write_provenance(&mut dir, &sc, a)?;
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
-        println!("{}: {} runs", sc.title, stats.runs);
+        say!("{}: {} runs", sc.title, stats.runs);
         for q in &stats.quantities {
             let Some(s) = &q.summary else { continue };
             let (k, unit) = q.quantity.display_unit();
             let ci = s.mean.ci95.unwrap_or((f64::NAN, f64::NAN));
-            println!(
+            say!(
                 "  {}: mean {:.4} {unit} (95 % CI {:.4}–{:.4}), std {:.4}, p99 {:.4} ({} runs)",
                 q.quantity.words(),
                 s.mean.value * k,
@@ -124,7 +124,7 @@ pub fn main(args: &Args) -> Result<()> {
                 q.runs_with_value
             );
         }
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

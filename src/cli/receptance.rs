@@ -22,7 +22,7 @@ pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Re
             "--f-max-hz = {f_max} Hz is above {resolved:.0} Hz, 80 % of the highest rail mode kept ({:.0} Hz): the receptance there lacks the modes beyond it; raise track.modes_per_bay",
             sim.system.track.rail.highest_bending_frequency_hz()
         );
-        eprintln!("warning: {w}");
+        tell!("warning: {w}");
         warnings.push(w);
     }
     let res = ReceptanceAnalysis::compute(&sim.system, (f_min, f_max, points))?;
@@ -36,8 +36,8 @@ pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Re
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !c.quiet {
-        println!("{}", report::heading(&sim.title, &sim.subtitle));
-        println!(
+        say!("{}", report::heading(&sim.title, &sim.subtitle));
+        say!(
             "  {} frequencies {:.0}–{:.0} Hz: track {:.2} s, coupled {:.2} s",
             summary.frequencies,
             summary.f_min_hz,
@@ -47,13 +47,15 @@ pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Re
         );
         for (name, ps) in &summary.peaks {
             for p in ps {
-                println!(
+                say!(
                     "  {name:>22}: {:8.1} Hz  {:.3e} m/N  {}",
-                    p.frequency_hz, p.magnitude_m_per_n, p.label
+                    p.frequency_hz,
+                    p.magnitude_m_per_n,
+                    p.label
                 );
             }
         }
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

@@ -150,16 +150,22 @@ pub fn main(a: &Args) -> Result<()> {
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
-        println!(
+        say!(
             "{}: {} samples at {} m over {} m, band {}–{} m, seed {}",
-            a.spectrum, summary.samples, summary.spacing_m, summary.length_m, lo, hi, a.seed
+            a.spectrum,
+            summary.samples,
+            summary.spacing_m,
+            summary.length_m,
+            lo,
+            hi,
+            a.seed
         );
-        println!(
+        say!(
             "  rms {:.4} mm (target sqrt(∫S) {:.4} mm)",
             summary.rms_m * 1e3,
             summary.target_rms_m * 1e3
         );
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

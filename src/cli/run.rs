@@ -25,13 +25,18 @@ pub fn main(c: &Common) -> Result<()> {
     let path = super::publish(dir)?;
     if !c.quiet {
         let s = &out.summary;
-        println!("{}", report::heading(&s.title, &s.subtitle));
-        println!(
+        say!("{}", report::heading(&s.title, &s.subtitle));
+        say!(
             "  {} DOF ({} rail modes, {} sleepers), {} steps of {:.1e} s in {:.2} s",
-            s.dof_count, s.rail_modes, s.sleepers, s.steps, s.dt_s, out.timing.wall_time_s
+            s.dof_count,
+            s.rail_modes,
+            s.sleepers,
+            s.steps,
+            s.dt_s,
+            out.timing.wall_time_s
         );
         for j in 0..s.static_wheel_load_n.len() {
-            println!(
+            say!(
                 "  wheel {}: static {:.1} kN, max {:.1} kN ({:.3} x static), min {:.1} kN, contact lost {:.2} ms",
                 j + 1,
                 s.static_wheel_load_n[j] / 1e3,
@@ -41,12 +46,12 @@ pub fn main(c: &Common) -> Result<()> {
                 s.contact_loss_duration_s[j] * 1e3
             );
         }
-        println!(
+        say!(
             "  track static stiffness {:.1} MN/m (mid-span), foundation in series {:.1} MN/m",
             s.track_static_stiffness_n_per_m / 1e6,
             s.foundation_series_stiffness_n_per_m / 1e6
         );
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

@@ -162,7 +162,7 @@ pub fn main(a: &Args) -> Result<()> {
     let run_s = clock.elapsed().as_secs_f64();
     let (spectra, timing) = complete(sys, &inputs, &options, settings, recorded)?;
     for w in &spectra.warnings {
-        eprintln!("warning: {w}");
+        tell!("warning: {w}");
     }
     let clock = std::time::Instant::now();
     report::spectrum::write(&spectra, &sim.title, &sim.subtitle, &warnings, &mut dir)?;
@@ -188,9 +188,9 @@ pub fn main(a: &Args) -> Result<()> {
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
-        println!("{}", report::heading(&sim.title, &sim.subtitle));
+        say!("{}", report::heading(&sim.title, &sim.subtitle));
         let s0 = &spectra.signals[0];
-        println!(
+        say!(
             "  Welch: {} segments of {:.4} s (Δf {:.3} Hz), {:.2}–{:.0} Hz",
             s0.psd.segments,
             spectra.settings.segment_s,
@@ -213,7 +213,7 @@ pub fn main(a: &Args) -> Result<()> {
                 })
                 .take(3)
                 .collect();
-            println!(
+            say!(
                 "  {}: rms {:.4e} {}; {}",
                 x.signal,
                 x.rms,
@@ -222,7 +222,7 @@ pub fn main(a: &Args) -> Result<()> {
             );
         }
         for c in &spectra.comparisons {
-            println!(
+            say!(
                 "  {}: rms {:.4e} (time) vs {:.4e} (prediction), ratio {:.3}",
                 c.signal,
                 c.rms_time_domain,
@@ -230,7 +230,7 @@ pub fn main(a: &Args) -> Result<()> {
                 c.rms_time_domain / c.rms_predicted
             );
         }
-        println!("  wrote {files} files to {}", path.display());
+        say!("  wrote {files} files to {}", path.display());
     }
     Ok(())
 }

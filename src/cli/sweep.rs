@@ -114,7 +114,7 @@ pub fn main(args: &Args) -> Result<()> {
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
-        println!(
+        say!(
             "{}: {} points ({}), wrote {files} files to {}",
             base.title,
             results.len(),
