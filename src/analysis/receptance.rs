@@ -483,12 +483,56 @@ pub fn coupled_receptance(
     )
 }
 
-/// A resonance peak of |H| on the grid.
+/// A resonance peak of |H|: found on the grid, then refined between the
+/// grid's neighbours of the grid maximum by golden-section search on |H|
+/// ([`refine_peak`]) to [`PEAK_RESOLUTION`] of its frequency.
 #[derive(Debug, Clone, Serialize)]
 pub struct Peak {
+    /// The refined peak frequency (Hz).
     pub frequency_hz: f64,
+    /// |H| at the refined frequency (m/N).
     pub magnitude_m_per_n: f64,
     pub label: String,
+    /// Width of the final bracket of the search (Hz): the peak lies within
+    /// it. The grid step at the peak is 100 to 1000 times wider.
+    #[serde(default)]
+    pub resolution_hz: f64,
+}
+
+/// Relative width to which a receptance peak's frequency is refined.
+pub const PEAK_RESOLUTION: f64 = 1e-6;
+
+/// The maximum of `mag` on `[lo, hi]` by golden-section search, the bracket
+/// narrowed until it is below `rel · hi` wide: (frequency, |H|, bracket
+/// width). Assumes one maximum in the bracket (the grid's neighbours of a
+/// grid maximum); otherwise it returns a local maximum, never a value below
+/// the bracket's best evaluated point.
+pub fn refine_peak(mag: &dyn Fn(f64) -> f64, lo: f64, hi: f64, rel: f64) -> (f64, f64, f64) {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (lo, hi);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (mag(c), mag(d));
+    while b - a > rel * hi {
+        if fc >= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = mag(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = mag(d);
+        }
+    }
+    if fc >= fd {
+        (c, fc, b - a)
+    } else {
+        (d, fd, b - a)
+    }
 }
 
 /// Local maxima of |H| that stand at least `prominence` (ratio) above the
@@ -529,6 +573,9 @@ pub struct ReceptanceAnalysis {
     pub pinned_pinned_estimate_hz: f64,
     /// The leading wheel (0-based).
     pub wheel: usize,
+    /// The coupled system's modes up to 1.2 × f_max, for tracking across a
+    /// sweep.
+    pub mode_set: crate::analysis::modes::tracking::ModeSet,
     /// Wall times (s).
     pub track_time_s: f64,
     pub coupled_time_s: f64,
@@ -592,9 +639,20 @@ impl ReceptanceAnalysis {
             if name == "sleeper_transfer" {
                 continue;
             }
+            let mag = |f: f64| -> f64 {
+                match points.iter().find(|p| &p.name == name) {
+                    Some(p) => track_receptance(track, std::slice::from_ref(p), &[f])[0][0].norm(),
+                    None => {
+                        let (w, r) = coupled_receptance(sys, &lin, lead, &[f]);
+                        if name.starts_with("wheel") { w[0].norm() } else { r[0].norm() }
+                    }
+                }
+            };
             let ps: Vec<Peak> = peaks(&freqs, hs, 1.05)
                 .into_iter()
-                .map(|(k, f)| {
+                .map(|(k, f_grid)| {
+                    let (f, m, width) = refine_peak(&mag, freqs[k - 1], freqs[k + 1], PEAK_RESOLUTION);
+                    let (f, m) = if m >= hs[k].norm() { (f, m) } else { (f_grid, hs[k].norm()) };
                     let label = if name.starts_with("rail_midspan")
                         || name.starts_with("rail_above")
                     {
@@ -623,8 +681,9 @@ impl ReceptanceAnalysis {
                     };
                     Peak {
                         frequency_hz: f,
-                        magnitude_m_per_n: hs[k].norm(),
+                        magnitude_m_per_n: m,
                         label,
+                        resolution_hz: width,
                     }
                 })
                 .collect();
@@ -637,6 +696,12 @@ impl ReceptanceAnalysis {
             peaks: all_peaks,
             pinned_pinned_estimate_hz: fpp,
             wheel: lead,
+            mode_set: crate::analysis::modes::tracking::ModeSet::new(
+                sys,
+                &lin.mass,
+                &modes.shapes,
+                &info,
+            ),
             track_time_s: track_time,
             coupled_time_s: coupled_time,
         })
@@ -646,6 +711,31 @@ impl ReceptanceAnalysis {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_refined_peak_is_the_closed_form_peak_of_one_oscillator() {
+        // |H| = 1/sqrt((k − mω²)² + (cω)²) peaks at f_n sqrt(1 − 2ζ²).
+        let (m, k, zeta): (f64, f64, f64) = (2.0, 8.0e6, 0.05);
+        let wn = (k / m).sqrt();
+        let c = 2.0 * zeta * m * wn;
+        let mag = |f: f64| {
+            let w = 2.0 * std::f64::consts::PI * f;
+            1.0 / ((k - m * w * w).powi(2) + (c * w).powi(2)).sqrt()
+        };
+        let exact = wn / (2.0 * std::f64::consts::PI) * (1.0 - 2.0 * zeta * zeta).sqrt();
+        let grid = log_grid(1.0, 5000.0, 2000);
+        let h: Vec<C64> = grid.iter().map(|&f| C64::new(mag(f), 0.0)).collect();
+        let found = peaks(&grid, &h, 1.05);
+        assert_eq!(found.len(), 1);
+        let kk = found[0].0;
+        let (f, hmax, width) = refine_peak(&mag, grid[kk - 1], grid[kk + 1], PEAK_RESOLUTION);
+        assert!(width <= PEAK_RESOLUTION * grid[kk + 1]);
+        assert!((f - exact).abs() <= width, "{f} against {exact} (width {width})");
+        // The grid step is over 100 times coarser.
+        assert!(grid[kk + 1] - grid[kk] > 100.0 * width);
+        let peak = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt() * k);
+        assert!((hmax / peak - 1.0).abs() < 1e-9);
+    }
 
     #[test]
     fn peaks_need_prominence() {

@@ -24,6 +24,7 @@ use crate::scenario::Scenario;
 
 pub mod quantity;
 pub mod sample;
+pub mod tracked;
 pub use quantity::Quantity;
 pub use sample::{Distribution, Sample};
 
@@ -101,13 +102,18 @@ pub enum Analysis {
 /// [`default_max_frequency_hz`](crate::analysis::receptance::default_max_frequency_hz).
 pub const RECEPTANCE_GRID: (f64, usize) = (1.0, 2000);
 
-/// A labelled receptance peak of one point.
+/// A receptance peak of one point: all refined peaks of a response
+/// (`Point::all_peaks`, labelled as by `receptance`) or a tracked family's
+/// peak (`Point::peaks`, labelled by the family's name).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct PeakRow {
     pub response: String,
     pub label: String,
     pub frequency_hz: f64,
     pub magnitude_m_per_n: f64,
+    /// The width of the refined bracket (Hz).
+    #[serde(default)]
+    pub resolution_hz: f64,
 }
 
 /// The results of one time-domain point (N, s).
@@ -126,13 +132,24 @@ pub struct RunRow {
     pub primary_force_max_n: Option<f64>,
 }
 
-/// A named mode of one point.
+/// A tracked mode family at one point ([`tracked`]).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ModeRow {
-    pub label: String,
+    /// The family's name ([`FAMILIES`](crate::analysis::modes::tracking::FAMILIES)).
+    pub family: String,
+    /// 1-based mode number at the point.
+    pub mode: usize,
     pub frequency_hz: f64,
     pub damping_ratio: f64,
+    /// MAC with the family's mode at the neighbouring point it was tracked
+    /// from (None at the first point of its track).
+    pub mac: Option<f64>,
+    /// Whether the family's label criterion holds for the mode here.
+    pub criterion_holds: bool,
 }
+
+/// The highest frequency of the modes a modes sweep tracks (Hz).
+pub const MODES_MAX_FREQUENCY_HZ: f64 = 2000.0;
 
 /// One grid point and its results.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
@@ -140,9 +157,41 @@ pub struct Point {
     /// The varied values, in the order of the `Vary`s.
     pub values: Vec<f64>,
     pub run: Option<RunRow>,
+    /// The tracked families (after [`tracked::track`]).
     pub modes: Vec<ModeRow>,
+    /// The tracked families' receptance peaks (after [`tracked::track`]).
     #[serde(default)]
     pub peaks: Vec<PeakRow>,
+    /// Every refined receptance peak of the point.
+    #[serde(default)]
+    pub all_peaks: Vec<PeakRow>,
+    /// The point's modes and shapes, for tracking (kept in shards' parts,
+    /// left out of `sweep.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode_set: Option<crate::analysis::modes::tracking::ModeSet>,
+    /// A receptance point's |H| on its grid (for the heat maps; kept in
+    /// parts, left out of `sweep.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receptance: Option<Curves>,
+}
+
+/// Receptance magnitudes of one point: per response with peaks, |H| (m/N)
+/// at `frequencies_hz`.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct Curves {
+    pub frequencies_hz: Vec<f64>,
+    pub responses: Vec<(String, Vec<f64>)>,
+}
+
+impl Point {
+    /// The point as `sweep.json` holds it: without the shapes and curves.
+    pub fn light(&self) -> Point {
+        Point {
+            mode_set: None,
+            receptance: None,
+            ..self.clone()
+        }
+    }
 }
 
 /// A sweep: the scenario, the grid, the analysis.
@@ -269,23 +318,22 @@ impl Sweep {
                     run: Some(run_row(&out)),
                     modes: Vec::new(),
                     peaks: Vec::new(),
+                    all_peaks: Vec::new(),
+                    mode_set: None,
+                    receptance: None,
                 })
             }
             Analysis::Modes => {
-                let modal = ModalAnalysis::compute(&sim.system, 2000.0, false).map_err(at)?;
+                let modal =
+                    ModalAnalysis::compute(&sim.system, MODES_MAX_FREQUENCY_HZ, false).map_err(at)?;
                 Ok(Point {
                     values: values.to_vec(),
                     run: None,
-                    modes: modal
-                        .named()
-                        .into_iter()
-                        .map(|m| ModeRow {
-                            label: m.label,
-                            frequency_hz: m.frequency_hz,
-                            damping_ratio: m.damping_ratio,
-                        })
-                        .collect(),
+                    modes: Vec::new(),
                     peaks: Vec::new(),
+                    all_peaks: Vec::new(),
+                    mode_set: Some(modal.mode_set(&sim.system)),
+                    receptance: None,
                 })
             }
             Analysis::Receptance => {
@@ -299,7 +347,8 @@ impl Sweep {
                     values: values.to_vec(),
                     run: None,
                     modes: Vec::new(),
-                    peaks: r
+                    peaks: Vec::new(),
+                    all_peaks: r
                         .peaks
                         .iter()
                         .flat_map(|(resp, ps)| {
@@ -308,9 +357,23 @@ impl Sweep {
                                 label: p.label.clone(),
                                 frequency_hz: p.frequency_hz,
                                 magnitude_m_per_n: p.magnitude_m_per_n,
+                                resolution_hz: p.resolution_hz,
                             })
                         })
                         .collect(),
+                    receptance: Some(Curves {
+                        frequencies_hz: r.freqs.clone(),
+                        responses: r
+                            .peaks
+                            .iter()
+                            .filter_map(|(name, _)| {
+                                r.series.iter().find(|s| &s.0 == name).map(|s| {
+                                    (name.clone(), s.1.iter().map(|h| h.norm()).collect())
+                                })
+                            })
+                            .collect(),
+                    }),
+                    mode_set: Some(r.mode_set),
                 })
             }
         }

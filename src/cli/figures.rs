@@ -123,7 +123,7 @@ pub fn main(
     let points = sweep.run(&joint, &|| {})?;
     let mut dir = create(&out.join("sweep-zhai-1996-speed"))?;
     let title = Scenario::load(&joint, &[])?.title;
-    report::sweep::write(&sweep, &points, &title, &mut dir)?;
+    report::sweep::write(&sweep, &points, &title, &[], &[], &mut dir)?;
     files += dir.file_count();
     super::publish(dir)?;
     // Two keys: speed and pad stiffness (a heat map).
@@ -137,7 +137,7 @@ pub fn main(
     };
     let points = grid.run(&joint, &|| {})?;
     let mut dir = create(&out.join("sweep-zhai-1996-speed-pads"))?;
-    report::sweep::write(&grid, &points, &title, &mut dir)?;
+    report::sweep::write(&grid, &points, &title, &[], &[], &mut dir)?;
     files += dir.file_count();
     super::publish(dir)?;
     // A Monte Carlo study: 100 realisations of 100 m of FRA class 4 track

@@ -59,6 +59,10 @@ pub struct Args {
     /// No summary on the console.
     #[arg(long)]
     pub quiet: bool,
+    /// Mode families drawn by a modes or receptance sweep (as `sweep
+    /// --modes`).
+    #[arg(long, value_name = "FAMILIES", value_delimiter = ',')]
+    pub modes: Vec<String>,
     #[command(flatten)]
     pub figure: crate::FigureArgs,
 }
@@ -94,11 +98,15 @@ pub fn main(a: &Args) -> Result<()> {
                 analysis: serde_json::from_value(first.study["analysis"].clone())?,
                 set: set.clone(),
             };
-            let points: Vec<Point> = items
+            let mut points: Vec<Point> = items
                 .into_iter()
                 .map(serde_json::from_value)
                 .collect::<std::result::Result<_, _>>()?;
-            report::sweep::write(&sweep, &points, &sc.title, &mut dir)?;
+            let warnings = trackdyn::batch::tracked::track(&sweep.vary, &mut points);
+            for w in &warnings {
+                tell!("warning: {w}");
+            }
+            report::sweep::write(&sweep, &points, &sc.title, &a.modes, &warnings, &mut dir)?;
         }
         "montecarlo" => {
             let seed: u64 = serde_json::from_value(first.study["seed"].clone())?;

@@ -27,6 +27,13 @@ pub struct Args {
     /// labelled receptance peaks, 1–5000 Hz, 2000 points).
     #[arg(long, value_enum, default_value = "run")]
     pub analysis: AnalysisArg,
+    /// Mode families drawn in sweep_frequencies (modes and receptance
+    /// sweeps), comma-separated: car_body_bounce, car_body_pitch,
+    /// bogie_bounce, bogie_pitch, p2, rail_on_pads, pinned_pinned. Default:
+    /// up to four of those whose frequency changes by more than 1 %.
+    /// sweep.csv has every family.
+    #[arg(long, value_name = "FAMILIES", value_delimiter = ',')]
+    pub modes: Vec<String>,
     /// Run only the K-th of N contiguous parts of the grid and write its
     /// `part.json`; `trackdyn merge` combines the parts.
     #[arg(long, value_name = "K/N")]
@@ -88,7 +95,7 @@ pub fn main(args: &Args) -> Result<()> {
     dir.set_figure_style(a.figure.style());
     let pb = super::progress(points.len(), a.quiet, "sweep");
     let done = AtomicUsize::new(0);
-    let results = sweep.run_range(&a.scenario, range.clone(), &|| {
+    let mut results = sweep.run_range(&a.scenario, range.clone(), &|| {
         done.fetch_add(1, Ordering::Relaxed);
         pb.inc(1);
     })?;
@@ -109,7 +116,11 @@ pub fn main(args: &Args) -> Result<()> {
             dir,
         );
     }
-    report::sweep::write(&sweep, &results, &base.title, &mut dir)?;
+    let warnings = trackdyn::batch::tracked::track(&sweep.vary, &mut results);
+    for w in &warnings {
+        tell!("warning: {w}");
+    }
+    report::sweep::write(&sweep, &results, &base.title, &args.modes, &warnings, &mut dir)?;
     super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
     let path = super::publish(dir)?;

@@ -21,6 +21,9 @@ pub struct HeatMap {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub z: Vec<Vec<f64>>,
+    /// Point series drawn over the map, each with its legend entry (a
+    /// legend box in the upper left corner of the plot).
+    pub overlays: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 /// Round tick values covering `[lo, hi]`: steps of 1, 2 or 5 × 10ⁿ, about
@@ -144,6 +147,54 @@ where
         }
     }
     chart.draw_series(cells).map_err(draw_err)?;
+    let r = st.px(1.4).max(2.0) as i32;
+    for (c, (_, pts)) in h.overlays.iter().enumerate() {
+        let colour = super::COLORS[c % super::COLORS.len()];
+        chart
+            .draw_series(pts.iter().map(|&(x, y)| {
+                EmptyElement::at((x, y))
+                    + Circle::new((0, 0), r + 1, WHITE.filled())
+                    + Circle::new((0, 0), r, colour.filled())
+            }))
+            .map_err(draw_err)?;
+    }
+    if !h.overlays.is_empty() {
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        let line = super::text_size("Xg", tick).1 * 1.3;
+        let wide = h
+            .overlays
+            .iter()
+            .map(|o| super::text_size(&o.0, tick).0)
+            .fold(0.0, f64::max);
+        let pad = st.px(1.5);
+        let (x0, y0) = (px.start as f64 + st.px(2.0), py.start as f64 + st.px(2.0));
+        let (w, hgt) = (pad * 3.0 + 2.0 * r as f64 + wide, pad * 2.0 + line * h.overlays.len() as f64);
+        root.draw(&Rectangle::new(
+            [(x0 as i32, y0 as i32), ((x0 + w) as i32, (y0 + hgt) as i32)],
+            WHITE.filled(),
+        ))
+        .map_err(draw_err)?;
+        root.draw(&Rectangle::new(
+            [(x0 as i32, y0 as i32), ((x0 + w) as i32, (y0 + hgt) as i32)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(draw_err)?;
+        for (c, (name, _)) in h.overlays.iter().enumerate() {
+            let colour = super::COLORS[c % super::COLORS.len()];
+            let yc = y0 + pad + line * (c as f64 + 0.5);
+            root.draw(&Circle::new(((x0 + pad + r as f64) as i32, yc as i32), r, colour.filled()))
+                .map_err(draw_err)?;
+            root.draw(&Text::new(
+                name.clone(),
+                ((x0 + 2.0 * pad + 2.0 * r as f64) as i32, yc as i32),
+                (FAMILY, tick)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(draw_err)?;
+        }
+    }
     let (fx0, fx1, fy0, fy1) = (ex[0], ex[ex.len() - 1], ey[0], ey[ey.len() - 1]);
     chart
         .draw_series(std::iter::once(PathElement::new(

@@ -7,48 +7,13 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::analysis::modes::tracking::FAMILIES;
+use crate::batch::tracked::families_of_response;
 use crate::batch::{Analysis, Point, Sweep};
 use crate::output::Files;
-use crate::plot::{render, Chart};
-use crate::scenario::annotate::{axis_label, key_words, unit_of};
+use crate::plot::{render, render_figure, Chart, Figure};
+use crate::scenario::annotate::{axis_label, axis_label_in, key_words, unit_of};
 use crate::Result;
-
-/// A column name from a mode label ("P2: wheelset on track" → "p2_wheelset_on_track").
-fn slug(label: &str) -> String {
-    let mut s: String = label
-        .to_lowercase()
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-        .collect();
-    while s.contains("__") {
-        s = s.replace("__", "_");
-    }
-    s.trim_matches('_').to_string()
-}
-
-/// `(label, frequency, second value)` of a point's modes (damping ratio)
-/// or receptance peaks (`"<response>: <label>"`, magnitude); the first of
-/// a repeated label.
-fn labelled(p: &Point) -> Vec<(String, f64, f64)> {
-    let mut out: Vec<(String, f64, f64)> = Vec::new();
-    let items = p
-        .modes
-        .iter()
-        .map(|m| (m.label.clone(), m.frequency_hz, m.damping_ratio))
-        .chain(p.peaks.iter().map(|k| {
-            (
-                format!("{}: {}", k.response, k.label),
-                k.frequency_hz,
-                k.magnitude_m_per_n,
-            )
-        }));
-    for it in items {
-        if !out.iter().any(|o| o.0 == it.0) {
-            out.push(it);
-        }
-    }
-    out
-}
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x:.6e}"))
@@ -61,28 +26,40 @@ struct SweepJson<'a> {
     vary: &'a [crate::batch::Vary],
     set: &'a [String],
     points: usize,
-    results: &'a [Point],
+    /// How the modes were tracked, and what the receptance peaks' frequencies
+    /// resolve (modes and receptance sweeps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tracking: Option<TrackingJson>,
+    warnings: &'a [String],
+    results: Vec<Point>,
 }
 
-/// Write the sweep's tables and figures.
-pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) -> Result<()> {
+#[derive(Serialize)]
+struct TrackingJson {
+    method: &'static str,
+    mac_min: f64,
+    frequency_ratio_max: f64,
+    families: Vec<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    peak_resolution_relative: Option<f64>,
+}
+
+/// Write the sweep's tables and figures. `points` are tracked
+/// ([`crate::batch::tracked::track`]); `plotted` names the mode families
+/// drawn (empty: those that change by more than
+/// [`CHANGING`] over the sweep); `warnings` go to `sweep.json`.
+pub fn write(
+    sweep: &Sweep,
+    points: &[Point],
+    title: &str,
+    plotted: &[String],
+    warnings: &[String],
+    dir: &mut dyn Files,
+) -> Result<()> {
     let keys: Vec<String> = sweep.vary.iter().map(|v| v.key.clone()).collect();
     let mut header: Vec<String> = keys.clone();
     let mut rows: Vec<Vec<String>> = Vec::new();
-    // Labelled frequencies (modes, or receptance peaks by response), in
-    // order of first appearance.
-    let mut labels: Vec<String> = Vec::new();
-    for p in points {
-        for (l, _, _) in labelled(p) {
-            if !labels.contains(&l) {
-                labels.push(l);
-            }
-        }
-    }
-    let second = match sweep.analysis {
-        Analysis::Receptance => "magnitude_m_per_n",
-        _ => "damping_ratio",
-    };
+    let responses = crate::batch::tracked::responses(points);
     match sweep.analysis {
         Analysis::Run => header.extend(
             [
@@ -97,10 +74,22 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
             ]
             .map(String::from),
         ),
-        Analysis::Modes | Analysis::Receptance => {
-            for l in &labels {
-                header.push(format!("{}_hz", slug(l)));
-                header.push(format!("{}_{second}", slug(l)));
+        Analysis::Modes => {
+            for f in FAMILIES {
+                for c in ["hz", "damping_ratio", "mac", "criterion"] {
+                    header.push(format!("{}_{c}", f.name));
+                }
+            }
+        }
+        Analysis::Receptance => {
+            for f in FAMILIES {
+                header.push(format!("{}_mode_hz", f.name));
+            }
+            for r in &responses {
+                for f in families_of_response(r) {
+                    header.push(format!("{r}_{f}_hz"));
+                    header.push(format!("{r}_{f}_m_per_n"));
+                }
             }
         }
     }
@@ -118,12 +107,29 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                 opt(r.primary_force_max_n),
             ]);
         }
-        if sweep.analysis != Analysis::Run {
-            let items = labelled(p);
-            for l in &labels {
-                let m = items.iter().find(|m| &m.0 == l);
-                row.push(opt(m.map(|m| m.1)));
-                row.push(opt(m.map(|m| m.2)));
+        let member = |f: &str| p.modes.iter().find(|m| m.family == f);
+        match sweep.analysis {
+            Analysis::Run => {}
+            Analysis::Modes => {
+                for f in FAMILIES {
+                    let m = member(f.name);
+                    row.push(opt(m.map(|m| m.frequency_hz)));
+                    row.push(opt(m.map(|m| m.damping_ratio)));
+                    row.push(opt(m.and_then(|m| m.mac)));
+                    row.push(m.map_or(String::new(), |m| (m.criterion_holds as u8).to_string()));
+                }
+            }
+            Analysis::Receptance => {
+                for f in FAMILIES {
+                    row.push(opt(member(f.name).map(|m| m.frequency_hz)));
+                }
+                for r in &responses {
+                    for f in families_of_response(r) {
+                        let k = p.peaks.iter().find(|k| &k.response == r && k.label == f);
+                        row.push(opt(k.map(|k| k.frequency_hz)));
+                        row.push(opt(k.map(|k| k.magnitude_m_per_n)));
+                    }
+                }
             }
         }
         rows.push(row);
@@ -138,7 +144,16 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
             vary: &sweep.vary,
             set: &sweep.set,
             points: points.len(),
-            results: points,
+            tracking: (sweep.analysis != Analysis::Run).then(|| TrackingJson {
+                method: "greedy MAC matching (mass-weighted, common DOFs) between neighbouring grid points, each key ascending",
+                mac_min: crate::analysis::modes::tracking::MAC_MIN,
+                frequency_ratio_max: crate::analysis::modes::tracking::FREQUENCY_RATIO,
+                families: FAMILIES.iter().map(|f| f.name).collect(),
+                peak_resolution_relative: (sweep.analysis == Analysis::Receptance)
+                    .then_some(crate::analysis::receptance::PEAK_RESOLUTION),
+            }),
+            warnings,
+            results: points.iter().map(Point::light).collect(),
         },
     )?;
     // Figures against the first varied value; one curve per second value.
@@ -240,34 +255,288 @@ pub fn write(sweep: &Sweep, points: &[Point], title: &str, dir: &mut dyn Files) 
                     x: xs.clone(),
                     y: ys.clone(),
                     z,
+                    overlays: Vec::new(),
                 };
                 crate::plot::render_heatmap(&map, "sweep_heatmap", dir)?;
             }
         }
         Analysis::Modes | Analysis::Receptance => {
-            let mut chart = Chart::new(
-                &format!("{title}: natural frequencies"),
-                &x_label,
-                "Frequency (Hz)",
-            )
-            .log(false, true);
-            for (g, ps) in &groups {
-                let x: Vec<f64> = ps.iter().map(|p| p.values[0]).collect();
-                for l in &labels {
-                    let y: Vec<f64> = ps
-                        .iter()
-                        .map(|p| {
-                            labelled(p)
-                                .into_iter()
-                                .find(|m| &m.0 == l)
-                                .map_or(f64::NAN, |m| m.1)
-                        })
-                        .collect();
-                    chart = chart.with_markers(&format!("{l}{g}"), &x, &y);
+            let fams = plotted_families(points, plotted)?;
+            frequency_panels(sweep, points, title, &fams, &groups, dir)?;
+            if sweep.analysis == Analysis::Receptance && sweep.vary.len() == 1 {
+                for r in &responses {
+                    receptance_map(sweep, points, title, r, &fams, dir)?;
                 }
             }
-            render(&chart, "sweep_frequencies", dir)?;
         }
     }
     Ok(())
+}
+
+/// Relative change over a sweep ((max − min) / min of its tracked
+/// frequency) above which a family is drawn by default.
+pub const CHANGING: f64 = 0.01;
+
+/// Most panels drawn by default.
+pub const DEFAULT_PANELS: usize = 4;
+
+/// The relative change of each tracked family's frequency over the points.
+fn changes(points: &[Point]) -> Vec<(&'static str, f64)> {
+    FAMILIES
+        .iter()
+        .filter_map(|f| {
+            let v: Vec<f64> = points
+                .iter()
+                .filter_map(|p| p.modes.iter().find(|m| m.family == f.name))
+                .map(|m| m.frequency_hz)
+                .collect();
+            if v.is_empty() {
+                return None;
+            }
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+            Some((f.name, (hi - lo) / lo))
+        })
+        .collect()
+}
+
+/// The families to draw: those named (each must be a family tracked at
+/// some point), or by default up to [`DEFAULT_PANELS`] of those that
+/// change by more than [`CHANGING`], the largest changes first, in
+/// [`FAMILIES`] order (the two that change most when none does).
+pub fn plotted_families(points: &[Point], named: &[String]) -> Result<Vec<&'static str>> {
+    let ch = changes(points);
+    if !named.is_empty() {
+        return named
+            .iter()
+            .map(|n| {
+                match FAMILIES.iter().find(|f| f.name == n) {
+                    None => Err(crate::Error::invalid(
+                        "--modes",
+                        n,
+                        format!(
+                            "is not a mode family; the families are {}",
+                            FAMILIES.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
+                        ),
+                    )),
+                    Some(f) if !ch.iter().any(|c| c.0 == f.name) => Err(crate::Error::invalid(
+                        "--modes",
+                        n,
+                        "is tracked at no point of this sweep (no mode meets its label criterion)",
+                    )),
+                    Some(f) => Ok(f.name),
+                }
+            })
+            .collect();
+    }
+    let mut by: Vec<(&'static str, f64)> = ch.clone();
+    by.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut keep: Vec<&str> = by
+        .iter()
+        .filter(|c| c.1 > CHANGING)
+        .take(DEFAULT_PANELS)
+        .map(|c| c.0)
+        .collect();
+    if keep.is_empty() {
+        keep = by.iter().take(2).map(|c| c.0).collect();
+    }
+    Ok(FAMILIES
+        .iter()
+        .map(|f| f.name)
+        .filter(|n| keep.contains(n))
+        .collect())
+}
+
+/// A family's name in words for titles and legends.
+pub fn family_words(name: &str) -> &'static str {
+    match name {
+        "car_body_bounce" => "car body bounce",
+        "car_body_pitch" => "car body pitch",
+        "bogie_bounce" => "bogie bounce",
+        "bogie_pitch" => "bogie pitch",
+        "p2" => "P2",
+        "rail_on_pads" => "rail on pads",
+        "pinned_pinned" => "pinned-pinned",
+        _ => "mode",
+    }
+}
+
+/// `sweep_frequencies`: one panel per family, its tracked frequency
+/// against the first key on linear axes in display units (one curve per
+/// value of the second key); points where the family's label criterion
+/// fails are drawn as open points; a receptance sweep adds the refined
+/// peak of the coupled wheel response.
+fn frequency_panels(
+    sweep: &Sweep,
+    points: &[Point],
+    title: &str,
+    fams: &[&'static str],
+    groups: &BTreeMap<String, Vec<&Point>>,
+    dir: &mut dyn Files,
+) -> Result<()> {
+    let key = &sweep.vary[0].key;
+    let (scale, x_label) = axis_label_in(key, &sweep.vary[0].values);
+    let ch = changes(points);
+    let wheel = crate::batch::tracked::responses(points)
+        .into_iter()
+        .find(|r| r.starts_with("wheel"));
+    let mut panels = Vec::new();
+    for f in fams {
+        let change = ch.iter().find(|c| c.0 == *f).map_or(0.0, |c| c.1);
+        let words = family_words(f);
+        let mut chart = Chart::new(
+            "",
+            &x_label,
+            &format!("{}{} (Hz)", words[..1].to_uppercase(), &words[1..]),
+        );
+        for (g, ps) in groups {
+            let x: Vec<f64> = ps.iter().map(|p| p.values[0] * scale).collect();
+            let at = |p: &Point, holds: bool| {
+                p.modes
+                    .iter()
+                    .find(|m| m.family == *f && m.criterion_holds == holds)
+                    .map_or(f64::NAN, |m| m.frequency_hz)
+            };
+            let y: Vec<f64> = ps
+                .iter()
+                .map(|p| p.modes.iter().find(|m| m.family == *f).map_or(f64::NAN, |m| m.frequency_hz))
+                .collect();
+            let name = if groups.len() > 1 {
+                g.trim_start_matches(", ").to_string()
+            } else {
+                format!("tracked mode ({:.1} % change)", 100.0 * change)
+            };
+            chart = chart.with_markers(&name, &x, &y);
+            let fails: Vec<f64> = ps.iter().map(|p| at(p, false)).collect();
+            if fails.iter().any(|v| v.is_finite()) && groups.len() == 1 {
+                chart = chart.with_points("label criterion fails", &x, &fails);
+            }
+            if let (Some(w), 1) = (&wheel, groups.len()) {
+                let peak: Vec<f64> = ps
+                    .iter()
+                    .map(|p| {
+                        p.peaks
+                            .iter()
+                            .find(|k| &k.response == w && k.label == *f)
+                            .map_or(f64::NAN, |k| k.frequency_hz)
+                    })
+                    .collect();
+                if peak.iter().any(|v| v.is_finite()) {
+                    chart = chart.with_points(&format!("{w} receptance peak"), &x, &peak);
+                }
+            }
+        }
+        // The rigid-pin limit at each point's sleeper spacing.
+        if *f == "pinned_pinned" && groups.len() == 1 {
+            let mut ps: Vec<&Point> = points.iter().collect();
+            ps.sort_by(|a, b| a.values[0].total_cmp(&b.values[0]));
+            let fpp: Vec<f64> = ps
+                .iter()
+                .map(|p| p.mode_set.as_ref().map_or(f64::NAN, |s| s.pinned_pinned_formula_hz))
+                .collect();
+            if fpp.iter().all(|v| *v > 0.0) {
+                let x: Vec<f64> = ps.iter().map(|p| p.values[0] * scale).collect();
+                chart = chart.with("Timoshenko, rigid pins", &x, &fpp);
+            }
+        }
+        panels.push(chart);
+    }
+    let heading = match sweep.vary.get(1) {
+        Some(v) => format!("{title}: tracked natural frequencies (curves by {})", key_words(&v.key)),
+        None => format!("{title}: tracked natural frequencies"),
+    };
+    render_figure(&Figure::new(&heading, panels), "sweep_frequencies", dir)
+}
+
+/// Rows of a receptance heat map over frequency.
+const MAP_ROWS: usize = 300;
+
+/// `sweep_receptance_<response>`: |H| in dB re 1 m/N over the swept value
+/// and frequency (linear, up to 1.2 × the highest drawn family's
+/// frequency, interpolated in log |H| on the point's log grid), with the
+/// tracked families' refined peaks drawn on it.
+fn receptance_map(
+    sweep: &Sweep,
+    points: &[Point],
+    title: &str,
+    response: &str,
+    fams: &[&'static str],
+    dir: &mut dyn Files,
+) -> Result<()> {
+    let key = &sweep.vary[0].key;
+    let (scale, x_label) = axis_label_in(key, &sweep.vary[0].values);
+    let mut idx: Vec<usize> = (0..points.len()).collect();
+    idx.sort_by(|&a, &b| points[a].values[0].total_cmp(&points[b].values[0]));
+    let top = points
+        .iter()
+        .flat_map(|p| p.modes.iter().filter(|m| fams.contains(&m.family.as_str())))
+        .map(|m| m.frequency_hz)
+        .fold(0.0, f64::max)
+        * 1.2;
+    let Some(c0) = points.iter().find_map(|p| p.receptance.as_ref()) else {
+        return Ok(());
+    };
+    let lo = c0.frequencies_hz[0];
+    let top = if top > lo { top } else { *c0.frequencies_hz.last().unwrap_or(&1.0) };
+    let freqs: Vec<f64> = (0..MAP_ROWS)
+        .map(|k| lo + (top - lo) * k as f64 / (MAP_ROWS - 1) as f64)
+        .collect();
+    let z: Vec<Vec<f64>> = idx
+        .iter()
+        .map(|&i| {
+            let Some(c) = points[i].receptance.as_ref() else {
+                return vec![f64::NAN; MAP_ROWS];
+            };
+            let Some((_, h)) = c.responses.iter().find(|r| r.0 == response) else {
+                return vec![f64::NAN; MAP_ROWS];
+            };
+            freqs
+                .iter()
+                .map(|&f| 20.0 * interp_log(&c.frequencies_hz, h, f).log10())
+                .collect()
+        })
+        .collect();
+    let overlays = fams
+        .iter()
+        .filter(|f| families_of_response(response).contains(f))
+        .map(|f| {
+            let pts: Vec<(f64, f64)> = idx
+                .iter()
+                .filter_map(|&i| {
+                    points[i]
+                        .peaks
+                        .iter()
+                        .find(|k| k.response == response && k.label == *f)
+                        .map(|k| (points[i].values[0] * scale, k.frequency_hz))
+                })
+                .collect();
+            (family_words(f).to_string(), pts)
+        })
+        .filter(|o| !o.1.is_empty())
+        .collect();
+    let map = crate::plot::HeatMap {
+        title: format!("{title}: {} receptance", response.replace('_', " ")),
+        x_label,
+        y_label: "Frequency (Hz)".into(),
+        z_label: "|H| (dB re 1 m/N)".into(),
+        x: idx.iter().map(|&i| points[i].values[0] * scale).collect(),
+        y: freqs,
+        z,
+        overlays,
+    };
+    crate::plot::render_heatmap(&map, &format!("sweep_receptance_{response}"), dir)
+}
+
+/// |H| at `f` from a log-spaced grid, linear in (log f, log |H|).
+fn interp_log(freqs: &[f64], h: &[f64], f: f64) -> f64 {
+    let k = freqs.partition_point(|&x| x < f);
+    if k == 0 {
+        return h[0];
+    }
+    if k >= freqs.len() {
+        return h[h.len() - 1];
+    }
+    let t = (f.ln() - freqs[k - 1].ln()) / (freqs[k].ln() - freqs[k - 1].ln());
+    (h[k - 1].ln() + t * (h[k].ln() - h[k - 1].ln())).exp()
 }

@@ -43,6 +43,44 @@ pub fn unit_suffix(key: &str) -> Option<(&'static str, &'static str)> {
     SUFFIXES.iter().find(|(s, _)| key.ends_with(s)).copied()
 }
 
+/// The scale and unit to show a key's `values` in: an SI prefix (k, M, G)
+/// on a unit in newtons or pascals such that the largest magnitude lies in
+/// [1, 1000) (`pad.stiffness_n_per_m` over 5e7–5e8 → (1e-6, "MN/m")),
+/// otherwise the key's own unit (scale 1).
+pub fn display_unit(key: &str, values: &[f64]) -> (f64, Option<String>) {
+    let Some(unit) = unit_of(key) else {
+        return (1.0, None);
+    };
+    let big = values.iter().map(|v| v.abs()).filter(|v| v.is_finite()).fold(0.0, f64::max);
+    if !(unit.starts_with('N') || unit == "Pa") || big < 1e3 {
+        return (1.0, Some(unit.to_string()));
+    }
+    let (scale, prefix) = if big >= 1e9 {
+        (1e-9, "G")
+    } else if big >= 1e6 {
+        (1e-6, "M")
+    } else {
+        (1e-3, "k")
+    };
+    (scale, Some(format!("{prefix}{unit}")))
+}
+
+/// [`axis_label`] in the unit of [`display_unit`], and its scale.
+pub fn axis_label_in(key: &str, values: &[f64]) -> (f64, String) {
+    let (scale, unit) = display_unit(key, values);
+    let words = key_words(key);
+    let mut c = words.chars();
+    let words: String = c
+        .next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default();
+    let text = match unit {
+        Some(u) => format!("{words} ({u})"),
+        None => words,
+    };
+    (scale, text)
+}
+
 /// The quantity a dotted key names, in words: its path without the unit
 /// suffix and without the `run` section, an excitation counted from 1 (as
 /// in the impacts' causes) (`pad.stiffness_n_per_m` → "pad stiffness",
@@ -57,6 +95,25 @@ pub fn key_words(key: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+#[cfg(test)]
+mod display_tests {
+    use super::*;
+
+    #[test]
+    fn forces_and_stiffnesses_take_an_si_prefix() {
+        assert_eq!(
+            axis_label_in("pad.stiffness_n_per_m", &[5e7, 5e8]),
+            (1e-6, "Pad stiffness (MN/m)".to_string())
+        );
+        assert_eq!(
+            axis_label_in("run.speed_kmh", &[20.0, 150.0]),
+            (1.0, "Speed (km/h)".to_string())
+        );
+        assert_eq!(display_unit("subgrade.modulus_n_per_m3", &[2e9]).0, 1e-9);
+        assert_eq!(display_unit("wagon.body_mass_kg", &[8e4]), (1.0, Some("kg".into())));
+    }
 }
 
 /// An axis label from a dotted key: [`key_words`] capitalised, the unit in

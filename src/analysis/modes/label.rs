@@ -32,7 +32,7 @@ pub struct ModeInfo {
 pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
 
 /// What a mode is, from its energy shares (the rules of README, "Labels").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModeKind {
     CarBodyBounce,

@@ -10,6 +10,7 @@
 mod eigen;
 mod energy;
 mod label;
+pub mod tracking;
 
 pub use eigen::{damped_roots, undamped_modes, DampedRoot, UndampedModes};
 pub use energy::{dof_groups, sleeper_node_ratio, strain_energies, KINETIC_GROUPS, STRAIN_GROUPS};
@@ -35,6 +36,8 @@ pub struct ModalAnalysis {
     /// Tangent stiffness of each wheel's contact spring (N/m).
     pub contact_tangent_stiffness_n_per_m: Vec<f64>,
     pub dof_count: usize,
+    /// The diagonal mass matrix (kg, kg m²) the shapes are orthonormal in.
+    pub mass: Vec<f64>,
     /// Wall times (s): undamped (linearisation, eigen, labels) and damped.
     pub undamped_time_s: f64,
     pub damped_time_s: Option<f64>,
@@ -89,6 +92,7 @@ impl ModalAnalysis {
         Ok(ModalAnalysis {
             contact_tangent_stiffness_n_per_m: lin.contacts.iter().map(|c| c.stiffness).collect(),
             dof_count: lin.n_dofs(),
+            mass: lin.mass.clone(),
             modes,
             info,
             damped: damped_roots_out,
@@ -96,6 +100,11 @@ impl ModalAnalysis {
             undamped_time_s: undamped_time,
             damped_time_s: damped_time,
         })
+    }
+
+    /// The described modes with their shapes, for tracking across a sweep.
+    pub fn mode_set(&self, sys: &System) -> tracking::ModeSet {
+        tracking::ModeSet::new(sys, &self.mass, &self.modes.shapes, &self.info)
     }
 
     /// The named modes with their frequencies and modal damping.
