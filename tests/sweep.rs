@@ -102,10 +102,10 @@ fn a_speed_sweep_lets_every_wheel_pass_every_defect() {
     }
 }
 
-/// A modes sweep point equals `modes` of the same scenario; the P2 mode
-/// stiffens with the pads; the pinned-pinned frequency falls with the
-/// sleeper spacing and equals the Timoshenko pinned-pinned formula (nodes
-/// at the sleepers: the supports do not move) within 3 %.
+/// A modes sweep point's tracked P2 is `modes`' P2 of the same scenario;
+/// the P2 mode stiffens with the pads; the pinned-pinned frequency falls
+/// with the sleeper spacing and equals the Timoshenko pinned-pinned formula
+/// (nodes at the sleepers: the supports do not move) within 3 %.
 #[test]
 fn modes_sweeps_show_p2_and_pinned_pinned() {
     let path = common::analysis("zhai-1996");
@@ -114,20 +114,19 @@ fn modes_sweeps_show_p2_and_pinned_pinned() {
         Analysis::Modes,
         &[],
     );
-    let res = s.run(&path, &|| {}).unwrap();
-    let p2: Vec<f64> = res
-        .iter()
-        .map(|r| {
-            r.modes
-                .iter()
-                .find(|m| m.label.starts_with("P2"))
-                .unwrap()
-                .frequency_hz
-        })
-        .collect();
+    let mut res = s.run(&path, &|| {}).unwrap();
+    trackdyn::batch::tracked::track(&s.vary, &mut res);
+    let family = |r: &trackdyn::batch::Point, f: &str| {
+        r.modes
+            .iter()
+            .find(|m| m.family == f)
+            .unwrap_or_else(|| panic!("{f} tracked at {:?}", r.values))
+            .frequency_hz
+    };
+    let p2: Vec<f64> = res.iter().map(|r| family(r, "p2")).collect();
     eprintln!("P2 against pad stiffness 50, 100, 200 MN/m: {p2:?} Hz");
     assert!(p2.windows(2).all(|w| w[1] > w[0]));
-    // The point equals the modes analysis of the same scenario.
+    // The point's P2 is the modes analysis' P2 of the same scenario.
     let sc = common::load("zhai-1996", &["pad.stiffness_n_per_m=100e6"]);
     let modal = trackdyn::analysis::modes::ModalAnalysis::compute(
         &sc.build().unwrap().system,
@@ -135,33 +134,24 @@ fn modes_sweeps_show_p2_and_pinned_pinned() {
         false,
     )
     .unwrap();
-    let named: Vec<(String, f64)> = modal
+    let named = modal
         .named()
         .into_iter()
-        .map(|m| (m.label, m.frequency_hz))
-        .collect();
-    let point: Vec<(String, f64)> = res[1]
-        .modes
-        .iter()
-        .map(|m| (m.label.clone(), m.frequency_hz))
-        .collect();
-    assert_eq!(named, point);
+        .find(|m| m.label.starts_with("P2"))
+        .unwrap();
+    assert_eq!(named.frequency_hz, family(&res[1], "p2"));
     // Pinned-pinned against spacing, on stiff pads.
     let s = sweep(
         &["track.sleeper_spacing_m=0.5,0.6,0.7"],
         Analysis::Modes,
         &["pad.stiffness_n_per_m=2e9"],
     );
-    let res = s.run(&path, &|| {}).unwrap();
+    let mut res = s.run(&path, &|| {}).unwrap();
+    trackdyn::batch::tracked::track(&s.vary, &mut res);
     let section = sc.model.rail.section();
     let mut last = f64::INFINITY;
     for r in &res {
-        let f = r
-            .modes
-            .iter()
-            .find(|m| m.label.starts_with("pinned-pinned"))
-            .unwrap()
-            .frequency_hz;
+        let f = family(r, "pinned_pinned");
         let formula = pinned_pinned_frequency_hz(section, r.values[0]);
         eprintln!(
             "spacing {} m: pinned-pinned {f:.1} Hz, Timoshenko formula {formula:.1} Hz ({:+.2} %)",
@@ -174,8 +164,9 @@ fn modes_sweeps_show_p2_and_pinned_pinned() {
     }
 }
 
-/// A receptance sweep point equals `receptance` of the same scenario on
-/// its default grid; the rail-on-pads peak rises with pad stiffness.
+/// A receptance sweep point's refined peaks equal `receptance` of the same
+/// scenario on its default grid; the rail-on-pads peak rises with pad
+/// stiffness.
 #[test]
 fn receptance_sweeps_give_the_labelled_peaks() {
     let path = common::analysis("zhai-1996");
@@ -184,7 +175,8 @@ fn receptance_sweeps_give_the_labelled_peaks() {
         Analysis::Receptance,
         &[],
     );
-    let res = s.run(&path, &|| {}).unwrap();
+    let mut res = s.run(&path, &|| {}).unwrap();
+    trackdyn::batch::tracked::track(&s.vary, &mut res);
     let sc = common::load("zhai-1996", &["pad.stiffness_n_per_m=100e6"]);
     let sys = sc.build().unwrap().system;
     let (f0, n) = trackdyn::batch::RECEPTANCE_GRID;
@@ -200,7 +192,7 @@ fn receptance_sweeps_give_the_labelled_peaks() {
         })
         .collect();
     let got: Vec<(String, String, f64)> = res[0]
-        .peaks
+        .all_peaks
         .iter()
         .map(|p| (p.response.clone(), p.label.clone(), p.frequency_hz))
         .collect();
@@ -209,7 +201,7 @@ fn receptance_sweeps_give_the_labelled_peaks() {
         res[k]
             .peaks
             .iter()
-            .find(|p| p.response == "rail_midspan" && p.label.starts_with("rail on pads"))
+            .find(|p| p.response == "rail_midspan" && p.label == "rail_on_pads")
             .unwrap()
             .frequency_hz
     };
@@ -219,6 +211,110 @@ fn receptance_sweeps_give_the_labelled_peaks() {
         pads(1)
     );
     assert!(pads(1) > pads(0));
+}
+
+/// The natural-frequency study (Newton & Clark's track, pads
+/// 50–500 MN/m): tracked by shape, P2 and pinned-pinned rise monotonically
+/// with pad stiffness, and the pinned-pinned family approaches the
+/// Timoshenko rigid-pin formula from below (the pads' flexibility lets the
+/// sleepers move; stiff pads pin them) and ends within 0.1 % of it. Before
+/// tracking, the lowest mode labelled pinned-pinned dipped (618.5 Hz at
+/// 350 MN/m after 619.4 at 325) and a fallback label sat on a mode with
+/// damping ratio 0.27. sweep.csv has the fixed columns of every family.
+#[test]
+fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
+    let path = common::analysis("newton-clark-1979");
+    let s = sweep(&["pad.stiffness_n_per_m=50e6:500e6:75e6"], Analysis::Modes, &[]);
+    let mut res = s.run(&path, &|| {}).unwrap();
+    let warnings = trackdyn::batch::tracked::track(&s.vary, &mut res);
+    eprintln!("{warnings:#?}");
+    let fam = |f: &str| -> Vec<f64> {
+        res.iter()
+            .map(|r| r.modes.iter().find(|m| m.family == f).unwrap().frequency_hz)
+            .collect()
+    };
+    let (p2, pp) = (fam("p2"), fam("pinned_pinned"));
+    eprintln!("P2 {p2:.2?}\npinned-pinned {pp:.2?}");
+    assert!(p2.windows(2).all(|w| w[1] > w[0]), "P2 monotonic");
+    assert!(pp.windows(2).all(|w| w[1] > w[0]), "pinned-pinned monotonic");
+    let sc = common::load("newton-clark-1979", &[]);
+    let formula = pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
+    let gap: Vec<f64> = pp.iter().map(|f| (f / formula - 1.0).abs()).collect();
+    eprintln!("Timoshenko rigid pins {formula:.2} Hz, relative gaps {gap:.4?}");
+    assert!(gap[0] > 5.0 * gap[gap.len() - 1]);
+    assert!(gap[gap.len() - 1] < 1e-3);
+    // Every tracked step is the same shape.
+    for r in &res[1..] {
+        for m in r.modes.iter().filter(|m| m.family == "p2" || m.family == "pinned_pinned") {
+            assert!(m.mac.unwrap() > 0.95, "{m:?}");
+        }
+    }
+    // The columns are those of the families, whatever the points hold.
+    let out = std::env::temp_dir().join(format!("trackdyn-track-{}", std::process::id()));
+    let mut dir = trackdyn::output::OutputDir::create(&out).unwrap();
+    trackdyn::report::sweep::write(&s, &res, "t", &[], &warnings, &mut dir).unwrap();
+    let published = dir.publish().unwrap();
+    let csv = std::fs::read_to_string(published.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let mut want = vec!["pad.stiffness_n_per_m".to_string()];
+    for f in trackdyn::analysis::modes::tracking::FAMILIES {
+        for c in ["hz", "damping_ratio", "mac", "criterion"] {
+            want.push(format!("{}_{c}", f.name));
+        }
+    }
+    assert_eq!(header, want);
+    let _ = std::fs::remove_dir_all(&published);
+}
+
+/// A receptance sweep over pads: fixed columns; the refined pinned-pinned
+/// peak of the track's mid-span receptance equals the Timoshenko formula
+/// within 0.05 % at every stiffness (an exact pinned-pinned mode does not
+/// move the sleepers, so the pads do not change it; on the old 2000-point
+/// grid it read 619.995 Hz at every point, the grid's 2.6 Hz step), resolved
+/// to 1e-6 of its frequency; the coupled wheel receptance's P2 peak rises
+/// with the tracked P2 mode, below it by the damping (within 2ζ).
+#[test]
+fn a_receptance_sweep_names_refined_peaks_per_family() {
+    let path = common::analysis("newton-clark-1979");
+    let s = sweep(&["pad.stiffness_n_per_m=50e6,500e6"], Analysis::Receptance, &[]);
+    let mut res = s.run(&path, &|| {}).unwrap();
+    trackdyn::batch::tracked::track(&s.vary, &mut res);
+    let sc = common::load("newton-clark-1979", &[]);
+    let formula = pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
+    let mut p2 = Vec::new();
+    for r in &res {
+        let pk = |resp: &str, f: &str| {
+            r.peaks
+                .iter()
+                .find(|p| p.response == resp && p.label == f)
+                .unwrap_or_else(|| panic!("{resp} {f} at {:?}", r.values))
+                .clone()
+        };
+        let pp = pk("rail_midspan", "pinned_pinned");
+        eprintln!("{:?}: mid-span pinned-pinned {:.3} Hz (formula {formula:.3})", r.values, pp.frequency_hz);
+        assert!(common::rel(pp.frequency_hz, formula) < 5e-4);
+        assert!(pp.resolution_hz <= 1e-6 * pp.frequency_hz * 1.01);
+        let wheel = pk("wheel4", "p2");
+        let mode = r.modes.iter().find(|m| m.family == "p2").unwrap();
+        eprintln!("  wheel P2 peak {:.3} Hz, mode {:.3} Hz (ζ {:.3})", wheel.frequency_hz, mode.frequency_hz, mode.damping_ratio);
+        assert!(wheel.frequency_hz < mode.frequency_hz);
+        assert!(1.0 - wheel.frequency_hz / mode.frequency_hz < 2.0 * mode.damping_ratio);
+        p2.push((wheel.frequency_hz, mode.frequency_hz));
+    }
+    let (dpeak, dmode) = (p2[1].0 - p2[0].0, p2[1].1 - p2[0].1);
+    assert!((dpeak / dmode - 1.0).abs() < 0.05, "{dpeak} against {dmode}");
+    // A fixed set of columns.
+    let out = std::env::temp_dir().join(format!("trackdyn-rtrack-{}", std::process::id()));
+    let mut dir = trackdyn::output::OutputDir::create(&out).unwrap();
+    trackdyn::report::sweep::write(&s, &res, "t", &[], &[], &mut dir).unwrap();
+    let published = dir.publish().unwrap();
+    let csv = std::fs::read_to_string(published.join("sweep.csv")).unwrap();
+    let header = csv.lines().next().unwrap().split(',').count();
+    // key + 7 modal frequencies + 2 track responses × 3 peaks × 2 + 2
+    // coupled responses × 7 families × 2.
+    assert_eq!(header, 1 + 7 + 12 + 28);
+    assert!(published.join("sweep_receptance_wheel4.png").exists());
+    let _ = std::fs::remove_dir_all(&published);
 }
 
 /// Two keys give a heat map of the largest contact force with the curves.

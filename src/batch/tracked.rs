@@ -5,19 +5,34 @@
 //! ([`tracking`]); a family's column in `sweep.csv` is the frequency of
 //! the mode on the family's track at each point, whether or not the
 //! family's label criterion holds there (a column says which). A
-//! receptance sweep names, per family and response, the refined peak
-//! nearest the family's modal frequency within [`peak_window`].
+//! receptance sweep names, per family and coupled response, the refined
+//! peak nearest the family's modal frequency within [`peak_window`], and
+//! the track alone's peaks by their own labels ([`TRACK_PEAKS`]).
 
 use super::{ModeRow, PeakRow, Point, Vary};
 use crate::analysis::modes::tracking::{self, ModeSet, FAMILIES};
 
-/// The families whose receptance peak a response reports: the track
-/// alone's responses (rail at mid-span, rail above a sleeper) have the
-/// rail families only; the coupled responses (wheel, rail under the wheel)
-/// all of them.
+/// Whether a response is the track alone's (rail at mid-span, rail above
+/// a sleeper), not the coupled system's (wheel, rail under the wheel).
+fn track_alone(response: &str) -> bool {
+    response.starts_with("rail_midspan") || response.starts_with("rail_above")
+}
+
+/// The track alone's named peaks: (column name, the start of the label
+/// `receptance` gives the peak by its own criteria).
+pub const TRACK_PEAKS: [(&str, &str); 3] = [
+    ("track_on_ballast", "track on ballast"),
+    ("rail_on_pads", "rail on pads"),
+    ("pinned_pinned", "pinned-pinned"),
+];
+
+/// The named peaks a response reports: the track alone's responses their
+/// own ([`TRACK_PEAKS`]: the track has no wagon, so the coupled families
+/// do not apply); the coupled responses (wheel, rail under the wheel)
+/// every tracked family.
 pub fn families_of_response(response: &str) -> Vec<&'static str> {
-    if response.starts_with("rail_midspan") || response.starts_with("rail_above") {
-        vec!["rail_on_pads", "pinned_pinned"]
+    if track_alone(response) {
+        TRACK_PEAKS.iter().map(|t| t.0).collect()
     } else {
         FAMILIES.iter().map(|f| f.name).collect()
     }
@@ -107,6 +122,18 @@ fn family_peaks(modes: &[ModeRow], all: &[PeakRow]) -> Vec<PeakRow> {
     }
     let mut out = Vec::new();
     for r in responses {
+        if track_alone(r) {
+            // The lowest peak with the label.
+            for (name, words) in TRACK_PEAKS {
+                if let Some(p) = all.iter().find(|p| p.response == r && p.label.starts_with(words)) {
+                    out.push(PeakRow {
+                        label: name.to_string(),
+                        ..p.clone()
+                    });
+                }
+            }
+            continue;
+        }
         for fam in families_of_response(r) {
             let Some(m) = modes.iter().find(|m| m.family == fam) else {
                 continue;

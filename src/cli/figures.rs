@@ -140,6 +140,35 @@ pub fn main(
     report::sweep::write(&grid, &points, &title, &[], &[], &mut dir)?;
     files += dir.file_count();
     super::publish(dir)?;
+    // The natural-frequency study: Newton & Clark's track over pad
+    // stiffness, modes tracked by shape (P2, pinned-pinned, ...), and the
+    // receptance over the same pads as heat maps with the tracked peaks.
+    let nc = analyses.join("newton-clark-1979.toml");
+    let nc_title = Scenario::load(&nc, &[])?.title;
+    for (analysis, grid, name) in [
+        (
+            trackdyn::batch::Analysis::Modes,
+            "pad.stiffness_n_per_m=50e6:500e6:25e6",
+            "sweep-newton-clark-1979-pads",
+        ),
+        (
+            trackdyn::batch::Analysis::Receptance,
+            "pad.stiffness_n_per_m=50e6:500e6:75e6",
+            "sweep-newton-clark-1979-pads-receptance",
+        ),
+    ] {
+        let study = trackdyn::batch::Sweep {
+            vary: vec![trackdyn::batch::Vary::parse(grid)?],
+            analysis,
+            set: Vec::new(),
+        };
+        let mut points = study.run(&nc, &|| {})?;
+        let warnings = trackdyn::batch::tracked::track(&study.vary, &mut points);
+        let mut dir = create(&out.join(name))?;
+        report::sweep::write(&study, &points, &nc_title, &[], &warnings, &mut dir)?;
+        files += dir.file_count();
+        super::publish(dir)?;
+    }
     // A Monte Carlo study: 100 realisations of 100 m of FRA class 4 track
     // at 100 km/h (the benchmark case).
     let mc = trackdyn::batch::MonteCarlo {

@@ -12,7 +12,7 @@ use crate::batch::tracked::families_of_response;
 use crate::batch::{Analysis, Point, Sweep};
 use crate::output::Files;
 use crate::plot::{render, render_figure, Chart, Figure};
-use crate::scenario::annotate::{axis_label, axis_label_in, key_words, unit_of};
+use crate::scenario::annotate::{axis_label_in, display_unit, key_words};
 use crate::Result;
 
 fn opt(v: Option<f64>) -> String {
@@ -162,18 +162,21 @@ pub fn write(
         // The second key is named once, in the title: a curve is labelled
         // by its value only.
         let g = match (keys.get(1), p.values.get(1)) {
-            (Some(k), Some(v)) => format!(
-                ", {}{}",
-                crate::plot::style::tick_label(*v, 0.0, crate::plot::TickFormat::Power),
-                unit_of(k).map_or(String::new(), |u| format!(" {u}"))
-            ),
+            (Some(k), Some(v)) => {
+                let (scale, unit) = display_unit(k, &sweep.vary[1].values);
+                format!(
+                    ", {}{}",
+                    crate::plot::style::tick_label(*v * scale, 0.0, crate::plot::TickFormat::Power),
+                    unit.map_or(String::new(), |u| format!(" {u}"))
+                )
+            }
             _ => String::new(),
         };
         groups.entry(g).or_default().push(p);
     }
     // Axes in words and units ("Speed (km/h)"); the keys themselves are
     // the columns of sweep.csv.
-    let x_label = axis_label(&keys[0]);
+    let (x_scale, x_label) = axis_label_in(&keys[0], &sweep.vary[0].values);
     match sweep.analysis {
         Analysis::Run => {
             let several = groups.len() > 1;
@@ -186,7 +189,7 @@ pub fn write(
             };
             let mut forces = Chart::new(&heading, &x_label, "Force (kN)");
             for (g, ps) in &groups {
-                let x: Vec<f64> = ps.iter().map(|p| p.values[0]).collect();
+                let x: Vec<f64> = ps.iter().map(|p| p.values[0] * x_scale).collect();
                 let col = |f: &dyn Fn(&crate::batch::RunRow) -> Option<f64>| -> Vec<f64> {
                     ps.iter()
                         .map(|p| p.run.as_ref().and_then(f).map_or(f64::NAN, |v| v / 1e3))
@@ -247,13 +250,15 @@ pub fn write(
                             .collect()
                     })
                     .collect();
+                let (sx, x_label) = axis_label_in(&keys[0], xs);
+                let (sy, y_label) = axis_label_in(&keys[1], ys);
                 let map = crate::plot::HeatMap {
                     title: format!("{title}: largest contact force"),
-                    x_label: axis_label(&keys[0]),
-                    y_label: axis_label(&keys[1]),
+                    x_label,
+                    y_label,
                     z_label: "Largest contact force (kN)".into(),
-                    x: xs.clone(),
-                    y: ys.clone(),
+                    x: xs.iter().map(|v| v * sx).collect(),
+                    y: ys.iter().map(|v| v * sy).collect(),
                     z,
                     overlays: Vec::new(),
                 };
