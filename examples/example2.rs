@@ -141,6 +141,7 @@ pub fn example2() -> trackdyn::Result<Simulation> {
             },
             steps: (0.45f64 / dt).round() as usize,
             record_every: 5,
+            anti_alias: false,
             // Nearest the indentation (1-based 51).
             monitor_sleeper: 50,
             window: None,

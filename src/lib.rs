@@ -94,6 +94,7 @@
 //!         newmark: NewmarkParams::default(),
 //!         steps: 500,
 //!         record_every: 10,
+//!         anti_alias: false,
 //!         monitor_sleeper: 12,
 //!         window: None,
 //!         // P1/P2 windows and filter from the model's P2 mode.

@@ -22,6 +22,9 @@ pub struct RunSettings {
     pub steps: usize,
     /// Record every n-th step in the history.
     pub record_every: usize,
+    /// Low-pass the written history before decimating it
+    /// ([`crate::results::decimate`]).
+    pub anti_alias: bool,
     /// Sleeper whose bed layers are recorded (0-based on the line: the
     /// sleeper at `(i + ½) d`).
     pub monitor_sleeper: usize,

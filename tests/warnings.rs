@@ -198,28 +198,32 @@ fn receptance_keeps_to_the_resolved_range() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-/// `spectrum --from` a history decimated without an anti-alias filter
-/// below the run's content is refused: Example 1 recorded every 10th step
-/// of 20 µs (Nyquist 2500 Hz) against its highest rail mode (3107 Hz).
-/// Every 5th step (Nyquist 5000 Hz) is read.
+/// `spectrum --from` a history decimated without an anti-alias filter is
+/// refused (Example 1 recorded every 10th and every 5th step of 20 µs,
+/// Nyquist 2500 and 5000 Hz, against its highest rail mode, 3107 Hz: the
+/// rail rotation modes lie above both); with `output.anti_alias` the
+/// 5th-step history is read.
 #[test]
 fn spectrum_from_a_decimated_history_is_refused() {
     let base = std::env::temp_dir().join(format!("trackdyn-alias-{}", std::process::id()));
     let scenario = common::analysis("dong-1994");
-    for (every, ok) in [("10", false), ("5", true)] {
-        let run = base.join(format!("run{every}"));
+    for (every, filter, ok) in [("10", false, false), ("5", false, false), ("5", true, true)] {
+        let run = base.join(format!("run{every}{filter}"));
         let set = format!("output.record_every={every}");
+        let aa = format!("output.anti_alias={filter}");
         let status = common::trackdyn(&[
             "run",
             scenario.to_str().unwrap(),
             "--set",
             &set,
+            "--set",
+            &aa,
             "--quiet",
             "--out",
             run.to_str().unwrap(),
         ]);
         assert!(status.status.success());
-        let spec = base.join(format!("spec{every}"));
+        let spec = base.join(format!("spec{every}{filter}"));
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
             .args([
                 "spectrum",
@@ -235,14 +239,82 @@ fn spectrum_from_a_decimated_history_is_refused() {
         assert_eq!(status.status.success(), ok, "{stderr}");
         if !ok {
             assert!(
-                stderr.contains("output.record_every = 10")
-                    && stderr.contains("Nyquist 2500 Hz")
-                    && stderr.contains("3107 Hz"),
+                stderr.contains(&format!("output.record_every = {every}"))
+                    && stderr.contains("3107 Hz")
+                    && stderr.contains("output.anti_alias = true"),
                 "{stderr}"
             );
             assert!(!spec.exists());
         }
     }
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `spectrum --from` an anti-aliased history recorded every 4th step
+/// agrees with the spectrum of the same run recorded at every step in
+/// every one-third-octave band up to 4 kHz (below the filter's 5 kHz
+/// passband edge, 0.8 × the 6250 Hz Nyquist frequency) within 2 % of the
+/// band power (measured: 0.4 % at worst), for every signal. The same
+/// history decimated without the filter put 10.9 times the power in the
+/// contact force's 3150 Hz band. Same Welch segments (0.1 s: every 4th
+/// sample of a power-of-two segment is one too).
+#[test]
+fn an_anti_aliased_history_has_the_full_rate_spectrum() {
+    let base = std::env::temp_dir().join(format!("trackdyn-aa-{}", std::process::id()));
+    let scenario = common::analysis("rough-track-fra4");
+    let bands = |every: &str, filter: bool| -> Vec<Vec<f64>> {
+        let run = base.join(format!("run{every}"));
+        let status = common::trackdyn(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--set",
+            "run.distance_m=30",
+            "--set",
+            &format!("output.record_every={every}"),
+            "--set",
+            &format!("output.anti_alias={filter}"),
+            "--quiet",
+            "--out",
+            run.to_str().unwrap(),
+        ]);
+        assert!(status.status.success());
+        let spec = base.join(format!("spec{every}"));
+        let status = common::trackdyn(&[
+            "spectrum",
+            "--from",
+            run.to_str().unwrap(),
+            "--segment-s",
+            "0.1",
+            "--f-max-hz",
+            "4000",
+            "--quiet",
+            "--out",
+            spec.to_str().unwrap(),
+        ]);
+        assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+        let text = std::fs::read_to_string(spec.join("bands.csv")).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let full = bands("1", false);
+    let aa = bands("4", true);
+    let mut worst: f64 = 0.0;
+    for row in &full {
+        let Some(other) = aa.iter().find(|r| r[0] == row[0]) else {
+            continue;
+        };
+        assert!(row[3] <= 4000.0 * 1.13);
+        // Columns 4.. are levels in dB.
+        for (a, b) in row[4..].iter().zip(&other[4..]) {
+            let ratio = 10f64.powf((b - a) / 10.0);
+            worst = worst.max((ratio - 1.0).abs());
+        }
+    }
+    eprintln!("anti-aliased every 4th step against every step: worst band power ratio {worst:.4}");
+    assert!(worst < 0.02, "{worst}");
+    assert!(full.len() >= 20);
     let _ = std::fs::remove_dir_all(&base);
 }
 

@@ -298,6 +298,11 @@ pub struct SpectralOptions {
     /// Predict from the roughness spectrum at this many log-spaced
     /// frequencies (`None`: no prediction).
     pub predict_points: Option<usize>,
+    /// The highest frequency the samples hold faithfully: an anti-aliased
+    /// history's passband edge ([`crate::results::decimate::PASSBAND`] ×
+    /// its Nyquist frequency). The default `f_max_hz` is at most this, and
+    /// a larger `f_max_hz` is refused.
+    pub passband_hz: Option<f64>,
 }
 
 impl Default for SpectralOptions {
@@ -310,6 +315,7 @@ impl Default for SpectralOptions {
             f_max_hz: None,
             prominence_db: 6.0,
             predict_points: None,
+            passband_hz: None,
         }
     }
 }
@@ -354,7 +360,17 @@ impl SpectralOptions {
         if let Some(f) = self.f_min_hz {
             st.f_min_hz = f;
         }
+        if let Some(p) = self.passband_hz {
+            st.f_max_hz = st.f_max_hz.min(p);
+        }
         if let Some(f) = self.f_max_hz {
+            if let Some(p) = self.passband_hz.filter(|p| f > *p) {
+                return Err(Error::invalid(
+                    "--f-max-hz",
+                    f,
+                    format!("the anti-aliased history holds content up to {p:.1} Hz (0.8 × its Nyquist frequency); give at most that"),
+                ));
+            }
             st.f_max_hz = f;
         }
         st.prominence_db = self.prominence_db;

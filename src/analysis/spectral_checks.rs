@@ -19,20 +19,26 @@ pub fn response_content_hz(inputs: &SpectralInputs, f_rail: f64) -> f64 {
 }
 
 /// Refuses a history sampled every `every` steps of `dt_run` s (a run's
-/// `output.record_every`) when its Nyquist frequency lies below the
-/// content the run can carry (`content_hz`, [`response_content_hz`]): the
-/// history is decimated without an anti-alias filter, so that content
-/// folds below the Nyquist frequency and the spectrum is wrong without a
-/// sign (Example 2 read at record_every = 5: a 500 Hz band ratio of 1.111
-/// against 1.031, the pad force rms 27 % high).
-pub fn check_history_rate(every: usize, dt_run: f64, content_hz: f64) -> Result<()> {
+/// `output.record_every`) unless it was low-passed before decimation
+/// (`output.anti_alias`): content above its Nyquist frequency folds below
+/// it, and a run always has some (the rail's rotation modes lie far above
+/// its bending modes, the Newmark response of every mode kept is in the
+/// samples). `content_hz` ([`response_content_hz`]) is named in the
+/// message. Measured on the rough-track study (30 m at 80 km/h) read at
+/// every 4th step of 20 µs (Nyquist 6250 Hz, above its highest rail
+/// bending mode, 3761 Hz): without the filter the 3150 Hz band of the
+/// contact force was 10.9 times that of every step, of the rail
+/// acceleration 985 times; with it every band to 4 kHz within 0.4 %.
+/// Example 2 at every 5th step: a 500 Hz band ratio of 1.111 against
+/// 1.031, the pad force rms 27 % high.
+pub fn check_history_rate(every: usize, dt_run: f64, content_hz: f64, anti_alias: bool) -> Result<()> {
     let nyquist = 0.5 / (every as f64 * dt_run);
-    if every > 1 && nyquist < content_hz {
+    if every > 1 && !anti_alias {
         return Err(crate::Error::invalid(
             "output.record_every",
             every,
             format!(
-                "the history holds every {every}th step (Nyquist {nyquist:.0} Hz) without an anti-alias filter, and the run carries content up to {content_hz:.0} Hz, which folds below the Nyquist frequency: run the spectrum from the scenario (trackdyn spectrum SCENARIO, every step), or rerun with output.record_every = 1"
+                "the history holds every {every}th step (Nyquist {nyquist:.0} Hz) without an anti-alias filter, and the run carries content up to {content_hz:.0} Hz and beyond (rail rotation modes), which folds below the Nyquist frequency: rerun with output.anti_alias = true (or output.record_every = 1), or run the spectrum from the scenario (trackdyn spectrum SCENARIO, every step)"
             ),
         ));
     }
@@ -147,17 +153,19 @@ pub fn model_range_warnings(
 mod tests {
     use super::*;
 
-    /// A history at every 5th step of 20 µs (Nyquist 5 kHz) is refused when
-    /// the run carries content up to 6 kHz, accepted up to 4 kHz; every
-    /// step is always accepted. The message names the key and the rule.
+    /// A history at every 5th step of 20 µs (Nyquist 5 kHz) is refused
+    /// unless anti-aliased, whatever the content estimate; every step is
+    /// always accepted. The message names the key and the rule.
     #[test]
     fn a_decimated_history_with_content_above_its_nyquist_is_refused() {
-        let e = check_history_rate(5, 2e-5, 6000.0).unwrap_err().to_string();
+        let e = check_history_rate(5, 2e-5, 6000.0, false).unwrap_err().to_string();
         assert!(
             e.contains("output.record_every = 5") && e.contains("Nyquist 5000 Hz"),
             "{e}"
         );
-        assert!(check_history_rate(5, 2e-5, 4000.0).is_ok());
-        assert!(check_history_rate(1, 2e-5, 1e6).is_ok());
+        assert!(check_history_rate(5, 2e-5, 4000.0, false).is_err());
+        assert!(check_history_rate(1, 2e-5, 1e6, false).is_ok());
+        // An anti-aliased history is accepted.
+        assert!(check_history_rate(5, 2e-5, 6000.0, true).is_ok());
     }
 }

@@ -41,6 +41,9 @@ pub struct HistoryWriter {
     npy: super::npy::NpyRows,
     npy_shown: std::path::PathBuf,
     error: Option<Error>,
+    /// With `output.anti_alias` (and `record_every` > 1): every step's row
+    /// goes through the low-pass, which hands back the rows to write.
+    filter: Option<crate::results::decimate::AntiAlias>,
 }
 
 impl HistoryWriter {
@@ -58,7 +61,17 @@ impl HistoryWriter {
         let npy = std::fs::File::create(&npy_path)
             .and_then(|f| super::npy::NpyRows::create(f, channels.len()))
             .map_err(|e| Error::write(&npy_shown, e))?;
+        let every = sim.settings.record_every.max(1);
+        let filter = (sim.settings.anti_alias && every > 1).then(|| {
+            let time: Vec<usize> = channels
+                .iter()
+                .position(|c| *c == Channel::Time)
+                .into_iter()
+                .collect();
+            crate::results::decimate::AntiAlias::new(every, time)
+        });
         Ok(HistoryWriter {
+            filter,
             npy,
             npy_shown,
             channels,
@@ -70,10 +83,32 @@ impl HistoryWriter {
         })
     }
 
+    /// Write one row (to both files).
+    fn write_row(&mut self, values: Vec<f64>) -> Control {
+        if let Err(e) = self.npy.push(&values) {
+            self.error = Some(Error::write(&self.npy_shown, e));
+            return Control::Stop;
+        }
+        let row = csv_row(values.into_iter());
+        if let Err(e) = self.out.write_all(row.as_bytes()) {
+            self.error = Some(Error::write(&self.shown, e));
+            return Control::Stop;
+        }
+        Control::Continue
+    }
+
     /// Flush and report the first error, if any.
     pub fn finish(mut self) -> Result<()> {
         if let Some(e) = self.error.take() {
             return Err(e);
+        }
+        if let Some(f) = self.filter.take() {
+            for row in f.finish() {
+                self.write_row(row);
+            }
+            if let Some(e) = self.error.take() {
+                return Err(e);
+            }
         }
         self.out.flush().map_err(|e| Error::write(&self.shown, e))?;
         let shown = self.npy_shown.clone();
@@ -83,7 +118,7 @@ impl HistoryWriter {
 
 impl Observer for HistoryWriter {
     fn observe(&mut self, v: &StepView<'_>) -> Control {
-        if self.error.is_some() || !v.step().is_multiple_of(self.every) {
+        if self.error.is_some() || (self.filter.is_none() && !v.step().is_multiple_of(self.every)) {
             return Control::Continue;
         }
         let values: Vec<f64> = self
@@ -99,16 +134,13 @@ impl Observer for HistoryWriter {
             });
             return Control::Stop;
         }
-        if let Err(e) = self.npy.push(&values) {
-            self.error = Some(Error::write(&self.npy_shown, e));
-            return Control::Stop;
+        match self.filter.as_mut() {
+            None => self.write_row(values),
+            Some(f) => match f.push(&values) {
+                Some(row) => self.write_row(row),
+                None => Control::Continue,
+            },
         }
-        let row = csv_row(values.into_iter());
-        if let Err(e) = self.out.write_all(row.as_bytes()) {
-            self.error = Some(Error::write(&self.shown, e));
-            return Control::Stop;
-        }
-        Control::Continue
     }
 }
 

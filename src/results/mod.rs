@@ -1,9 +1,10 @@
 //! Recorded results: typed channels ([`channel`]), time histories with their
 //! sample interval ([`history`]), streaming spectra ([`spectra`]), per-wheel
-//! contact statistics ([`stats`])
+//! contact statistics ([`stats`]), anti-aliased decimation ([`decimate`])
 //! and the summary of a run ([`summary`]). Recorders are
 //! [`Observer`](crate::solver::observe::Observer)s of the time loop.
 pub mod channel;
+pub mod decimate;
 pub mod history;
 pub mod impacts;
 pub mod spectra;

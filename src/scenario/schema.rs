@@ -112,6 +112,15 @@ pub struct OutputSpec {
     /// Record every n-th step in `history.csv`. Default [`d::RECORD_EVERY`].
     #[serde(default = "d::record_every")]
     pub record_every: usize,
+    /// Low-pass filter the history before keeping every `record_every`-th
+    /// step ([`crate::results::decimate`]: a 60 dB Kaiser FIR, passband to
+    /// 0.8 × the recorded Nyquist frequency), so that `history.csv` and
+    /// `history.npy` suit spectra (`spectrum --from`). Off by default: a
+    /// filtered history no longer holds the sampled peaks (P1 is read from
+    /// every step either way, and the figures and `summary.json` use the
+    /// unfiltered samples).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub anti_alias: bool,
     /// Sleeper (1-based) whose layers are recorded; default: nearest the
     /// first excitation, else under the leading wheel at t = 0.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -131,6 +140,7 @@ impl Default for OutputSpec {
     fn default() -> Self {
         OutputSpec {
             record_every: d::RECORD_EVERY,
+            anti_alias: false,
             monitor_sleeper: None,
             impact_window_s: None,
             settle_s: None,
