@@ -13,7 +13,7 @@ use crate::analysis::peak_names::Reference;
 use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
 use crate::error::Result;
 use crate::output::Files;
-use crate::plot::{render, Chart};
+use crate::plot::{render, render_figure, Chart, Figure};
 use crate::results::channel::Channel;
 
 /// The numbers of `spectrum.json`.
@@ -204,11 +204,22 @@ pub fn write(
         )
         .log(true, true)
         .with("time domain (Welch)", &xs, &y);
-        if let Some(floor) = psd_floor(&y) {
+        let floor = psd_floor(&y);
+        if let Some(floor) = floor {
             chart = chart.y_floor(floor);
         }
-        let (pf, pv): (Vec<f64>, Vec<f64>) =
-            x.peaks.iter().map(|p| (p.frequency_hz, p.psd)).unzip();
+        // Peaks below the drawn floor (a factor 10 above it: a marker's
+        // own size) would sit on the frame: marked and named in peaks.json
+        // only.
+        let shown = |p: &&crate::analysis::response_spectra::NamedPeak| {
+            floor.is_none_or(|fl| p.psd > 10.0 * fl)
+        };
+        let (pf, pv): (Vec<f64>, Vec<f64>) = x
+            .peaks
+            .iter()
+            .filter(shown)
+            .map(|p| (p.frequency_hz, p.psd))
+            .unzip();
         if !pf.is_empty() {
             chart = chart.with_points("peaks", &pf, &pv);
         }
@@ -221,7 +232,12 @@ pub fn write(
                 .and_then(|(k, _)| k.parse::<usize>().ok())
                 .is_some_and(|k| k > 3)
         };
-        let mut named: Vec<_> = x.peaks.iter().filter(|p| p.name.is_some()).collect();
+        let mut named: Vec<_> = x
+            .peaks
+            .iter()
+            .filter(|p| p.name.is_some())
+            .filter(shown)
+            .collect();
         named.sort_by(|a, b| {
             let rank = |p: &&crate::analysis::response_spectra::NamedPeak| {
                 high_harmonic(p.name.as_deref().unwrap_or(""))
@@ -241,17 +257,72 @@ pub fn write(
             .iter()
             .flat_map(|b| [(b.lower_hz, b.level_db), (b.upper_hz, b.level_db)])
             .unzip();
-        let bands = Chart::new(
-            &format!(
-                "{heading}: one-third-octave bands of the {}",
-                words(&x.signal)
-            ),
+        let title = format!(
+            "{heading}: one-third-octave bands of the {}",
+            words(&x.signal)
+        );
+        let mut bands = Chart::new(
+            &title,
             "Frequency (Hz)",
             &format!("Band level (dB re {})", x.reference_words),
         )
         .log(true, false)
-        .with("band level", &bx, &by);
-        render(&bands, &format!("bands_{}", short(&x.signal)), dir)?;
+        .with("time domain", &bx, &by);
+        let stem = format!("bands_{}", short(&x.signal));
+        match spectra.comparisons.iter().find(|c| c.signal == x.signal) {
+            // With a prediction: its band levels over the time domain's,
+            // and below them the ratio in dB (all bins; off the
+            // sleeper-passing lines), the harmonics' bands marked.
+            Some(c) => {
+                let mut px = Vec::new();
+                let mut py = Vec::new();
+                let (mut rx, mut ry, mut ox, mut oy, mut hx, mut hy) =
+                    (vec![], vec![], vec![], vec![], vec![], vec![]);
+                for b in &c.bands {
+                    let Some(own) = x.bands.iter().find(|o| o.nominal_hz == b.nominal_hz) else {
+                        continue;
+                    };
+                    // The level's reference: level = 10 log10(power / ref²).
+                    let ref2 = own.power / 10f64.powf(own.level_db / 10.0);
+                    if b.predicted > 0.0 && ref2 > 0.0 {
+                        let l = 10.0 * (b.predicted / ref2).log10();
+                        px.extend([own.lower_hz, own.upper_hz]);
+                        py.extend([l, l]);
+                    }
+                    if b.ratio > 0.0 && b.ratio.is_finite() {
+                        rx.push(own.centre_hz);
+                        ry.push(10.0 * b.ratio.log10());
+                        if b.sleeper_passing_harmonic {
+                            hx.push(own.centre_hz);
+                            hy.push(10.0 * b.ratio.log10());
+                        }
+                    }
+                    if let Some(r) = b.ratio_off_lines.filter(|r| *r > 0.0 && r.is_finite()) {
+                        ox.push(own.centre_hz);
+                        oy.push(10.0 * r.log10());
+                    }
+                }
+                // Steps drawn as separate segments: break between bands.
+                bands = bands.with("prediction", &px, &py);
+                let (x0, x1) = (
+                    bx.first().copied().unwrap_or(1.0),
+                    bx.last().copied().unwrap_or(10.0),
+                );
+                let mut ratio = Chart::new("", "Frequency (Hz)", "Time / prediction (dB)")
+                    .log(true, false)
+                    .x_range(x0, x1)
+                    .with_markers("all bins", &rx, &ry)
+                    .hline(0.0, "equal");
+                if !ox.is_empty() {
+                    ratio = ratio.with_markers("off the sleeper-passing lines", &ox, &oy);
+                }
+                if !hx.is_empty() {
+                    ratio = ratio.with_points("band holds k V/d", &hx, &hy);
+                }
+                render_figure(&Figure::new(&title, vec![bands, ratio]), &stem, dir)?;
+            }
+            None => render(&bands, &stem, dir)?,
+        }
     }
 
     // Prediction: the table, and each compared signal over it.
