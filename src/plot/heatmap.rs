@@ -98,7 +98,7 @@ where
         .fold(0.0, f64::max);
     // The colour bar's strip: gap, bar, tick, labels, gap, rotated label.
     let (gap, bar_w) = (st.px(5.0), st.px(5.0));
-    let reserve = gap + bar_w + st.px(2.0) + zw + st.px(3.0) + label * 1.3 + st.px(1.0);
+    let reserve = gap + bar_w + st.px(2.0) + zw + st.px(3.0) + label * 1.5 + st.px(2.0);
     let (bw, _) = body.dim_in_pixel();
     let (main, _) = body.split_horizontally((bw as f64 - reserve).max(bw as f64 * 0.5) as u32);
     let (ex, ey) = (edges(&h.x), edges(&h.y));
@@ -254,11 +254,11 @@ where
     }
     root.draw(&Text::new(
         h.z_label.clone(),
-        // Rotated, the text's "top" faces right: its glyphs reach about
-        // one em to the left of the anchor, so the anchor lies one em
-        // right of the tick labels.
+        // Rotated, the glyphs' ascenders start about a third of an em
+        // left of the anchor: the anchor lies that far right of the tick
+        // labels' 2 pt gap (they touched the labels before).
         (
-            (bx1 + st.px(3.0) + zw + st.px(2.0) + label) as i32,
+            (bx1 + st.px(3.0) + zw + st.px(2.0) + 0.35 * label) as i32,
             (0.5 * (by0 + by1)) as i32,
         ),
         (FAMILY, label)

@@ -336,11 +336,24 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(*x), b.max(*x))
         });
-    let (xa, xb) = if ends.0.is_finite() {
+    let (mut xa, mut xb) = if ends.0.is_finite() {
         ((ends.0 - 3.0).max(0.0), (ends.1 + 3.0).min(len))
     } else {
         (0.0, len)
     };
+    // A rail mode localised beyond the wagon (the pinned-pinned modes of
+    // a finite track gather where the wheels do not hold the rail) is
+    // shown with its largest amplitude and two bays either side of it: it
+    // was cut off at the window's edge at its largest amplitude.
+    let bay = track.sleeper_positions.get(1).map_or(0.6, |x1| x1 - track.sleeper_positions[0]);
+    if let Some((xp, _)) = xs
+        .iter()
+        .zip(&rail)
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    {
+        xa = xa.min((xp - 2.0 * bay).max(0.0));
+        xb = xb.max((xp + 2.0 * bay).min(len));
+    }
     // Normalised to the largest value shown.
     let inside = |x: f64| x >= xa && x <= xb;
     let mut scale = xs
