@@ -339,3 +339,39 @@ fn the_spectrum_command_writes_a_whole_report_and_reads_a_finished_run() {
     assert!(!base.join("none").join("spectrum.csv").exists());
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// On a moving window the default signals are those under the leading
+/// wheel: the monitored sleeper's (pad force, support force, sleeper and
+/// ballast, rail above the sleeper) are fixed on the line and steady only
+/// while the wagon passes, so a steady-state report leaves them out (they
+/// stay available with `--signal`, flagged as not a steady state).
+#[test]
+fn a_window_report_analyses_the_signals_under_the_wheel() {
+    let sc = Scenario::load(&common::analysis("rough-track-fra4"), &[]).unwrap();
+    let sim = sc.build().unwrap();
+    assert!(sim.settings.window.is_some());
+    let options = SpectralOptions {
+        moving_window: true,
+        ..Default::default()
+    };
+    let names: Vec<String> = options
+        .channels(&sim.system)
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "contact_force_n_w4",
+            "wheel_acceleration_m_per_s2_w4",
+            "rail_displacement_m_w4",
+            "rail_acceleration_m_per_s2_w4"
+        ]
+    );
+    let fixed: Vec<String> = SpectralOptions::default()
+        .channels(&sim.system)
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    assert!(fixed.contains(&"pad_force_n".to_string()));
+}

@@ -224,7 +224,11 @@ fn receptance_sweeps_give_the_labelled_peaks() {
 #[test]
 fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
     let path = common::analysis("newton-clark-1979");
-    let s = sweep(&["pad.stiffness_n_per_m=50e6:500e6:75e6"], Analysis::Modes, &[]);
+    let s = sweep(
+        &["pad.stiffness_n_per_m=50e6:500e6:75e6"],
+        Analysis::Modes,
+        &[],
+    );
     let mut res = s.run(&path, &|| {}).unwrap();
     let warnings = trackdyn::batch::tracked::track(&s.vary, &mut res);
     eprintln!("{warnings:#?}");
@@ -236,16 +240,24 @@ fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
     let (p2, pp) = (fam("p2"), fam("pinned_pinned"));
     eprintln!("P2 {p2:.2?}\npinned-pinned {pp:.2?}");
     assert!(p2.windows(2).all(|w| w[1] > w[0]), "P2 monotonic");
-    assert!(pp.windows(2).all(|w| w[1] > w[0]), "pinned-pinned monotonic");
+    assert!(
+        pp.windows(2).all(|w| w[1] > w[0]),
+        "pinned-pinned monotonic"
+    );
     let sc = common::load("newton-clark-1979", &[]);
-    let formula = pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
+    let formula =
+        pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
     let gap: Vec<f64> = pp.iter().map(|f| (f / formula - 1.0).abs()).collect();
     eprintln!("Timoshenko rigid pins {formula:.2} Hz, relative gaps {gap:.4?}");
     assert!(gap[0] > 5.0 * gap[gap.len() - 1]);
     assert!(gap[gap.len() - 1] < 1e-3);
     // Every tracked step is the same shape.
     for r in &res[1..] {
-        for m in r.modes.iter().filter(|m| m.family == "p2" || m.family == "pinned_pinned") {
+        for m in r
+            .modes
+            .iter()
+            .filter(|m| m.family == "p2" || m.family == "pinned_pinned")
+        {
             assert!(m.mac.unwrap() > 0.95, "{m:?}");
         }
     }
@@ -276,11 +288,16 @@ fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
 #[test]
 fn a_receptance_sweep_names_refined_peaks_per_family() {
     let path = common::analysis("newton-clark-1979");
-    let s = sweep(&["pad.stiffness_n_per_m=50e6,500e6"], Analysis::Receptance, &[]);
+    let s = sweep(
+        &["pad.stiffness_n_per_m=50e6,500e6"],
+        Analysis::Receptance,
+        &[],
+    );
     let mut res = s.run(&path, &|| {}).unwrap();
     trackdyn::batch::tracked::track(&s.vary, &mut res);
     let sc = common::load("newton-clark-1979", &[]);
-    let formula = pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
+    let formula =
+        pinned_pinned_frequency_hz(sc.model.rail.section(), sc.model.track.sleeper_spacing_m);
     let mut p2 = Vec::new();
     for r in &res {
         let pk = |resp: &str, f: &str| {
@@ -291,18 +308,27 @@ fn a_receptance_sweep_names_refined_peaks_per_family() {
                 .clone()
         };
         let pp = pk("rail_midspan", "pinned_pinned");
-        eprintln!("{:?}: mid-span pinned-pinned {:.3} Hz (formula {formula:.3})", r.values, pp.frequency_hz);
+        eprintln!(
+            "{:?}: mid-span pinned-pinned {:.3} Hz (formula {formula:.3})",
+            r.values, pp.frequency_hz
+        );
         assert!(common::rel(pp.frequency_hz, formula) < 5e-4);
         assert!(pp.resolution_hz <= 1e-6 * pp.frequency_hz * 1.01);
         let wheel = pk("wheel4", "p2");
         let mode = r.modes.iter().find(|m| m.family == "p2").unwrap();
-        eprintln!("  wheel P2 peak {:.3} Hz, mode {:.3} Hz (ζ {:.3})", wheel.frequency_hz, mode.frequency_hz, mode.damping_ratio);
+        eprintln!(
+            "  wheel P2 peak {:.3} Hz, mode {:.3} Hz (ζ {:.3})",
+            wheel.frequency_hz, mode.frequency_hz, mode.damping_ratio
+        );
         assert!(wheel.frequency_hz < mode.frequency_hz);
         assert!(1.0 - wheel.frequency_hz / mode.frequency_hz < 2.0 * mode.damping_ratio);
         p2.push((wheel.frequency_hz, mode.frequency_hz));
     }
     let (dpeak, dmode) = (p2[1].0 - p2[0].0, p2[1].1 - p2[0].1);
-    assert!((dpeak / dmode - 1.0).abs() < 0.05, "{dpeak} against {dmode}");
+    assert!(
+        (dpeak / dmode - 1.0).abs() < 0.05,
+        "{dpeak} against {dmode}"
+    );
     // A fixed set of columns.
     let out = std::env::temp_dir().join(format!("trackdyn-rtrack-{}", std::process::id()));
     let mut dir = trackdyn::output::OutputDir::create(&out).unwrap();

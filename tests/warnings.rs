@@ -291,7 +291,11 @@ fn an_anti_aliased_history_has_the_full_rate_spectrum() {
             "--out",
             spec.to_str().unwrap(),
         ]);
-        assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
         let text = std::fs::read_to_string(spec.join("bands.csv")).unwrap();
         text.lines()
             .skip(1)

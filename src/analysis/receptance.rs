@@ -644,15 +644,24 @@ impl ReceptanceAnalysis {
                     Some(p) => track_receptance(track, std::slice::from_ref(p), &[f])[0][0].norm(),
                     None => {
                         let (w, r) = coupled_receptance(sys, &lin, lead, &[f]);
-                        if name.starts_with("wheel") { w[0].norm() } else { r[0].norm() }
+                        if name.starts_with("wheel") {
+                            w[0].norm()
+                        } else {
+                            r[0].norm()
+                        }
                     }
                 }
             };
             let ps: Vec<Peak> = peaks(&freqs, hs, 1.05)
                 .into_iter()
                 .map(|(k, f_grid)| {
-                    let (f, m, width) = refine_peak(&mag, freqs[k - 1], freqs[k + 1], PEAK_RESOLUTION);
-                    let (f, m) = if m >= hs[k].norm() { (f, m) } else { (f_grid, hs[k].norm()) };
+                    let (f, m, width) =
+                        refine_peak(&mag, freqs[k - 1], freqs[k + 1], PEAK_RESOLUTION);
+                    let (f, m) = if m >= hs[k].norm() {
+                        (f, m)
+                    } else {
+                        (f_grid, hs[k].norm())
+                    };
                     let label = if name.starts_with("rail_midspan")
                         || name.starts_with("rail_above")
                     {
@@ -730,7 +739,10 @@ mod tests {
         let kk = found[0].0;
         let (f, hmax, width) = refine_peak(&mag, grid[kk - 1], grid[kk + 1], PEAK_RESOLUTION);
         assert!(width <= PEAK_RESOLUTION * grid[kk + 1]);
-        assert!((f - exact).abs() <= width, "{f} against {exact} (width {width})");
+        assert!(
+            (f - exact).abs() <= width,
+            "{f} against {exact} (width {width})"
+        );
         // The grid step is over 100 times coarser.
         assert!(grid[kk + 1] - grid[kk] > 100.0 * width);
         let peak = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt() * k);

@@ -303,6 +303,25 @@ pub struct SpectralOptions {
     /// its Nyquist frequency). The default `f_max_hz` is at most this, and
     /// a larger `f_max_hz` is refused.
     pub passband_hz: Option<f64>,
+    /// The run is a moving window: the default signals leave out those of
+    /// the monitored sleeper ([`at_monitored_sleeper`]), fixed on the line
+    /// and so steady only while the wagon passes it (a steady-state report
+    /// of one passage, as the rough-track study's pad force was, with a
+    /// 3.1 Hz "car body pitch" that was bogie passing). Asked for with
+    /// `--signal`, they are analysed and flagged as not a steady state.
+    pub moving_window: bool,
+}
+
+/// Whether a channel is taken at the monitored sleeper (fixed on the
+/// line), not under a wheel.
+pub fn at_monitored_sleeper(c: &Channel) -> bool {
+    matches!(
+        c,
+        Channel::RailAboveSleeperAcceleration
+            | Channel::BedAcceleration { .. }
+            | Channel::PadForce
+            | Channel::SleeperSupportForce
+    )
 }
 
 impl Default for SpectralOptions {
@@ -316,6 +335,7 @@ impl Default for SpectralOptions {
             prominence_db: 6.0,
             predict_points: None,
             passband_hz: None,
+            moving_window: false,
         }
     }
 }
@@ -324,7 +344,11 @@ impl SpectralOptions {
     /// The signals analysed for `sys`.
     pub fn channels(&self, sys: &System) -> Vec<Channel> {
         if self.signals.is_empty() {
-            default_signals(sys)
+            let mut all = default_signals(sys);
+            if self.moving_window {
+                all.retain(|c| !at_monitored_sleeper(c));
+            }
+            all
         } else {
             self.signals.clone()
         }

@@ -31,7 +31,12 @@ pub fn response_content_hz(inputs: &SpectralInputs, f_rail: f64) -> f64 {
 /// acceleration 985 times; with it every band to 4 kHz within 0.4 %.
 /// Example 2 at every 5th step: a 500 Hz band ratio of 1.111 against
 /// 1.031, the pad force rms 27 % high.
-pub fn check_history_rate(every: usize, dt_run: f64, content_hz: f64, anti_alias: bool) -> Result<()> {
+pub fn check_history_rate(
+    every: usize,
+    dt_run: f64,
+    content_hz: f64,
+    anti_alias: bool,
+) -> Result<()> {
     let nyquist = 0.5 / (every as f64 * dt_run);
     if every > 1 && !anti_alias {
         return Err(crate::Error::invalid(
@@ -158,7 +163,9 @@ mod tests {
     /// always accepted. The message names the key and the rule.
     #[test]
     fn a_decimated_history_with_content_above_its_nyquist_is_refused() {
-        let e = check_history_rate(5, 2e-5, 6000.0, false).unwrap_err().to_string();
+        let e = check_history_rate(5, 2e-5, 6000.0, false)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("output.record_every = 5") && e.contains("Nyquist 5000 Hz"),
             "{e}"

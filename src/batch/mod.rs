@@ -324,8 +324,8 @@ impl Sweep {
                 })
             }
             Analysis::Modes => {
-                let modal =
-                    ModalAnalysis::compute(&sim.system, MODES_MAX_FREQUENCY_HZ, false).map_err(at)?;
+                let modal = ModalAnalysis::compute(&sim.system, MODES_MAX_FREQUENCY_HZ, false)
+                    .map_err(at)?;
                 Ok(Point {
                     values: values.to_vec(),
                     run: None,
@@ -367,9 +367,10 @@ impl Sweep {
                             .peaks
                             .iter()
                             .filter_map(|(name, _)| {
-                                r.series.iter().find(|s| &s.0 == name).map(|s| {
-                                    (name.clone(), s.1.iter().map(|h| h.norm()).collect())
-                                })
+                                r.series
+                                    .iter()
+                                    .find(|s| &s.0 == name)
+                                    .map(|s| (name.clone(), s.1.iter().map(|h| h.norm()).collect()))
                             })
                             .collect(),
                     }),

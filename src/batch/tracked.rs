@@ -125,7 +125,10 @@ fn family_peaks(modes: &[ModeRow], all: &[PeakRow]) -> Vec<PeakRow> {
         if track_alone(r) {
             // The lowest peak with the label.
             for (name, words) in TRACK_PEAKS {
-                if let Some(p) = all.iter().find(|p| p.response == r && p.label.starts_with(words)) {
+                if let Some(p) = all
+                    .iter()
+                    .find(|p| p.response == r && p.label.starts_with(words))
+                {
                     out.push(PeakRow {
                         label: name.to_string(),
                         ..p.clone()

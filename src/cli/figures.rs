@@ -73,6 +73,7 @@ pub fn main(
     let inputs = sc.spectral_inputs()?;
     let options = SpectralOptions {
         predict_points: Some(2000),
+        moving_window: sim.settings.window.is_some(),
         ..Default::default()
     };
     let dt = sim.settings.newmark.dt;

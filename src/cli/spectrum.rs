@@ -124,6 +124,7 @@ pub fn main(a: &Args) -> Result<()> {
         f_max_hz: a.f_max_hz,
         prominence_db: a.prominence_db,
         predict_points: a.predict.then_some(a.points),
+        moving_window: sim.settings.window.is_some(),
         passband_hz: (a.from.is_some() && sim.settings.anti_alias && sim.settings.record_every > 1)
             .then(|| {
                 trackdyn::results::decimate::PASSBAND * 0.5
@@ -143,8 +144,13 @@ pub fn main(a: &Args) -> Result<()> {
     if let Some(dir) = &a.from {
         use trackdyn::analysis::spectral_checks::{check_history_rate, response_content_hz};
         let content = response_content_hz(&inputs, sys.track.rail.highest_bending_frequency_hz());
-        check_history_rate(sim.settings.record_every, dt_run, content, sim.settings.anti_alias)
-            .with_context(|| format!("spectrum --from {}", dir.display()))?;
+        check_history_rate(
+            sim.settings.record_every,
+            dt_run,
+            content,
+            sim.settings.anti_alias,
+        )
+        .with_context(|| format!("spectrum --from {}", dir.display()))?;
     }
     let settings = options.settings(sys, &inputs, duration, dt)?;
     let params = WelchParams::new(settings.nperseg);

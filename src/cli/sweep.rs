@@ -120,7 +120,14 @@ pub fn main(args: &Args) -> Result<()> {
     for w in &warnings {
         tell!("warning: {w}");
     }
-    report::sweep::write(&sweep, &results, &base.title, &args.modes, &warnings, &mut dir)?;
+    report::sweep::write(
+        &sweep,
+        &results,
+        &base.title,
+        &args.modes,
+        &warnings,
+        &mut dir,
+    )?;
     super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
     let path = super::publish(dir)?;

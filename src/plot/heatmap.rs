@@ -168,7 +168,10 @@ where
             .fold(0.0, f64::max);
         let pad = st.px(1.5);
         let (x0, y0) = (px.start as f64 + st.px(2.0), py.start as f64 + st.px(2.0));
-        let (w, hgt) = (pad * 3.0 + 2.0 * r as f64 + wide, pad * 2.0 + line * h.overlays.len() as f64);
+        let (w, hgt) = (
+            pad * 3.0 + 2.0 * r as f64 + wide,
+            pad * 2.0 + line * h.overlays.len() as f64,
+        );
         root.draw(&Rectangle::new(
             [(x0 as i32, y0 as i32), ((x0 + w) as i32, (y0 + hgt) as i32)],
             WHITE.filled(),
@@ -182,8 +185,12 @@ where
         for (c, (name, _)) in h.overlays.iter().enumerate() {
             let colour = super::COLORS[c % super::COLORS.len()];
             let yc = y0 + pad + line * (c as f64 + 0.5);
-            root.draw(&Circle::new(((x0 + pad + r as f64) as i32, yc as i32), r, colour.filled()))
-                .map_err(draw_err)?;
+            root.draw(&Circle::new(
+                ((x0 + pad + r as f64) as i32, yc as i32),
+                r,
+                colour.filled(),
+            ))
+            .map_err(draw_err)?;
             root.draw(&Text::new(
                 name.clone(),
                 ((x0 + 2.0 * pad + 2.0 * r as f64) as i32, yc as i32),

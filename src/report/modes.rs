@@ -345,7 +345,10 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
     // a finite track gather where the wheels do not hold the rail) is
     // shown with its largest amplitude and two bays either side of it: it
     // was cut off at the window's edge at its largest amplitude.
-    let bay = track.sleeper_positions.get(1).map_or(0.6, |x1| x1 - track.sleeper_positions[0]);
+    let bay = track
+        .sleeper_positions
+        .get(1)
+        .map_or(0.6, |x1| x1 - track.sleeper_positions[0]);
     if let Some((xp, _)) = xs
         .iter()
         .zip(&rail)

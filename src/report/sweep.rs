@@ -315,23 +315,25 @@ pub fn plotted_families(points: &[Point], named: &[String]) -> Result<Vec<&'stat
     if !named.is_empty() {
         return named
             .iter()
-            .map(|n| {
-                match FAMILIES.iter().find(|f| f.name == n) {
-                    None => Err(crate::Error::invalid(
-                        "--modes",
-                        n,
-                        format!(
-                            "is not a mode family; the families are {}",
-                            FAMILIES.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
-                        ),
-                    )),
-                    Some(f) if !ch.iter().any(|c| c.0 == f.name) => Err(crate::Error::invalid(
-                        "--modes",
-                        n,
-                        "is tracked at no point of this sweep (no mode meets its label criterion)",
-                    )),
-                    Some(f) => Ok(f.name),
-                }
+            .map(|n| match FAMILIES.iter().find(|f| f.name == n) {
+                None => Err(crate::Error::invalid(
+                    "--modes",
+                    n,
+                    format!(
+                        "is not a mode family; the families are {}",
+                        FAMILIES
+                            .iter()
+                            .map(|f| f.name)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )),
+                Some(f) if !ch.iter().any(|c| c.0 == f.name) => Err(crate::Error::invalid(
+                    "--modes",
+                    n,
+                    "is tracked at no point of this sweep (no mode meets its label criterion)",
+                )),
+                Some(f) => Ok(f.name),
             })
             .collect();
     }
@@ -405,7 +407,12 @@ fn frequency_panels(
             };
             let y: Vec<f64> = ps
                 .iter()
-                .map(|p| p.modes.iter().find(|m| m.family == *f).map_or(f64::NAN, |m| m.frequency_hz))
+                .map(|p| {
+                    p.modes
+                        .iter()
+                        .find(|m| m.family == *f)
+                        .map_or(f64::NAN, |m| m.frequency_hz)
+                })
                 .collect();
             let name = if groups.len() > 1 {
                 g.trim_start_matches(", ").to_string()
@@ -438,7 +445,11 @@ fn frequency_panels(
             ps.sort_by(|a, b| a.values[0].total_cmp(&b.values[0]));
             let fpp: Vec<f64> = ps
                 .iter()
-                .map(|p| p.mode_set.as_ref().map_or(f64::NAN, |s| s.pinned_pinned_formula_hz))
+                .map(|p| {
+                    p.mode_set
+                        .as_ref()
+                        .map_or(f64::NAN, |s| s.pinned_pinned_formula_hz)
+                })
                 .collect();
             if fpp.iter().all(|v| *v > 0.0) {
                 let x: Vec<f64> = ps.iter().map(|p| p.values[0] * scale).collect();
@@ -448,7 +459,10 @@ fn frequency_panels(
         panels.push(chart);
     }
     let heading = match sweep.vary.get(1) {
-        Some(v) => format!("{title}: tracked natural frequencies (curves by {})", key_words(&v.key)),
+        Some(v) => format!(
+            "{title}: tracked natural frequencies (curves by {})",
+            key_words(&v.key)
+        ),
         None => format!("{title}: tracked natural frequencies"),
     };
     render_figure(&Figure::new(&heading, panels), "sweep_frequencies", dir)
@@ -483,7 +497,11 @@ fn receptance_map(
         return Ok(());
     };
     let lo = c0.frequencies_hz[0];
-    let top = if top > lo { top } else { *c0.frequencies_hz.last().unwrap_or(&1.0) };
+    let top = if top > lo {
+        top
+    } else {
+        *c0.frequencies_hz.last().unwrap_or(&1.0)
+    };
     let freqs: Vec<f64> = (0..MAP_ROWS)
         .map(|k| lo + (top - lo) * k as f64 / (MAP_ROWS - 1) as f64)
         .collect();

@@ -168,7 +168,10 @@ mod tests {
 
     fn decimate(x: &[f64], every: usize) -> Vec<f64> {
         let mut a = AntiAlias::new(every, Vec::new());
-        let mut out: Vec<f64> = x.iter().filter_map(|v| a.push(&[*v]).map(|r| r[0])).collect();
+        let mut out: Vec<f64> = x
+            .iter()
+            .filter_map(|v| a.push(&[*v]).map(|r| r[0]))
+            .collect();
         out.extend(a.finish().into_iter().map(|r| r[0]));
         out
     }

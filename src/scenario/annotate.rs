@@ -51,7 +51,11 @@ pub fn display_unit(key: &str, values: &[f64]) -> (f64, Option<String>) {
     let Some(unit) = unit_of(key) else {
         return (1.0, None);
     };
-    let big = values.iter().map(|v| v.abs()).filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let big = values
+        .iter()
+        .map(|v| v.abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     if !(unit.starts_with('N') || unit == "Pa") || big < 1e3 {
         return (1.0, Some(unit.to_string()));
     }
@@ -112,7 +116,10 @@ mod display_tests {
             (1.0, "Speed (km/h)".to_string())
         );
         assert_eq!(display_unit("subgrade.modulus_n_per_m3", &[2e9]).0, 1e-9);
-        assert_eq!(display_unit("wagon.body_mass_kg", &[8e4]), (1.0, Some("kg".into())));
+        assert_eq!(
+            display_unit("wagon.body_mass_kg", &[8e4]),
+            (1.0, Some("kg".into()))
+        );
     }
 }
 

@@ -103,7 +103,12 @@ impl ModeSet {
     pub fn new(sys: &System, mass: &[f64], shapes: &faer::Mat<f64>, info: &[ModeInfo]) -> Self {
         let n = mass.len();
         let layout = Layout {
-            vehicle: sys.vehicle.dof_names.iter().map(|s| s.to_string()).collect(),
+            vehicle: sys
+                .vehicle
+                .dof_names
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
             rail_modes: sys.track.n_modes(),
             bed_dofs: sys.track.bed.n_dofs(),
         };
@@ -204,7 +209,9 @@ pub fn match_modes(a: &ModeSet, b: &ModeSet) -> Vec<(usize, usize, f64)> {
     pairs.sort_by(|p, q| {
         q.2.total_cmp(&p.2)
             .then_with(|| {
-                let d = |r: &(usize, usize, f64)| (b.frequency_hz[r.1] / a.frequency_hz[r.0]).ln().abs();
+                let d = |r: &(usize, usize, f64)| {
+                    (b.frequency_hz[r.1] / a.frequency_hz[r.0]).ln().abs()
+                };
                 d(p).total_cmp(&d(q))
             })
             .then((p.0, p.1).cmp(&(q.0, q.1)))
@@ -276,13 +283,34 @@ pub struct Family {
 /// The families a modes sweep tracks, in order (names for `--modes` and
 /// the columns of `sweep.csv`).
 pub const FAMILIES: [Family; 7] = [
-    Family { name: "car_body_bounce", kind: ModeKind::CarBodyBounce },
-    Family { name: "car_body_pitch", kind: ModeKind::CarBodyPitch },
-    Family { name: "bogie_bounce", kind: ModeKind::BogieBounce },
-    Family { name: "bogie_pitch", kind: ModeKind::BogiePitch },
-    Family { name: "p2", kind: ModeKind::P2 },
-    Family { name: "rail_on_pads", kind: ModeKind::RailOnPads },
-    Family { name: "pinned_pinned", kind: ModeKind::PinnedPinned },
+    Family {
+        name: "car_body_bounce",
+        kind: ModeKind::CarBodyBounce,
+    },
+    Family {
+        name: "car_body_pitch",
+        kind: ModeKind::CarBodyPitch,
+    },
+    Family {
+        name: "bogie_bounce",
+        kind: ModeKind::BogieBounce,
+    },
+    Family {
+        name: "bogie_pitch",
+        kind: ModeKind::BogiePitch,
+    },
+    Family {
+        name: "p2",
+        kind: ModeKind::P2,
+    },
+    Family {
+        name: "rail_on_pads",
+        kind: ModeKind::RailOnPads,
+    },
+    Family {
+        name: "pinned_pinned",
+        kind: ModeKind::PinnedPinned,
+    },
 ];
 
 /// A family's member at one point.
@@ -312,13 +340,15 @@ pub fn families(sets: &[&ModeSet], tracks: &Tracks) -> Vec<Vec<Option<Member>>> 
             // track id, i.e. the one that starts first).
             let mut score = vec![0usize; tracks.count];
             for (p, s) in sets.iter().enumerate() {
-                let own = (0..s.len()).filter(|&k| s.kind[k] == fam.kind).min_by(|&a, &b| {
-                    if fam.kind == ModeKind::PinnedPinned {
-                        s.sleeper_node_ratio[a].total_cmp(&s.sleeper_node_ratio[b])
-                    } else {
-                        s.frequency_hz[a].total_cmp(&s.frequency_hz[b])
-                    }
-                });
+                let own = (0..s.len())
+                    .filter(|&k| s.kind[k] == fam.kind)
+                    .min_by(|&a, &b| {
+                        if fam.kind == ModeKind::PinnedPinned {
+                            s.sleeper_node_ratio[a].total_cmp(&s.sleeper_node_ratio[b])
+                        } else {
+                            s.frequency_hz[a].total_cmp(&s.frequency_hz[b])
+                        }
+                    });
                 if let Some(k) = own {
                     score[tracks.track[p][k]] += 1;
                 }
@@ -388,7 +418,11 @@ mod tests {
     /// stiffnesses `ka`, `kb` (unit masses), and a third fixed mode.
     fn point(ka: f64, kb: f64) -> ModeSet {
         let f = |k: f64| k.sqrt() / (2.0 * std::f64::consts::PI);
-        let mut modes = [(f(ka), [1.0f32, 0.0, 0.0], ModeKind::P2), (f(kb), [0.0, 1.0, 0.0], ModeKind::PinnedPinned), (f(400.0), [0.0, 0.0, 1.0], ModeKind::RailBending)];
+        let mut modes = [
+            (f(ka), [1.0f32, 0.0, 0.0], ModeKind::P2),
+            (f(kb), [0.0, 1.0, 0.0], ModeKind::PinnedPinned),
+            (f(400.0), [0.0, 0.0, 1.0], ModeKind::RailBending),
+        ];
         modes.sort_by(|x, y| x.0.total_cmp(&y.0));
         ModeSet {
             layout: Layout {
@@ -417,8 +451,14 @@ mod tests {
         let t = track(&refs, &parent);
         assert_eq!(t.count, 3);
         let fam = families(&refs, &t);
-        let p2: Vec<f64> = fam[4].iter().map(|m| m.as_ref().unwrap().frequency_hz).collect();
-        let pp: Vec<f64> = fam[6].iter().map(|m| m.as_ref().unwrap().frequency_hz).collect();
+        let p2: Vec<f64> = fam[4]
+            .iter()
+            .map(|m| m.as_ref().unwrap().frequency_hz)
+            .collect();
+        let pp: Vec<f64> = fam[6]
+            .iter()
+            .map(|m| m.as_ref().unwrap().frequency_hz)
+            .collect();
         let f = |k: f64| k.sqrt() / (2.0 * std::f64::consts::PI);
         for (i, k) in ks.iter().enumerate() {
             assert!((p2[i] - f(*k)).abs() < 1e-12, "P2 follows a");
@@ -429,7 +469,10 @@ mod tests {
         assert_eq!(fam[4][3].as_ref().unwrap().mode, 2);
         assert!(fam[4].iter().all(|m| m.as_ref().unwrap().criterion_holds));
         assert_eq!(fam[4][1].as_ref().unwrap().mac, Some(1.0));
-        assert!(fam[0].iter().all(|m| m.is_none()), "no body mode, no family");
+        assert!(
+            fam[0].iter().all(|m| m.is_none()),
+            "no body mode, no family"
+        );
     }
 
     #[test]
@@ -437,13 +480,27 @@ mod tests {
         let (order, parent) = grid_order(&[&[2.0, 1.0], &[5.0, 3.0, 4.0]]);
         // Grid index i*3 + j; key 1 ascending: i = 1 then 0; key 2: j = 1, 2, 0.
         assert_eq!(order, vec![4, 5, 3, 1, 2, 0]);
-        assert_eq!(parent, vec![None, Some(0), Some(1), Some(0), Some(3), Some(4)]);
+        assert_eq!(
+            parent,
+            vec![None, Some(0), Some(1), Some(0), Some(3), Some(4)]
+        );
     }
 
     #[test]
     fn common_dofs_match_vehicle_names_and_the_shared_rail_basis() {
-        let a = Layout { vehicle: vec!["x".into(), "y".into()], rail_modes: 3, bed_dofs: 2 };
-        let b = Layout { vehicle: vec!["y".into()], rail_modes: 2, bed_dofs: 4 };
-        assert_eq!(a.common(&b), vec![(1, 0), (2, 1), (5, 3), (3, 2), (6, 4), (8, 5), (9, 6)]);
+        let a = Layout {
+            vehicle: vec!["x".into(), "y".into()],
+            rail_modes: 3,
+            bed_dofs: 2,
+        };
+        let b = Layout {
+            vehicle: vec!["y".into()],
+            rail_modes: 2,
+            bed_dofs: 4,
+        };
+        assert_eq!(
+            a.common(&b),
+            vec![(1, 0), (2, 1), (5, 3), (3, 2), (6, 4), (8, 5), (9, 6)]
+        );
     }
 }
