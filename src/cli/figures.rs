@@ -189,6 +189,27 @@ pub fn main(
     report::montecarlo::write(&runs, &stats, &sim.title, &mut dir)?;
     files += dir.file_count();
     super::publish(dir)?;
+    // A P2 Monte Carlo: Example 4's dipped joint on random pads
+    // (lognormal, mean 44 MN/m, cov 0.3), 30 runs.
+    let mc = trackdyn::batch::MonteCarlo {
+        runs: 30,
+        seed: 1,
+        set: Vec::new(),
+        sample: vec![trackdyn::batch::Sample::parse(
+            "pad.stiffness_n_per_m=lognormal:44e6:0.3",
+        )?],
+    };
+    let runs = mc.run(&joint, 0..mc.runs, &|| {})?;
+    let stats = trackdyn::batch::monte_carlo_stats(
+        mc.seed,
+        &mc.sample,
+        &[trackdyn::batch::Quantity::P2],
+        &runs,
+    );
+    let mut dir = create(&out.join("montecarlo-zhai-1996-p2"))?;
+    report::montecarlo::write(&runs, &stats, &title, &mut dir)?;
+    files += dir.file_count();
+    super::publish(dir)?;
     if !quiet {
         say!("wrote {files} files to {}", out.display());
     }

@@ -365,6 +365,7 @@ pub fn family_words(name: &str) -> &'static str {
         "p2" => "P2",
         "rail_on_pads" => "rail on pads",
         "pinned_pinned" => "pinned-pinned",
+        "track_on_ballast" => "track on ballast",
         _ => "mode",
     }
 }
@@ -520,9 +521,15 @@ fn receptance_map(
                 .collect()
         })
         .collect();
-    let overlays = fams
+    // The coupled responses' drawn families; the track alone's own peaks.
+    let own = families_of_response(response);
+    let drawn: Vec<&str> = if own.iter().all(|f| FAMILIES.iter().any(|g| g.name == *f)) {
+        fams.iter().copied().filter(|f| own.contains(f)).collect()
+    } else {
+        own
+    };
+    let overlays = drawn
         .iter()
-        .filter(|f| families_of_response(response).contains(f))
         .map(|f| {
             let pts: Vec<(f64, f64)> = idx
                 .iter()
