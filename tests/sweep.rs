@@ -275,6 +275,8 @@ fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
         }
     }
     assert_eq!(header, want);
+    let (n, defects) = trackdyn::plot::check::check_dir(&published).unwrap();
+    assert!(n == 2 && defects.is_empty(), "{n} figures: {defects:?}");
     let _ = std::fs::remove_dir_all(&published);
 }
 
@@ -340,6 +342,9 @@ fn a_receptance_sweep_names_refined_peaks_per_family() {
     // coupled responses × 7 families × 2.
     assert_eq!(header, 1 + 7 + 12 + 28);
     assert!(published.join("sweep_receptance_wheel4.png").exists());
+    // Every figure passes the figure check (heat maps, frequency panels).
+    let (n, defects) = trackdyn::plot::check::check_dir(&published).unwrap();
+    assert!(n >= 10 && defects.is_empty(), "{n} figures: {defects:?}");
     let _ = std::fs::remove_dir_all(&published);
 }
 
@@ -375,5 +380,7 @@ fn a_two_key_sweep_draws_a_heat_map() {
     }
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
+    let (n, defects) = trackdyn::plot::check::check_dir(&out).unwrap();
+    assert!(n == 4 && defects.is_empty(), "{n} figures: {defects:?}");
     let _ = std::fs::remove_dir_all(&out);
 }

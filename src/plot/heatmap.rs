@@ -44,13 +44,15 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-/// Cell edges of sorted centres.
+/// Cell edges of sorted centres; a first edge below 0 of non-negative
+/// centres is 0 (a stiffness or speed axis has no negative values).
 fn edges(c: &[f64]) -> Vec<f64> {
     if c.len() == 1 {
         let h = c[0].abs().max(1.0) * 0.05;
         return vec![c[0] - h, c[0] + h];
     }
-    let mut e = vec![c[0] - 0.5 * (c[1] - c[0])];
+    let first = c[0] - 0.5 * (c[1] - c[0]);
+    let mut e = vec![if c[0] >= 0.0 { first.max(0.0) } else { first }];
     e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
     e.push(c[c.len() - 1] + 0.5 * (c[c.len() - 1] - c[c.len() - 2]));
     e
@@ -167,11 +169,43 @@ where
             .map(|o| super::text_size(&o.0, tick).0)
             .fold(0.0, f64::max);
         let pad = st.px(1.5);
-        let (x0, y0) = (px.start as f64 + st.px(2.0), py.start as f64 + st.px(2.0));
         let (w, hgt) = (
             pad * 3.0 + 2.0 * r as f64 + wide,
             pad * 2.0 + line * h.overlays.len() as f64,
         );
+        // The place whose box covers the fewest overlay points: the four
+        // corners first (upper left, upper right, lower left, lower right),
+        // then the edges' middles and inner places (in the upper left it
+        // hid the pinned-pinned peaks of a receptance map).
+        let pts: Vec<(i32, i32)> = h
+            .overlays
+            .iter()
+            .flat_map(|o| o.1.iter())
+            .map(|&p| chart.backend_coord(&p))
+            .collect();
+        let m = st.px(2.0);
+        let (xl, xr) = (px.start as f64 + m, px.end as f64 - m - w);
+        let (yt, yb) = (py.start as f64 + m, py.end as f64 - m - hgt);
+        let mut places = vec![(xl, yt), (xr, yt), (xl, yb), (xr, yb)];
+        for fy in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            for fx in [0.0, 0.5, 1.0] {
+                places.push((xl + fx * (xr - xl), yt + fy * (yb - yt)));
+            }
+        }
+        let covered = |c: &(f64, f64)| {
+            let g = r as f64 + 1.0;
+            pts.iter()
+                .filter(|p| {
+                    let (x, y) = (p.0 as f64, p.1 as f64);
+                    x >= c.0 - g && x <= c.0 + w + g && y >= c.1 - g && y <= c.1 + hgt + g
+                })
+                .count()
+        };
+        let (x0, y0) = places
+            .iter()
+            .copied()
+            .min_by_key(covered)
+            .unwrap_or(places[0]);
         root.draw(&Rectangle::new(
             [(x0 as i32, y0 as i32), ((x0 + w) as i32, (y0 + hgt) as i32)],
             WHITE.filled(),
