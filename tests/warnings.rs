@@ -354,3 +354,35 @@ fn a_full_stderr_does_not_crash_a_run() {
     assert!(out.join("summary.json").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A scenario path and an `--out` path with non-UTF-8 bytes (valid file
+/// names on Linux) run: `std::env::args` panicked on them when the
+/// provenance recorded the command line ("called `Result::unwrap()` on an
+/// `Err` value", exit 101). The command is recorded lossily (U+FFFD).
+#[cfg(target_os = "linux")]
+#[test]
+fn non_utf8_paths_do_not_panic() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    let base = std::env::temp_dir().join(format!("trackdyn-nonutf8-{}", std::process::id()));
+    std::fs::create_dir_all(&base).unwrap();
+    let scenario = base.join(OsStr::from_bytes(b"sc\xff.toml"));
+    std::fs::copy(common::analysis("dong-1994"), &scenario).unwrap();
+    let out = base.join(OsStr::from_bytes(b"out\xfe"));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--set", "run.duration_s=0.01", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert!(run["command"].to_string().contains('\u{FFFD}'), "{}", run["command"]);
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -262,7 +262,10 @@ pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Resul
         "scenario.toml",
         format!("{header}{}", resolved.to_toml()?).as_bytes(),
     )?;
-    let command: Vec<String> = std::env::args().collect();
+    // args_os: a non-UTF-8 argument (a path) would panic std::env::args.
+    let command: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
     let scenario_file = c.scenario.display().to_string();
     dir.write_json(
         "run.json",

@@ -138,7 +138,10 @@ pub fn main(a: &Args) -> Result<()> {
     let _ = super::interrupt_flag(false);
     let profile = gen.generate();
     let summary = trackdyn::report::roughness::write(&a.spectrum, &gen, &profile, &mut dir)?;
-    let command: Vec<String> = std::env::args().collect();
+    // args_os: a non-UTF-8 argument (a path) would panic std::env::args.
+    let command: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
     dir.write_json(
         "run.json",
         &serde_json::json!({
