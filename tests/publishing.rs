@@ -237,6 +237,56 @@ fn an_interrupted_run_removes_its_temporaries_and_exits_130() {
     let _ = std::fs::remove_dir_all(&parent);
 }
 
+/// A sweep and a Monte Carlo interrupted by SIGINT or SIGTERM remove their
+/// staging directory and lock and exit 130 with a message (they died
+/// without one and left `.staging-*` and `.lock` beside `--out`).
+#[test]
+fn an_interrupted_sweep_or_monte_carlo_leaves_nothing() {
+    let parent = tmp("sigint-batch");
+    let target = parent.join("out");
+    let zhai = common::analysis("zhai-1996");
+    let rough = common::analysis("rough-track-fra4");
+    let commands: [Vec<&str>; 2] = [
+        vec![
+            "sweep",
+            zhai.to_str().unwrap(),
+            "--vary",
+            "run.speed_kmh=20:150:2",
+        ],
+        vec![
+            "montecarlo",
+            rough.to_str().unwrap(),
+            "--runs",
+            "200",
+            "--set",
+            "run.distance_m=20",
+        ],
+    ];
+    for (args, sig) in commands.iter().zip([libc::SIGINT, libc::SIGTERM]) {
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+            .args(args)
+            .args(["--quiet", "--out", target.to_str().unwrap()])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        // SAFETY: signalling our own child process.
+        unsafe { libc::kill(child.id() as libc::pid_t, sig) };
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{args:?}: {err}");
+        assert!(err.contains("interrupted"), "{err}");
+        assert!(!target.exists());
+        assert!(
+            others(&parent, "out").is_empty(),
+            "{:?}",
+            others(&parent, "out")
+        );
+    }
+    let _ = std::fs::remove_dir_all(&parent);
+}
+
 #[test]
 fn two_runs_into_one_directory_do_not_mix() {
     let parent = tmp("concurrent");

@@ -383,6 +383,10 @@ fn non_utf8_paths_do_not_panic() {
     );
     let run: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
-    assert!(run["command"].to_string().contains('\u{FFFD}'), "{}", run["command"]);
+    assert!(
+        run["command"].to_string().contains('\u{FFFD}'),
+        "{}",
+        run["command"]
+    );
     let _ = std::fs::remove_dir_all(&base);
 }

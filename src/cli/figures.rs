@@ -29,6 +29,7 @@ pub fn main(
     quiet: bool,
     style: trackdyn::plot::FigureStyle,
 ) -> Result<()> {
+    let _ = super::interrupt_flag(false);
     let create = |p: &Path| -> Result<OutputDir> {
         let mut d = OutputDir::create(p)?;
         d.set_figure_style(style);

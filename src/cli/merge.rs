@@ -68,6 +68,9 @@ pub struct Args {
 }
 
 pub fn main(a: &Args) -> Result<()> {
+    // SIGINT/SIGTERM: the staging directory and its lock are removed, exit
+    // 130 (they were left beside --out).
+    let _ = super::interrupt_flag(false);
     let parts = a
         .parts
         .iter()

@@ -45,6 +45,9 @@ pub struct Args {
 }
 
 pub fn main(args: &Args) -> Result<()> {
+    // SIGINT/SIGTERM: the staging directory and its lock are removed, exit
+    // 130 (they were left beside --out).
+    let _ = super::interrupt_flag(false);
     let a = &args.common;
     let mc = MonteCarlo {
         runs: args.runs,

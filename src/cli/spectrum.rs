@@ -71,6 +71,9 @@ pub struct Args {
 }
 
 pub fn main(a: &Args) -> Result<()> {
+    // SIGINT/SIGTERM: the staging directory and its lock are removed, exit
+    // 130 (they were left beside --out).
+    let _ = super::interrupt_flag(false);
     let (scenario_path, history) = match (&a.from, &a.scenario) {
         (Some(d), _) => (d.join("scenario.toml"), Some(d.join("history.csv"))),
         (None, Some(s)) => (s.clone(), None),

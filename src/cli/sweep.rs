@@ -48,6 +48,9 @@ pub enum AnalysisArg {
 }
 
 pub fn main(args: &Args) -> Result<()> {
+    // SIGINT/SIGTERM: the staging directory and its lock are removed, exit
+    // 130 (they were left beside --out).
+    let _ = super::interrupt_flag(false);
     let a = &args.common;
     let sweep = Sweep {
         vary: args
