@@ -38,7 +38,9 @@ pub const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     /// Peak memory (bytes). Default: half the machine's physical memory
-    /// (at least 1 GiB), 8 GiB where it cannot be read.
+    /// (at least 1 GiB), 8 GiB where it cannot be read, and at most what
+    /// the process may take ([`process_memory_limit_bytes`]: its address
+    /// space limit and its cgroup's memory limit).
     pub max_memory_bytes: f64,
     /// Time steps of one run (or of all repetitions of a benchmark).
     /// Default 2·10⁸ (an hour of simulated time at the default Δt).
@@ -54,6 +56,10 @@ impl Default for Limits {
         let mem = physical_memory_bytes()
             .map(|m| (m / 2.0).max(GIB))
             .unwrap_or(8.0 * GIB);
+        // The process's own limits come first: under `prlimit --as=4e9` a
+        // 6.0 GiB job passed the 11.8 GiB default and died with "memory
+        // allocation of 3200000000 bytes failed".
+        let mem = process_memory_limit_bytes().map_or(mem, |l| mem.min(l));
         Limits {
             max_memory_bytes: mem,
             max_steps: 2e8,
@@ -285,6 +291,80 @@ pub fn profile(samples: usize) -> Estimate {
     e
 }
 
+/// Share of a process limit a job's estimate may take: the estimate
+/// counts the job's arrays, not the allocator's arenas, thread stacks and
+/// code that share the address space.
+pub const PROCESS_LIMIT_SHARE: f64 = 0.8;
+
+/// What this process may still allocate (bytes), where it is limited:
+/// [`PROCESS_LIMIT_SHARE`] of the address-space limit (`RLIMIT_AS`, soft)
+/// less the address space already mapped (`VmSize`), and of the cgroup's
+/// memory limit (v2 `memory.max`, v1 `memory.limit_in_bytes`) less what
+/// the cgroup uses; `None` where neither is set (Linux; elsewhere `None`).
+pub fn process_memory_limit_bytes() -> Option<f64> {
+    let mut out: Option<f64> = None;
+    let mut take = |v: f64| out = Some(out.map_or(v, |o: f64| o.min(v)));
+    #[cfg(target_os = "linux")]
+    {
+        let mut r = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        // SAFETY: getrlimit writes the struct it is given.
+        if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0
+            && r.rlim_cur != libc::RLIM_INFINITY
+        {
+            let used = std::fs::read_to_string("/proc/self/status")
+                .ok()
+                .and_then(|s| status_kib(&s, "VmSize:"))
+                .map_or(0.0, |k| k * 1024.0);
+            take(PROCESS_LIMIT_SHARE * (r.rlim_cur as f64 - used).max(0.0));
+        }
+    }
+    let read = |p: &str| std::fs::read_to_string(p).ok();
+    let cgroup = read("/sys/fs/cgroup/memory.max")
+        .and_then(|m| cgroup_bytes(&m))
+        .map(|m| {
+            (
+                m,
+                read("/sys/fs/cgroup/memory.current").and_then(|c| cgroup_bytes(&c)),
+            )
+        })
+        .or_else(|| {
+            read("/sys/fs/cgroup/memory/memory.limit_in_bytes")
+                .and_then(|m| cgroup_bytes(&m))
+                .map(|m| {
+                    (
+                        m,
+                        read("/sys/fs/cgroup/memory/memory.usage_in_bytes")
+                            .and_then(|c| cgroup_bytes(&c)),
+                    )
+                })
+        });
+    if let Some((max, used)) = cgroup {
+        take(PROCESS_LIMIT_SHARE * (max - used.unwrap_or(0.0)).max(0.0));
+    }
+    out
+}
+
+/// A cgroup memory file's value: bytes, or None for `max` (no limit) and
+/// the v1 "unlimited" value (above 2⁶⁰).
+fn cgroup_bytes(text: &str) -> Option<f64> {
+    let v: f64 = text.trim().parse().ok()?;
+    (v < 2f64.powi(60)).then_some(v)
+}
+
+/// A `/proc/self/status` line's value in KiB (`VmSize:  123 kB`).
+fn status_kib(status: &str, key: &str) -> Option<f64> {
+    status
+        .lines()
+        .find(|l| l.starts_with(key))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
+}
+
 /// Physical memory of the machine (bytes), from `/proc/meminfo` (Linux).
 pub fn physical_memory_bytes() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -411,6 +491,17 @@ mod tests {
         assert!(parse_bytes("3 parsecs").is_err());
         assert_eq!(bytes(1.5 * GIB), "1.5 GiB");
         assert_eq!(duration(7.0 * 86_400.0), "7 days");
+    }
+
+    #[test]
+    fn cgroup_and_status_values_parse() {
+        assert_eq!(cgroup_bytes("max\n"), None);
+        assert_eq!(cgroup_bytes("4294967296\n"), Some(4294967296.0));
+        assert_eq!(cgroup_bytes("9223372036854771712"), None);
+        assert_eq!(
+            status_kib("Name:\ttrackdyn\nVmSize:\t  204800 kB\n", "VmSize:"),
+            Some(204800.0)
+        );
     }
 
     #[test]

@@ -113,3 +113,59 @@ fn estimates_bound_the_measured_peak_memory() {
         );
     }
 }
+
+/// Under an address-space limit (`prlimit --as=4e9`), a job estimated above
+/// what the process may take is refused before it starts, with the
+/// estimate in the message: 20 000 rail modes on the rough-track study
+/// (6.1 GiB) passed the default limit (half the physical memory) and died
+/// after 25–33 s with "memory allocation of 3200000000 bytes failed". A
+/// `--max-memory` above the process's limit is refused too.
+#[cfg(target_os = "linux")]
+#[test]
+fn the_process_address_space_limit_bounds_the_default() {
+    use std::os::unix::process::CommandExt;
+    let run = |extra: &[&str]| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"));
+        cmd.args([
+            "run",
+            common::analysis("rough-track-fra4").to_str().unwrap(),
+            "--set",
+            "track.rail_modes=20000",
+            "--quiet",
+            "--out",
+            &out("aslimit"),
+        ])
+        .args(extra);
+        // SAFETY: setrlimit is async-signal-safe; it runs in the child
+        // between fork and exec.
+        unsafe {
+            cmd.pre_exec(|| {
+                let r = libc::rlimit {
+                    rlim_cur: 4_000_000_000,
+                    rlim_max: 4_000_000_000,
+                };
+                if libc::setrlimit(libc::RLIMIT_AS, &r) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let o = cmd.output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
+    };
+    let (code, err) = run(&[]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("6.1 GiB") && err.contains("more than the limit"),
+        "{err}"
+    );
+    let (code, err) = run(&["--max-memory", "10GiB"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("--max-memory") && err.contains("address-space limit"),
+        "{err}"
+    );
+}

@@ -205,6 +205,21 @@ pub fn limits(a: &LimitArgs) -> Result<Limits> {
     if let Some(m) = &a.max_memory {
         l.max_memory_bytes = trackdyn::resources::parse_bytes(m)
             .map_err(|e| trackdyn::Error::invalid("--max-memory", m, e))?;
+        // Above what the process may allocate, a job that fits the flag
+        // would abort in the allocator.
+        if let Some(p) = trackdyn::resources::process_memory_limit_bytes() {
+            if l.max_memory_bytes > p {
+                return Err(trackdyn::Error::invalid(
+                    "--max-memory",
+                    m,
+                    format!(
+                        "exceeds what this process may allocate, {:.1} GiB (its address-space limit, ulimit -v, or its cgroup's memory limit)",
+                        p / (1u64 << 30) as f64
+                    ),
+                )
+                .into());
+            }
+        }
     }
     if let Some(n) = a.max_steps {
         if !(n.is_finite() && n >= 1.0) {
