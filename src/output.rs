@@ -174,6 +174,22 @@ impl OutputDir {
     /// Fails at once (before any work) if the parent cannot be written, the
     /// target is a file, or it is a non-empty directory trackdyn did not write.
     pub fn create(target: &Path) -> Result<Self> {
+        // A symbolic link is followed: the directory it names is the one
+        // published (replaced whole), the link is kept. Published at the
+        // link's own path, the link was replaced by a real directory and
+        // its target left stale.
+        let resolved;
+        let target = match fs::symlink_metadata(target) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(target).map_err(|e| io_err(target, e))?;
+                resolved = match target.parent() {
+                    Some(p) if link.is_relative() => p.join(link),
+                    _ => link,
+                };
+                resolved.as_path()
+            }
+            _ => target,
+        };
         let name = target
             .file_name()
             .ok_or_else(|| io_err(target, "the output path has no directory name"))?

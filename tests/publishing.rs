@@ -287,6 +287,29 @@ fn an_interrupted_sweep_or_monte_carlo_leaves_nothing() {
     let _ = std::fs::remove_dir_all(&parent);
 }
 
+/// A symlinked `--out` is followed: the directory it names is published
+/// (twice, replaced whole) and the link stays a link. It used to be
+/// replaced by a real directory, the link's target left stale.
+#[cfg(unix)]
+#[test]
+fn a_symlinked_out_publishes_into_its_target() {
+    let parent = tmp("symlink");
+    std::fs::create_dir_all(parent.join("real")).unwrap();
+    std::os::unix::fs::symlink("real", parent.join("link")).unwrap();
+    for _ in 0..2 {
+        let mut d = OutputDir::create(&parent.join("link")).unwrap();
+        d.write("a.txt", b"x").unwrap();
+        d.publish().unwrap();
+        let m = std::fs::symlink_metadata(parent.join("link")).unwrap();
+        assert!(m.file_type().is_symlink());
+        assert_eq!(std::fs::read(parent.join("real").join("a.txt")).unwrap(), b"x");
+    }
+    let mut names = others(&parent, "");
+    names.sort();
+    assert_eq!(names, ["link", "real"]);
+    let _ = std::fs::remove_dir_all(&parent);
+}
+
 #[test]
 fn two_runs_into_one_directory_do_not_mix() {
     let parent = tmp("concurrent");

@@ -103,7 +103,7 @@ fn three_shards_merged_equal_the_whole_study() {
     same(
         &base.join("mfull"),
         &base.join("mmerged"),
-        &["stats.json", "runs.csv", "exceedance.svg"],
+        &["stats.json", "runs.csv", "exceedance.svg", "scenario.toml"],
     );
 
     // A missing part, and parts of two studies, are refused; nothing written.

@@ -107,7 +107,12 @@ pub fn main(args: &Args) -> Result<()> {
         tell!("warning: {w}");
     }
     report::montecarlo::write(&runs, &stats, &sc.title, &mut dir)?;
-    super::write_provenance(&mut dir, &sc, a)?;
+    // The study's scenario, as a merge of its shards records it: the file
+    // with the overrides; each run's seeds and drawn values are in
+    // runs.csv (run 0's derived scenario made the provenance of the same
+    // study differ from the merged one's, seed = 1).
+    let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
+    super::write_provenance(&mut dir, &base, a)?;
     let files = dir.file_count();
     let path = super::publish(dir)?;
     if !a.quiet {
