@@ -98,6 +98,24 @@ impl Estimate {
         }
     }
 
+    /// Jobs estimated to take longer than this (s of wall time) say so
+    /// before they start.
+    pub const ANNOUNCE_S: f64 = 20.0;
+
+    /// "`job`: about 3 min" when the estimated wall time (`seconds`, over
+    /// the threads the job uses) exceeds [`Self::ANNOUNCE_S`]: a long study
+    /// says how long it will take before it starts.
+    pub fn announcement(&self) -> Option<String> {
+        (self.seconds > Self::ANNOUNCE_S).then(|| {
+            format!(
+                "{}: about {} (estimated; {} time steps)",
+                self.job,
+                duration(self.seconds),
+                format_args!("{:.2e}", self.steps)
+            )
+        })
+    }
+
     /// Fail with the estimate if a limit is exceeded; `free_disk_bytes` is
     /// the space left where the outputs go, if known.
     pub fn check(&self, limits: &Limits, free_disk_bytes: Option<f64>) -> Result<()> {
@@ -178,6 +196,24 @@ pub struct RunSizes {
     pub profile_samples: usize,
     /// Bays the window moves over the run (0 for a fixed track).
     pub window_shifts: usize,
+    /// The run has discrete defects: its set-up solves the full eigenproblem
+    /// for the P2 mode (the impacts' filter and the Jenkins reference).
+    pub impacts: bool,
+}
+
+/// Set-up of one run (s, one core): the model, the rail's shapes at the
+/// sleepers and the static equilibrium, `3 ms + 0.75 µs · N_c · N_s`
+/// (measured, rough-track study with 1 step: 6.9 ms at 117 modes and 39
+/// sleepers, 93 ms at 600 and 200; a Monte Carlo of 100 000 short runs
+/// was estimated at 5.9 min without it and takes about 18), and with
+/// impacts the dense eigenproblem for the P2 mode, `4·10⁻¹⁰ n³` (Example 2,
+/// 910 DOF: 0.30 s).
+pub fn setup_seconds(s: &RunSizes) -> f64 {
+    let mut t = 3e-3 + 7.5e-7 * s.rail_modes as f64 * s.sleepers as f64;
+    if s.impacts {
+        t += 4e-10 * (s.dofs as f64).powi(3);
+    }
+    t
 }
 
 /// Memory of a run's model, state and bounded records (bytes).
@@ -199,7 +235,10 @@ pub fn run(s: &RunSizes) -> Estimate {
     let mut e = Estimate::new(format!("the run of {} DOF over {} steps", s.dofs, s.steps));
     e.memory_bytes += run_memory(s);
     e.steps = s.steps as f64;
-    e.seconds = step_seconds(s.dofs) * s.steps as f64;
+    // Recording: about 25 µs a 45-column row (0.55 µs a value, measured
+    // side by side with `trackdyn bench`, issue 21).
+    let recorded = (s.steps / s.record_every.max(1) + 1) as f64 * s.channels as f64;
+    e.seconds = setup_seconds(s) + step_seconds(s.dofs) * s.steps as f64 + 5.5e-7 * recorded;
     if s.window {
         // Set-up: two N_c × N_c shift matrices, four sines an entry (about
         // 100 flops); each shift: two N_c × N_c products.
@@ -491,6 +530,45 @@ mod tests {
         assert!(parse_bytes("3 parsecs").is_err());
         assert_eq!(bytes(1.5 * GIB), "1.5 GiB");
         assert_eq!(duration(7.0 * 86_400.0), "7 days");
+    }
+
+    #[test]
+    fn long_jobs_announce_their_time_and_set_up_counts() {
+        let mut e = Estimate::new("Monte Carlo of 100000 runs".into());
+        e.seconds = 800.0;
+        e.steps = 1e8;
+        assert_eq!(
+            e.announcement().unwrap(),
+            format!(
+                "Monte Carlo of 100000 runs: about {} (estimated; 1.00e8 time steps)",
+                duration(800.0)
+            )
+        );
+        e.seconds = 5.0;
+        assert_eq!(e.announcement(), None);
+        // The rough-track study's set-up at 117 modes and 39 sleepers was
+        // measured at 6.9 ms, at 600 and 200 at 93 ms.
+        let sizes = |nc: usize, ns: usize| RunSizes {
+            dofs: 361,
+            rail_modes: nc,
+            sleepers: ns,
+            window: true,
+            wheels: 4,
+            steps: 1,
+            record_every: 10,
+            channels: 45,
+            profile_samples: 0,
+            window_shifts: 0,
+            impacts: false,
+        };
+        let (a, b) = (
+            setup_seconds(&sizes(117, 39)),
+            setup_seconds(&sizes(600, 200)),
+        );
+        assert!(
+            (a / 6.9e-3 - 1.0).abs() < 0.5 && (b / 93e-3 - 1.0).abs() < 0.2,
+            "{a} {b}"
+        );
     }
 
     #[test]

@@ -302,7 +302,10 @@ fn a_symlinked_out_publishes_into_its_target() {
         d.publish().unwrap();
         let m = std::fs::symlink_metadata(parent.join("link")).unwrap();
         assert!(m.file_type().is_symlink());
-        assert_eq!(std::fs::read(parent.join("real").join("a.txt")).unwrap(), b"x");
+        assert_eq!(
+            std::fs::read(parent.join("real").join("a.txt")).unwrap(),
+            b"x"
+        );
     }
     let mut names = others(&parent, "");
     names.sort();

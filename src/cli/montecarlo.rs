@@ -80,6 +80,9 @@ pub fn main(args: &Args) -> Result<()> {
         seconds: one.seconds * count as f64 / threads,
     };
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
+    if let (false, Some(line)) = (a.quiet, total.announcement()) {
+        tell!("{line}");
+    }
     let mut dir = OutputDir::create(&target)?;
     dir.set_figure_style(a.figure.style());
     let pb = super::progress(count, a.quiet, "montecarlo");

@@ -94,6 +94,9 @@ pub fn main(args: &Args) -> Result<()> {
     }
     total.output_bytes = 4e6;
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
+    if let (false, Some(line)) = (a.quiet, total.announcement()) {
+        tell!("{line}");
+    }
     let mut dir = OutputDir::create(&target)?;
     dir.set_figure_style(a.figure.style());
     let pb = super::progress(points.len(), a.quiet, "sweep");

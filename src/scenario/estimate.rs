@@ -24,6 +24,7 @@ impl Scenario {
             rail_modes: nc,
             sleepers: ns,
             window: self.is_window(),
+            impacts: self.model.excitations.iter().any(|e| e.is_discrete()),
             wheels,
             steps: self.steps(),
             record_every: self.output.record_every,
