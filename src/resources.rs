@@ -534,7 +534,7 @@ mod tests {
 
     #[test]
     fn long_jobs_announce_their_time_and_set_up_counts() {
-        let mut e = Estimate::new("Monte Carlo of 100000 runs".into());
+        let mut e = Estimate::new("Monte Carlo of 100000 runs".to_string());
         e.seconds = 800.0;
         e.steps = 1e8;
         assert_eq!(
