@@ -30,8 +30,10 @@ pub(super) fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     if log {
         return (lo / 1.2, hi * 1.2);
     }
-    // A constant: ±50 % of it, or ±1 around zero.
-    let pad = if hi > lo {
+    // A constant (or a spread below a millionth of the values, which tick
+    // labels cannot tell apart: a one-step run's suspension forces drew
+    // '1.75599' at every tick): ±50 % of it, or ±1 around zero.
+    let pad = if hi - lo > 1e-6 * hi.abs().max(lo.abs()) {
         0.05 * (hi - lo)
     } else if hi == 0.0 {
         1.0
