@@ -72,17 +72,21 @@ pub fn display_unit(key: &str, values: &[f64]) -> (f64, Option<String>) {
 /// [`axis_label`] in the unit of [`display_unit`], and its scale.
 pub fn axis_label_in(key: &str, values: &[f64]) -> (f64, String) {
     let (scale, unit) = display_unit(key, values);
+    (scale, labelled(key, unit.as_deref()))
+}
+
+/// [`key_words`] capitalised, with `unit` in parentheses.
+fn labelled(key: &str, unit: Option<&str>) -> String {
     let words = key_words(key);
     let mut c = words.chars();
-    let words: String = c
+    let text: String = c
         .next()
         .map(|f| f.to_uppercase().chain(c).collect())
         .unwrap_or_default();
-    let text = match unit {
-        Some(u) => format!("{words} ({u})"),
-        None => words,
-    };
-    (scale, text)
+    match unit {
+        Some(u) => format!("{text} ({u})"),
+        None => text,
+    }
 }
 
 /// The quantity a dotted key names, in words: its path without the unit
@@ -127,16 +131,7 @@ mod display_tests {
 /// parentheses (`run.speed_kmh` → "Speed (km/h)", `pad.stiffness_n_per_m`
 /// → "Pad stiffness (N/m)").
 pub fn axis_label(key: &str) -> String {
-    let words = key_words(key);
-    let mut c = words.chars();
-    let text: String = c
-        .next()
-        .map(|f| f.to_uppercase().chain(c).collect())
-        .unwrap_or_default();
-    match unit_of(key) {
-        Some(u) => format!("{text} ({u})"),
-        None => text,
-    }
+    labelled(key, unit_of(key))
 }
 
 /// Whether the dotted `path` is given in `given` (the file's table after
