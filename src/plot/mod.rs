@@ -34,8 +34,11 @@ use panel::{draw_panel, drawn_leader, extra_annotations, fit_label, legend, Meas
 /// A drawing failure, as text (plotters' errors are generic over the backend).
 type DrawResult<T = ()> = std::result::Result<T, String>;
 
-fn draw_err<E: std::fmt::Debug>(e: E) -> String {
-    format!("{e:?}")
+/// A drawing error in words ("Drawing backend error: No space left on
+/// device (os error 28)"): the debug form printed
+/// `BackendError(DrawingError(Os { code: 28, ... }))`.
+fn draw_err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
 }
 
 static FONT: Once = Once::new();
