@@ -384,3 +384,37 @@ fn a_two_key_sweep_draws_a_heat_map() {
     assert!(n == 4 && defects.is_empty(), "{n} figures: {defects:?}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A key varied twice, or sampled twice, is refused before any work (its
+/// second values overrode the first at every point: identical rows under
+/// two labels).
+#[test]
+fn a_key_varied_or_sampled_twice_is_refused() {
+    let s = sweep(
+        &["run.speed_kmh=40,50", "run.speed_kmh=60"],
+        Analysis::Run,
+        &[],
+    );
+    let e = s.points().unwrap_err().to_string();
+    assert!(
+        e.contains("--vary") && e.contains("run.speed_kmh") && e.contains("varied twice"),
+        "{e}"
+    );
+    let mc = trackdyn::batch::MonteCarlo {
+        runs: 2,
+        seed: 1,
+        set: Vec::new(),
+        sample: [
+            "pad.stiffness_n_per_m=lognormal:44e6:0.3",
+            "pad.stiffness_n_per_m=normal:44e6:1e6",
+        ]
+        .iter()
+        .map(|s| trackdyn::batch::Sample::parse(s).unwrap())
+        .collect(),
+    };
+    let e = mc
+        .scenario(&common::analysis("zhai-1996"), 0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--sample") && e.contains("sampled twice"), "{e}");
+}

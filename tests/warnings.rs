@@ -390,3 +390,50 @@ fn non_utf8_paths_do_not_panic() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `spectrum --from` a history whose rows are out of order (two rows
+/// swapped) is refused, naming `time_s`, the row and the rule: read as
+/// they stood, the samples gave a spectrum without a sign of the edit.
+#[test]
+fn spectrum_from_a_history_out_of_order_is_refused() {
+    let base = std::env::temp_dir().join(format!("trackdyn-order-{}", std::process::id()));
+    let run = base.join("run");
+    let status = common::trackdyn(&[
+        "run",
+        common::analysis("dong-1994").to_str().unwrap(),
+        "--set",
+        "output.record_every=1",
+        "--set",
+        "run.duration_s=0.05",
+        "--quiet",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(status.status.success());
+    let path = run.join("history.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.swap(101, 102);
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args([
+            "spectrum",
+            "--from",
+            run.to_str().unwrap(),
+            "--quiet",
+            "--out",
+        ])
+        .arg(base.join("spec"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("history.csv time_s")
+            && err.contains("row 102")
+            && err.contains("one sample interval apart"),
+        "{err}"
+    );
+    assert!(!base.join("spec").exists());
+    let _ = std::fs::remove_dir_all(&base);
+}

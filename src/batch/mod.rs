@@ -213,6 +213,15 @@ impl Sweep {
                 "give one or two varied keys",
             ));
         }
+        // The same key twice: its second values overrode the first at
+        // every point, a grid of identical rows under two labels.
+        if self.vary.len() == 2 && self.vary[0].key == self.vary[1].key {
+            return Err(Error::invalid(
+                "--vary",
+                &self.vary[1].key,
+                "is varied twice: give each key once (a list KEY=V1,V2,... holds all its values)",
+            ));
+        }
         let mut pts: Vec<Vec<f64>> = vec![Vec::new()];
         for v in &self.vary {
             pts = pts
@@ -502,6 +511,21 @@ impl MonteCarlo {
                 "[[excitation]]",
                 "none random",
                 "a Monte Carlo study needs a roughness or wheel_roughness excitation, or a --sample",
+            ));
+        }
+        if let Some((j, p)) = self
+            .sample
+            .iter()
+            .enumerate()
+            .find(|(j, p)| self.sample[..*j].iter().any(|q| q.key == p.key))
+        {
+            return Err(Error::invalid(
+                "--sample",
+                &p.key,
+                format!(
+                    "is sampled twice (parameters {} and {j}): give each key one distribution",
+                    self.sample.iter().position(|q| q.key == p.key).unwrap_or(0)
+                ),
             ));
         }
         if self.sample.len() >= 1 << 15 {

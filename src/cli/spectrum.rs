@@ -271,16 +271,42 @@ fn read_history(
         .iter()
         .map(|_| WelchAccumulator::new(1.0 / dt, params))
         .collect::<trackdyn::Result<Vec<_>>>()?;
+    let mut last_t: Option<f64> = None;
     for (row, rec) in rdr.records().enumerate() {
         let rec = rec.with_context(|| format!("{}: row {}", path.display(), row + 2))?;
         let num = |k: usize| -> Result<f64> {
             rec.get(k)
                 .and_then(|s| s.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
                 .with_context(|| {
-                    format!("{}: row {}, column {}", path.display(), row + 2, header[k])
+                    format!(
+                        "{}: row {}, column {}: not a finite number",
+                        path.display(),
+                        row + 2,
+                        header[k]
+                    )
                 })
         };
-        if num(t_col)? + 0.5 * dt < settle_s {
+        // The rows must be the run's samples: in order, one sample
+        // interval apart (an edited or concatenated history would give a
+        // spectrum on a wrong frequency axis without a sign).
+        let t = num(t_col)?;
+        if let Some(prev) = last_t {
+            // Tolerance: the CSV's 10 significant digits (2e-9 t) and 0.1 % of
+            // the interval.
+            if (t - prev - dt).abs() > 1e-3 * dt + 2e-9 * t.abs() {
+                return Err(trackdyn::Error::invalid(
+                    "history.csv time_s",
+                    format!("{t} at row {} after {prev}", row + 2),
+                    format!(
+                        "rows must be one sample interval apart, {dt:e} s (the scenario's run.dt_s × output.record_every), in order"
+                    ),
+                )
+                .into());
+            }
+        }
+        last_t = Some(t);
+        if t + 0.5 * dt < settle_s {
             continue;
         }
         for (a, &k) in acc.iter_mut().zip(&cols) {
