@@ -80,6 +80,7 @@ pub fn main(args: &Args) -> Result<()> {
         job: format!("sweep of {} points", points.len()),
         ..Default::default()
     };
+    let mut kept = 0.0;
     for p in &points {
         let sc = sweep.scenario(&a.scenario, p)?;
         let e = match sweep.analysis {
@@ -91,7 +92,14 @@ pub fn main(args: &Args) -> Result<()> {
         total.steps += e.steps;
         total.flops += e.flops;
         total.seconds += e.seconds / threads;
+        // Each point's modes and shapes are kept for tracking until the
+        // grid is done: at most one mode per DOF.
+        if sweep.analysis != Analysis::Run {
+            let dofs = sc.run_sizes().dofs;
+            kept += trackdyn::analysis::modes::tracking::ModeSet::bytes(dofs, dofs);
+        }
     }
+    total.memory_bytes += kept;
     total.output_bytes = 4e6;
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
     if let (false, Some(line)) = (a.quiet, total.announcement()) {
