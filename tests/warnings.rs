@@ -198,6 +198,18 @@ fn receptance_keeps_to_the_resolved_range() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// `trackdyn spectrum --from run --quiet --out spec`, its output (which
+/// may fail).
+fn spectrum_from(run: &std::path::Path, spec: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args(["spectrum", "--from"])
+        .arg(run)
+        .args(["--quiet", "--out"])
+        .arg(spec)
+        .output()
+        .unwrap()
+}
+
 /// `spectrum --from` a history decimated without an anti-alias filter is
 /// refused (Example 1 recorded every 10th and every 5th step of 20 µs,
 /// Nyquist 2500 and 5000 Hz, against its highest rail mode, 3107 Hz: the
@@ -224,17 +236,7 @@ fn spectrum_from_a_decimated_history_is_refused() {
         ]);
         assert!(status.status.success());
         let spec = base.join(format!("spec{every}{filter}"));
-        let status = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .args([
-                "spectrum",
-                "--from",
-                run.to_str().unwrap(),
-                "--quiet",
-                "--out",
-            ])
-            .arg(&spec)
-            .output()
-            .unwrap();
+        let status = spectrum_from(&run, &spec);
         let stderr = String::from_utf8_lossy(&status.stderr);
         assert_eq!(status.status.success(), ok, "{stderr}");
         if !ok {
@@ -415,17 +417,7 @@ fn spectrum_from_a_history_out_of_order_is_refused() {
     let mut lines: Vec<&str> = text.lines().collect();
     lines.swap(101, 102);
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-        .args([
-            "spectrum",
-            "--from",
-            run.to_str().unwrap(),
-            "--quiet",
-            "--out",
-        ])
-        .arg(base.join("spec"))
-        .output()
-        .unwrap();
+    let out = spectrum_from(&run, &base.join("spec"));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
