@@ -650,7 +650,7 @@ pub fn csv_table(names: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Resu
                 rule: "every number written must be finite; nothing was written".into(),
             });
         }
-        w.write_record(r.iter().map(|v| format!("{v:.9e}")))
+        w.write_record(r.iter().map(|v| crate::numeric::sci(*v, 9)))
             .map_err(err)?;
     }
     w.into_inner().map_err(|e| Error::Write {

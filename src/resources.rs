@@ -253,16 +253,17 @@ pub fn run(s: &RunSizes) -> Estimate {
     e
 }
 
-/// The estimate of `trackdyn bench` (no outputs, `repeats` runs).
+/// The estimate of `trackdyn bench`: `repeats` times the bare loop and the
+/// whole run beside it (its history streamed to a scratch directory, one
+/// run's files at a time).
 pub fn bench(s: &RunSizes, repeats: usize) -> Estimate {
     let mut e = run(s);
     e.job = format!(
-        "the benchmark of {} DOF over {} x {} steps",
+        "the benchmark of {} DOF over 2 x {} x {} steps",
         s.dofs, repeats, s.steps
     );
-    e.steps *= repeats as f64;
-    e.seconds *= repeats as f64;
-    e.output_bytes = 0.0;
+    e.steps *= 2.0 * repeats as f64;
+    e.seconds = repeats as f64 * (e.seconds + step_seconds(s.dofs) * s.steps as f64);
     e
 }
 

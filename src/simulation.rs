@@ -7,7 +7,9 @@ use crate::analysis::impact::{first_positive_peak, jenkins_reference, p2_mode, I
 use crate::error::Result;
 use crate::model::system::System;
 use crate::results::impacts::ImpactRecorder;
-use crate::results::{Channel, ContactStats, History, HistoryRecorder, RunSummary, Timing};
+use crate::results::{
+    Channel, ContactStats, History, HistoryRecorder, RowSink, RunSummary, Timing,
+};
 use crate::solver::newmark::{Newmark, NewmarkParams};
 use crate::solver::observe::{notify, Control, Observer};
 use crate::solver::statics::{static_equilibrium, track_static_stiffness};
@@ -84,6 +86,17 @@ impl Simulation {
     /// state and every step, after the built-in recorders (history and
     /// contact statistics); any of them can stop the run early.
     pub fn run(&self, observers: &mut [&mut dyn Observer]) -> Result<RunOutput> {
+        self.run_streaming(observers, None)
+    }
+
+    /// [`Simulation::run`] with the history's rows also streamed to `sink`
+    /// (`history.csv` and `history.npy` as the run goes); the channels of a
+    /// step are evaluated once for the sink and the in-memory history.
+    pub fn run_streaming(
+        &self,
+        observers: &mut [&mut dyn Observer],
+        sink: Option<&mut dyn RowSink>,
+    ) -> Result<RunOutput> {
         let start = Instant::now();
         let sys = &self.system;
         let set = &self.settings;
@@ -95,6 +108,9 @@ impl Simulation {
             set.monitor_sleeper,
             set.newmark.dt,
         );
+        if let Some(sink) = sink {
+            hist = hist.with_sink(sink);
+        }
         let mut stats = ContactStats::new(sys.n_wheels(), set.record_every);
         let duration = set.steps as f64 * set.newmark.dt;
         // The P2 mode (for the P2 filter's defaults and the Jenkins

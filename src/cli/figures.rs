@@ -41,7 +41,7 @@ pub fn main(
         let path = analyses.join(format!("{name}.toml"));
         let sc = Scenario::load(&path, &[])?;
         let sim = sc.build()?;
-        let mut result = super::simulate(&sim, quiet, name, None)
+        let mut result = super::simulate(&sim, quiet, name, None, None)
             .with_context(|| format!("simulation of {} failed", path.display()))?;
         super::add_warnings(&sc, &mut result);
         dir.write_json("summary.json", &result.summary)?;
@@ -87,7 +87,7 @@ pub fn main(
         1,
         WelchParams::new(settings.nperseg),
     )?;
-    let mut result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec))
+    let mut result = super::simulate(&sim, quiet, "rough-track-fra4", Some(&mut rec), None)
         .with_context(|| format!("simulation of {} failed", rough.display()))?;
     super::add_warnings(&sc, &mut result);
     let (spectra, _) = complete(&sim.system, &inputs, &options, settings, rec.finish())?;

@@ -163,6 +163,7 @@ pub fn simulate(
     quiet: bool,
     label: &str,
     extra: Option<&mut dyn trackdyn::solver::observe::Observer>,
+    sink: Option<&mut dyn trackdyn::results::RowSink>,
 ) -> Result<trackdyn::simulation::RunOutput> {
     use trackdyn::solver::observe::{Observer, Progress};
     let stop = interrupt_flag(true);
@@ -176,7 +177,7 @@ pub fn simulate(
     if let Some(e) = extra {
         obs.push(e);
     }
-    let out = sim.run(&mut obs);
+    let out = sim.run_streaming(&mut obs, sink);
     pb.finish_and_clear();
     // Outside the time loop a signal ends the process at once.
     interrupt_flag(false);

@@ -10,13 +10,19 @@ pub fn main(c: &Common) -> Result<()> {
     let (sc, mut dir) = super::open(c, super::Job::Run)?;
     let sim = sc.build()?;
     let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
-    let mut out = super::simulate(&sim, c.quiet, &super::stem(&c.scenario), Some(&mut history))
-        .with_context(|| {
-            format!(
-                "simulation of {} failed; no outputs were written",
-                c.scenario.display()
-            )
-        })?;
+    let mut out = super::simulate(
+        &sim,
+        c.quiet,
+        &super::stem(&c.scenario),
+        None,
+        Some(&mut history),
+    )
+    .with_context(|| {
+        format!(
+            "simulation of {} failed; no outputs were written",
+            c.scenario.display()
+        )
+    })?;
     history.finish()?;
     super::add_warnings(&sc, &mut out);
     report::run::write(&out, sc.output.impact_window_s, &mut dir)?;

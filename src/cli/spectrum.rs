@@ -168,7 +168,7 @@ pub fn main(a: &Args) -> Result<()> {
                 1,
                 params,
             )?;
-            super::simulate(&sim, a.quiet, &stem, Some(&mut rec))
+            super::simulate(&sim, a.quiet, &stem, Some(&mut rec), None)
                 .with_context(|| format!("simulation of {} failed", scenario_path.display()))?;
             rec.finish()
         }

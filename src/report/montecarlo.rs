@@ -14,7 +14,7 @@ use crate::plot::{render, Chart};
 use crate::Result;
 
 fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| format!("{x:.9e}"))
+    v.map_or(String::new(), |x| crate::numeric::sci(x, 9))
 }
 
 /// Write the study's tables and figures.
@@ -35,13 +35,13 @@ pub fn write(
                     .collect::<Vec<_>>()
                     .join(" "),
             ];
-            row.extend(r.parameters.iter().map(|v| format!("{v:.9e}")));
+            row.extend(r.parameters.iter().map(|v| crate::numeric::sci(*v, 9)));
             row.extend([
-                format!("{:.9e}", r.max_contact_force_n),
-                format!("{:.9e}", r.dynamic_factor),
-                format!("{:.9e}", r.min_contact_force_n),
-                format!("{:.9e}", r.contact_force_std_n),
-                format!("{:.9e}", r.contact_loss_max_s),
+                crate::numeric::sci(r.max_contact_force_n, 9),
+                crate::numeric::sci(r.dynamic_factor, 9),
+                crate::numeric::sci(r.min_contact_force_n, 9),
+                crate::numeric::sci(r.contact_force_std_n, 9),
+                crate::numeric::sci(r.contact_loss_max_s, 9),
                 opt(r.p2_max_n),
                 opt(r.p1_max_n),
                 opt(r.secondary_force_max_n),

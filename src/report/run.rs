@@ -6,10 +6,10 @@ use std::io::Write;
 use crate::error::{Error, Result};
 use crate::output::Files;
 use crate::plot::{render_figure, Chart, Figure};
-use crate::results::history::csv_row;
-use crate::results::{BedLayer, Channel};
+use crate::results::history::push_csv_row;
+use crate::results::{BedLayer, Channel, RowSink};
 use crate::simulation::{RunOutput, Simulation};
-use crate::solver::observe::{Control, Observer, StepView};
+use crate::solver::observe::{Control, StepView};
 
 /// The time shown before and after the impact in the impact charts (s).
 pub const IMPACT_WINDOW_S: [f64; 2] = [0.012, 0.038];
@@ -32,8 +32,6 @@ pub fn write(out: &RunOutput, impact_window: Option<[f64; 2]>, dir: &mut dyn Fil
 /// [`HistoryWriter::finish`].
 pub struct HistoryWriter {
     channels: Vec<Channel>,
-    every: usize,
-    monitor: usize,
     out: std::io::BufWriter<std::fs::File>,
     shown: std::path::PathBuf,
     /// The same values at full precision, for numpy (`history.npy`; the
@@ -41,6 +39,8 @@ pub struct HistoryWriter {
     npy: super::npy::NpyRows,
     npy_shown: std::path::PathBuf,
     error: Option<Error>,
+    /// The CSV text of the row being written (kept to spare an allocation).
+    line: Vec<u8>,
     /// With `output.anti_alias` (and `record_every` > 1): every step's row
     /// goes through the low-pass, which hands back the rows to write.
     filter: Option<crate::results::decimate::AntiAlias>,
@@ -75,22 +75,22 @@ impl HistoryWriter {
             npy,
             npy_shown,
             channels,
-            every: sim.settings.record_every.max(1),
-            monitor: sim.settings.monitor_sleeper,
             out,
             shown,
             error: None,
+            line: Vec::new(),
         })
     }
 
     /// Write one row (to both files).
-    fn write_row(&mut self, values: Vec<f64>) -> Control {
-        if let Err(e) = self.npy.push(&values) {
+    fn write_row(&mut self, values: &[f64]) -> Control {
+        if let Err(e) = self.npy.push(values) {
             self.error = Some(Error::write(&self.npy_shown, e));
             return Control::Stop;
         }
-        let row = csv_row(values.into_iter());
-        if let Err(e) = self.out.write_all(row.as_bytes()) {
+        self.line.clear();
+        push_csv_row(&mut self.line, values.iter().copied());
+        if let Err(e) = self.out.write_all(&self.line) {
             self.error = Some(Error::write(&self.shown, e));
             return Control::Stop;
         }
@@ -104,7 +104,7 @@ impl HistoryWriter {
         }
         if let Some(f) = self.filter.take() {
             for row in f.finish() {
-                self.write_row(row);
+                self.write_row(&row);
             }
             if let Some(e) = self.error.take() {
                 return Err(e);
@@ -116,16 +116,15 @@ impl HistoryWriter {
     }
 }
 
-impl Observer for HistoryWriter {
-    fn observe(&mut self, v: &StepView<'_>) -> Control {
-        if self.error.is_some() || (self.filter.is_none() && !v.step().is_multiple_of(self.every)) {
-            return Control::Continue;
+impl RowSink for HistoryWriter {
+    fn every_step(&self) -> bool {
+        self.filter.is_some()
+    }
+
+    fn row(&mut self, v: &StepView<'_>, values: &[f64]) -> Control {
+        if self.error.is_some() {
+            return Control::Stop;
         }
-        let values: Vec<f64> = self
-            .channels
-            .iter()
-            .map(|c| c.value(v, self.monitor))
-            .collect();
         if let Some(k) = values.iter().position(|x| !x.is_finite()) {
             self.error = Some(Error::Unstable {
                 time: v.time(),
@@ -136,8 +135,8 @@ impl Observer for HistoryWriter {
         }
         match self.filter.as_mut() {
             None => self.write_row(values),
-            Some(f) => match f.push(&values) {
-                Some(row) => self.write_row(row),
+            Some(f) => match f.push(values) {
+                Some(row) => self.write_row(&row),
                 None => Control::Continue,
             },
         }

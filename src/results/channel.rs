@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use crate::solver::observe::StepView;
+use crate::solver::observe::{RailShapes, StepView};
 
 /// A layer of the track bed at the monitored sleeper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -254,10 +254,14 @@ impl Channel {
     /// The value of this channel in `view`; `monitor` is the monitored
     /// sleeper (0-based, on the line).
     pub fn value(&self, view: &StepView<'_>, monitor: usize) -> f64 {
+        self.value_in(view, monitor, &mut RowCache::default())
+    }
+
+    /// [`Channel::value`] with what the channels of one row share kept in
+    /// `cache` (call [`RowCache::next_row`] between rows).
+    pub fn value_in(&self, view: &StepView<'_>, monitor: usize, cache: &mut RowCache) -> f64 {
         let sys = view.system();
         let (xv, vv, av) = view.vehicle_motion();
-        let d = sys.track.rail.length / sys.track.n_sleepers() as f64;
-        let sleeper_x = (monitor as f64 + 0.5) * d;
         match *self {
             Channel::Time => view.time(),
             Channel::WheelPosition { wheel } => view.wheel_positions()[wheel],
@@ -266,23 +270,23 @@ impl Channel {
             Channel::WheelAcceleration { wheel } => av[sys.vehicle.wheel_dofs[wheel]],
             Channel::RailDisplacement { wheel } => view.rail_under_wheels()[wheel],
             Channel::RailAcceleration { wheel } => {
-                view.rail_motion(view.wheel_positions()[wheel])[2]
+                view.rail_acceleration(view.wheel_positions()[wheel], &mut cache.moving)
             }
             Channel::Irregularity { wheel } => view.irregularities()[wheel],
-            Channel::RailAboveSleeperDisplacement => view.rail_motion(sleeper_x)[0],
-            Channel::RailAboveSleeperAcceleration => view.rail_motion(sleeper_x)[2],
-            Channel::BedDisplacement { layer } => view.bed_motion(monitor, layer.index())[0],
-            Channel::BedAcceleration { layer } => view.bed_motion(monitor, layer.index())[2],
+            Channel::RailAboveSleeperDisplacement => cache.rail(view, monitor)[0],
+            Channel::RailAboveSleeperAcceleration => cache.rail(view, monitor)[2],
+            Channel::BedDisplacement { layer } => cache.bed(view, monitor, layer.index())[0],
+            Channel::BedAcceleration { layer } => cache.bed(view, monitor, layer.index())[2],
             Channel::PadForce => {
-                let r = view.rail_motion(sleeper_x);
-                let s = view.bed_motion(monitor, 0);
+                let r = cache.rail(view, monitor);
+                let s = cache.bed(view, monitor, 0);
                 let (k, c) = (sys.track.pad_stiffness[0], sys.track.pad_damping[0]);
                 k * (r[0] - s[0]) + c * (r[1] - s[1])
             }
             Channel::SleeperSupportForce => {
-                let s = view.bed_motion(monitor, 0);
+                let s = cache.bed(view, monitor, 0);
                 let b = if sys.track.bed.layers > 1 {
-                    view.bed_motion(monitor, 1)
+                    cache.bed(view, monitor, 1)
                 } else {
                     [0.0; 3]
                 };
@@ -297,6 +301,20 @@ impl Channel {
                 .map(|e| e.force(xv, vv))
                 .unwrap_or(f64::NAN),
         }
+    }
+
+    /// The values of `channels` at `view` into `out` (cleared first), each
+    /// rail section and bed layer evaluated once.
+    pub fn row(
+        channels: &[Channel],
+        view: &StepView<'_>,
+        monitor: usize,
+        cache: &mut RowCache,
+        out: &mut Vec<f64>,
+    ) {
+        cache.next_row();
+        out.clear();
+        out.extend(channels.iter().map(|c| c.value_in(view, monitor, cache)));
     }
 
     /// The standard channels of a run of `system`: per wheel position,
@@ -337,6 +355,44 @@ impl Channel {
             c.push(Channel::SuspensionForce { name: s.name });
         }
         c
+    }
+}
+
+/// What the channels of one row share: the rail above the monitored
+/// sleeper and its bed layers, evaluated once a row, and the mode shapes of
+/// the rail there, kept between rows while the section stays put on the
+/// modelled track.
+#[derive(Debug, Clone, Default)]
+pub struct RowCache {
+    rail: Option<[f64; 3]>,
+    bed: [Option<[f64; 3]>; 3],
+    sleeper_shapes: RailShapes,
+    moving: RailShapes,
+}
+
+impl RowCache {
+    /// Forget the values of the previous row (the shapes stay).
+    pub fn next_row(&mut self) {
+        self.rail = None;
+        self.bed = [None; 3];
+    }
+
+    /// The rail above sleeper `monitor` (0-based on the line).
+    fn rail(&mut self, view: &StepView<'_>, monitor: usize) -> [f64; 3] {
+        if let Some(r) = self.rail {
+            return r;
+        }
+        let sys = view.system();
+        let d = sys.track.rail.length / sys.track.n_sleepers() as f64;
+        let x = (monitor as f64 + 0.5) * d;
+        let r = view.rail_motion_at(x, &mut self.sleeper_shapes);
+        self.rail = Some(r);
+        r
+    }
+
+    /// Bed layer `layer` of sleeper `monitor`.
+    fn bed(&mut self, view: &StepView<'_>, monitor: usize, layer: usize) -> [f64; 3] {
+        *self.bed[layer].get_or_insert_with(|| view.bed_motion(monitor, layer))
     }
 }
 

@@ -3,7 +3,7 @@
 
 use ndarray::{Array2, ArrayView1};
 
-use super::channel::Channel;
+use super::channel::{Channel, RowCache};
 use crate::solver::observe::{Control, Observer, StepView};
 
 /// A table of time histories.
@@ -45,35 +45,75 @@ impl History {
 /// the full-rate history goes to disk through a streaming writer).
 pub const MAX_ROWS: usize = 1 << 17;
 
+/// Where a [`HistoryRecorder`] streams its rows besides memory: a file
+/// writer (`report::run::HistoryWriter`), a socket, a notebook.
+pub trait RowSink {
+    /// The sink takes every step's row (an anti-alias filter before its own
+    /// decimation), not only the recorded ones.
+    fn every_step(&self) -> bool {
+        false
+    }
+    /// One row, in the recorder's channel order; [`Control::Stop`] ends the
+    /// run (a failed write, a non-finite value).
+    fn row(&mut self, view: &StepView<'_>, values: &[f64]) -> Control;
+}
+
 /// Records `channels` every `every` steps (step 0 included), in memory, at
-/// most `max_rows` rows.
-#[derive(Debug)]
-pub struct HistoryRecorder {
+/// most `max_rows` rows, and streams them to a [`RowSink`] if given: the
+/// channels of a step are evaluated once for both.
+pub struct HistoryRecorder<'s> {
     channels: Vec<Channel>,
     every: usize,
     monitor: usize,
     dt: f64,
     rows: Vec<f64>,
     max_rows: usize,
+    sink: Option<&'s mut dyn RowSink>,
+    /// The sink's interval (the memory's doubles when it halves).
+    sink_every: usize,
+    cache: RowCache,
+    row: Vec<f64>,
 }
 
-impl HistoryRecorder {
+impl std::fmt::Debug for HistoryRecorder<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HistoryRecorder")
+            .field("channels", &self.channels.len())
+            .field("every", &self.every)
+            .field("rows", &(self.rows.len() / self.channels.len().max(1)))
+            .field("sink", &self.sink.is_some())
+            .finish()
+    }
+}
+
+impl<'s> HistoryRecorder<'s> {
     /// `monitor_sleeper` (0-based on the line) is where the bed channels are
     /// taken; `dt` is the time step (s).
     pub fn new(channels: Vec<Channel>, every: usize, monitor_sleeper: usize, dt: f64) -> Self {
+        let every = every.max(1);
         HistoryRecorder {
             channels,
-            every: every.max(1),
+            every,
             monitor: monitor_sleeper,
             dt,
             rows: Vec::new(),
             max_rows: MAX_ROWS,
+            sink: None,
+            sink_every: every,
+            cache: RowCache::default(),
+            row: Vec::new(),
         }
     }
 
     /// Keep at most `rows` rows (at least 2).
     pub fn with_max_rows(mut self, rows: usize) -> Self {
         self.max_rows = rows.max(2);
+        self
+    }
+
+    /// Stream every recorded row (every row, if the sink asks) to `sink`.
+    pub fn with_sink(mut self, sink: &'s mut dyn RowSink) -> Self {
+        self.sink = Some(sink);
         self
     }
 
@@ -105,34 +145,54 @@ impl HistoryRecorder {
     }
 }
 
-impl Observer for HistoryRecorder {
+impl Observer for HistoryRecorder<'_> {
     fn observe(&mut self, v: &StepView<'_>) -> Control {
-        if v.step().is_multiple_of(self.every) {
-            if self.rows.len() >= self.max_rows * self.channels.len() {
-                self.halve();
-                if !v.step().is_multiple_of(self.every) {
-                    return Control::Continue;
-                }
-            }
-            for c in &self.channels {
-                self.rows.push(c.value(v, self.monitor));
-            }
+        let step = v.step();
+        let to_sink = self
+            .sink
+            .as_ref()
+            .is_some_and(|s| s.every_step() || step.is_multiple_of(self.sink_every));
+        let mut to_memory = step.is_multiple_of(self.every);
+        if to_memory && self.rows.len() >= self.max_rows * self.channels.len() {
+            self.halve();
+            to_memory = step.is_multiple_of(self.every);
         }
-        Control::Continue
+        if !to_sink && !to_memory {
+            return Control::Continue;
+        }
+        Channel::row(
+            &self.channels,
+            v,
+            self.monitor,
+            &mut self.cache,
+            &mut self.row,
+        );
+        if to_memory {
+            self.rows.extend_from_slice(&self.row);
+        }
+        match self.sink.as_mut() {
+            Some(s) if to_sink => s.row(v, &self.row),
+            _ => Control::Continue,
+        }
     }
 }
 
 /// The CSV text of a history row: `{:.9e}` per value, as `history.csv`.
 pub fn csv_row(values: impl Iterator<Item = f64>) -> String {
-    let mut s = String::new();
+    let mut s = Vec::new();
+    push_csv_row(&mut s, values);
+    String::from_utf8(s).unwrap_or_default()
+}
+
+/// [`csv_row`] appended to `out` (no allocation once `out` has grown).
+pub fn push_csv_row(out: &mut Vec<u8>, values: impl Iterator<Item = f64>) {
     for (k, v) in values.enumerate() {
         if k > 0 {
-            s.push(',');
+            out.push(b',');
         }
-        s.push_str(&format!("{v:.9e}"));
+        crate::numeric::push_sci(out, v, 9);
     }
-    s.push('\n');
-    s
+    out.push(b'\n');
 }
 
 #[cfg(test)]

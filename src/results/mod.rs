@@ -11,7 +11,7 @@ pub mod spectra;
 pub mod stats;
 pub mod summary;
 
-pub use channel::{BedLayer, Channel};
-pub use history::{History, HistoryRecorder};
+pub use channel::{BedLayer, Channel, RowCache};
+pub use history::{History, HistoryRecorder, RowSink};
 pub use stats::ContactStats;
 pub use summary::{RunSummary, Timing};

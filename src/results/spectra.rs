@@ -5,7 +5,7 @@
 
 use crate::analysis::spectrum::{Psd, WelchAccumulator, WelchParams};
 use crate::error::Result;
-use crate::results::channel::Channel;
+use crate::results::channel::{Channel, RowCache};
 use crate::solver::observe::{Control, Observer, StepView};
 
 /// Streaming PSDs of `channels`, sampled every `every`-th step from the
@@ -19,6 +19,7 @@ pub struct SpectrumRecorder {
     every: usize,
     /// Samples taken.
     samples: usize,
+    cache: RowCache,
 }
 
 impl SpectrumRecorder {
@@ -44,6 +45,7 @@ impl SpectrumRecorder {
             settle_s,
             every,
             samples: 0,
+            cache: RowCache::default(),
         })
     }
 
@@ -67,8 +69,9 @@ impl Observer for SpectrumRecorder {
         if v.time() + 0.5 * v.dt() < self.settle_s || !v.step().is_multiple_of(self.every) {
             return Control::Continue;
         }
+        self.cache.next_row();
         for (c, a) in self.channels.iter().zip(self.acc.iter_mut()) {
-            a.push(c.value(v, self.monitor));
+            a.push(c.value_in(v, self.monitor, &mut self.cache));
         }
         self.samples += 1;
         Control::Continue

@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use super::newmark::Newmark;
+pub use super::newmark::RailShapes;
 use super::State;
 use crate::model::system::System;
 
@@ -84,6 +85,17 @@ impl<'a> StepView<'a> {
     /// the line (m, m/s, m/s²), O(N_c).
     pub fn rail_motion(&self, x: f64) -> [f64; 3] {
         self.nm.rail_motion(x)
+    }
+    /// [`StepView::rail_motion`] with the mode shapes at `x` kept in
+    /// `shapes` between steps (the same numbers, paid once for a fixed
+    /// section).
+    pub fn rail_motion_at(&self, x: f64, shapes: &mut RailShapes) -> [f64; 3] {
+        self.nm.rail_motion_at(x, shapes)
+    }
+    /// The acceleration of the rail section at `x` (m/s²), as
+    /// `rail_motion(x)[2]`, O(N_c).
+    pub fn rail_acceleration(&self, x: f64, shapes: &mut RailShapes) -> f64 {
+        self.nm.rail_acceleration(x, shapes)
     }
     /// Displacement, velocity and acceleration of bed layer `layer`
     /// (0 = sleeper) of sleeper `i` (0-based), O(N_s).

@@ -312,6 +312,12 @@ impl Newmark {
     /// the window's ([`EndCorrection::rail_offset`]); a section outside it
     /// is at rest in that deflection.
     pub fn rail_motion(&self, x: f64) -> [f64; 3] {
+        self.rail_motion_at(x, &mut RailShapes::default())
+    }
+    /// [`Newmark::rail_motion`] with the mode shapes at `x` kept in
+    /// `shapes` (recomputed only when the section moves on the track: a
+    /// recorder of a fixed section pays them once).
+    pub fn rail_motion_at(&self, x: f64, shapes: &mut RailShapes) -> [f64; 3] {
         let nv = self.sys.vehicle.n_dofs();
         let nc = self.sys.track.n_modes();
         let local = x - self.sys.track_origin;
@@ -319,16 +325,27 @@ impl Newmark {
             let g = self.work.end.as_ref().map_or(0.0, |e| e.far_rail());
             return [g, 0.0, 0.0];
         }
-        let mut shapes = vec![0.0; nc];
-        self.sys.track.rail.deflection_shapes(local, &mut shapes);
+        let shapes = shapes.at(&self.sys.track.rail, local, nc);
         let range = nv..nv + nc;
         // A window's gravity state replaced by the long track's.
         let offset = self.work.end.as_ref().map_or(0.0, |e| e.rail_offset(local));
         [
-            crate::numeric::dot(&shapes, &self.s.x[range.clone()]) + offset,
-            crate::numeric::dot(&shapes, &self.s.v[range.clone()]),
-            crate::numeric::dot(&shapes, &self.s.a[range]),
+            crate::numeric::dot(shapes, &self.s.x[range.clone()]) + offset,
+            crate::numeric::dot(shapes, &self.s.v[range.clone()]),
+            crate::numeric::dot(shapes, &self.s.a[range]),
         ]
+    }
+    /// The acceleration of [`Newmark::rail_motion`] alone (m/s²): one dot
+    /// product instead of three.
+    pub fn rail_acceleration(&self, x: f64, shapes: &mut RailShapes) -> f64 {
+        let nv = self.sys.vehicle.n_dofs();
+        let nc = self.sys.track.n_modes();
+        let local = x - self.sys.track_origin;
+        if !(0.0..=self.sys.track.rail.length).contains(&local) {
+            return 0.0;
+        }
+        let shapes = shapes.at(&self.sys.track.rail, local, nc);
+        crate::numeric::dot(shapes, &self.s.a[nv..nv + nc])
     }
     /// Displacement, velocity and acceleration of bed layer `layer` of line
     /// sleeper `i` (the sleeper at `(i + ½) d` on the line; physical,
@@ -418,4 +435,25 @@ fn check_state(s: &State, n: usize, nw: usize) -> Result<()> {
         return Err(Error::invalid("state t", s.t, "must be finite"));
     }
     Ok(())
+}
+
+/// The rail's mode shapes `sin(k_h x)` at one section, kept between calls
+/// (see [`Newmark::rail_motion_at`]).
+#[derive(Debug, Clone, Default)]
+pub struct RailShapes {
+    local: f64,
+    shapes: Vec<f64>,
+}
+
+impl RailShapes {
+    /// The shapes at `local` (m on the modelled rail), computed if the
+    /// section or the number of modes changed.
+    fn at(&mut self, rail: &crate::model::rail::ModalRail, local: f64, nc: usize) -> &[f64] {
+        if self.shapes.len() != nc || self.local.to_bits() != local.to_bits() {
+            self.shapes.resize(nc, 0.0);
+            rail.deflection_shapes(local, &mut self.shapes);
+            self.local = local;
+        }
+        &self.shapes
+    }
 }

@@ -34,3 +34,6 @@ pub fn sequential<R>(f: impl FnOnce() -> R) -> R {
     faer::set_global_parallelism(old);
     r
 }
+
+pub mod sci;
+pub use sci::{push_sci, sci};
