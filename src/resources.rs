@@ -206,12 +206,15 @@ pub struct RunSizes {
 /// (measured, rough-track study with 1 step: 6.9 ms at 117 modes and 39
 /// sleepers, 93 ms at 600 and 200; a Monte Carlo of 100 000 short runs
 /// was estimated at 5.9 min without it and takes about 18), and with
-/// impacts the dense eigenproblem for the P2 mode, `4·10⁻¹⁰ n³` (Example 2,
-/// 910 DOF: 0.30 s).
+/// impacts the targeted solve for the P2 mode (`analysis::modes::lowest`):
+/// about 100 Lanczos steps, each a solve of about a time step's cost and an
+/// orthogonalisation of 4·k·n flops (Example 2, 910 DOF: 5.8 ms measured,
+/// 4.6 ms estimated).
 pub fn setup_seconds(s: &RunSizes) -> f64 {
     let mut t = 3e-3 + 7.5e-7 * s.rail_modes as f64 * s.sleepers as f64;
     if s.impacts {
-        t += 4e-10 * (s.dofs as f64).powi(3);
+        let lanczos = 100.0;
+        t += lanczos * step_seconds(s.dofs) + 4e-10 * lanczos * lanczos * s.dofs as f64;
     }
     t
 }
@@ -235,10 +238,11 @@ pub fn run(s: &RunSizes) -> Estimate {
     let mut e = Estimate::new(format!("the run of {} DOF over {} steps", s.dofs, s.steps));
     e.memory_bytes += run_memory(s);
     e.steps = s.steps as f64;
-    // Recording: about 25 µs a 45-column row (0.55 µs a value, measured
-    // side by side with `trackdyn bench`, issue 21).
+    // Recording: about 7 µs a 45-column row (0.15 µs a value: the channels
+    // evaluated once, `numeric::sci`; `trackdyn bench` at record_every = 1
+    // on Example 2, issue 21).
     let recorded = (s.steps / s.record_every.max(1) + 1) as f64 * s.channels as f64;
-    e.seconds = setup_seconds(s) + step_seconds(s.dofs) * s.steps as f64 + 5.5e-7 * recorded;
+    e.seconds = setup_seconds(s) + step_seconds(s.dofs) * s.steps as f64 + 1.5e-7 * recorded;
     if s.window {
         // Set-up: two N_c × N_c shift matrices, four sines an entry (about
         // 100 flops); each shift: two N_c × N_c products.

@@ -74,7 +74,7 @@ impl Simulation {
     /// Warnings of the built model (the time step against the highest rail
     /// mode kept), as `summary.json` `warnings` carries them.
     pub fn model_warnings(&self) -> Vec<String> {
-        crate::scenario::warnings::time_step_warning(
+        crate::solver::newmark::time_step_warning(
             self.system.track.rail.highest_bending_frequency_hz(),
             self.settings.newmark.dt,
         )

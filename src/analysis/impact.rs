@@ -119,11 +119,32 @@ impl ImpactOptions {
 }
 
 /// The coupled mode labelled P2 (the unsprung mass on the track) of `sys`:
-/// undamped modes up to 300 Hz, with the modal damping ratio `φᵀCφ/(2ω)`.
+/// the lowest undamped mode up to [`P2_MAX_HZ`] in which the wheelsets move
+/// on the track, with the modal damping ratio `φᵀCφ/(2ω)`.
+///
+/// By the targeted solve of [`super::modes::lowest`] (Example 2: 5.8 ms
+/// against 0.37 s for all modes, which was almost all of a run's set-up);
+/// by the dense eigenproblem ([`dense_p2_mode`]) where that does not
+/// converge.
 pub fn p2_mode(
     sys: &crate::model::system::System,
 ) -> crate::error::Result<Option<super::modes::NamedMode>> {
-    let modal = super::modes::ModalAnalysis::compute(sys, 300.0, false)?;
+    match super::modes::lowest::p2_mode(sys, P2_MAX_HZ) {
+        Ok(p2) => Ok(p2),
+        // Not converged, or a shifted operator that cannot be factored.
+        Err(_) => dense_p2_mode(sys),
+    }
+}
+
+/// The highest frequency searched for the P2 mode (Hz).
+pub const P2_MAX_HZ: f64 = 300.0;
+
+/// [`p2_mode`] by the dense eigenproblem of all modes
+/// ([`super::modes::ModalAnalysis`], as `trackdyn modes` labels them).
+pub fn dense_p2_mode(
+    sys: &crate::model::system::System,
+) -> crate::error::Result<Option<super::modes::NamedMode>> {
+    let modal = super::modes::ModalAnalysis::compute(sys, P2_MAX_HZ, false)?;
     Ok(modal
         .named()
         .into_iter()

@@ -1,4 +1,4 @@
-//! Spectra of recorded signals (realfft over rustfft): Welch power spectral
+//! Spectra of recorded signals (realfft, over rustfft): Welch power spectral
 //! densities with the conventions of `scipy.signal.welch`, a streaming
 //! accumulator that computes them while a run goes, one-sided amplitude
 //! spectra, one-third-octave band levels and spectral peaks.

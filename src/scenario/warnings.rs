@@ -9,10 +9,7 @@ use crate::model::excitation::ExcitationSpec;
 /// assumes small angles).
 pub const MAX_PLAUSIBLE_DIP_RAD: f64 = 0.1;
 
-/// Fewer time steps than this per period of the highest rail mode: the
-/// average-acceleration rule lengthens that period by about
-/// `(ωΔt)²/12` (5 % at 8 steps).
-pub const MIN_STEPS_PER_PERIOD: f64 = 8.0;
+pub use crate::solver::newmark::{time_step_warning, MIN_STEPS_PER_PERIOD};
 
 impl Scenario {
     /// Inputs that run but are probably not what was meant, one sentence
@@ -77,17 +74,4 @@ impl Scenario {
         }
         w
     }
-}
-
-/// The time-step warning: the highest rail mode `f_max` (Hz) with step
-/// `dt` (s), if it has fewer than [`MIN_STEPS_PER_PERIOD`] steps per period.
-pub fn time_step_warning(f_max: f64, dt: f64) -> Option<String> {
-    let steps = 1.0 / (f_max * dt);
-    let wdt = 2.0 * std::f64::consts::PI * f_max * dt;
-    (steps < MIN_STEPS_PER_PERIOD).then(|| {
-        format!(
-            "run.dt_s = {dt:e} s gives the highest rail mode ({f_max:.0} Hz) {steps:.1} steps per period (fewer than {MIN_STEPS_PER_PERIOD}: its period is {:.0} % long); lower run.dt_s or track.rail_modes",
-            100.0 * wdt * wdt / 12.0
-        )
-    })
 }

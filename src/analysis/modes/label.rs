@@ -211,7 +211,7 @@ pub const P2_WHEELSET_MIN: f64 = 0.1;
 /// Whether the wheelsets move on the track in a mode of these kinetic
 /// shares: no wagon group above 50 %, the wheelsets above `min_share`,
 /// the rail and the bed above 10 %.
-fn wheelsets_on_track(kin: &[f64], min_share: f64) -> bool {
+pub(super) fn wheelsets_on_track(kin: &[f64], min_share: f64) -> bool {
     let g = |name: &str| KINETIC_GROUPS.iter().position(|n| *n == name).unwrap_or(0);
     let track: f64 = [
         "rail_bending",

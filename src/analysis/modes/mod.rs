@@ -10,6 +10,7 @@
 mod eigen;
 mod energy;
 mod label;
+pub mod lowest;
 pub mod tracking;
 
 pub use eigen::{damped_roots, undamped_modes, DampedRoot, UndampedModes};
