@@ -158,13 +158,15 @@ const POW10: [f64; 23] = [
 /// decided here. `q = a · 10^(P − e)` takes one correctly rounded
 /// multiplication or division by an exact power of ten (|P − e| ≤ 22), so it
 /// is within half a unit in its last place of the exact product; when its
-/// fraction is farther than one such unit from ½, the exact product rounds
+/// fraction is farther than `q ε` (at least one such unit) from ½, the exact product rounds
 /// to the same integer. The rest (about one value in 10⁵ near a midpoint,
 /// and magnitudes beyond 10^±22 of the digits) goes to the Ryū path.
 fn scaled(a: f64, precision: usize) -> Option<(u64, i32)> {
     // ⌊e₂ log₁₀ 2⌋ is ⌊log₁₀ a⌋ or one less; the loop corrects it.
     let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-    let mut e = (e2 as f64 * std::f64::consts::LOG10_2).floor() as i32;
+    // 78913 / 2¹⁸ = log₁₀ 2 to 6e-7; exact as a floor for |e₂| ≤ 1650
+    // (the arithmetic shift rounds negative values down).
+    let mut e = (e2 * 78913) >> 18;
     let (lo, hi) = (POW10[precision], POW10[precision + 1]);
     for _ in 0..3 {
         let k = precision as i32 - e;
@@ -181,13 +183,15 @@ fn scaled(a: f64, precision: usize) -> Option<(u64, i32)> {
             e += 1;
             continue;
         }
-        let whole = q.floor();
-        let frac = q - whole;
-        let ulp = f64::from_bits(q.to_bits() + 1) - q;
-        if (frac - 0.5).abs() <= ulp {
+        // q < 10¹⁴ < 2⁶³: the cast truncates, which is the floor here (no
+        // libm call on the baseline x86-64 target).
+        let whole = q as u64;
+        let frac = q - whole as f64;
+        // q·ε bounds the unit in the last place of q from above.
+        if (frac - 0.5).abs() <= q * f64::EPSILON {
             return None;
         }
-        let mut n = whole as u64 + u64::from(frac > 0.5);
+        let mut n = whole + u64::from(frac > 0.5);
         if n as f64 >= hi {
             // 9.99…95 and above rounds to 10.0…
             n /= 10;
@@ -200,41 +204,68 @@ fn scaled(a: f64, precision: usize) -> Option<(u64, i32)> {
 
 /// Write `n` (P + 1 digits) as `d.ddd…e<e>`.
 fn push_digits(out: &mut Vec<u8>, negative: bool, mut n: u64, e: i32, precision: usize) {
+    // The P + 1 digits right-aligned in `digits`, two at a time.
+    let mut digits = [b'0'; 16];
+    let mut k = precision + 1;
+    while n >= 100 {
+        let pair = (n % 100) as usize * 2;
+        n /= 100;
+        digits[k - 2..k].copy_from_slice(&PAIRS[pair..pair + 2]);
+        k -= 2;
+    }
+    if n >= 10 {
+        let pair = n as usize * 2;
+        digits[k - 2..k].copy_from_slice(&PAIRS[pair..pair + 2]);
+    } else {
+        digits[k - 1] = b'0' + n as u8;
+    }
     let mut text = [0u8; 24];
-    let mut digits = [0u8; 16];
-    for k in (0..=precision).rev() {
-        digits[k] = (n % 10) as u8;
-        n /= 10;
-    }
     let mut len = 0usize;
-    let mut put = |b: u8| {
-        text[len] = b;
-        len += 1;
-    };
     if negative {
-        put(b'-');
+        text[0] = b'-';
+        len = 1;
     }
-    put(b'0' + digits[0]);
+    text[len] = digits[0];
+    len += 1;
     if precision > 0 {
-        put(b'.');
-        for d in &digits[1..=precision] {
-            put(b'0' + d);
-        }
+        text[len] = b'.';
+        text[len + 1..len + 1 + precision].copy_from_slice(&digits[1..=precision]);
+        len += 1 + precision;
     }
-    put(b'e');
+    text[len] = b'e';
+    len += 1;
     if e < 0 {
-        put(b'-');
+        text[len] = b'-';
+        len += 1;
     }
     let u = e.unsigned_abs();
     if u >= 100 {
-        put(b'0' + (u / 100) as u8);
+        text[len] = b'0' + (u / 100) as u8;
+        len += 1;
     }
     if u >= 10 {
-        put(b'0' + (u / 10 % 10) as u8);
+        text[len] = b'0' + (u / 10 % 10) as u8;
+        len += 1;
     }
-    put(b'0' + (u % 10) as u8);
-    push_ascii(out, &text[..len]);
+    text[len] = b'0' + (u % 10) as u8;
+    len += 1;
+    // A copy of fixed size (no memcpy call), then the length.
+    let start = out.len();
+    out.extend_from_slice(&text);
+    out.truncate(start + len);
 }
+
+/// "00" to "99".
+const PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
 
 /// Append the bytes made above.
 fn push_ascii(out: &mut Vec<u8>, bytes: &[u8]) {
