@@ -1,7 +1,7 @@
 //! Scientific notation with a fixed number of digits, the bytes of Rust's
 //! `format!("{v:.P$e}")`, about ten times faster.
 //!
-//! Most values take [`scaled`]: one multiplication by an exact power of ten
+//! Most values take `scaled`: one multiplication by an exact power of ten
 //! and a test that the result is not near a rounding midpoint. The others
 //! take the Ryū path below.
 //!
