@@ -121,6 +121,7 @@ pub mod report;
 pub mod resources;
 pub mod results;
 pub mod scenario;
+pub mod signal;
 pub mod simulation;
 pub mod solver;
 

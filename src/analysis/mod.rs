@@ -7,5 +7,6 @@ pub mod readings;
 pub mod receptance;
 pub mod response_spectra;
 pub mod spectral_checks;
-pub mod spectrum;
+/// Spectra of recorded signals: [`crate::signal::spectrum`], re-exported here.
+pub use crate::signal::spectrum;
 pub mod statistics;

@@ -3,9 +3,9 @@
 //! a settling time, so that a run of any length costs one segment of memory
 //! per channel and no decimated (aliased) history is involved.
 
-use crate::analysis::spectrum::{Psd, WelchAccumulator, WelchParams};
 use crate::error::Result;
 use crate::results::channel::{Channel, RowCache};
+use crate::signal::spectrum::{Psd, WelchAccumulator, WelchParams};
 use crate::solver::observe::{Control, Observer, StepView};
 
 /// Streaming PSDs of `channels`, sampled every `every`-th step from the
