@@ -67,28 +67,9 @@ pub fn push_sci(out: &mut Vec<u8>, v: f64, precision: usize) {
     while n > 0 && digits[n - 1] == 0 {
         n -= 1;
     }
-    // At most: sign, 14 digits, point, `e-324`.
-    let mut text = [0u8; 24];
-    let mut len = 0usize;
-    let mut put = |b: u8| {
-        text[len] = b;
-        len += 1;
-    };
     if n == 0 {
         // Zero: Rust writes the sign of -0.0 as well.
-        if negative {
-            put(b'-');
-        }
-        put(b'0');
-        if precision > 0 {
-            put(b'.');
-            for _ in 0..precision {
-                put(b'0');
-            }
-        }
-        put(b'e');
-        put(b'0');
-        return push_ascii(out, &text[..len]);
+        return push_digits(out, negative, 0, 0, precision);
     }
     let int_digits = point.unwrap_or(mantissa.len()) as i32;
     let mut exponent = int_digits - skipped - 1 + exp;
@@ -122,29 +103,11 @@ pub fn push_sci(out: &mut Vec<u8>, v: f64, precision: usize) {
             }
         }
     }
-    if negative {
-        put(b'-');
+    let mut m = 0u64;
+    for k in 0..keep {
+        m = 10 * m + u64::from(if k < n { digits[k] } else { 0 });
     }
-    put(b'0' + digits[0]);
-    if precision > 0 {
-        put(b'.');
-        for k in 1..keep {
-            put(b'0' + if k < n { digits[k] } else { 0 });
-        }
-    }
-    put(b'e');
-    if exponent < 0 {
-        put(b'-');
-    }
-    let e = exponent.unsigned_abs();
-    if e >= 100 {
-        put(b'0' + (e / 100) as u8);
-    }
-    if e >= 10 {
-        put(b'0' + (e / 10 % 10) as u8);
-    }
-    put(b'0' + (e % 10) as u8);
-    push_ascii(out, &text[..len]);
+    push_digits(out, negative, m, exponent, precision);
 }
 
 /// Exact powers of ten in f64 (10²² is the last one).
@@ -266,11 +229,6 @@ const PAIRS: [u8; 200] = {
     }
     t
 };
-
-/// Append the bytes made above.
-fn push_ascii(out: &mut Vec<u8>, bytes: &[u8]) {
-    out.extend_from_slice(bytes);
-}
 
 /// `v` as `format!("{v:.precision$e}")`.
 pub fn sci(v: f64, precision: usize) -> String {
