@@ -205,6 +205,15 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A file-size limit (RLIMIT_FSIZE) reached by a write: the write fails
+    // with EFBIG and the command reports it and publishes nothing, instead
+    // of the process dying of SIGXFSZ with its staging directory left.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN before any thread
+    // starts; no handler code runs.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
     let args = Cli::parse();
     let result = match args.command {
         Command::Run(c) => cli::run::main(&c),

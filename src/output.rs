@@ -396,7 +396,10 @@ pub trait Files {
         let p = self.path_for(rel)?;
         let shown = self.shown(rel);
         let mut f = fs::File::create(&p).map_err(|e| io_err(&shown, e))?;
-        f.write_all(bytes).map_err(|e| io_err(&shown, e))
+        f.write_all(bytes).map_err(|e| io_err(&shown, e))?;
+        // Unbuffered: written through to the file system (publishing syncs
+        // it); its size on disk checked against what was meant.
+        check_size(&f, bytes.len() as u64, &shown)
     }
 
     /// A numeric table as `<stem>.csv` (with the header `names`) and as
@@ -415,9 +418,8 @@ pub trait Files {
             rows[i].get(j).copied().unwrap_or(f64::NAN)
         });
         let name = format!("{stem}.npy");
-        let path = self.path_for(&name)?;
-        ndarray_npy::write_npy(&path, &a)
-            .map_err(|e| Error::write(&self.shown(&name), e.to_string()))
+        let bytes = npy_bytes(&a).map_err(|e| Error::write(&self.shown(&name), e))?;
+        self.write(&name, &bytes)
     }
 
     /// A table with text columns as `<stem>.csv` and as `<stem>.npy`, a
@@ -495,6 +497,34 @@ pub mod erased {
             _ => None,
         }
     }
+}
+
+/// An array as NPY bytes (then written through [`Files::write`]: every
+/// error reported, the size checked; `write_npy` to a path flushed its
+/// buffer on drop, where an error is lost).
+pub fn npy_bytes<A, D>(a: &ndarray::ArrayBase<A, D>) -> std::result::Result<Vec<u8>, String>
+where
+    A: ndarray::Data,
+    A::Elem: ndarray_npy::WritableElement,
+    D: ndarray::Dimension,
+{
+    use ndarray_npy::WriteNpyExt as _;
+    let mut out = Vec::new();
+    a.write_npy(&mut out).map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+/// Fail unless the file `f` holds `expected` bytes (a write that the file
+/// system cut short, as a full quota can, is caught before publishing).
+pub fn check_size(f: &fs::File, expected: u64, shown: &Path) -> Result<()> {
+    let len = f.metadata().map_err(|e| io_err(shown, e))?.len();
+    if len != expected {
+        return Err(io_err(
+            shown,
+            format!("written short: {len} bytes on disk of {expected} (disk full or quota?)"),
+        ));
+    }
+    Ok(())
 }
 
 /// A directory trackdyn may replace: it holds the marker, or nothing.

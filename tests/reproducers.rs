@@ -264,7 +264,10 @@ fn messages_name_the_input() {
             "--set",
             "fastener.stiffness_n_per_m=1",
         ],
-        &["static rail deflection", "[pad]", "[fastener]"],
+        &[
+            "static rail deflection",
+            "pad.stiffness_n_per_m + fastener.stiffness_n_per_m",
+        ],
     );
     fails(
         &["run", &e2, "--set", "run.speed_kmh=1e300"],
@@ -330,4 +333,278 @@ fn a_second_run_never_leaves_the_first_runs_files() {
         listing()
     );
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Run `trackdyn args --quiet --out <fresh>`: (exit code, stderr, out dir).
+fn runs(args: &[&str]) -> (i32, String, PathBuf) {
+    let out = tmp("ok");
+    let o = out.display().to_string();
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--quiet", "--out", &o]);
+    let (code, err) = trackdyn(&all);
+    (code, err, out)
+}
+
+/// Issue 24, "accepted, but wrong or unreadable": each now refused with
+/// one message naming the input and the rule, or warned.
+#[test]
+fn accepted_but_wrong_inputs_are_refused_or_warned() {
+    let dong = ex("dong-1994");
+    let e2 = ex("newton-clark-1979");
+    // A key with a newline: the resolved scenario.toml must read back.
+    let (code, err, out) = runs(&["run", &dong, "--set", "run.speed_kmh\n=1"]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    let t: toml::Table = text.parse().expect("scenario.toml is TOML");
+    assert_eq!(t["run"]["speed_kmh"].as_float(), Some(1.0), "{text}");
+    let _ = std::fs::remove_dir_all(&out);
+    fails(
+        &["run", &dong, "--set", "run.speed kmh=1"],
+        &["\"speed kmh\"", "not a bare TOML key"],
+    );
+    // The rail seat is checked on a two-layer track too.
+    fails(
+        &["run", &dong, "--set", "rail_seat.length_m=nan"],
+        &["rail_seat.length_m = NaN"],
+    );
+    fails(
+        &["run", &dong, "--set", "rail_seat.width_m=inf"],
+        &["rail_seat.width_m"],
+    );
+    // The single wheel's static load includes its weight.
+    fails(
+        &[
+            "run",
+            &dong,
+            "--set",
+            "single_wheel.static_wheel_load_n=1000",
+        ],
+        &[
+            "single_wheel.static_wheel_load_n = 1000",
+            "at least the weight",
+        ],
+    );
+    fails(
+        &["run", &dong, "--set", "run.gravity_m_per_s2=1000"],
+        &["single_wheel.static_wheel_load_n", "run.gravity_m_per_s2"],
+    );
+    // Profiles whose band does not fit, and positions beyond resolution.
+    for (args, needles) in [
+        (
+            vec!["--length-m", "1e-9"],
+            vec!["--length-m", "too short for the band"],
+        ),
+        (
+            vec!["--length-m", "100", "--band-m", "1000:2000"],
+            vec!["--length-m = 100", "no wavelength of the band fits"],
+        ),
+        (
+            vec!["--start-m", "1e15"],
+            vec!["--start-m", "within ±1e7 m"],
+        ),
+        (vec!["--start-m", "-1e300"], vec!["--start-m = -1e300"]),
+        (vec!["--start-m", "nan"], vec!["--start-m = NaN"]),
+        (vec!["--band-m", "0:10"], vec!["--band-m", "0 < shortest"]),
+    ] {
+        let mut a = vec!["roughness", "--spectrum", "fra4"];
+        a.extend(args);
+        fails(&a, &needles);
+    }
+    // A band longer than the profile: generated, and said.
+    let (code, err, out) = runs(&[
+        "roughness",
+        "--spectrum",
+        "fra4",
+        "--length-m",
+        "100",
+        "--band-m",
+        "10:2000",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: the band reaches 2000"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let w = summary["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{summary}");
+    assert!(summary["rms_m"].as_f64().unwrap() > 0.0);
+    let _ = std::fs::remove_dir_all(&out);
+    // A segment too short for any frequency of the range: no empty spectrum.
+    let rough = ex("rough-track-fra4");
+    fails(
+        &[
+            "spectrum",
+            &rough,
+            "--set",
+            "run.duration_s=0.2",
+            "--segment-s",
+            "1e-9",
+        ],
+        &["--segment-s", "frequencies in the analysis range"],
+    );
+    // The window's end margin: at least one bay.
+    fails(
+        &[
+            "run",
+            &ex("zhai-1996"),
+            "--set",
+            "track.window=true",
+            "--set",
+            "track.end_margin_m=0",
+        ],
+        &["track.end_margin_m = 0", "one sleeper bay"],
+    );
+    fails(
+        &["receptance", &dong, "--f-max-hz", "1e300"],
+        &["--f-max-hz = 1e300", "at most 1e6 Hz"],
+    );
+    fails(
+        &["run", &e2, "--set", "run.start_position_m=1e300"],
+        &["run.start_position_m = 1e300"],
+    );
+    // A nearly vertical pyramid face is a column, not an infinite spring.
+    let (code, err, out) = runs(&[
+        "run",
+        &e2,
+        "--set",
+        "subballast.friction_angle_deg=1e-300",
+        "--set",
+        "run.duration_s=0.005",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Issue 24, "errors that do not name the input": the key and the rule.
+#[test]
+fn errors_from_derived_values_name_their_inputs() {
+    let e2 = ex("newton-clark-1979");
+    fails(
+        &["run", &e2, "--set", "run.newmark_gamma=1e-300"],
+        &["run.newmark_gamma = 1e-300", "at least 0.5"],
+    );
+    fails(
+        &["run", &e2, "--set", "run.newmark_beta=0.1"],
+        &[
+            "run.newmark_beta = 0.1",
+            "(newmark_gamma + 0.5)² / 4 = 0.25",
+        ],
+    );
+    fails(
+        &[
+            "run",
+            &e2,
+            "--set",
+            "wagon.primary_stiffness_n_per_m=1e-300",
+        ],
+        &["wagon.primary_stiffness_n_per_m = 1e-300"],
+    );
+    fails(
+        &["run", &e2, "--set", "rail_seat.length_m=1e-300"],
+        &["rail_seat.length_m = 1e-300"],
+    );
+    fails(
+        &["run", &e2, "--set", "ballast.youngs_modulus_pa=1e3"],
+        &[
+            "static rail deflection",
+            "ballast block K_bl",
+            "ballast.youngs_modulus_pa",
+            "rail_seat.length_m",
+        ],
+    );
+    // A modes directory is not a run's.
+    let (code, err, modes) = runs(&["modes", &ex("dong-1994")]);
+    assert_eq!(code, 0, "{err}");
+    let m = modes.display().to_string();
+    fails(&["spectrum", "--from", &m], &["--from", "no history.csv"]);
+    let _ = std::fs::remove_dir_all(&modes);
+    // A key of 20 000 segments: refused, and not echoed whole.
+    let key = vec!["a"; 20_000].join(".");
+    let arg = format!("{key}=1");
+    let (code, err) = trackdyn(&["config", &e2, "--set", &arg]);
+    assert_eq!(code, 1);
+    assert!(err.contains("at most 16 dotted segments"), "{err}");
+    assert!(err.len() < 400, "{} characters", err.len());
+}
+
+/// Issue 24, "long work without an estimate": the direct sum of cosines is
+/// costed (cosines × samples) and refused beyond --max-gflop, with the
+/// estimate and the limit.
+#[test]
+fn a_profile_of_many_cosines_is_estimated() {
+    fails(
+        &[
+            "roughness",
+            "--spectrum",
+            "german_high",
+            "--method",
+            "cosines",
+            "--cosines",
+            "100000",
+            "--length-m",
+            "1e4",
+            "--max-gflop",
+            "10",
+        ],
+        &[
+            "the profile of 200001 samples from 100000 cosines",
+            "1.400e11 floating-point operations",
+            "--max-gflop 10",
+            "--cosines",
+        ],
+    );
+}
+
+/// Issue 24: a write cut short (here by a file-size limit, as a full disk
+/// or quota cuts it) fails the command naming the file, and nothing is
+/// published; it had published a truncated PNG with exit 0.
+#[test]
+fn a_write_cut_short_publishes_nothing() {
+    use std::os::unix::process::CommandExt;
+    let out = tmp("fsize");
+    // history.csv (streamed, 52 kB), contact_force.png (357 kB),
+    // displacement.png (376 kB: only its last bytes beyond the limit).
+    for limit in [40_000u64, 200_000, 370_000] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_trackdyn"));
+        cmd.args([
+            "run",
+            &ex("dong-1994"),
+            "--quiet",
+            "--set",
+            "output.record_every=100",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+        // SAFETY: setrlimit is async-signal-safe; nothing else runs between
+        // fork and exec.
+        unsafe {
+            cmd.pre_exec(move || {
+                let r = libc::rlimit {
+                    rlim_cur: limit,
+                    rlim_max: limit,
+                };
+                if libc::setrlimit(libc::RLIMIT_FSIZE, &r) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let o = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "limit {limit}: «{err}»");
+        assert!(err.contains("error: cannot write"), "{err}");
+        assert!(err.contains(&out.display().to_string()), "{err}");
+        assert!(!out.exists(), "published under a {limit}-byte limit");
+        let parent = out.parent().unwrap();
+        let name = out.file_name().unwrap().to_string_lossy().to_string();
+        let left: Vec<String> = std::fs::read_dir(parent)
+            .unwrap()
+            .filter_map(|e| {
+                let n = e.ok()?.file_name().to_string_lossy().to_string();
+                n.contains(&name).then_some(n)
+            })
+            .collect();
+        assert!(left.is_empty(), "left behind: {left:?}");
+    }
 }

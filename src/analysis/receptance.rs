@@ -228,6 +228,9 @@ impl<'a> TrackAt<'a> {
     }
 }
 
+/// Highest frequency a receptance is computed at (Hz).
+pub const MAX_FREQUENCY_HZ: f64 = 1e6;
+
 /// Log-spaced frequency grid (Hz).
 pub fn log_grid(f_min: f64, f_max: f64, n: usize) -> Vec<f64> {
     let (a, b) = (f_min.ln(), f_max.ln());
@@ -587,7 +590,9 @@ impl ReceptanceAnalysis {
         crate::numeric::sequential(|| Self::compute_imp(sys, grid))
     }
 
-    fn compute_imp(sys: &System, grid: (f64, f64, usize)) -> Result<Self> {
+    /// Check a grid (f_min, f_max, points): `0 < f_min < f_max ≤`
+    /// [`MAX_FREQUENCY_HZ`], at least 2 points.
+    pub fn check_grid(grid: (f64, f64, usize)) -> Result<()> {
         let (f0, f1, n) = grid;
         if !(f0.is_finite() && f1.is_finite() && f0 > 0.0 && f1 > f0 && n >= 2) {
             return Err(Error::invalid(
@@ -596,6 +601,22 @@ impl ReceptanceAnalysis {
                 "need 0 < f_min < f_max (finite) and at least 2 points",
             ));
         }
+        if f1 > MAX_FREQUENCY_HZ {
+            return Err(Error::invalid(
+                "--f-max-hz",
+                f1,
+                format!(
+                    "must be at most {MAX_FREQUENCY_HZ:e} Hz (the rail's bending wavelength there \
+                     is a few millimetres, far outside the beam model; ω² overflows near 1e154 Hz)"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn compute_imp(sys: &System, grid: (f64, f64, usize)) -> Result<Self> {
+        Self::check_grid(grid)?;
+        let (f0, f1, n) = grid;
         let track = &sys.track;
         let freqs = log_grid(f0, f1, n);
         let d = track.sleeper_positions[1] - track.sleeper_positions[0];

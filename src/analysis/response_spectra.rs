@@ -110,6 +110,26 @@ impl SpectralSettings {
                 ),
             ));
         }
+        // The Welch grid k / (N Δt) must hold frequencies inside the
+        // analysis range, or the spectrum written would be empty.
+        let df = 1.0 / (self.nperseg as f64 * dt_s);
+        let inside = (self.f_max_hz / df).floor() - (self.f_min_hz / df).ceil() + 1.0;
+        if inside < MIN_BINS_IN_RANGE as f64 {
+            return Err(Error::invalid(
+                "--segment-s",
+                format!("{:.6}", self.segment_s),
+                format!(
+                    "a segment of {} samples resolves {df:.4e} Hz, which leaves {} frequencies \
+                     in the analysis range {:.1}–{:.1} Hz (at least {MIN_BINS_IN_RANGE} needed): \
+                     give a segment of at least {:.3e} s",
+                    self.nperseg,
+                    inside.max(0.0),
+                    self.f_min_hz,
+                    self.f_max_hz,
+                    MIN_BINS_IN_RANGE as f64 / (self.f_max_hz - self.f_min_hz)
+                ),
+            ));
+        }
         if self.signals.is_empty() {
             return Err(Error::invalid(
                 "--signal",
@@ -120,6 +140,10 @@ impl SpectralSettings {
         Ok(())
     }
 }
+
+/// Fewest Welch frequencies inside the analysis range: a spectrum of fewer
+/// has no peaks or bands to name.
+pub const MIN_BINS_IN_RANGE: usize = 4;
 
 /// The signals analysed by default: at the leading wheel the contact force,
 /// the wheel acceleration, the rail displacement and acceleration; at the monitored sleeper the rail,

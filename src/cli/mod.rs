@@ -261,17 +261,33 @@ pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
     Ok((sc, dir))
 }
 
+/// Text for a TOML comment: control characters (a newline in a `--set`
+/// argument or a file name) escaped, so that the comment stays one line and
+/// `scenario.toml` stays readable TOML.
+fn one_line(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let esc: Vec<char> = if c.is_control() {
+                c.escape_debug().collect()
+            } else {
+                vec![c]
+            };
+            esc
+        })
+        .collect()
+}
+
 /// `scenario.toml` (resolved) and `run.json` of a command.
 pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Result<()> {
     let resolved = sc.resolved();
     let header = format!(
         "# Resolved by trackdyn {} from {}{}: every default filled in.\n# `trackdyn run` on this file reproduces the run.\n",
         env!("CARGO_PKG_VERSION"),
-        c.scenario.display(),
+        one_line(&c.scenario.display().to_string()),
         if c.set.is_empty() {
             String::new()
         } else {
-            format!(" with --set {}", c.set.join(" --set "))
+            one_line(&format!(" with --set {}", c.set.join(" --set ")))
         }
     );
     dir.write(

@@ -78,6 +78,7 @@ pub fn main(args: &Args) -> Result<()> {
         flops: one.flops * count as f64,
         output_bytes: 2e6 + 300.0 * count as f64,
         seconds: one.seconds * count as f64 / threads,
+        flops_hint: None,
     };
     total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
     if let (false, Some(line)) = (a.quiet, total.announcement()) {

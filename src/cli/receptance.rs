@@ -16,6 +16,7 @@ pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Re
     let f_max = f_max.unwrap_or(trackdyn::analysis::receptance::default_max_frequency_hz(
         &sim.system,
     ));
+    ReceptanceAnalysis::check_grid((f_min, f_max, points))?;
     let mut warnings = Vec::new();
     if f_max > resolved {
         let w = format!(

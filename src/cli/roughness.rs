@@ -128,11 +128,16 @@ pub fn main(a: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("roughness-{safe}-seed{}", a.seed)));
-    let samples = (gen.length_m / gen.spacing_m).ceil() as usize + 1;
-    trackdyn::resources::profile(samples).check(
+    let mut estimate = trackdyn::resources::profile(gen.samples(), gen.method, gen.cosines);
+    estimate.flops_hint =
+        Some("; use fewer cosines (--cosines), the fft method, a shorter profile (--length-m) or a coarser --dx-m, or raise --max-gflop".into());
+    estimate.check(
         &super::limits(&a.limits)?,
         trackdyn::resources::free_disk_bytes(&target),
     )?;
+    if let (false, Some(line)) = (a.quiet, estimate.announcement()) {
+        tell!("{line}");
+    }
     let mut dir = OutputDir::create(&target)?;
     dir.set_figure_style(a.figure.style());
     let _ = super::interrupt_flag(false);
@@ -152,6 +157,9 @@ pub fn main(a: &Args) -> Result<()> {
     )?;
     let files = dir.file_count();
     let path = super::publish(dir)?;
+    for w in &summary.warnings {
+        tell!("warning: {w}");
+    }
     if !a.quiet {
         say!(
             "{}: {} samples at {} m over {} m, band {}–{} m, seed {}",

@@ -79,6 +79,18 @@ pub fn main(a: &Args) -> Result<()> {
         (None, Some(s)) => (s.clone(), None),
         (None, None) => bail!("give a scenario file, or --from DIR of a finished run"),
     };
+    if let (Some(d), Some(h)) = (&a.from, &history) {
+        // A modes, receptance or spectrum directory has a scenario.toml
+        // but no history: say so rather than judge its settings.
+        if !h.is_file() {
+            return Err(trackdyn::Error::invalid(
+                "--from",
+                d.display(),
+                "must be the output directory of `trackdyn run` (it holds no history.csv)",
+            )
+            .into());
+        }
+    }
     let sc = Scenario::load(&scenario_path, &a.set)?;
     let stem = match &a.from {
         Some(d) => super::stem(d),

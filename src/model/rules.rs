@@ -51,6 +51,13 @@ pub const MAX_MASS_KG: f64 = 1e8;
 pub const MAX_INERTIA_KG_M2: f64 = 1e10;
 /// Largest spring stiffness (N/m).
 pub const MAX_STIFFNESS_N_PER_M: f64 = 1e14;
+/// Smallest stiffness of a suspension spring or of a derived track spring
+/// (N/m): real ones are 1e4 and more; far below, the static solve of what
+/// the spring holds loses its digits (a primary spring of 1e-300 N/m left
+/// the bogies floating and the factorisation failing).
+pub const MIN_SPRING_N_PER_M: f64 = 1.0;
+/// Smallest rail-seat dimension (m): a millimetre.
+pub const MIN_SEAT_M: f64 = 1e-3;
 /// Largest damping coefficient (N·s/m).
 pub const MAX_DAMPING_N_S_PER_M: f64 = 1e12;
 /// Largest elastic modulus (Pa); 1e16 still lets a test make the rail's
@@ -60,6 +67,10 @@ pub const MAX_MODULUS_PA: f64 = 1e16;
 pub const MAX_SUBGRADE_MODULUS_N_PER_M3: f64 = 1e14;
 /// Largest length or distance (m).
 pub const MAX_LENGTH_M: f64 = 1e5;
+/// Largest magnitude of a position on the line (m): 10 000 km. Beyond
+/// ~1e13 m a double cannot tell samples a few centimetres apart (at 1e15 m
+/// its step is 0.125 m); within this bound it resolves 2 nm.
+pub const MAX_POSITION_M: f64 = 1e7;
 /// Largest cross-section area (m²) and second moment (m⁴).
 pub const MAX_SECTION: f64 = 1.0;
 /// Largest running speed (km/h).

@@ -109,6 +109,20 @@ impl TrackSpec {
         }
         let n = self.n_sleepers(span_m);
         count(&f("sleepers"), n, 2, MAX_SLEEPERS)?;
+        if self.window && self.end_margin_m() < self.sleeper_spacing_m {
+            super::rules::note(&f("end_margin_m"), || {
+                ">= sleeper_spacing_m with window = true".into()
+            });
+            return Err(Error::invalid(
+                f("end_margin_m"),
+                self.end_margin_m(),
+                format!(
+                    "must be at least one sleeper bay ({} m) on a moving window: the window moves \
+                     by whole bays, so a wheel closer to its front end runs off it before it moves",
+                    self.sleeper_spacing_m
+                ),
+            ));
+        }
         if self.window {
             let need = window_sleepers(span_m, self.end_margin_m(), self.sleeper_spacing_m);
             if n < need {

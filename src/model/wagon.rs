@@ -22,6 +22,7 @@ use super::defaults as d;
 use super::rules::{
     between, field, non_negative, note, positive, MAX_DAMPING_N_S_PER_M, MAX_INERTIA_KG_M2,
     MAX_LENGTH_M, MAX_MASS_KG, MAX_STIFFNESS_N_PER_M, MIN_INERTIA_KG_M2, MIN_MASS_KG,
+    MIN_SPRING_N_PER_M,
 };
 use crate::error::{Error, Result};
 
@@ -126,9 +127,10 @@ impl WagonSpec {
             MIN_MASS_KG,
             MAX_MASS_KG,
         )?;
-        positive(
+        between(
             &f("secondary_stiffness_n_per_m"),
             self.secondary_stiffness_n_per_m,
+            MIN_SPRING_N_PER_M,
             MAX_STIFFNESS_N_PER_M,
         )?;
         non_negative(
@@ -136,9 +138,10 @@ impl WagonSpec {
             self.secondary_damping_n_s_per_m,
             MAX_DAMPING_N_S_PER_M,
         )?;
-        positive(
+        between(
             &f("primary_stiffness_n_per_m"),
             self.primary_stiffness_n_per_m,
+            MIN_SPRING_N_PER_M,
             MAX_STIFFNESS_N_PER_M,
         )?;
         non_negative(
@@ -290,6 +293,21 @@ impl VehicleSpec {
         Ok(match self {
             VehicleSpec::Wagon(w) => Vehicle::wagon(&w.params(g)?, g),
             VehicleSpec::SingleWheel(s) => {
+                // The static load includes the wheel's own weight: below it
+                // the rail would pull the wheel down.
+                let weight = s.wheel_mass_kg * g;
+                if s.static_wheel_load_n < weight {
+                    return Err(Error::invalid(
+                        "single_wheel.static_wheel_load_n",
+                        s.static_wheel_load_n,
+                        format!(
+                            "is the total static contact force (load plus the wheel's weight): \
+                             must be at least the weight single_wheel.wheel_mass_kg × \
+                             run.gravity_m_per_s2 = {} kg × {g} m/s² = {weight:.1} N",
+                            s.wheel_mass_kg
+                        ),
+                    ));
+                }
                 Vehicle::single_wheel(s.wheel_mass_kg, s.static_wheel_load_n)
             }
         })
@@ -498,7 +516,10 @@ impl Vehicle {
         if kss.cholesky().is_none() {
             return Err(Error::Factorisation {
                 matrix: "sprung stiffness of the wagon (wheels held)".into(),
-                pivot: "one of the body/bogie DOFs".into(),
+                pivot:
+                    "one of the body/bogie DOFs (they hang on wagon.secondary_stiffness_n_per_m \
+                        and wagon.primary_stiffness_n_per_m: one of them is too soft for the other)"
+                        .into(),
             });
         }
         Ok(())

@@ -319,11 +319,9 @@ pub fn render_heatmap(h: &HeatMap, stem: &str, dir: &mut dyn Files) -> Result<()
     register_font();
     let st = dir.figure_style();
     let png_name = format!("{stem}.png");
-    let png = dir.path_for(&png_name)?;
-    {
-        let root = BitMapBackend::new(&png, st.canvas()).into_drawing_area();
-        draw_heatmap(root, h, &st).map_err(|e| Error::write(&dir.shown(&png_name), e))?;
-    }
+    let bytes = super::png_bytes(st.canvas(), |root| draw_heatmap(root, h, &st))
+        .map_err(|e| Error::write(&dir.shown(&png_name), e))?;
+    dir.write(&png_name, &bytes)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, st.canvas()).into_drawing_area();

@@ -427,6 +427,29 @@ pub(crate) fn physical_svg(svg: &str, st: &FigureStyle) -> String {
     format!("{head}{body}")
 }
 
+/// A drawing rasterised in memory and encoded as PNG, so that the file is
+/// written through [`Files::write`] (every error reported, the size checked).
+/// Plotters' own file target saved through a `BufWriter` whose final flush
+/// on drop dropped its error: a full disk published a truncated PNG. The
+/// encoder is the one that target used (image's `PngEncoder`, default
+/// settings), so the bytes are the same.
+pub(crate) fn png_bytes(
+    (w, h): (u32, u32),
+    draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> DrawResult<()>,
+) -> std::result::Result<Vec<u8>, String> {
+    use image::ImageEncoder as _;
+    let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        draw(root).map_err(|e| e.to_string())?;
+    }
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
 /// The figure as PNG bytes path and SVG text, written as `<stem>.png` and
 /// `<stem>.svg` in `dir` with `dir`'s figure style.
 pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()> {
@@ -443,12 +466,12 @@ pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()
     }
     let png_name = format!("{stem}.png");
     let plans = plan(&f, &st).map_err(|e| Error::write(&dir.shown(&png_name), e))?;
-    let png = dir.path_for(&png_name)?;
-    {
-        let root = BitMapBackend::new(&png, st.canvas()).into_drawing_area();
+    let bytes = png_bytes(st.canvas(), |root| {
         draw_figure(root, &f, &st, &plans, false)
-            .map_err(|e| Error::write(&dir.shown(&png_name), e))?;
-    }
+    })
+    .map_err(|e| Error::write(&dir.shown(&png_name), e))?;
+    dir.write(&png_name, &bytes)?;
+    let png = dir.path_for(&png_name)?;
     let svg_name = format!("{stem}.svg");
     let svg =
         render_svg_with(&f, &st, &plans).map_err(|e| Error::write(&dir.shown(&svg_name), e))?;

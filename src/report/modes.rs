@@ -150,9 +150,9 @@ fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Resul
             .sum::<f64>()
     });
     for (name, arr) in [("mode_shapes.npy", &a), ("mode_shapes_rail.npy", &rail)] {
-        let path = dir.path_for(name)?;
-        ndarray_npy::write_npy(&path, arr)
-            .map_err(|e| crate::error::Error::write(&dir.shown(name), e.to_string()))?;
+        let bytes = crate::output::npy_bytes(arr)
+            .map_err(|e| crate::error::Error::write(&dir.shown(name), e))?;
+        dir.write(name, &bytes)?;
     }
     let mut rows: Vec<Vec<String>> = Vec::with_capacity(n);
     let x0 = sys.start_position - sys.track_origin;

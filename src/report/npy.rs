@@ -71,8 +71,18 @@ impl NpyRows {
         self.out.flush()?;
         let mut f = self.out.into_inner().map_err(|e| e.into_error())?;
         f.seek(SeekFrom::Start(0))?;
-        f.write_all(&preamble(self.rows, self.cols))?;
-        f.flush()
+        let head = preamble(self.rows, self.cols);
+        f.write_all(&head)?;
+        f.flush()?;
+        // The size on disk: what was meant, or the write was cut short.
+        let expected = head.len() as u64 + 8 * (self.rows * self.cols) as u64;
+        let len = f.metadata()?.len();
+        if len != expected {
+            return Err(std::io::Error::other(format!(
+                "written short: {len} bytes on disk of {expected} (disk full or quota?)"
+            )));
+        }
+        Ok(())
     }
 }
 

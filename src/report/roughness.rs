@@ -30,6 +30,9 @@ pub struct RoughnessSummary {
     pub target_rms_m: f64,
     /// Welch segment length (samples) of the PSD figure.
     pub welch_segment: usize,
+    /// What the numbers above should be read with (e.g. a band longer
+    /// than the profile).
+    pub warnings: Vec<String>,
 }
 
 /// Welch segment (samples) for a profile: a power of two covering at least
@@ -74,6 +77,7 @@ pub fn write(
             .variance(gen.min_wavelength_m, gen.max_wavelength_m)
             .sqrt(),
         welch_segment: seg,
+        warnings: gen.warnings(),
     };
     dir.write_json("summary.json", &summary)?;
     // Profile: the first 200 m at most, in mm.

@@ -41,6 +41,9 @@ pub struct HistoryWriter {
     error: Option<Error>,
     /// The CSV text of the row being written (kept to spare an allocation).
     line: Vec<u8>,
+    /// Bytes of `history.csv` written so far (checked against the file's
+    /// size at the end).
+    csv_bytes: u64,
     /// With `output.anti_alias` (and `record_every` > 1): every step's row
     /// goes through the low-pass, which hands back the rows to write.
     filter: Option<crate::results::decimate::AntiAlias>,
@@ -55,7 +58,9 @@ impl HistoryWriter {
         let channels = Channel::standard(&sim.system);
         let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
         let header: Vec<String> = channels.iter().map(|c| c.name()).collect();
-        writeln!(out, "{}", header.join(",")).map_err(|e| Error::write(&shown, e))?;
+        let header = format!("{}\n", header.join(","));
+        out.write_all(header.as_bytes())
+            .map_err(|e| Error::write(&shown, e))?;
         let npy_path = dir.path_for("history.npy")?;
         let npy_shown = dir.shown("history.npy");
         let npy = std::fs::File::create(&npy_path)
@@ -79,6 +84,7 @@ impl HistoryWriter {
             shown,
             error: None,
             line: Vec::new(),
+            csv_bytes: header.len() as u64,
         })
     }
 
@@ -94,6 +100,7 @@ impl HistoryWriter {
             self.error = Some(Error::write(&self.shown, e));
             return Control::Stop;
         }
+        self.csv_bytes += self.line.len() as u64;
         Control::Continue
     }
 
@@ -111,6 +118,7 @@ impl HistoryWriter {
             }
         }
         self.out.flush().map_err(|e| Error::write(&self.shown, e))?;
+        crate::output::check_size(self.out.get_ref(), self.csv_bytes, &self.shown)?;
         let shown = self.npy_shown.clone();
         self.npy.finish().map_err(|e| Error::write(&shown, e))
     }

@@ -19,6 +19,12 @@ impl Scenario {
         let vehicle = if wagon { 10 } else { 1 };
         let ctx = self.excitation_context();
         let samples: f64 = self.model.excitations.iter().map(|e| e.samples(&ctx)).sum();
+        let cosine_terms: f64 = self
+            .model
+            .excitations
+            .iter()
+            .map(|e| e.cosine_terms(&ctx))
+            .sum();
         RunSizes {
             dofs: vehicle + 2 * nc + layers * ns,
             rail_modes: nc,
@@ -38,6 +44,7 @@ impl Scenario {
             } else {
                 0
             },
+            profile_cosine_terms: cosine_terms,
             profile_samples: if samples.is_finite() && samples < usize::MAX as f64 {
                 samples as usize
             } else {

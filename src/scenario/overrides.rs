@@ -21,7 +21,7 @@ pub const MAX_KEY_SEGMENTS: usize = 16;
 /// applies (nothing happens where the file does not give it).
 pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
     let err = |m: String| Error::Override {
-        arg: arg.into(),
+        arg: shown(arg),
         message: m,
     };
     let (key, raw) = arg
@@ -42,6 +42,12 @@ pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
         return Err(err(format!(
             "a key has at most {MAX_KEY_SEGMENTS} dotted segments, this one {}",
             parts.len()
+        )));
+    }
+    if let Some(bad) = parts.iter().find(|p| !is_bare_key(p)) {
+        return Err(err(format!(
+            "key segment {bad:?} is not a bare TOML key (letters, digits, `_` and `-`, not empty): \
+             every scenario key is one"
         )));
     }
     if raw.trim().is_empty() {
@@ -93,6 +99,31 @@ pub fn apply_override(root: &mut toml::Table, arg: &str) -> Result<()> {
     }
     node.insert(last.to_string(), value);
     Ok(())
+}
+
+/// A TOML bare key (`A-Za-z0-9_-`, at least one character): every key of
+/// the schema is one, so a segment holding a newline, a quote or a space
+/// (which would write a `scenario.toml` that TOML cannot read back) is
+/// refused.
+pub fn is_bare_key(segment: &str) -> bool {
+    !segment.is_empty()
+        && segment
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+}
+
+/// The argument as an error message shows it: at most 80 characters, the
+/// rest elided (a key of 20 000 segments is not echoed whole), control
+/// characters escaped.
+fn shown(arg: &str) -> String {
+    const MAX: usize = 80;
+    let escaped: String = arg.chars().flat_map(char::escape_debug).collect();
+    if escaped.chars().count() <= MAX {
+        escaped
+    } else {
+        let head: String = escaped.chars().take(MAX).collect();
+        format!("{head}… ({} characters)", arg.chars().count())
+    }
 }
 
 /// Keys of which a scenario gives one: setting the first drops the second

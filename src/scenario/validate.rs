@@ -45,6 +45,12 @@ impl Scenario {
         positive("run.dt_s", r.dt_s, MAX_DT_S)?;
         if let Some(x) = r.start_position_m {
             crate::model::rules::finite("run.start_position_m", x)?;
+            crate::model::rules::between(
+                "run.start_position_m",
+                x,
+                -crate::model::rules::MAX_POSITION_M,
+                crate::model::rules::MAX_POSITION_M,
+            )?;
         }
         non_negative("run.gravity_m_per_s2", r.gravity_m_per_s2, 1e3)?;
         positive("run.newmark_gamma", r.newmark_gamma, 10.0)?;
@@ -53,11 +59,25 @@ impl Scenario {
         note("run.newmark_beta", || {
             ">= (newmark_gamma + 0.5)^2 / 4 (unconditionally stable)".into()
         });
-        if r.newmark_gamma < 0.5 || r.newmark_beta < 0.25 * (0.5 + r.newmark_gamma).powi(2) {
+        // Each rule names the parameter that breaks it.
+        if r.newmark_gamma < 0.5 {
+            return Err(Error::invalid(
+                "run.newmark_gamma",
+                r.newmark_gamma,
+                "must be at least 0.5 (below it Newmark's method amplifies every mode: \
+                 negative numerical damping)",
+            ));
+        }
+        let beta_min = 0.25 * (0.5 + r.newmark_gamma).powi(2);
+        if r.newmark_beta < beta_min {
             return Err(Error::invalid(
                 "run.newmark_beta",
                 r.newmark_beta,
-                "needs gamma >= 0.5 and beta >= (gamma + 0.5)^2 / 4 for unconditional stability",
+                format!(
+                    "must be at least (newmark_gamma + 0.5)² / 4 = {beta_min} at newmark_gamma = {} \
+                     for unconditional stability",
+                    r.newmark_gamma
+                ),
             ));
         }
         positive("run.contact_tolerance", r.contact_tolerance, 1e-2)?;

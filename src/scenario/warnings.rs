@@ -46,6 +46,11 @@ impl Scenario {
                     ));
                 }
             }
+            w.extend(
+                e.profile_warnings(&ctx)
+                    .into_iter()
+                    .map(|m| format!("excitation.{k}: {m}")),
+            );
             // Rail defects only: a wheel flat travels with its wheel.
             if !e.is_discrete() || e.kind() == "wheel_flat" {
                 continue;

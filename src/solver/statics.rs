@@ -54,7 +54,7 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
     op.solve(&mut vt, &mut sc);
     let xt = mt.basis.to_physical(&xt);
     let vt = mt.basis.to_physical(&vt);
-    check_static_deflection(&xt, nc)?;
+    check_static_deflection(&xt, nc, &sys.track.bed.properties)?;
     // Wheels: rail under the wheel + Hertz compression + defect depth.
     let mut wheel_x = vec![0.0; nw];
     let mut wheel_v = vec![0.0; nw];
@@ -87,15 +87,23 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
 /// under the wagon's weight is not a railway track (a typo in a stiffness).
 pub const MAX_STATIC_DEFLECTION_M: f64 = 0.1;
 
-fn check_static_deflection(xt: &[f64], nc: usize) -> Result<()> {
+fn check_static_deflection(
+    xt: &[f64],
+    nc: usize,
+    support: &crate::model::foundation::SupportProperties,
+) -> Result<()> {
     let worst = xt[..nc].iter().fold(0.0f64, |a, v| a.max(v.abs()));
     // Modal amplitudes bound the deflection: |w(x)| ≤ Σ |W_h|.
     let bound: f64 = xt[..nc].iter().map(|v| v.abs()).sum();
     if !(bound.is_finite() && worst.is_finite()) || bound > MAX_STATIC_DEFLECTION_M {
+        let (name, k, keys) = support.softest_spring();
         return Err(Error::Derived {
             quantity: "static rail deflection under the wagon".into(),
             value: format!("up to {bound:.3e} m"),
-            inputs: "[pad], [fastener], [sleeper], the bed layers and the wheel loads".into(),
+            inputs: format!(
+                "the wheel loads on the support's springs in series, the softest of which is \
+                 the {name} = {k:.3e} N/m, from {keys}"
+            ),
             rule: format!(
                 "must stay below {MAX_STATIC_DEFLECTION_M} m: a stiffness of the track is far too small"
             ),

@@ -32,6 +32,7 @@ use serde::{Deserialize, Serialize};
 use super::roughness::Spectrum;
 use super::Excitation;
 use crate::error::{Error, Result};
+use crate::model::rules::{num, MAX_POSITION_M};
 
 /// Largest number of samples of one generated or measured profile.
 pub const MAX_PROFILE_SAMPLES: usize = 20_000_000;
@@ -311,13 +312,7 @@ impl Generation {
         });
         note(&f("method"), || "\"fft\" or \"cosines\"".into());
         note(&f("seed"), || "integer 0..=2^64 - 1".into());
-        if !(self.spacing_m.is_finite() && self.spacing_m > 0.0) {
-            return Err(Error::invalid(
-                f("spacing_m"),
-                self.spacing_m,
-                "must be positive",
-            ));
-        }
+        // The band first: the default spacing is derived from it.
         if !(self.min_wavelength_m.is_finite()
             && self.max_wavelength_m.is_finite()
             && self.min_wavelength_m > 0.0
@@ -327,6 +322,13 @@ impl Generation {
                 f("band_m"),
                 format!("[{:?}, {:?}]", self.min_wavelength_m, self.max_wavelength_m),
                 "needs 0 < shortest < longest wavelength",
+            ));
+        }
+        if !(self.spacing_m.is_finite() && self.spacing_m > 0.0) {
+            return Err(Error::invalid(
+                f("spacing_m"),
+                self.spacing_m,
+                "must be positive",
             ));
         }
         if self.min_wavelength_m < 2.0 * self.spacing_m {
@@ -339,11 +341,21 @@ impl Generation {
                 ),
             ));
         }
-        if !(self.length_m.is_finite() && self.length_m > 0.0 && self.start_m.is_finite()) {
+        if !(self.start_m.is_finite() && self.start_m.abs() <= MAX_POSITION_M) {
+            return Err(Error::invalid(
+                f("start_m"),
+                self.start_m,
+                format!(
+                    "must be a position on the line within ±{MAX_POSITION_M:e} m \
+                     (beyond it a double cannot resolve the sample spacing)"
+                ),
+            ));
+        }
+        if !(self.length_m.is_finite() && self.length_m > 0.0 && self.length_m <= MAX_POSITION_M) {
             return Err(Error::invalid(
                 f("length_m"),
                 self.length_m,
-                "must be positive",
+                format!("must be positive and at most {MAX_POSITION_M:e} m"),
             ));
         }
         let n = self.length_m / self.spacing_m;
@@ -369,7 +381,79 @@ impl Generation {
                 "must be in 1..=100000",
             ));
         }
+        if self.method == Method::Fft && self.fft_components_in_band() == 0 {
+            // The inverse FFT holds the wavelengths N Δx / k only: none in
+            // the band would give an identically zero profile beside a
+            // non-zero target rms.
+            return Err(Error::invalid(
+                f("length_m"),
+                self.length_m,
+                format!(
+                    "is too short for the band [{}, {}] m: the profile's longest wavelength \
+                     is {} m ({} samples of {} m on the FFT grid), so no wavelength of the band \
+                     fits; lengthen the profile to at least the band's shortest wavelength or \
+                     widen the band",
+                    num(self.min_wavelength_m),
+                    num(self.max_wavelength_m),
+                    num(self.fft_grid_length_m()),
+                    fast_size(self.samples().max(16)),
+                    num(self.spacing_m)
+                ),
+            ));
+        }
         Ok(())
+    }
+
+    /// Samples of the profile: `ceil(length / spacing) + 1`.
+    pub fn samples(&self) -> usize {
+        (self.length_m / self.spacing_m).ceil() as usize + 1
+    }
+
+    /// Length of the inverse FFT's grid `N Δx` (m), at least the profile's:
+    /// its longest wavelength.
+    pub fn fft_grid_length_m(&self) -> f64 {
+        fast_size(self.samples().max(16)) as f64 * self.spacing_m
+    }
+
+    /// Components of the FFT method inside the band: the `k` of
+    /// `1 ≤ k < N/2` whose wavelength `N Δx / k` lies in
+    /// `[min_wavelength_m, max_wavelength_m]`.
+    pub fn fft_components_in_band(&self) -> usize {
+        let nfft = fast_size(self.samples().max(16));
+        let d_omega = 2.0 * PI / (nfft as f64 * self.spacing_m);
+        (1..nfft / 2)
+            .filter(|&k| self.in_band(k as f64 * d_omega))
+            .count()
+    }
+
+    /// What the outputs should say about this generation: a band reaching
+    /// beyond the profile's longest wavelength (its rms then falls short of
+    /// the target).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.longest_wavelength_exceeds_grid() {
+            let grid = self.fft_grid_length_m();
+            let kept = self.spectrum.variance(self.min_wavelength_m, grid);
+            let all = self
+                .spectrum
+                .variance(self.min_wavelength_m, self.max_wavelength_m);
+            w.push(format!(
+                "the band reaches {} m but the profile holds wavelengths up to {} m only: \
+                 its rms can reach {:.1} % of the target sqrt(∫S) over the band; \
+                 lengthen the profile (length_m) or shorten the band",
+                num(self.max_wavelength_m),
+                num(grid),
+                100.0 * (kept / all).sqrt()
+            ));
+        }
+        w
+    }
+
+    /// Whether the band reaches beyond the FFT grid's longest wavelength:
+    /// the target `∫ S dΩ` over the band then counts wavelengths that the
+    /// profile cannot hold, and its rms falls short of the target.
+    pub fn longest_wavelength_exceeds_grid(&self) -> bool {
+        self.method == Method::Fft && self.max_wavelength_m > self.fft_grid_length_m()
     }
 
     fn rng(&self) -> ChaCha8Rng {
@@ -380,7 +464,7 @@ impl Generation {
 
     /// Generate the profile (after [`Generation::validate`]).
     pub fn generate(&self) -> SampledProfile {
-        let n = (self.length_m / self.spacing_m).ceil() as usize + 1;
+        let n = self.samples();
         let depth = match self.method {
             Method::Fft => self.by_fft(n),
             Method::Cosines => self.by_cosines(n),

@@ -25,6 +25,54 @@ pub struct SupportProperties {
     pub layers: LayerProperties,
 }
 
+impl SupportProperties {
+    /// The softest spring between rail and ground, with the scenario keys
+    /// it comes from: (name, stiffness N/m, keys). Named by messages about
+    /// a track that sags too far.
+    pub fn softest_spring(&self) -> (&'static str, f64, &'static str) {
+        let mut springs = vec![(
+            "rail pad and fastener",
+            self.pad_stiffness,
+            "pad.stiffness_n_per_m + fastener.stiffness_n_per_m",
+        )];
+        match self.layers {
+            LayerProperties::Two { stiffness, .. } => springs.push((
+                "sleeper support",
+                stiffness,
+                "ballast_support.stiffness_n_per_m (in series with sleeper.stiffness_n_per_m)",
+            )),
+            LayerProperties::Four {
+                sleeper_stiffness,
+                ballast_stiffness,
+                subballast_stiffness,
+                subgrade_stiffness,
+                ..
+            } => springs.extend([
+                ("sleeper element K_s", sleeper_stiffness, "sleeper.stiffness_n_per_m"),
+                (
+                    "ballast block K_bl, Eq. (7)",
+                    ballast_stiffness,
+                    "ballast.youngs_modulus_pa, ballast.height_m, ballast.friction_angle_deg, rail_seat.length_m, rail_seat.width_m",
+                ),
+                (
+                    "subballast block K_sb, Eq. (8)",
+                    subballast_stiffness,
+                    "subballast.youngs_modulus_pa, subballast.height_m, subballast.friction_angle_deg and the ballast pyramid's base",
+                ),
+                (
+                    "subgrade K_sg, Eq. (11)",
+                    subgrade_stiffness,
+                    "subgrade.modulus_n_per_m3 and the pyramid's base",
+                ),
+            ]),
+        }
+        springs
+            .into_iter()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("the pad is always there")
+    }
+}
+
 /// Below-sleeper properties of one support.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LayerProperties {

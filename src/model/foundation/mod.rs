@@ -23,6 +23,7 @@ use super::defaults as d;
 use super::rules::{
     between, field, non_negative, open_interval, positive, MAX_DAMPING_N_S_PER_M, MAX_LENGTH_M,
     MAX_MASS_KG, MAX_MODULUS_PA, MAX_STIFFNESS_N_PER_M, MAX_SUBGRADE_MODULUS_N_PER_M3, MIN_MASS_KG,
+    MIN_SEAT_M, MIN_SPRING_N_PER_M,
 };
 use crate::error::{Error, Result};
 
@@ -232,6 +233,21 @@ impl SupportSpec {
             MIN_MASS_KG,
             MAX_MASS_KG,
         )?;
+        // Checked with either layer count: the two-layer model does not use
+        // the rail seat, but the resolved scenario.toml records it, and a
+        // `nan` there would not read back.
+        between(
+            "rail_seat.length_m",
+            self.rail_seat.length_m,
+            MIN_SEAT_M,
+            MAX_LENGTH_M,
+        )?;
+        between(
+            "rail_seat.width_m",
+            self.rail_seat.width_m,
+            MIN_SEAT_M,
+            MAX_LENGTH_M,
+        )?;
         match layers {
             Layers::Four => {
                 for (name, present) in [
@@ -289,8 +305,6 @@ impl SupportSpec {
                     sg.damping_n_s_per_m,
                     MAX_DAMPING_N_S_PER_M,
                 )?;
-                positive("rail_seat.length_m", self.rail_seat.length_m, MAX_LENGTH_M)?;
-                positive("rail_seat.width_m", self.rail_seat.width_m, MAX_LENGTH_M)?;
             }
             Layers::Two => {
                 for f in ["rail_seat.length_m", "rail_seat.width_m"] {
@@ -371,34 +385,102 @@ impl SupportSpec {
                 let ksg = pyr.subgrade_stiffness(sg.modulus_n_per_m3);
                 let cb = damping_from_ratio(b.damping_ratio, kb, mb);
                 let csb = damping_from_ratio(sb.damping_ratio, ksb, msb);
-                let inputs = "[rail_seat], [ballast], [subballast], [subgrade]";
-                for (name, v, max) in [
+                // Each derived value names the keys it comes from, with
+                // their values, and the rule it breaks.
+                let v = |k: &str, x: f64| format!("{k} = {}", super::rules::num(x));
+                let seat = format!(
+                    "{}, {}",
+                    v("rail_seat.length_m", self.rail_seat.length_m),
+                    v("rail_seat.width_m", self.rail_seat.width_m)
+                );
+                let ballast_geometry = format!(
+                    "{}, {}, {seat}",
+                    v("ballast.height_m", b.height_m),
+                    v("ballast.friction_angle_deg", b.friction_angle_deg)
+                );
+                let subballast_geometry = format!(
+                    "{}, {}, {ballast_geometry}",
+                    v("subballast.height_m", sb.height_m),
+                    v("subballast.friction_angle_deg", sb.friction_angle_deg)
+                );
+                for (name, value, min, max, inputs) in [
                     (
                         "ballast block stiffness K_bl, Eq. (7)",
                         kb,
+                        MIN_SPRING_N_PER_M,
                         MAX_STIFFNESS_N_PER_M,
+                        format!(
+                            "{}, {ballast_geometry}",
+                            v("ballast.youngs_modulus_pa", b.youngs_modulus_pa)
+                        ),
                     ),
-                    ("ballast block mass M_bl, Eq. (9)", mb, MAX_MASS_KG),
+                    (
+                        "ballast block mass M_bl, Eq. (9)",
+                        mb,
+                        0.0,
+                        MAX_MASS_KG,
+                        format!(
+                            "{}, {ballast_geometry}",
+                            v("ballast.density_kg_per_m3", b.density_kg_per_m3)
+                        ),
+                    ),
                     (
                         "subballast block stiffness K_sb, Eq. (8)",
                         ksb,
+                        MIN_SPRING_N_PER_M,
                         MAX_STIFFNESS_N_PER_M,
+                        format!(
+                            "{}, {subballast_geometry}",
+                            v("subballast.youngs_modulus_pa", sb.youngs_modulus_pa)
+                        ),
                     ),
-                    ("subballast block mass M_sb, Eq. (10)", msb, MAX_MASS_KG),
+                    (
+                        "subballast block mass M_sb, Eq. (10)",
+                        msb,
+                        0.0,
+                        MAX_MASS_KG,
+                        format!(
+                            "{}, {subballast_geometry}",
+                            v("subballast.density_kg_per_m3", sb.density_kg_per_m3)
+                        ),
+                    ),
                     (
                         "subgrade stiffness K_sg, Eq. (11)",
                         ksg,
+                        MIN_SPRING_N_PER_M,
                         MAX_STIFFNESS_N_PER_M,
+                        format!(
+                            "{}, the pyramid's base from {subballast_geometry}",
+                            v("subgrade.modulus_n_per_m3", sg.modulus_n_per_m3)
+                        ),
                     ),
-                    ("ballast damping", cb, MAX_DAMPING_N_S_PER_M),
-                    ("subballast damping", csb, MAX_DAMPING_N_S_PER_M),
+                    (
+                        "ballast damping",
+                        cb,
+                        0.0,
+                        MAX_DAMPING_N_S_PER_M,
+                        format!(
+                            "{}, K_bl and M_bl",
+                            v("ballast.damping_ratio", b.damping_ratio)
+                        ),
+                    ),
+                    (
+                        "subballast damping",
+                        csb,
+                        0.0,
+                        MAX_DAMPING_N_S_PER_M,
+                        format!(
+                            "{}, K_sb and M_sb",
+                            v("subballast.damping_ratio", sb.damping_ratio)
+                        ),
+                    ),
                 ] {
-                    if !(v.is_finite() && v >= 0.0 && v <= max) {
+                    if !(value.is_finite() && value >= min && value <= max) {
                         return Err(Error::Derived {
                             quantity: name.into(),
-                            value: format!("{v:e}"),
-                            inputs: inputs.into(),
-                            rule: format!("must be finite and in [0, {max:e}]"),
+                            value: format!("{value:e}"),
+                            inputs,
+                            rule: format!("must be finite and in [{min:e}, {max:e}]"),
                         });
                     }
                 }

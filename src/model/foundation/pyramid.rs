@@ -101,7 +101,18 @@ pub(super) fn frustum_stiffness(l: f64, b: f64, h: f64, t: f64, e: f64) -> f64 {
         // ∫0^h dz/(b+2tz)² = h / (b (b + 2th))
         return e * b * (b + 2.0 * t * h) / h;
     }
-    2.0 * t * diff * e / ((l * (2.0 * t * h + b)) / (b * (2.0 * t * h + l))).ln()
+    let x = 2.0 * t * h;
+    if x == 0.0 {
+        // No spreading: a column of the seat's area.
+        return e * l * b / h;
+    }
+    if x < 1e-3 * l.min(b) {
+        // A nearly vertical face: the logarithm of a ratio within 1e-3 of
+        // one loses its digits (0/0 = inf at θ = 1e-300°), so take it as
+        // the difference of two log1p; the result tends to E l b / h.
+        return 2.0 * t * diff * e / ((x / b).ln_1p() - (x / l).ln_1p());
+    }
+    2.0 * t * diff * e / ((l * (x + b)) / (b * (x + l))).ln()
 }
 
 /// Viscous damping (N·s/m) for a damping ratio ζ of a mass m on a spring k:
@@ -124,5 +135,37 @@ pub fn series(a: f64, b: f64) -> f64 {
         0.0
     } else {
         a * b / (a + b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::frustum_stiffness;
+
+    /// A nearly vertical face is a column `E l b / h`: at θ = 1e-300°
+    /// (tan θ = 1.7e-302) the ratio's logarithm was 0/0 = inf.
+    #[test]
+    fn a_vertical_face_is_a_column() {
+        let (l, b, h, e) = (0.75, 0.55, 0.35, 1.3e8);
+        let column = e * l * b / h;
+        for t in [0.0, 1e-302, 1e-200, 1e-12] {
+            let k = frustum_stiffness(l, b, h, t, e);
+            assert!(
+                (k / column - 1.0).abs() < 1e-10,
+                "t = {t:e}: {k} vs {column}"
+            );
+        }
+        // Continuous across the switch between the two forms (x = 1e-3 b):
+        // the closed form at small t, K = E l b / h (1 + t h (1/l + 1/b) + …),
+        // both sides within 1e-9 of each other.
+        let t_switch = 1e-3 * b / (2.0 * h);
+        let below = frustum_stiffness(l, b, h, t_switch * (1.0 - 1e-9), e);
+        let above = frustum_stiffness(l, b, h, t_switch * (1.0 + 1e-9), e);
+        assert!((below / above - 1.0).abs() < 1e-9, "{below} vs {above}");
+        let first_order = column * (1.0 + t_switch * h * (1.0 / l + 1.0 / b));
+        assert!(
+            (below / first_order - 1.0).abs() < 1e-6,
+            "{below} vs {first_order}"
+        );
     }
 }
