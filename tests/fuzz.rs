@@ -344,3 +344,343 @@ fn mutated_scenarios_never_panic_and_never_give_a_non_finite_result() {
         panic!("seed {seed}: {e}");
     }
 }
+
+/// Hostile values of the numeric options of the new commands, as text.
+const HOSTILE_ARGS: [&str; 18] = [
+    "0",
+    "-1",
+    "nan",
+    "inf",
+    "-inf",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "0.5",
+    "3",
+    "1e6",
+    "18446744073709551615",
+    "-0",
+    "x",
+    "",
+    "1:0",
+    "0:0:0",
+    "1e-9",
+];
+
+/// Hostile values of the integer options (`--cosines`, `--seed`,
+/// `--points`, `--runs`): clap refuses the others before trackdyn sees them.
+const HOSTILE_COUNTS: [&str; 7] = [
+    "0",
+    "1",
+    "2",
+    "3",
+    "100000",
+    "1000000000",
+    "18446744073709551615",
+];
+
+/// Whether an option takes an integer.
+fn integer_option(name: &str) -> bool {
+    matches!(name, "--cosines" | "--seed" | "--points" | "--runs")
+}
+
+/// One command line of `roughness`, `spectrum`, `sweep`, `montecarlo` or
+/// `merge` with hostile argument values (in `dir` for outputs).
+fn command_case(pick: &[usize], dir: &std::path::Path) -> Vec<String> {
+    let h = |i: usize| HOSTILE_ARGS[pick[i] % HOSTILE_ARGS.len()].to_string();
+    let value = |opt: &str, i: usize| {
+        if integer_option(opt) {
+            HOSTILE_COUNTS[pick[i] % HOSTILE_COUNTS.len()].to_string()
+        } else {
+            h(i)
+        }
+    };
+    let a = |n: &str| common::analysis(n).display().to_string();
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<String>>();
+    let out = dir.join("out").display().to_string();
+    let mut c = match pick[0] % 5 {
+        0 => {
+            let opts = [
+                "--length-m",
+                "--start-m",
+                "--dx-m",
+                "--band-m",
+                "--cosines",
+                "--seed",
+            ];
+            let mut c = s(&[
+                "roughness",
+                "--spectrum",
+                ["fra4", "german_high", "iso3095", "fra1+x"][pick[1] % 4],
+            ]);
+            c.extend(s(&["--method", ["fft", "cosines", "x"][pick[2] % 3]]));
+            for k in 0..2 {
+                let opt = opts[pick[3 + k] % opts.len()];
+                c.push(opt.into());
+                c.push(value(opt, 5 + k));
+            }
+            c
+        }
+        1 => {
+            let opts = [
+                "--segment-s",
+                "--settle-s",
+                "--f-min-hz",
+                "--f-max-hz",
+                "--prominence-db",
+                "--points",
+            ];
+            let mut c = s(&[
+                "spectrum",
+                &a("rough-track-fra4"),
+                "--set",
+                "run.distance_m=3",
+            ]);
+            if pick[1].is_multiple_of(2) {
+                c.push("--predict".into());
+            }
+            for k in 0..2 {
+                let opt = opts[pick[3 + k] % opts.len()];
+                c.push(opt.into());
+                c.push(value(opt, 5 + k));
+            }
+            c
+        }
+        2 => {
+            let keys = [
+                "run.speed_kmh",
+                "pad.stiffness_n_per_m",
+                "track.sleepers",
+                "x.y",
+                "run.speed_kmh\u{a}",
+            ];
+            let values = [
+                "40:80:20",
+                "1:2:1e-300",
+                "1e300:1e301:1",
+                "nan,1",
+                "40,,80",
+                "a,b",
+                "80:40:10",
+                "40",
+            ];
+            let mut c = s(&["sweep", &a("zhai-1996"), "--set", "run.duration_s=0.005"]);
+            c.push("--vary".into());
+            c.push(format!(
+                "{}={}",
+                keys[pick[1] % keys.len()],
+                values[pick[2] % values.len()]
+            ));
+            if pick[3].is_multiple_of(2) {
+                c.push("--vary".into());
+                c.push(format!(
+                    "{}={}",
+                    keys[pick[4] % keys.len()],
+                    values[pick[5] % values.len()]
+                ));
+            }
+            c.extend(s(&["--analysis", ["run", "modes", "x"][pick[6] % 3]]));
+            c
+        }
+        3 => {
+            let dists = [
+                "lognormal:140e6:0.2",
+                "normal:nan:1",
+                "uniform:2:1",
+                "x:1:2",
+                "lognormal:0:0",
+                "normal:1e300:1e300",
+                "uniform:0:1e-300",
+            ];
+            let mut c = s(&[
+                "montecarlo",
+                &a("rough-track-fra4"),
+                "--set",
+                "run.distance_m=1",
+            ]);
+            c.extend(s(&["--runs", &value("--runs", 1)]));
+            c.extend(s(&["--seed", &value("--seed", 2)]));
+            c.push("--sample".into());
+            c.push(format!(
+                "pad.stiffness_n_per_m={}",
+                dists[pick[3] % dists.len()]
+            ));
+            if pick[4].is_multiple_of(3) {
+                c.extend(s(&[
+                    "--shard",
+                    ["1/2", "0/2", "3/2", "1/0", "x"][pick[5] % 5],
+                ]));
+            }
+            c
+        }
+        _ => {
+            // Parts that do not make a study: none, a run, a missing
+            // directory, the same part twice.
+            let run = dir.join("run").display().to_string();
+            let missing = dir.join("missing").display().to_string();
+            let parts: Vec<String> = match pick[1] % 4 {
+                0 => vec![],
+                1 => vec![run.clone()],
+                2 => vec![missing],
+                _ => vec![run.clone(), run],
+            };
+            let mut c = s(&["merge"]);
+            c.extend(parts);
+            c
+        }
+    };
+    // Legitimate long work is refused by the estimate, so that each case
+    // takes seconds: 2e6 steps, 20 GFLOP.
+    match c[0].as_str() {
+        "spectrum" | "sweep" | "montecarlo" => c.extend(s(&["--max-steps", "2e6"])),
+        "roughness" => c.extend(s(&["--max-gflop", "20"])),
+        _ => {}
+    }
+    c.extend(s(&["--quiet", "--out", &out]));
+    c
+}
+
+/// What a command line may end in: exit 0 with a published, parseable,
+/// finite output; or exit 1 (or clap's 2) with one `error:` line. Never a
+/// panic, a signal, a hang, or staging files left beside `--out`.
+fn run_case(args: &[String], dir: &std::path::Path) -> Result<&'static str, String> {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| e.to_string())?;
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+            break s;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            return Err(format!("{args:?}: still running after 60 s"));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    let mut err = String::new();
+    use std::io::Read as _;
+    let _ = child.stderr.take().unwrap().read_to_string(&mut err);
+    let out = dir.join("out");
+    let left: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| e.to_string())?
+        .filter_map(|e| {
+            let n = e.ok()?.file_name().to_string_lossy().to_string();
+            (n.contains("staging") || n.ends_with(".lock")).then_some(n)
+        })
+        .collect();
+    if !left.is_empty() {
+        return Err(format!("{args:?}: left {left:?}"));
+    }
+    if err.contains("panicked") || err.contains("RUST_BACKTRACE") {
+        return Err(format!("{args:?}: panic «{err}»"));
+    }
+    match status.code() {
+        Some(0) => {
+            let json = [
+                "summary.json",
+                "stats.json",
+                "sweep.json",
+                "spectrum.json",
+                "part.json",
+            ]
+            .iter()
+            .map(|f| out.join(f))
+            .find(|p| p.exists())
+            .ok_or_else(|| format!("{args:?}: exit 0 without a summary in {}", out.display()))?;
+            let text = std::fs::read_to_string(&json).map_err(|e| e.to_string())?;
+            serde_json::from_str::<serde_json::Value>(&text)
+                .map_err(|e| format!("{args:?}: {} does not parse: {e}", json.display()))?;
+            let toml_path = out.join("scenario.toml");
+            if toml_path.exists() {
+                let t = std::fs::read_to_string(&toml_path).map_err(|e| e.to_string())?;
+                t.parse::<toml::Table>()
+                    .map_err(|e| format!("{args:?}: scenario.toml does not parse: {e}"))?;
+            }
+            let _ = std::fs::remove_dir_all(&out);
+            Ok("accepted")
+        }
+        Some(1) => {
+            let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
+            if errors.len() != 1 {
+                return Err(format!(
+                    "{args:?}: exit 1 with {} error lines «{err}»",
+                    errors.len()
+                ));
+            }
+            if out.exists() {
+                return Err(format!("{args:?}: failed but published {}", out.display()));
+            }
+            Ok("refused")
+        }
+        Some(2) => {
+            if std::env::var_os("TRACKDYN_FUZZ_SHOW").is_some() {
+                eprintln!("{args:?}: {}", err.lines().next().unwrap_or(""));
+            }
+            Ok("refused by clap")
+        }
+        c => Err(format!("{args:?}: exit {c:?} «{err}»")),
+    }
+}
+
+#[test]
+fn hostile_command_arguments_end_cleanly() {
+    let cases: u32 = std::env::var("TRACKDYN_FUZZ_COMMANDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    let seed: u64 = std::env::var("TRACKDYN_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20_261_217);
+    eprintln!(
+        "command fuzz seed {seed} (TRACKDYN_FUZZ_SEED), {cases} cases (TRACKDYN_FUZZ_COMMANDS)"
+    );
+    let dir = std::env::temp_dir().join(format!("trackdyn-fuzz-cmd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // A finished run, for merge to be given as a part.
+    common::trackdyn(&[
+        "run",
+        common::analysis("dong-1994").to_str().unwrap(),
+        "--set",
+        "run.duration_s=0.005",
+        "--quiet",
+        "--out",
+        dir.join("run").to_str().unwrap(),
+    ]);
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    bytes[8] = 1; // a stream of its own, apart from the scenario fuzz
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases,
+            failure_persistence: None,
+            // A failing command line is reported as drawn: shrinking would
+            // rerun hundreds of processes.
+            max_shrink_iters: 0,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+    );
+    let counts = std::sync::Mutex::new(std::collections::BTreeMap::<String, usize>::new());
+    let result = runner.run(&proptest::collection::vec(0usize..1000, 8), |pick| {
+        let args = command_case(&pick, &dir);
+        let class = run_case(&args, &dir).map_err(TestCaseError::fail)?;
+        *counts
+            .lock()
+            .unwrap()
+            .entry(format!("{} {class}", args[0]))
+            .or_default() += 1;
+        Ok(())
+    });
+    eprintln!("{cases} command lines: {:?}", counts.lock().unwrap());
+    let _ = std::fs::remove_dir_all(&dir);
+    if let Err(e) = result {
+        panic!("seed {seed}: {e}");
+    }
+}

@@ -45,7 +45,10 @@ fn bad_values_name_the_field_the_value_and_the_rule() {
             &["excitation[0].depth_m", "must be positive"],
         ),
         ("rail.poisson_ratio=0.7", &["rail.poisson_ratio", "0.7"]),
-        ("run.newmark_gamma=0.4", &["run.newmark_beta"]),
+        (
+            "run.newmark_gamma=0.4",
+            &["run.newmark_gamma", "at least 0.5"],
+        ),
     ];
     for (set, needles) in cases {
         let msg = error_of(&[set]);
