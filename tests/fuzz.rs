@@ -220,7 +220,7 @@ static BUILT: AtomicUsize = AtomicUsize::new(0);
 static RUN_ERRORS: AtomicUsize = AtomicUsize::new(0);
 static RUN_FINITE: AtomicUsize = AtomicUsize::new(0);
 
-fn all_finite(s: &trackdyn::results::summary::RunSummary) -> Result<(), String> {
+fn all_finite(s: &trackdyn::simulation::summary::RunSummary) -> Result<(), String> {
     let v = serde_value::to_value(s).map_err(|e| e.to_string())?;
     fn walk(v: &serde_value::Value, path: &str) -> Result<(), String> {
         use serde_value::Value as V;

@@ -1,5 +1,6 @@
 //! Analysis of results: spectra and impact forces.
 pub mod impact;
+pub mod impact_recorder;
 pub mod modes;
 pub mod peak_names;
 pub mod prediction;

@@ -6,12 +6,9 @@
 pub mod channel;
 pub mod decimate;
 pub mod history;
-pub mod impacts;
 pub mod spectra;
 pub mod stats;
-pub mod summary;
 
 pub use channel::{BedLayer, Channel, RowCache};
 pub use history::{History, HistoryRecorder, RowSink};
 pub use stats::ContactStats;
-pub use summary::{RunSummary, Timing};

@@ -4,17 +4,18 @@
 use std::time::Instant;
 
 use crate::analysis::impact::{first_positive_peak, jenkins_reference, p2_mode, ImpactOptions};
+use crate::analysis::impact_recorder::ImpactRecorder;
 use crate::error::Result;
 use crate::model::system::System;
-use crate::results::impacts::ImpactRecorder;
-use crate::results::{
-    Channel, ContactStats, History, HistoryRecorder, RowSink, RunSummary, Timing,
-};
+use crate::results::{Channel, ContactStats, History, HistoryRecorder, RowSink};
 use crate::solver::newmark::{Newmark, NewmarkParams};
 use crate::solver::observe::{notify, Control, Observer};
 use crate::solver::statics::{static_equilibrium, track_static_stiffness};
 pub use crate::solver::window::WindowSettings;
 use crate::solver::State;
+
+pub mod summary;
+pub use summary::{RunSummary, Timing};
 
 /// How to run a built system.
 #[derive(Debug, Clone, PartialEq)]

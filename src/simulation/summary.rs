@@ -27,7 +27,7 @@ pub struct RunSummary {
     pub contact_loss_duration_s: Vec<f64>,
     /// Per wheel: every impact (P1, P2 and their times) and every contact
     /// loss (start, duration) (see [`crate::analysis::impact`]).
-    pub impacts: Vec<crate::results::impacts::WheelImpacts>,
+    pub impacts: Vec<crate::analysis::impact_recorder::WheelImpacts>,
     /// How the impacts were read.
     pub impact_settings: crate::analysis::impact::ImpactSettings,
     /// Per wheel: the first positive peak after the first unloading below
