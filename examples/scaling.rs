@@ -9,8 +9,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use trackdyn::output::{csv_table, Files, OutputDir};
-use trackdyn::plot::{render, Chart};
+use trackdyn::output::{Files, OutputDir};
+use trackdyn::plot::{render, Chart, FigureStyle, Styled};
+use trackdyn::report::tables::csv_table;
 use trackdyn::scenario::Scenario;
 
 fn time_per_step(ns: usize, nc: usize) -> trackdyn::Result<(usize, f64)> {
@@ -105,7 +106,7 @@ fn main() -> trackdyn::Result<()> {
     let (by_ns, by_nc) = (pts(&rows[..split]), pts(&rows[split..]));
     let (e1, e2) = (exponent(&by_ns), exponent(&by_nc));
     println!("time per step ~ DOF^{e1:.2} (N_s varied, N_c = 3 N_s), ~ DOF^{e2:.2} (N_c varied, N_s = 100)");
-    let mut dir = OutputDir::create(&out)?;
+    let mut dir = Styled::new(OutputDir::create(&out)?, FigureStyle::default());
     dir.write(
         "step_scaling.csv",
         &csv_table(
@@ -126,6 +127,6 @@ fn main() -> trackdyn::Result<()> {
     .with_points("25 … 800 sleepers, 3 rail modes per sleeper", &x1, &y1)
     .with_points("100 sleepers, 100 … 1600 rail modes", &x2, &y2);
     render(&chart, "step_scaling", &mut dir)?;
-    dir.publish()?;
+    dir.files.publish()?;
     Ok(())
 }

@@ -72,7 +72,6 @@ pub struct OutputDir {
     _lock: Lock,
     fault: Option<Fault>,
     /// How figures written here are drawn.
-    style: crate::plot::FigureStyle,
     /// What the figure check found in the figures written here
     /// (`figure: defect`).
     figure_defects: Vec<String>,
@@ -234,7 +233,6 @@ impl OutputDir {
             published: false,
             _lock: lock,
             fault: None,
-            style: crate::plot::FigureStyle::default(),
             figure_defects: Vec::new(),
         };
         dir.write(
@@ -249,7 +247,7 @@ impl OutputDir {
         &self.target
     }
 
-    /// What the figure check ([`crate::plot::check`]) found in the figures
+    /// What the figure check found in the figures
     /// written so far, each `path: defect`; a command reports them as
     /// warnings.
     pub fn figure_defects(&self) -> &[String] {
@@ -259,11 +257,6 @@ impl OutputDir {
     /// Files written so far.
     pub fn file_count(&self) -> usize {
         self.files.len()
-    }
-
-    /// Draw the figures written here in `style` (default: single column).
-    pub fn set_figure_style(&mut self, style: crate::plot::FigureStyle) {
-        self.style = style;
     }
 
     /// A view that writes below `prefix` (a relative directory).
@@ -337,10 +330,6 @@ impl Files for OutputDir {
         self.target.join(rel)
     }
 
-    fn figure_style(&self) -> crate::plot::FigureStyle {
-        self.style
-    }
-
     fn figure_defect(&mut self, rel: &str, defect: String) {
         let shown = self.shown(rel);
         self.figure_defects
@@ -364,10 +353,6 @@ impl Files for SubDir<'_> {
         self.dir.shown(&format!("{}/{rel}", self.prefix))
     }
 
-    fn figure_style(&self) -> crate::plot::FigureStyle {
-        self.dir.figure_style()
-    }
-
     fn figure_defect(&mut self, rel: &str, defect: String) {
         self.dir
             .figure_defect(&format!("{}/{rel}", self.prefix), defect);
@@ -380,11 +365,6 @@ pub trait Files {
     fn path_for(&mut self, rel: &str) -> Result<PathBuf>;
     /// The path `rel` will have once published (for messages).
     fn shown(&self, rel: &str) -> PathBuf;
-    /// How figures written here are drawn.
-    fn figure_style(&self) -> crate::plot::FigureStyle {
-        crate::plot::FigureStyle::default()
-    }
-
     /// Note a defect the figure check found in the figure `rel` (default:
     /// dropped).
     fn figure_defect(&mut self, rel: &str, defect: String) {
@@ -400,37 +380,6 @@ pub trait Files {
         // Unbuffered: written through to the file system (publishing syncs
         // it); its size on disk checked against what was meant.
         check_size(&f, bytes.len() as u64, &shown)
-    }
-
-    /// A numeric table as `<stem>.csv` (with the header `names`) and as
-    /// `<stem>.npy` (the same rows at full precision, for numpy; its
-    /// columns are the CSV's). Every value must be finite.
-    fn write_table(
-        &mut self,
-        stem: &str,
-        names: &[String],
-        rows: &mut dyn Iterator<Item = Vec<f64>>,
-    ) -> Result<()> {
-        let rows: Vec<Vec<f64>> = rows.collect();
-        let csv = csv_table(names, rows.iter().cloned())?;
-        self.write(&format!("{stem}.csv"), &csv)?;
-        let a = ndarray::Array2::from_shape_fn((rows.len(), names.len()), |(i, j)| {
-            rows[i].get(j).copied().unwrap_or(f64::NAN)
-        });
-        let name = format!("{stem}.npy");
-        let bytes = npy_bytes(&a).map_err(|e| Error::write(&self.shown(&name), e))?;
-        self.write(&name, &bytes)
-    }
-
-    /// A table with text columns as `<stem>.csv` and as `<stem>.npy`, a
-    /// numpy structured array with one named field per column (numbers,
-    /// integers, booleans, strings: [`npy::record_table`](crate::report::npy::record_table)).
-    fn write_records(&mut self, stem: &str, header: &[&str], rows: &[Vec<String>]) -> Result<()> {
-        self.write(&format!("{stem}.csv"), &csv_records(header, rows)?)?;
-        self.write(
-            &format!("{stem}.npy"),
-            &crate::report::npy::record_table(header, rows),
-        )
     }
 
     /// Pretty JSON of `value`, with a final newline. Every number in it
@@ -497,21 +446,6 @@ pub mod erased {
             _ => None,
         }
     }
-}
-
-/// An array as NPY bytes (then written through [`Files::write`]: every
-/// error reported, the size checked; `write_npy` to a path flushed its
-/// buffer on drop, where an error is lost).
-pub fn npy_bytes<A, D>(a: &ndarray::ArrayBase<A, D>) -> std::result::Result<Vec<u8>, String>
-where
-    A: ndarray::Data,
-    A::Elem: ndarray_npy::WritableElement,
-    D: ndarray::Dimension,
-{
-    use ndarray_npy::WriteNpyExt as _;
-    let mut out = Vec::new();
-    a.write_npy(&mut out).map_err(|e| e.to_string())?;
-    Ok(out)
 }
 
 /// Fail unless the file `f` holds `expected` bytes (a write that the file
@@ -657,53 +591,6 @@ fn swap_by_renames(new: &Path, target: &Path) -> std::io::Result<()> {
         return Err(e);
     }
     fs::rename(&aside, new)
-}
-
-/// CSV text of a table with a header row; numbers in `{:.9e}`.
-pub fn csv_table(names: &[String], rows: impl Iterator<Item = Vec<f64>>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| Error::Write {
-        path: "CSV table".into(),
-        message: e.to_string(),
-    };
-    w.write_record(names).map_err(err)?;
-    for (i, r) in rows.enumerate() {
-        if let Some(k) = r.iter().position(|v| !v.is_finite()) {
-            return Err(Error::Derived {
-                quantity: format!(
-                    "column {} of row {}",
-                    names.get(k).map_or("?", |s| s.as_str()),
-                    i + 1
-                ),
-                value: format!("{}", r[k]),
-                inputs: "the results of this command".into(),
-                rule: "every number written must be finite; nothing was written".into(),
-            });
-        }
-        w.write_record(r.iter().map(|v| crate::numeric::sci(*v, 9)))
-            .map_err(err)?;
-    }
-    w.into_inner().map_err(|e| Error::Write {
-        path: "CSV table".into(),
-        message: e.to_string(),
-    })
-}
-
-/// CSV text of string records with a header row.
-pub fn csv_records(header: &[&str], rows: &[Vec<String>]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| Error::Write {
-        path: "CSV table".into(),
-        message: e.to_string(),
-    };
-    w.write_record(header).map_err(err)?;
-    for r in rows {
-        w.write_record(r).map_err(err)?;
-    }
-    w.into_inner().map_err(|e| Error::Write {
-        path: "CSV table".into(),
-        message: e.to_string(),
-    })
 }
 
 #[cfg(test)]

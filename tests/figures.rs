@@ -103,13 +103,15 @@ fn every_chart_kind_passes_in_every_preset() {
             for (name, fig) in kinds() {
                 let svg = figure_svg(&fig, &st).unwrap();
                 if let Ok(dir) = std::env::var("TRACKDYN_KEEP_FIGURES") {
-                    let mut out = trackdyn::output::OutputDir::create(
-                        &std::path::Path::new(&dir).join(format!("{name}-{preset:?}-{titles}")),
-                    )
-                    .unwrap();
-                    out.set_figure_style(st);
+                    let mut out = trackdyn::plot::Styled::new(
+                        trackdyn::output::OutputDir::create(
+                            &std::path::Path::new(&dir).join(format!("{name}-{preset:?}-{titles}")),
+                        )
+                        .unwrap(),
+                        st,
+                    );
                     trackdyn::plot::render_figure(&fig, name, &mut out).unwrap();
-                    out.publish().unwrap();
+                    out.files.publish().unwrap();
                 }
                 for d in check_svg(&svg) {
                     failures.push(format!("{name} ({preset:?}, titles {titles}): {d}"));

@@ -90,7 +90,7 @@ fn npy_matches_csv(dir: &std::path::Path, stem: &str) {
     }
 }
 
-/// A numeric table has its NPY twin (`Files::write_table`, as spectrum,
+/// A numeric table has its NPY twin (`Tables::write_table`, as spectrum,
 /// bands, prediction and profile): receptance here.
 #[test]
 fn tables_have_npy_twins() {

@@ -299,7 +299,8 @@ impl trackdyn::output::Files for FullDisk {
 #[test]
 fn a_full_disk_names_the_file() {
     let chart = trackdyn::plot::Chart::new("t", "x", "y").with("a", &[0.0, 1.0], &[0.0, 1.0]);
-    let e = trackdyn::plot::render(&chart, "figure", &mut FullDisk).unwrap_err();
+    let mut full = trackdyn::plot::Styled::new(FullDisk, trackdyn::plot::FigureStyle::default());
+    let e = trackdyn::plot::render(&chart, "figure", &mut full).unwrap_err();
     let msg = e.to_string();
     assert!(msg.contains("/results/figure.png"), "{msg}");
     use trackdyn::output::Files;

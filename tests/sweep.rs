@@ -263,9 +263,12 @@ fn a_pad_stiffness_study_tracks_p2_and_pinned_pinned() {
     }
     // The columns are those of the families, whatever the points hold.
     let out = std::env::temp_dir().join(format!("trackdyn-track-{}", std::process::id()));
-    let mut dir = trackdyn::output::OutputDir::create(&out).unwrap();
+    let mut dir = trackdyn::plot::Styled::new(
+        trackdyn::output::OutputDir::create(&out).unwrap(),
+        trackdyn::plot::FigureStyle::default(),
+    );
     trackdyn::report::sweep::write(&s, &res, "t", &[], &warnings, &mut dir).unwrap();
-    let published = dir.publish().unwrap();
+    let published = dir.files.publish().unwrap();
     let csv = std::fs::read_to_string(published.join("sweep.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let mut want = vec!["pad.stiffness_n_per_m".to_string()];
@@ -333,9 +336,12 @@ fn a_receptance_sweep_names_refined_peaks_per_family() {
     );
     // A fixed set of columns.
     let out = std::env::temp_dir().join(format!("trackdyn-rtrack-{}", std::process::id()));
-    let mut dir = trackdyn::output::OutputDir::create(&out).unwrap();
+    let mut dir = trackdyn::plot::Styled::new(
+        trackdyn::output::OutputDir::create(&out).unwrap(),
+        trackdyn::plot::FigureStyle::default(),
+    );
     trackdyn::report::sweep::write(&s, &res, "t", &[], &[], &mut dir).unwrap();
-    let published = dir.publish().unwrap();
+    let published = dir.files.publish().unwrap();
     let csv = std::fs::read_to_string(published.join("sweep.csv")).unwrap();
     let header = csv.lines().next().unwrap().split(',').count();
     // key + 7 modal frequencies + 2 track responses × 3 peaks × 2 + 2

@@ -30,10 +30,8 @@ pub fn main(
     style: trackdyn::plot::FigureStyle,
 ) -> Result<()> {
     let _ = super::interrupt_flag(false);
-    let create = |p: &Path| -> Result<OutputDir> {
-        let mut d = OutputDir::create(p)?;
-        d.set_figure_style(style);
-        Ok(d)
+    let create = |p: &Path| -> Result<trackdyn::plot::Styled<OutputDir>> {
+        Ok(trackdyn::plot::Styled::new(OutputDir::create(p)?, style))
     };
     let mut files = 0;
     for name in PAPER_EXAMPLES {

@@ -21,7 +21,7 @@ pub fn write_part(
     total: usize,
     range: std::ops::Range<usize>,
     results: serde_json::Value,
-    mut dir: OutputDir,
+    mut dir: trackdyn::plot::Styled<OutputDir>,
 ) -> Result<()> {
     let part = Part {
         tool: "trackdyn".into(),
@@ -92,8 +92,7 @@ pub fn main(a: &Args) -> Result<()> {
         )
         .into());
     }
-    let mut dir = OutputDir::create(&a.out)?;
-    dir.set_figure_style(a.figure.style());
+    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&a.out)?, a.figure.style());
     match first.kind.as_str() {
         "sweep" => {
             let sweep = Sweep {

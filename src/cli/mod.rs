@@ -19,6 +19,7 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use trackdyn::output::{Files, OutputDir};
+use trackdyn::plot::Styled;
 use trackdyn::report::Provenance;
 use trackdyn::scenario::Scenario;
 use trackdyn::solver::observe::StopFlag;
@@ -81,11 +82,11 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
 
 /// Publish `dir` after printing, as warnings, what the figure check found
 /// in the figures written there.
-pub fn publish(dir: trackdyn::output::OutputDir) -> Result<std::path::PathBuf> {
+pub fn publish(dir: Styled<trackdyn::output::OutputDir>) -> Result<std::path::PathBuf> {
     for d in dir.figure_defects() {
         tell!("warning: figure {d}");
     }
-    Ok(dir.publish()?)
+    Ok(dir.files.publish()?)
 }
 
 /// The scenario's warnings before `model` (the model's own), all printed
@@ -246,7 +247,7 @@ pub fn limits(a: &LimitArgs) -> Result<Limits> {
 
 /// Load the scenario, check the job's estimate against the limits and open
 /// the output directory: all before any work.
-pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
+pub fn open(c: &Common, job: Job) -> Result<(Scenario, Styled<OutputDir>)> {
     let sc = Scenario::load(&c.scenario, &c.set)?;
     let target = c.out.clone().unwrap_or_else(|| default_out(&c.scenario));
     let mut estimate = match job {
@@ -256,9 +257,10 @@ pub fn open(c: &Common, job: Job) -> Result<(Scenario, OutputDir)> {
     };
     estimate.memory_bytes += trackdyn::resources::extra_figure_bytes(&c.figure.style());
     estimate.check(&limits(&c.limits)?, free_disk_bytes(&target))?;
-    let mut dir = OutputDir::create(&target)?;
-    dir.set_figure_style(c.figure.style());
-    Ok((sc, dir))
+    Ok((
+        sc,
+        Styled::new(OutputDir::create(&target)?, c.figure.style()),
+    ))
 }
 
 /// Text for a TOML comment: control characters (a newline in a `--set`

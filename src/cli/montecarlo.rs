@@ -84,8 +84,7 @@ pub fn main(args: &Args) -> Result<()> {
     if let (false, Some(line)) = (a.quiet, total.announcement()) {
         tell!("{line}");
     }
-    let mut dir = OutputDir::create(&target)?;
-    dir.set_figure_style(a.figure.style());
+    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
     let pb = super::progress(count, a.quiet, "montecarlo");
     let runs = mc.run(&a.scenario, range.clone(), &|| pb.inc(1))?;
     pb.finish_and_clear();

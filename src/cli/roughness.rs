@@ -138,8 +138,7 @@ pub fn main(a: &Args) -> Result<()> {
     if let (false, Some(line)) = (a.quiet, estimate.announcement()) {
         tell!("{line}");
     }
-    let mut dir = OutputDir::create(&target)?;
-    dir.set_figure_style(a.figure.style());
+    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
     let _ = super::interrupt_flag(false);
     let profile = gen.generate();
     let summary = trackdyn::report::roughness::write(&a.spectrum, &gen, &profile, &mut dir)?;

@@ -111,8 +111,7 @@ pub fn main(a: &Args) -> Result<()> {
             .check(&limits, None)
             .context("the prediction")?;
     }
-    let mut dir = OutputDir::create(&target)?;
-    dir.set_figure_style(a.figure.style());
+    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
     let sim = sc.build()?;
     let warnings = super::warnings_of(&sc, &sim);
     let sys = &sim.system;

@@ -105,8 +105,7 @@ pub fn main(args: &Args) -> Result<()> {
     if let (false, Some(line)) = (a.quiet, total.announcement()) {
         tell!("{line}");
     }
-    let mut dir = OutputDir::create(&target)?;
-    dir.set_figure_style(a.figure.style());
+    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
     let pb = super::progress(points.len(), a.quiet, "sweep");
     let done = AtomicUsize::new(0);
     let mut results = sweep.run_range(&a.scenario, range.clone(), &|| {

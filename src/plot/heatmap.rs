@@ -7,7 +7,6 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{draw_err, register_font, DrawResult, FigureStyle, FAMILY};
 use crate::error::{Error, Result};
-use crate::output::Files;
 
 /// A heat map: `z[i][j]` at `(x[i], y[j])` on a regular grid, one cell
 /// per value (the edges halfway between neighbours), coloured on a
@@ -315,7 +314,7 @@ where
 
 /// Render a heat map to `<stem>.png` and `<stem>.svg` in `dir`, in its
 /// figure style.
-pub fn render_heatmap(h: &HeatMap, stem: &str, dir: &mut dyn Files) -> Result<()> {
+pub fn render_heatmap(h: &HeatMap, stem: &str, dir: &mut dyn super::FigureFiles) -> Result<()> {
     register_font();
     let st = dir.figure_style();
     let png_name = format!("{stem}.png");

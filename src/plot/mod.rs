@@ -427,6 +427,71 @@ pub(crate) fn physical_svg(svg: &str, st: &FigureStyle) -> String {
     format!("{head}{body}")
 }
 
+/// Where figures go: files, and the style they are drawn in. The style is
+/// the report's, not the output directory's (which only stores and
+/// publishes files): [`Styled`] pairs the two.
+pub trait FigureFiles: Files {
+    /// How the figures written here are drawn.
+    fn figure_style(&self) -> FigureStyle;
+}
+
+/// Files with a figure style: what the report writers and [`render`] take.
+#[derive(Debug)]
+pub struct Styled<F> {
+    /// Where the files go (an [`OutputDir`](crate::output::OutputDir), one
+    /// of its [`SubDir`](crate::output::SubDir)s, or a test's sink).
+    pub files: F,
+    /// How the figures are drawn.
+    pub style: FigureStyle,
+}
+
+impl<F: Files> Styled<F> {
+    /// `files` with figures drawn in `style`.
+    pub fn new(files: F, style: FigureStyle) -> Self {
+        Styled { files, style }
+    }
+}
+
+impl Styled<crate::output::OutputDir> {
+    /// The files below `prefix`, in the same style.
+    pub fn subdir(&mut self, prefix: &str) -> Styled<crate::output::SubDir<'_>> {
+        Styled::new(self.files.subdir(prefix), self.style)
+    }
+}
+
+/// The files' own methods (an [`OutputDir`](crate::output::OutputDir)'s
+/// `file_count`, `figure_defects`, `publish` …) through the pair.
+impl<F> std::ops::Deref for Styled<F> {
+    type Target = F;
+    fn deref(&self) -> &F {
+        &self.files
+    }
+}
+
+impl<F> std::ops::DerefMut for Styled<F> {
+    fn deref_mut(&mut self) -> &mut F {
+        &mut self.files
+    }
+}
+
+impl<F: Files> Files for Styled<F> {
+    fn path_for(&mut self, rel: &str) -> Result<std::path::PathBuf> {
+        self.files.path_for(rel)
+    }
+    fn shown(&self, rel: &str) -> std::path::PathBuf {
+        self.files.shown(rel)
+    }
+    fn figure_defect(&mut self, rel: &str, defect: String) {
+        self.files.figure_defect(rel, defect)
+    }
+}
+
+impl<F: Files> FigureFiles for Styled<F> {
+    fn figure_style(&self) -> FigureStyle {
+        self.style
+    }
+}
+
 /// A drawing rasterised in memory and encoded as PNG, so that the file is
 /// written through [`Files::write`] (every error reported, the size checked).
 /// Plotters' own file target saved through a `BufWriter` whose final flush
@@ -452,7 +517,7 @@ pub(crate) fn png_bytes(
 
 /// The figure as PNG bytes path and SVG text, written as `<stem>.png` and
 /// `<stem>.svg` in `dir` with `dir`'s figure style.
-pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn Files) -> Result<()> {
+pub fn render_figure(fig: &Figure, stem: &str, dir: &mut dyn FigureFiles) -> Result<()> {
     register_font();
     let st = dir.figure_style().for_panels(fig.panels.len());
     let mut f = fig.clone();
@@ -506,6 +571,6 @@ pub fn figure_svg(fig: &Figure, st: &FigureStyle) -> Result<String> {
 
 /// Render a one-panel `chart` (its title the figure's) to `<stem>.png`
 /// and `<stem>.svg` in `dir`.
-pub fn render(chart: &Chart, stem: &str, dir: &mut dyn Files) -> Result<()> {
+pub fn render(chart: &Chart, stem: &str, dir: &mut dyn FigureFiles) -> Result<()> {
     render_figure(&Figure::new(&chart.title, vec![chart.clone()]), stem, dir)
 }

@@ -10,8 +10,10 @@ pub mod roughness;
 pub mod run;
 pub mod spectrum;
 pub mod sweep;
+pub mod tables;
 
 pub use provenance::Provenance;
+pub use tables::Tables;
 
 /// `title — subtitle` (either may be empty).
 pub fn heading(title: &str, subtitle: &str) -> String {

@@ -9,8 +9,9 @@ use crate::analysis::modes::{
 use crate::error::Result;
 use crate::model::system::System;
 use crate::numeric::dot;
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, Chart};
+use crate::report::Tables;
 
 /// The numbers of `modes.json`.
 #[derive(Debug, Clone, Serialize)]
@@ -55,7 +56,12 @@ impl ModalSummary {
 }
 
 /// Write modes.csv, damped_modes.csv, modes.json, timing.json and the figures.
-pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files) -> Result<()> {
+pub fn write(
+    sys: &System,
+    title: &str,
+    res: &ModalAnalysis,
+    dir: &mut dyn FigureFiles,
+) -> Result<()> {
     let mut names: Vec<String> = ["mode", "frequency_hz", "damping_ratio"]
         .iter()
         .map(|s| s.to_string())
@@ -137,7 +143,7 @@ pub fn write(sys: &System, title: &str, res: &ModalAnalysis, dir: &mut dyn Files
 /// row of the first (vehicle DOFs; the rail's modal coordinates of
 /// deflection and rotation; each bed layer at each sleeper, with its
 /// position).
-fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Result<()> {
+fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn FigureFiles) -> Result<()> {
     let shapes = &res.modes.shapes;
     let (n, m) = (shapes.nrows(), res.info.len().min(shapes.ncols()));
     let a = ndarray::Array2::from_shape_fn((n, m), |(i, k)| shapes[(i, k)]);
@@ -150,7 +156,7 @@ fn write_shapes(sys: &System, res: &ModalAnalysis, dir: &mut dyn Files) -> Resul
             .sum::<f64>()
     });
     for (name, arr) in [("mode_shapes.npy", &a), ("mode_shapes_rail.npy", &rail)] {
-        let bytes = crate::output::npy_bytes(arr)
+        let bytes = crate::report::tables::npy_bytes(arr)
             .map_err(|e| crate::error::Error::write(&dir.shown(name), e))?;
         dir.write(name, &bytes)?;
     }

@@ -9,8 +9,9 @@ use statrs::distribution::{Continuous, ContinuousCDF, Gumbel, Normal};
 use std::fmt::Write as _;
 
 use crate::batch::{MonteCarloStats, Quantity, QuantityStats, Realisation};
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, Chart};
+use crate::report::Tables;
 use crate::Result;
 
 fn opt(v: Option<f64>) -> String {
@@ -22,7 +23,7 @@ pub fn write(
     runs: &[Realisation],
     stats: &MonteCarloStats,
     title: &str,
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let rows: Vec<Vec<String>> = runs
         .iter()
@@ -83,7 +84,7 @@ fn quantity_figures(
     runs: &[Realisation],
     q: &QuantityStats,
     title: &str,
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let Some(s) = &q.summary else {
         return Ok(());

@@ -6,8 +6,9 @@ use serde::Serialize;
 
 use crate::analysis::receptance::{Peak, ReceptanceAnalysis};
 use crate::error::Result;
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, Chart};
+use crate::report::Tables;
 
 /// The numbers of `receptance.json`.
 #[derive(Debug, Serialize)]
@@ -88,7 +89,7 @@ pub fn write(
     title: &str,
     res: &ReceptanceAnalysis,
     warnings: &[String],
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<ReceptanceSummary> {
     let freqs = &res.freqs;
     let n = freqs.len();

@@ -9,8 +9,9 @@ use serde::Serialize;
 use crate::analysis::spectrum::welch_psd;
 use crate::error::Result;
 use crate::model::excitation::profile::{Generation, SampledProfile};
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, Chart};
+use crate::report::Tables;
 
 /// The numbers of a generated profile's `summary.json`.
 #[derive(Debug, Clone, Serialize)]
@@ -48,7 +49,7 @@ pub fn write(
     name: &str,
     gen: &Generation,
     profile: &SampledProfile,
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<RoughnessSummary> {
     let n = profile.depth.len();
     let mut rows = profile

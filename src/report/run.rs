@@ -5,6 +5,7 @@ use std::io::Write;
 
 use crate::error::{Error, Result};
 use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render_figure, Chart, Figure};
 use crate::results::history::push_csv_row;
 use crate::results::{BedLayer, Channel, RowSink};
@@ -17,7 +18,11 @@ pub const IMPACT_WINDOW_S: [f64; 2] = [0.012, 0.038];
 /// Write `summary.json`, `timing.json` and the figures of a run into `dir`
 /// (`history.csv` is streamed during the run by a [`HistoryWriter`]);
 /// `impact_window` as [`charts`].
-pub fn write(out: &RunOutput, impact_window: Option<[f64; 2]>, dir: &mut dyn Files) -> Result<()> {
+pub fn write(
+    out: &RunOutput,
+    impact_window: Option<[f64; 2]>,
+    dir: &mut dyn FigureFiles,
+) -> Result<()> {
     dir.write_json("summary.json", &out.summary)?;
     dir.write_json("timing.json", &out.timing)?;
     for (name, fig) in charts(out, impact_window) {

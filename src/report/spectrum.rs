@@ -12,8 +12,9 @@ use serde::Serialize;
 use crate::analysis::peak_names::Reference;
 use crate::analysis::response_spectra::{predicted_for, ResponseSpectra, SignalComparison};
 use crate::error::Result;
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, render_figure, Chart, Figure};
+use crate::report::Tables;
 use crate::results::channel::Channel;
 
 /// The numbers of `spectrum.json`.
@@ -99,7 +100,7 @@ pub fn write(
     title: &str,
     subtitle: &str,
     warnings: &[String],
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let heading = super::heading(title, subtitle);
     let warnings: Vec<String> = warnings.iter().chain(&spectra.warnings).cloned().collect();

@@ -10,8 +10,9 @@ use serde::Serialize;
 use crate::analysis::modes::tracking::FAMILIES;
 use crate::batch::tracked::families_of_response;
 use crate::batch::{Analysis, Point, Sweep};
-use crate::output::Files;
+use crate::plot::FigureFiles;
 use crate::plot::{render, render_figure, Chart, Figure};
+use crate::report::Tables;
 use crate::scenario::annotate::{axis_label_in, display_unit, key_words};
 use crate::Result;
 
@@ -54,7 +55,7 @@ pub fn write(
     title: &str,
     plotted: &[String],
     warnings: &[String],
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let keys: Vec<String> = sweep.vary.iter().map(|v| v.key.clone()).collect();
     let mut header: Vec<String> = keys.clone();
@@ -381,7 +382,7 @@ fn frequency_panels(
     title: &str,
     fams: &[&'static str],
     groups: &BTreeMap<String, Vec<&Point>>,
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let key = &sweep.vary[0].key;
     let (scale, x_label) = axis_label_in(key, &sweep.vary[0].values);
@@ -482,7 +483,7 @@ fn receptance_map(
     title: &str,
     response: &str,
     fams: &[&'static str],
-    dir: &mut dyn Files,
+    dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let key = &sweep.vary[0].key;
     let (scale, x_label) = axis_label_in(key, &sweep.vary[0].values);
