@@ -98,6 +98,10 @@ pub enum Error {
     /// The run was stopped from outside (signal) before it finished.
     #[error("interrupted at t = {time:.6} s ({reason}); no outputs were written")]
     Interrupted { time: f64, reason: String },
+    /// A step of a job failed (the cause is part of the message, not a
+    /// `source`: an error chain would print it twice).
+    #[error("{context}: {cause}")]
+    Failed { context: String, cause: Box<Error> },
 }
 
 /// A value as messages show it: a number written out in hundreds of digits

@@ -113,6 +113,7 @@
 pub mod analysis;
 pub mod batch;
 pub mod error;
+pub mod jobs;
 pub mod model;
 pub mod numeric;
 pub mod output;

@@ -18,13 +18,12 @@ use std::sync::{Arc, OnceLock};
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use trackdyn::output::{Files, OutputDir};
+use trackdyn::output::Files;
 use trackdyn::plot::Styled;
-use trackdyn::report::Provenance;
 use trackdyn::scenario::Scenario;
 use trackdyn::solver::observe::StopFlag;
 
-use trackdyn::resources::{free_disk_bytes, Limits};
+use trackdyn::resources::Limits;
 
 use crate::{Common, LimitArgs};
 
@@ -193,14 +192,6 @@ pub fn simulate(
     Ok(out)
 }
 
-/// The job a scenario command runs, for its resource estimate.
-#[derive(Debug, Clone, Copy)]
-pub enum Job {
-    Run,
-    Modes { damped: bool },
-    Receptance { points: usize },
-}
-
 /// The limits given on the command line, over the defaults.
 pub fn limits(a: &LimitArgs) -> Result<Limits> {
     let mut l = Limits::default();
@@ -245,65 +236,44 @@ pub fn limits(a: &LimitArgs) -> Result<Limits> {
     Ok(l)
 }
 
-/// Load the scenario, check the job's estimate against the limits and open
-/// the output directory: all before any work.
-pub fn open(c: &Common, job: Job) -> Result<(Scenario, Styled<OutputDir>)> {
-    let sc = Scenario::load(&c.scenario, &c.set)?;
-    let target = c.out.clone().unwrap_or_else(|| default_out(&c.scenario));
-    let mut estimate = match job {
-        Job::Run => sc.estimate_run(),
-        Job::Modes { damped } => sc.estimate_modes(damped),
-        Job::Receptance { points } => sc.estimate_receptance(points),
-    };
-    estimate.memory_bytes += trackdyn::resources::extra_figure_bytes(&c.figure.style());
-    estimate.check(&limits(&c.limits)?, free_disk_bytes(&target))?;
-    Ok((
+/// `scenario.toml` (resolved) and `run.json` of a command.
+pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Result<()> {
+    Ok(trackdyn::jobs::write_provenance(
+        dir,
         sc,
-        Styled::new(OutputDir::create(&target)?, c.figure.style()),
-    ))
+        &c.scenario,
+        &c.set,
+        &command_line(),
+    )?)
 }
 
-/// Text for a TOML comment: control characters (a newline in a `--set`
-/// argument or a file name) escaped, so that the comment stays one line and
-/// `scenario.toml` stays readable TOML.
-fn one_line(text: &str) -> String {
-    text.chars()
-        .flat_map(|c| {
-            let esc: Vec<char> = if c.is_control() {
-                c.escape_debug().collect()
-            } else {
-                vec![c]
-            };
-            esc
-        })
+/// The command line, for `run.json` (args_os: a non-UTF-8 argument, a
+/// path, would panic std::env::args; recorded lossily).
+pub fn command_line() -> Vec<String> {
+    std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
         .collect()
 }
 
-/// `scenario.toml` (resolved) and `run.json` of a command.
-pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Result<()> {
-    let resolved = sc.resolved();
-    let header = format!(
-        "# Resolved by trackdyn {} from {}{}: every default filled in.\n# `trackdyn run` on this file reproduces the run.\n",
-        env!("CARGO_PKG_VERSION"),
-        one_line(&c.scenario.display().to_string()),
-        if c.set.is_empty() {
-            String::new()
-        } else {
-            one_line(&format!(" with --set {}", c.set.join(" --set ")))
-        }
-    );
-    dir.write(
-        "scenario.toml",
-        format!("{header}{}", resolved.to_toml()?).as_bytes(),
-    )?;
-    // args_os: a non-UTF-8 argument (a path) would panic std::env::args.
-    let command: Vec<String> = std::env::args_os()
-        .map(|a| a.to_string_lossy().into_owned())
-        .collect();
-    let scenario_file = c.scenario.display().to_string();
-    dir.write_json(
-        "run.json",
-        &Provenance::new(sc, &command, Some(&scenario_file), &c.set),
-    )?;
-    Ok(())
+/// The job request of a scenario command's common arguments.
+pub fn request(c: &Common) -> Result<trackdyn::jobs::Request> {
+    Ok(trackdyn::jobs::Request {
+        scenario: c.scenario.clone(),
+        set: c.set.clone(),
+        out: c.out.clone().unwrap_or_else(|| default_out(&c.scenario)),
+        style: c.figure.style(),
+        limits: limits(&c.limits)?,
+        command: command_line(),
+    })
+}
+
+/// Print a finished job's warnings and figure defects (stderr, also with
+/// `--quiet`).
+pub fn tell_finished<T>(done: &trackdyn::jobs::Finished<T>) {
+    for w in &done.warnings {
+        tell!("warning: {w}");
+    }
+    for d in &done.figure_defects {
+        tell!("warning: figure {d}");
+    }
 }

@@ -2,20 +2,17 @@
 
 use anyhow::Result;
 
-use trackdyn::analysis::modes::ModalAnalysis;
 use trackdyn::report;
 
 use crate::Common;
 
 pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
-    let (sc, mut dir) = super::open(c, super::Job::Modes { damped })?;
-    let sim = sc.build()?;
+    let job = trackdyn::jobs::Modes::new(super::request(c)?, max_hz, damped)?;
     let _ = super::interrupt_flag(false);
-    let sys = &sim.system;
     if !c.quiet {
         tell!(
             "eigenanalysis of {} DOF{}...",
-            sys.n_dofs(),
+            job.scenario().run_sizes().dofs,
             if damped {
                 " (undamped and state-space)"
             } else {
@@ -23,16 +20,9 @@ pub fn main(c: &Common, max_hz: f64, damped: bool) -> Result<()> {
             }
         );
     }
-    let res = ModalAnalysis::compute(sys, max_hz, damped)?;
-    report::modes::write(
-        sys,
-        &report::heading(&sim.title, &sim.subtitle),
-        &res,
-        &mut dir,
-    )?;
-    super::write_provenance(&mut dir, &sc, c)?;
-    let files = dir.file_count();
-    let path = super::publish(dir)?;
+    let done = job.execute()?;
+    super::tell_finished(&done);
+    let ((res, sim), files, path) = (&done.result, done.files, &done.path);
     if !c.quiet {
         say!("{}", report::heading(&sim.title, &sim.subtitle));
         say!(

@@ -3,39 +3,16 @@
 
 use anyhow::Result;
 
-use trackdyn::analysis::receptance::ReceptanceAnalysis;
 use trackdyn::report;
 
 use crate::Common;
 
 pub fn main(c: &Common, (f_min, f_max, points): (f64, Option<f64>, usize)) -> Result<()> {
-    let (sc, mut dir) = super::open(c, super::Job::Receptance { points })?;
-    let sim = sc.build()?;
+    let job = trackdyn::jobs::Receptance::new(super::request(c)?, f_min, f_max, points)?;
     let _ = super::interrupt_flag(false);
-    let resolved = sim.system.track.rail.resolved_frequency_hz();
-    let f_max = f_max.unwrap_or(trackdyn::analysis::receptance::default_max_frequency_hz(
-        &sim.system,
-    ));
-    ReceptanceAnalysis::check_grid((f_min, f_max, points))?;
-    let mut warnings = Vec::new();
-    if f_max > resolved {
-        let w = format!(
-            "--f-max-hz = {f_max} Hz is above {resolved:.0} Hz, 80 % of the highest rail mode kept ({:.0} Hz): the receptance there lacks the modes beyond it; raise track.modes_per_bay",
-            sim.system.track.rail.highest_bending_frequency_hz()
-        );
-        tell!("warning: {w}");
-        warnings.push(w);
-    }
-    let res = ReceptanceAnalysis::compute(&sim.system, (f_min, f_max, points))?;
-    let summary = report::receptance::write(
-        &report::heading(&sim.title, &sim.subtitle),
-        &res,
-        &warnings,
-        &mut dir,
-    )?;
-    super::write_provenance(&mut dir, &sc, c)?;
-    let files = dir.file_count();
-    let path = super::publish(dir)?;
+    let done = job.execute()?;
+    super::tell_finished(&done);
+    let ((res, summary, sim), files, path) = (&done.result, done.files, &done.path);
     if !c.quiet {
         say!("{}", report::heading(&sim.title, &sim.subtitle));
         say!(

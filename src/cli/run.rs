@@ -1,34 +1,32 @@
 //! `trackdyn run`: one time-domain simulation and its outputs.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use trackdyn::report;
+use trackdyn::solver::observe::Progress;
 
 use crate::Common;
 
 pub fn main(c: &Common) -> Result<()> {
-    let (sc, mut dir) = super::open(c, super::Job::Run)?;
-    let sim = sc.build()?;
-    let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
-    let mut out = super::simulate(
-        &sim,
-        c.quiet,
-        &super::stem(&c.scenario),
-        None,
-        Some(&mut history),
-    )
-    .with_context(|| {
-        format!(
-            "simulation of {} failed; no outputs were written",
-            c.scenario.display()
-        )
+    let job = trackdyn::jobs::Run::new(super::request(c)?)?;
+    let stop = super::interrupt_flag(true);
+    let pb = super::progress(job.scenario().steps(), c.quiet, &super::stem(&c.scenario));
+    let mut progress = Progress {
+        every: 1000,
+        report: |k| pb.set_position(k as u64),
+    };
+    let mut loop_done = || {
+        pb.finish_and_clear();
+        // Outside the time loop a signal ends the process at once.
+        super::interrupt_flag(false);
+    };
+    let done = job.execute(trackdyn::jobs::Watch {
+        observer: Some(&mut progress),
+        stop: Some(&stop),
+        loop_done: Some(&mut loop_done),
     })?;
-    history.finish()?;
-    super::add_warnings(&sc, &mut out);
-    report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
-    super::write_provenance(&mut dir, &sc, c)?;
-    let files = dir.file_count();
-    let path = super::publish(dir)?;
+    super::tell_finished(&done);
+    let (out, files, path) = (&done.result, done.files, &done.path);
     if !c.quiet {
         let s = &out.summary;
         say!("{}", report::heading(&s.title, &s.subtitle));

@@ -1,0 +1,374 @@
+//! Jobs: a command's whole work in the library — load the scenario,
+//! estimate the resources and check them against the limits, open the output
+//! directory, compute, write the report and the provenance, publish — so
+//! that the CLI keeps only argument parsing, progress, signals and printing,
+//! and a program (or a test) gets the very bytes the CLI writes.
+//!
+//! Each job is built from a [`Request`] (what the command line says), tells
+//! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
+//! the typed result, where it was published and what to tell the user.
+//! Jobs so far: [`Run`], [`Modes`], [`Receptance`].
+
+use std::path::{Path, PathBuf};
+
+use crate::analysis::modes::ModalAnalysis;
+use crate::analysis::receptance::ReceptanceAnalysis;
+use crate::error::{Error, Result};
+use crate::output::{Files, OutputDir};
+use crate::plot::{FigureStyle, Styled};
+use crate::report::{self, Provenance};
+use crate::resources::{extra_figure_bytes, free_disk_bytes, Estimate, Limits};
+use crate::scenario::Scenario;
+use crate::simulation::{RunOutput, Simulation};
+use crate::solver::observe::{Observer, StopFlag};
+
+/// What a scenario command is asked to do, as its command line says it.
+#[derive(Debug, Clone)]
+pub struct Request {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// `--set key=value` overrides, in order.
+    pub set: Vec<String>,
+    /// The output directory (replaced whole when published).
+    pub out: PathBuf,
+    /// How the figures are drawn.
+    pub style: FigureStyle,
+    /// The resource limits the estimate is checked against.
+    pub limits: Limits,
+    /// The command line recorded in `run.json` (the CLI's arguments).
+    pub command: Vec<String>,
+}
+
+/// A job done: its result, where its outputs were published and what the
+/// user should be told (the scenario's and the model's warnings, in
+/// order, then what the figure check found).
+#[derive(Debug)]
+pub struct Finished<T> {
+    pub result: T,
+    /// The published output directory.
+    pub path: PathBuf,
+    /// Files written into it.
+    pub files: usize,
+    /// Warnings about the inputs and the results (also in the outputs).
+    pub warnings: Vec<String>,
+    /// `path: defect` of every figure the figure check flagged.
+    pub figure_defects: Vec<String>,
+}
+
+/// How a run is watched from outside: progress and the like observe every
+/// step; a raised `stop` flag ends the run with [`Error::Interrupted`]
+/// before anything is published; `loop_done` is called as the time loop
+/// ends (the CLI clears its progress bar and makes a signal end the
+/// process at once from there on).
+#[derive(Default)]
+pub struct Watch<'a> {
+    pub observer: Option<&'a mut dyn Observer>,
+    pub stop: Option<&'a StopFlag>,
+    pub loop_done: Option<&'a mut dyn FnMut()>,
+}
+
+/// Check `estimate` against the request's limits and the free space where
+/// the outputs go, then open the output directory (nothing is written yet).
+fn open(req: &Request, mut estimate: Estimate) -> Result<Styled<OutputDir>> {
+    estimate.memory_bytes += extra_figure_bytes(&req.style);
+    estimate.check(&req.limits, free_disk_bytes(&req.out))?;
+    Ok(Styled::new(OutputDir::create(&req.out)?, req.style))
+}
+
+/// Publish `dir`: the path, the file count and the figure defects.
+fn publish(dir: Styled<OutputDir>) -> Result<(PathBuf, usize, Vec<String>)> {
+    let files = dir.file_count();
+    let defects = dir.figure_defects().to_vec();
+    let path = dir.files.publish()?;
+    Ok((path, files, defects))
+}
+
+/// Text for a TOML comment: control characters (a newline in a `--set`
+/// argument or a file name) escaped, so that the comment stays one line and
+/// `scenario.toml` stays readable TOML.
+fn one_line(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let esc: Vec<char> = if c.is_control() {
+                c.escape_debug().collect()
+            } else {
+                vec![c]
+            };
+            esc
+        })
+        .collect()
+}
+
+/// `scenario.toml` (the scenario resolved, every default filled in, with a
+/// header saying where from) and `run.json` (provenance) of a command on
+/// the scenario file `scenario_path` with the overrides `set`, run as
+/// `command`.
+pub fn write_provenance(
+    dir: &mut dyn Files,
+    sc: &Scenario,
+    scenario_path: &Path,
+    set: &[String],
+    command: &[String],
+) -> Result<()> {
+    let header = format!(
+        "# Resolved by trackdyn {} from {}{}: every default filled in.\n# `trackdyn run` on this file reproduces the run.\n",
+        env!("CARGO_PKG_VERSION"),
+        one_line(&scenario_path.display().to_string()),
+        if set.is_empty() {
+            String::new()
+        } else {
+            one_line(&format!(" with --set {}", set.join(" --set ")))
+        }
+    );
+    dir.write(
+        "scenario.toml",
+        format!("{header}{}", sc.resolved().to_toml()?).as_bytes(),
+    )?;
+    let scenario_file = scenario_path.display().to_string();
+    dir.write_json(
+        "run.json",
+        &Provenance::new(sc, command, Some(&scenario_file), set),
+    )
+}
+
+/// The scenario's warnings, then `model` (the model's or the run's own).
+fn warnings(sc: &Scenario, mut model: Vec<String>) -> Vec<String> {
+    let mut w = sc.warnings();
+    w.append(&mut model);
+    w
+}
+
+/// `trackdyn run`: one time-domain simulation, its `summary.json`,
+/// `history.csv`/`.npy`, figures and provenance.
+#[derive(Debug)]
+pub struct Run {
+    req: Request,
+    scenario: Scenario,
+}
+
+impl Run {
+    /// Load the scenario of `req` (checked; nothing of system size built).
+    pub fn new(req: Request) -> Result<Self> {
+        let scenario = Scenario::load(&req.scenario, &req.set)?;
+        Ok(Run { req, scenario })
+    }
+
+    /// The scenario as loaded.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Memory, steps, work and output of the run, before any of it is spent.
+    pub fn estimate(&self) -> Estimate {
+        self.scenario.estimate_run()
+    }
+
+    /// Run and publish. The simulation is built after the estimate passed
+    /// and the output directory opened; a failure leaves nothing behind.
+    pub fn execute(self, watch: Watch<'_>) -> Result<Finished<RunOutput>> {
+        let mut dir = open(&self.req, self.estimate())?;
+        let sc = &self.scenario;
+        let sim = sc.build()?;
+        let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
+        let mut out = simulate(&sim, watch, &mut history).map_err(|e| Error::Failed {
+            context: format!(
+                "simulation of {} failed; no outputs were written",
+                self.req.scenario.display()
+            ),
+            cause: Box::new(e),
+        })?;
+        history.finish()?;
+        out.summary.warnings = warnings(sc, std::mem::take(&mut out.summary.warnings));
+        report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
+        write_provenance(
+            &mut dir,
+            sc,
+            &self.req.scenario,
+            &self.req.set,
+            &self.req.command,
+        )?;
+        let (path, files, figure_defects) = publish(dir)?;
+        Ok(Finished {
+            warnings: out.summary.warnings.clone(),
+            result: out,
+            path,
+            files,
+            figure_defects,
+        })
+    }
+}
+
+/// The time loop of `sim` with `watch`'s observer and stop flag beside the
+/// history sink.
+fn simulate(
+    sim: &Simulation,
+    watch: Watch<'_>,
+    sink: &mut dyn crate::results::RowSink,
+) -> Result<RunOutput> {
+    let mut stop = watch.stop.cloned();
+    let mut obs: Vec<&mut dyn Observer> = Vec::new();
+    if let Some(s) = stop.as_mut() {
+        obs.push(s);
+    }
+    if let Some(o) = watch.observer {
+        obs.push(o);
+    }
+    let out = sim.run_streaming(&mut obs, Some(sink));
+    if let Some(done) = watch.loop_done {
+        done();
+    }
+    let out = out?;
+    if stop.as_ref().is_some_and(|s| s.raised()) {
+        return Err(Error::Interrupted {
+            time: out.final_state.t,
+            reason: "SIGINT/SIGTERM".into(),
+        });
+    }
+    Ok(out)
+}
+
+/// `trackdyn modes`: the labelled natural frequencies (and, `damped`, the
+/// state-space modes) of the coupled system up to `max_hz`.
+#[derive(Debug)]
+pub struct Modes {
+    req: Request,
+    scenario: Scenario,
+    pub max_hz: f64,
+    pub damped: bool,
+}
+
+impl Modes {
+    /// Load the scenario of `req`.
+    pub fn new(req: Request, max_hz: f64, damped: bool) -> Result<Self> {
+        let scenario = Scenario::load(&req.scenario, &req.set)?;
+        Ok(Modes {
+            req,
+            scenario,
+            max_hz,
+            damped,
+        })
+    }
+
+    /// The scenario as loaded.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Memory and work of the dense eigenproblems.
+    pub fn estimate(&self) -> Estimate {
+        self.scenario.estimate_modes(self.damped)
+    }
+
+    /// Compute and publish.
+    pub fn execute(self) -> Result<Finished<(ModalAnalysis, Simulation)>> {
+        let mut dir = open(&self.req, self.estimate())?;
+        let sc = &self.scenario;
+        let sim = sc.build()?;
+        let res = ModalAnalysis::compute(&sim.system, self.max_hz, self.damped)?;
+        report::modes::write(
+            &sim.system,
+            &report::heading(&sim.title, &sim.subtitle),
+            &res,
+            &mut dir,
+        )?;
+        write_provenance(
+            &mut dir,
+            sc,
+            &self.req.scenario,
+            &self.req.set,
+            &self.req.command,
+        )?;
+        let (path, files, figure_defects) = publish(dir)?;
+        Ok(Finished {
+            result: (res, sim),
+            path,
+            files,
+            warnings: Vec::new(),
+            figure_defects,
+        })
+    }
+}
+
+/// `trackdyn receptance`: the track's and the coupled system's receptances
+/// on a log grid `(f_min, f_max, points)`; `f_max` `None` takes
+/// [`default_max_frequency_hz`](crate::analysis::receptance::default_max_frequency_hz).
+#[derive(Debug)]
+pub struct Receptance {
+    req: Request,
+    scenario: Scenario,
+    pub f_min_hz: f64,
+    pub f_max_hz: Option<f64>,
+    pub points: usize,
+}
+
+impl Receptance {
+    /// Load the scenario of `req`.
+    pub fn new(req: Request, f_min_hz: f64, f_max_hz: Option<f64>, points: usize) -> Result<Self> {
+        let scenario = Scenario::load(&req.scenario, &req.set)?;
+        Ok(Receptance {
+            req,
+            scenario,
+            f_min_hz,
+            f_max_hz,
+            points,
+        })
+    }
+
+    /// Memory and work of the frequency sweep.
+    pub fn estimate(&self) -> Estimate {
+        self.scenario.estimate_receptance(self.points)
+    }
+
+    /// Compute and publish; the warnings say where the grid reaches beyond
+    /// the rail modes kept.
+    pub fn execute(
+        self,
+    ) -> Result<
+        Finished<(
+            ReceptanceAnalysis,
+            report::receptance::ReceptanceSummary,
+            Simulation,
+        )>,
+    > {
+        let mut dir = open(&self.req, self.estimate())?;
+        let sc = &self.scenario;
+        let sim = sc.build()?;
+        let resolved = sim.system.track.rail.resolved_frequency_hz();
+        let f_max = self
+            .f_max_hz
+            .unwrap_or(crate::analysis::receptance::default_max_frequency_hz(
+                &sim.system,
+            ));
+        let grid = (self.f_min_hz, f_max, self.points);
+        ReceptanceAnalysis::check_grid(grid)?;
+        let mut warnings = Vec::new();
+        if f_max > resolved {
+            warnings.push(format!(
+                "--f-max-hz = {f_max} Hz is above {resolved:.0} Hz, 80 % of the highest rail mode kept ({:.0} Hz): the receptance there lacks the modes beyond it; raise track.modes_per_bay",
+                sim.system.track.rail.highest_bending_frequency_hz()
+            ));
+        }
+        let res = ReceptanceAnalysis::compute(&sim.system, grid)?;
+        let summary = report::receptance::write(
+            &report::heading(&sim.title, &sim.subtitle),
+            &res,
+            &warnings,
+            &mut dir,
+        )?;
+        write_provenance(
+            &mut dir,
+            sc,
+            &self.req.scenario,
+            &self.req.set,
+            &self.req.command,
+        )?;
+        let (path, files, figure_defects) = publish(dir)?;
+        Ok(Finished {
+            result: (res, summary, sim),
+            path,
+            files,
+            warnings,
+            figure_defects,
+        })
+    }
+}
