@@ -106,15 +106,6 @@ pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simul
     out.summary.warnings = report_warnings(sc, run);
 }
 
-/// The warnings of a scenario and of its built model, printed, for the
-/// commands that run it without a `summary.json` (`spectrum`).
-pub fn warnings_of(
-    sc: &trackdyn::scenario::Scenario,
-    sim: &trackdyn::simulation::Simulation,
-) -> Vec<String> {
-    report_warnings(sc, sim.model_warnings())
-}
-
 /// `trackdyn check-figures DIR`: every defect of every figure below `dir`,
 /// one a line; an error (exit 1) when there is one.
 pub fn check_figures(dir: &std::path::Path) -> Result<()> {

@@ -7,9 +7,12 @@
 //! Each job is built from a [`Request`] (what the command line says), tells
 //! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
 //! the typed result, where it was published and what to tell the user.
-//! Jobs so far: [`Run`], [`Modes`], [`Receptance`].
+//! Jobs so far: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`].
 
 use std::path::{Path, PathBuf};
+
+pub mod spectrum;
+pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};
 
 use crate::analysis::modes::ModalAnalysis;
 use crate::analysis::receptance::ReceptanceAnalysis;
@@ -170,13 +173,14 @@ impl Run {
         let sc = &self.scenario;
         let sim = sc.build()?;
         let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
-        let mut out = simulate(&sim, watch, &mut history).map_err(|e| Error::Failed {
-            context: format!(
-                "simulation of {} failed; no outputs were written",
-                self.req.scenario.display()
-            ),
-            cause: Box::new(e),
-        })?;
+        let mut out =
+            simulate(&sim, watch, None, Some(&mut history)).map_err(|e| Error::Failed {
+                context: format!(
+                    "simulation of {} failed; no outputs were written",
+                    self.req.scenario.display()
+                ),
+                cause: Box::new(e),
+            })?;
         history.finish()?;
         out.summary.warnings = warnings(sc, std::mem::take(&mut out.summary.warnings));
         report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
@@ -198,22 +202,28 @@ impl Run {
     }
 }
 
-/// The time loop of `sim` with `watch`'s observer and stop flag beside the
-/// history sink.
+/// The time loop of `sim` with `watch`'s observer and stop flag, an
+/// `extra` observer (a recorder) and the history `sink`.
 fn simulate(
     sim: &Simulation,
     watch: Watch<'_>,
-    sink: &mut dyn crate::results::RowSink,
+    extra: Option<&mut dyn Observer>,
+    sink: Option<&mut dyn crate::results::RowSink>,
 ) -> Result<RunOutput> {
     let mut stop = watch.stop.cloned();
-    let mut obs: Vec<&mut dyn Observer> = Vec::new();
-    if let Some(s) = stop.as_mut() {
-        obs.push(s);
-    }
-    if let Some(o) = watch.observer {
-        obs.push(o);
-    }
-    let out = sim.run_streaming(&mut obs, Some(sink));
+    let out = {
+        let mut obs: Vec<&mut dyn Observer> = Vec::new();
+        if let Some(s) = stop.as_mut() {
+            obs.push(s);
+        }
+        if let Some(o) = watch.observer {
+            obs.push(o);
+        }
+        if let Some(e) = extra {
+            obs.push(e);
+        }
+        sim.run_streaming(&mut obs, sink)
+    };
     if let Some(done) = watch.loop_done {
         done();
     }
