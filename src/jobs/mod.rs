@@ -134,6 +134,18 @@ pub fn write_provenance(
     )
 }
 
+/// `e` with `context` before it; an interruption stays itself (the CLI
+/// exits 130 on it, and its message already says nothing was written).
+fn in_context(context: String, e: Error) -> Error {
+    match e {
+        Error::Interrupted { .. } => e,
+        e => Error::Failed {
+            context,
+            cause: Box::new(e),
+        },
+    }
+}
+
 /// The scenario's warnings, then `model` (the model's or the run's own).
 fn warnings(sc: &Scenario, mut model: Vec<String>) -> Vec<String> {
     let mut w = sc.warnings();
@@ -173,14 +185,15 @@ impl Run {
         let sc = &self.scenario;
         let sim = sc.build()?;
         let mut history = report::run::HistoryWriter::create(&mut dir, &sim)?;
-        let mut out =
-            simulate(&sim, watch, None, Some(&mut history)).map_err(|e| Error::Failed {
-                context: format!(
+        let mut out = simulate(&sim, watch, None, Some(&mut history)).map_err(|e| {
+            in_context(
+                format!(
                     "simulation of {} failed; no outputs were written",
                     self.req.scenario.display()
                 ),
-                cause: Box::new(e),
-            })?;
+                e,
+            )
+        })?;
         history.finish()?;
         out.summary.warnings = warnings(sc, std::mem::take(&mut out.summary.warnings));
         report::run::write(&out, sc.output.impact_window_s, &mut dir)?;

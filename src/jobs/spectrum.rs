@@ -196,9 +196,11 @@ impl Spectrum {
                     1,
                     params,
                 )?;
-                simulate(&sim, watch, Some(&mut rec), None).map_err(|e| Error::Failed {
-                    context: format!("simulation of {} failed", self.req.scenario.display()),
-                    cause: Box::new(e),
+                simulate(&sim, watch, Some(&mut rec), None).map_err(|e| {
+                    super::in_context(
+                        format!("simulation of {} failed", self.req.scenario.display()),
+                        e,
+                    )
                 })?;
                 rec.finish()
             }
