@@ -398,6 +398,14 @@ fn command_case(pick: &[usize], dir: &std::path::Path) -> Vec<String> {
     let a = |n: &str| common::analysis(n).display().to_string();
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<String>>();
     let out = dir.join("out").display().to_string();
+    // Two of `opts`, drawn, each with a hostile value.
+    let two_options = |c: &mut Vec<String>, opts: &[&str]| {
+        for k in 0..2 {
+            let opt = opts[pick[3 + k] % opts.len()];
+            c.push(opt.into());
+            c.push(value(opt, 5 + k));
+        }
+    };
     let mut c = match pick[0] % 5 {
         0 => {
             let opts = [
@@ -414,11 +422,7 @@ fn command_case(pick: &[usize], dir: &std::path::Path) -> Vec<String> {
                 ["fra4", "german_high", "iso3095", "fra1+x"][pick[1] % 4],
             ]);
             c.extend(s(&["--method", ["fft", "cosines", "x"][pick[2] % 3]]));
-            for k in 0..2 {
-                let opt = opts[pick[3 + k] % opts.len()];
-                c.push(opt.into());
-                c.push(value(opt, 5 + k));
-            }
+            two_options(&mut c, &opts);
             c
         }
         1 => {
@@ -439,11 +443,7 @@ fn command_case(pick: &[usize], dir: &std::path::Path) -> Vec<String> {
             if pick[1].is_multiple_of(2) {
                 c.push("--predict".into());
             }
-            for k in 0..2 {
-                let opt = opts[pick[3 + k] % opts.len()];
-                c.push(opt.into());
-                c.push(value(opt, 5 + k));
-            }
+            two_options(&mut c, &opts);
             c
         }
         2 => {

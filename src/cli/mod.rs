@@ -258,6 +258,33 @@ pub fn request(c: &Common) -> Result<trackdyn::jobs::Request> {
     })
 }
 
+/// Run a job's time loop of `steps` steps under the CLI's watch: a progress
+/// bar labelled `label` (none with `quiet` or no steps), SIGINT/SIGTERM
+/// stopping the loop cooperatively, and ending the process at once outside
+/// it (after the loop the staging directory is abandoned on a signal).
+pub fn watched<T>(
+    steps: usize,
+    quiet: bool,
+    label: &str,
+    job: impl FnOnce(trackdyn::jobs::Watch<'_>) -> trackdyn::Result<T>,
+) -> Result<T> {
+    let stop = interrupt_flag(steps > 0);
+    let pb = progress(steps, quiet || steps == 0, label);
+    let mut progress = trackdyn::solver::observe::Progress {
+        every: 1000,
+        report: |k| pb.set_position(k as u64),
+    };
+    let mut loop_done = || {
+        pb.finish_and_clear();
+        interrupt_flag(false);
+    };
+    Ok(job(trackdyn::jobs::Watch {
+        observer: Some(&mut progress),
+        stop: Some(&stop),
+        loop_done: Some(&mut loop_done),
+    })?)
+}
+
 /// Print a finished job's warnings and figure defects (stderr, also with
 /// `--quiet`).
 pub fn tell_finished<T>(done: &trackdyn::jobs::Finished<T>) {

@@ -3,27 +3,14 @@
 use anyhow::Result;
 
 use trackdyn::report;
-use trackdyn::solver::observe::Progress;
 
 use crate::Common;
 
 pub fn main(c: &Common) -> Result<()> {
     let job = trackdyn::jobs::Run::new(super::request(c)?)?;
-    let stop = super::interrupt_flag(true);
-    let pb = super::progress(job.scenario().steps(), c.quiet, &super::stem(&c.scenario));
-    let mut progress = Progress {
-        every: 1000,
-        report: |k| pb.set_position(k as u64),
-    };
-    let mut loop_done = || {
-        pb.finish_and_clear();
-        // Outside the time loop a signal ends the process at once.
-        super::interrupt_flag(false);
-    };
-    let done = job.execute(trackdyn::jobs::Watch {
-        observer: Some(&mut progress),
-        stop: Some(&stop),
-        loop_done: Some(&mut loop_done),
+    let steps = job.scenario().steps();
+    let done = super::watched(steps, c.quiet, &super::stem(&c.scenario), |w| {
+        job.execute(w)
     })?;
     super::tell_finished(&done);
     let (out, files, path) = (&done.result, done.files, &done.path);

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 
 use trackdyn::report;
-use trackdyn::solver::observe::Progress;
 
 use crate::LimitArgs;
 
@@ -99,21 +98,7 @@ pub fn main(a: &Args) -> Result<()> {
         predict_points: a.predict.then_some(a.points),
     };
     let job = trackdyn::jobs::Spectrum::new(req, a.from.clone(), options)?;
-    let stop = super::interrupt_flag(job.steps() > 0);
-    let pb = super::progress(job.steps(), a.quiet || job.steps() == 0, &stem);
-    let mut progress = Progress {
-        every: 1000,
-        report: |k| pb.set_position(k as u64),
-    };
-    let mut loop_done = || {
-        pb.finish_and_clear();
-        super::interrupt_flag(false);
-    };
-    let done = job.execute(trackdyn::jobs::Watch {
-        observer: Some(&mut progress),
-        stop: Some(&stop),
-        loop_done: Some(&mut loop_done),
-    })?;
+    let done = super::watched(job.steps(), a.quiet, &stem, |w| job.execute(w))?;
     super::tell_finished(&done);
     let (files, path) = (done.files, &done.path);
     let (spectra, sim) = (&done.result.spectra, &done.result.simulation);

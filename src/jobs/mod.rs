@@ -78,12 +78,27 @@ fn open(req: &Request, mut estimate: Estimate) -> Result<Styled<OutputDir>> {
     Ok(Styled::new(OutputDir::create(&req.out)?, req.style))
 }
 
-/// Publish `dir`: the path, the file count and the figure defects.
-fn publish(dir: Styled<OutputDir>) -> Result<(PathBuf, usize, Vec<String>)> {
+/// The one way a job ends: the provenance written (`scenario.toml`,
+/// `run.json`), `dir` published, and the result returned with where it went
+/// and what to tell the user.
+fn finish<T>(
+    mut dir: Styled<OutputDir>,
+    sc: &Scenario,
+    req: &Request,
+    result: T,
+    warnings: Vec<String>,
+) -> Result<Finished<T>> {
+    write_provenance(&mut dir, sc, &req.scenario, &req.set, &req.command)?;
     let files = dir.file_count();
-    let defects = dir.figure_defects().to_vec();
+    let figure_defects = dir.figure_defects().to_vec();
     let path = dir.files.publish()?;
-    Ok((path, files, defects))
+    Ok(Finished {
+        result,
+        path,
+        files,
+        warnings,
+        figure_defects,
+    })
 }
 
 /// Text for a TOML comment: control characters (a newline in a `--set`
@@ -197,21 +212,8 @@ impl Run {
         history.finish()?;
         out.summary.warnings = warnings(sc, std::mem::take(&mut out.summary.warnings));
         report::run::write(&out, sc.output.impact_window_s, &mut dir)?;
-        write_provenance(
-            &mut dir,
-            sc,
-            &self.req.scenario,
-            &self.req.set,
-            &self.req.command,
-        )?;
-        let (path, files, figure_defects) = publish(dir)?;
-        Ok(Finished {
-            warnings: out.summary.warnings.clone(),
-            result: out,
-            path,
-            files,
-            figure_defects,
-        })
+        let warnings = out.summary.warnings.clone();
+        finish(dir, sc, &self.req, out, warnings)
     }
 }
 
@@ -294,21 +296,7 @@ impl Modes {
             &res,
             &mut dir,
         )?;
-        write_provenance(
-            &mut dir,
-            sc,
-            &self.req.scenario,
-            &self.req.set,
-            &self.req.command,
-        )?;
-        let (path, files, figure_defects) = publish(dir)?;
-        Ok(Finished {
-            result: (res, sim),
-            path,
-            files,
-            warnings: Vec::new(),
-            figure_defects,
-        })
+        finish(dir, sc, &self.req, (res, sim), Vec::new())
     }
 }
 
@@ -378,20 +366,6 @@ impl Receptance {
             &warnings,
             &mut dir,
         )?;
-        write_provenance(
-            &mut dir,
-            sc,
-            &self.req.scenario,
-            &self.req.set,
-            &self.req.command,
-        )?;
-        let (path, files, figure_defects) = publish(dir)?;
-        Ok(Finished {
-            result: (res, summary, sim),
-            path,
-            files,
-            warnings,
-            figure_defects,
-        })
+        finish(dir, sc, &self.req, (res, summary, sim), warnings)
     }
 }

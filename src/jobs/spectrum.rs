@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{open, publish, simulate, warnings, write_provenance, Finished, Request, Watch};
+use super::{finish, open, simulate, warnings, Finished, Request, Watch};
 use crate::analysis::response_spectra::{complete, ResponseSpectra, SpectralOptions};
 use crate::analysis::spectral_checks::{check_history_rate, response_content_hz};
 use crate::analysis::spectrum::{Psd, WelchAccumulator, WelchParams};
@@ -219,25 +219,12 @@ impl Spectrum {
                 "tables_and_figures_s": clock.elapsed().as_secs_f64(),
             }),
         )?;
-        write_provenance(
-            &mut dir,
-            sc,
-            &self.req.scenario,
-            &self.req.set,
-            &self.req.command,
-        )?;
-        let (path, files, figure_defects) = publish(dir)?;
         all_warnings.extend(spectra.warnings.iter().cloned());
-        Ok(Finished {
-            result: SpectrumResult {
-                spectra,
-                simulation: sim,
-            },
-            path,
-            files,
-            warnings: all_warnings,
-            figure_defects,
-        })
+        let result = SpectrumResult {
+            spectra,
+            simulation: sim,
+        };
+        finish(dir, sc, &self.req, result, all_warnings)
     }
 }
 
