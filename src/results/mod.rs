@@ -1,7 +1,8 @@
 //! Recorded results: typed channels ([`channel`]), time histories with their
 //! sample interval ([`history`]), streaming spectra ([`spectra`]), per-wheel
-//! contact statistics ([`stats`]), anti-aliased decimation ([`decimate`])
-//! and the summary of a run ([`summary`]). Recorders are
+//! contact statistics ([`stats`]) and anti-aliased decimation
+//! ([`decimate`]); a run's summary is the simulation's, which reads these
+//! records (nothing here imports the analyses). Recorders are
 //! [`Observer`](crate::solver::observe::Observer)s of the time loop.
 pub mod channel;
 pub mod decimate;
