@@ -98,6 +98,10 @@ pub enum Error {
     /// The run was stopped from outside (signal) before it finished.
     #[error("interrupted at t = {time:.6} s ({reason}); no outputs were written")]
     Interrupted { time: f64, reason: String },
+    /// A rule's message already phrased in the caller's terms (a
+    /// command's option names).
+    #[error("{0}")]
+    Message(String),
     /// A step of a job failed (the cause is part of the message, not a
     /// `source`: an error chain would print it twice).
     #[error("{context}: {cause}")]

@@ -6,7 +6,6 @@ use anyhow::Result;
 
 use trackdyn::model::excitation::profile::{Generation, Method};
 use trackdyn::model::excitation::roughness::{parse_table, Spectrum};
-use trackdyn::output::{Files, OutputDir};
 use trackdyn::scenario::{read_limited, MAX_DATA_BYTES};
 
 /// Arguments of `roughness`.
@@ -117,8 +116,6 @@ pub fn main(a: &Args) -> Result<()> {
         cosines: a.cosines,
         random_amplitudes: a.random_amplitudes,
     };
-    gen.validate("--")
-        .map_err(|e| anyhow::anyhow!("{}", e.to_string().replace("--.", "--").replace('_', "-")))?;
     let safe: String = a
         .spectrum
         .chars()
@@ -128,37 +125,22 @@ pub fn main(a: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("roughness-{safe}-seed{}", a.seed)));
-    let mut estimate = trackdyn::resources::profile(gen.samples(), gen.method, gen.cosines);
-    estimate.flops_hint =
-        Some("; use fewer cosines (--cosines), the fft method, a shorter profile (--length-m) or a coarser --dx-m, or raise --max-gflop".into());
-    estimate.check(
-        &super::limits(&a.limits)?,
-        trackdyn::resources::free_disk_bytes(&target),
+    let job = trackdyn::jobs::Roughness::new(
+        &a.spectrum,
+        gen,
+        target,
+        a.figure.style(),
+        super::limits(&a.limits)?,
+        super::command_line(),
     )?;
+    let estimate = job.check()?;
     if let (false, Some(line)) = (a.quiet, estimate.announcement()) {
         tell!("{line}");
     }
-    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
     let _ = super::interrupt_flag(false);
-    let profile = gen.generate();
-    let summary = trackdyn::report::roughness::write(&a.spectrum, &gen, &profile, &mut dir)?;
-    // args_os: a non-UTF-8 argument (a path) would panic std::env::args.
-    let command: Vec<String> = std::env::args_os()
-        .map(|a| a.to_string_lossy().into_owned())
-        .collect();
-    dir.write_json(
-        "run.json",
-        &serde_json::json!({
-            "tool": "trackdyn",
-            "version": env!("CARGO_PKG_VERSION"),
-            "command": command,
-        }),
-    )?;
-    let files = dir.file_count();
-    let path = super::publish(dir)?;
-    for w in &summary.warnings {
-        tell!("warning: {w}");
-    }
+    let done = job.execute()?;
+    super::tell_finished(&done);
+    let (summary, files, path) = (&done.result, done.files, &done.path);
     if !a.quiet {
         say!(
             "{}: {} samples at {} m over {} m, band {}–{} m, seed {}",

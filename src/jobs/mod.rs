@@ -7,11 +7,13 @@
 //! Each job is built from a [`Request`] (what the command line says), tells
 //! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
 //! the typed result, where it was published and what to tell the user.
-//! Jobs so far: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`].
+//! Jobs so far: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`], [`Roughness`].
 
 use std::path::{Path, PathBuf};
 
+pub mod roughness;
 pub mod spectrum;
+pub use roughness::Roughness;
 pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};
 
 use crate::analysis::modes::ModalAnalysis;
