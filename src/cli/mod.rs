@@ -156,31 +156,9 @@ pub fn simulate(
     extra: Option<&mut dyn trackdyn::solver::observe::Observer>,
     sink: Option<&mut dyn trackdyn::results::RowSink>,
 ) -> Result<trackdyn::simulation::RunOutput> {
-    use trackdyn::solver::observe::{Observer, Progress};
-    let stop = interrupt_flag(true);
-    let pb = progress(sim.settings.steps, quiet, label);
-    let mut progress = Progress {
-        every: 1000,
-        report: |k| pb.set_position(k as u64),
-    };
-    let mut stop_obs = stop.clone();
-    let mut obs: Vec<&mut dyn Observer> = vec![&mut progress, &mut stop_obs];
-    if let Some(e) = extra {
-        obs.push(e);
-    }
-    let out = sim.run_streaming(&mut obs, sink);
-    pb.finish_and_clear();
-    // Outside the time loop a signal ends the process at once.
-    interrupt_flag(false);
-    let out = out?;
-    if stop.raised() {
-        return Err(trackdyn::Error::Interrupted {
-            time: out.final_state.t,
-            reason: "SIGINT/SIGTERM".into(),
-        }
-        .into());
-    }
-    Ok(out)
+    watched(sim.settings.steps, quiet, label, |w| {
+        trackdyn::jobs::simulate(sim, w, extra, sink)
+    })
 }
 
 /// The limits given on the command line, over the defaults.

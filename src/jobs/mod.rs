@@ -220,8 +220,9 @@ impl Run {
 }
 
 /// The time loop of `sim` with `watch`'s observer and stop flag, an
-/// `extra` observer (a recorder) and the history `sink`.
-fn simulate(
+/// `extra` observer (a recorder) and the history `sink`; a raised stop
+/// flag is [`Error::Interrupted`].
+pub fn simulate(
     sim: &Simulation,
     watch: Watch<'_>,
     extra: Option<&mut dyn Observer>,
