@@ -282,6 +282,48 @@ pub fn run(s: &RunSizes) -> Estimate {
     e
 }
 
+/// Output of a report's figures beyond its tables: up to a dozen PNG/SVG
+/// pairs of 100–400 kB each at the default style (bytes).
+pub const REPORT_FIGURES_BYTES: f64 = 4e6;
+
+/// One row of a batch table (`runs.csv`, `sweep.csv`) with its JSON copy:
+/// about ten values of 17 characters, twice (bytes).
+pub const TABLE_ROW_BYTES: f64 = 300.0;
+
+/// The estimate of a batch of independent jobs `each` (the points of a
+/// sweep, the runs of a Monte Carlo) run `threads` at a time: the memory of
+/// the largest `threads` at once plus `kept` (results held until the batch
+/// is done), the sum of the steps and the work, the wall time shared over
+/// the threads, and the report: [`REPORT_FIGURES_BYTES`] and `row_bytes`
+/// per job.
+pub fn batch(
+    job: String,
+    each: impl IntoIterator<Item = Estimate>,
+    threads: usize,
+    kept: f64,
+    row_bytes: f64,
+) -> Estimate {
+    let mut total = Estimate {
+        job,
+        ..Default::default()
+    };
+    let threads = threads.max(1) as f64;
+    let mut count = 0.0;
+    for e in each {
+        total.memory_bytes = total.memory_bytes.max(e.memory_bytes * threads);
+        total.steps += e.steps;
+        total.flops += e.flops;
+        total.seconds += e.seconds / threads;
+        if total.flops_hint.is_none() {
+            total.flops_hint = e.flops_hint;
+        }
+        count += 1.0;
+    }
+    total.memory_bytes += kept;
+    total.output_bytes = REPORT_FIGURES_BYTES + row_bytes * count;
+    total
+}
+
 /// The estimate of `trackdyn bench`: `repeats` times the bare loop and the
 /// whole run beside it (its history streamed to a scratch directory, one
 /// run's files at a time).

@@ -195,7 +195,7 @@ impl Point {
 }
 
 /// A sweep: the scenario, the grid, the analysis.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
     pub vary: Vec<Vary>,
     pub analysis: Analysis,
@@ -436,7 +436,7 @@ pub fn run_row(out: &crate::simulation::RunOutput) -> RunRow {
 /// stream `(master seed, i·2¹⁶ + k)`: a run's seeds depend on the master
 /// seed and the run's index only, so the runs (done in parallel) give the
 /// same results on any thread count and any split into shards.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MonteCarlo {
     pub runs: usize,
     pub seed: u64,
@@ -751,25 +751,103 @@ pub fn shard_range(spec: &str, total: usize) -> Result<std::ops::Range<usize>> {
     Ok((k - 1) * total / n..k * total / n)
 }
 
+/// What every part of one sharded study shares, as its command gave it:
+/// the grid of a sweep, or the runs, seed and draws of a Monte Carlo
+/// (`part.json`'s `study`).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum Study {
+    /// `trackdyn sweep --shard`.
+    Sweep {
+        vary: Vec<Vary>,
+        analysis: Analysis,
+        set: Vec<String>,
+    },
+    /// `trackdyn montecarlo --shard`.
+    MonteCarlo {
+        runs: usize,
+        seed: u64,
+        set: Vec<String>,
+        #[serde(default)]
+        sample: Vec<Sample>,
+        /// The summarised quantities (empty: the largest contact force).
+        #[serde(default)]
+        quantity: Vec<Quantity>,
+    },
+}
+
+impl Study {
+    /// `part.json`'s `kind` of the study.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Study::Sweep { .. } => "sweep",
+            Study::MonteCarlo { .. } => "montecarlo",
+        }
+    }
+
+    /// The overrides every point or run applies.
+    pub fn set(&self) -> &[String] {
+        match self {
+            Study::Sweep { set, .. } | Study::MonteCarlo { set, .. } => set,
+        }
+    }
+
+    /// The study of a sweep.
+    pub fn of_sweep(s: &Sweep) -> Study {
+        Study::Sweep {
+            vary: s.vary.clone(),
+            analysis: s.analysis,
+            set: s.set.clone(),
+        }
+    }
+
+    /// The study of a Monte Carlo summarising `quantities`.
+    pub fn of_monte_carlo(mc: &MonteCarlo, quantities: &[Quantity]) -> Study {
+        Study::MonteCarlo {
+            runs: mc.runs,
+            seed: mc.seed,
+            set: mc.set.clone(),
+            sample: mc.sample.clone(),
+            quantity: quantities.to_vec(),
+        }
+    }
+}
+
 /// The results of one shard, as written to `part.json` and read by `merge`.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Part {
     pub tool: String,
-    /// `"sweep"` or `"montecarlo"`.
+    /// `"sweep"` or `"montecarlo"` (as [`Study::kind`]).
     pub kind: String,
     /// What must be equal in every part of one study: the scenario file as
     /// given, its resolved text, the overrides, the grid or runs and seed.
     pub scenario_path: String,
     pub scenario_resolved: String,
-    pub study: serde_json::Value,
+    pub study: Study,
     pub total: usize,
     pub range: (usize, usize),
+    /// The points ([`Point`]) or runs ([`Realisation`]) of `range`.
     pub results: serde_json::Value,
 }
 
+/// A merged study: the whole grid's points or every run, in index order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Merged {
+    Sweep {
+        sweep: Sweep,
+        points: Vec<Point>,
+    },
+    MonteCarlo {
+        study: MonteCarlo,
+        /// The quantities the study summarises (never empty).
+        quantities: Vec<Quantity>,
+        runs: Vec<Realisation>,
+    },
+}
+
 /// Check that `parts` are one study and cover `0..total` exactly once;
-/// their results in index order.
-pub fn merge_parts(mut parts: Vec<Part>) -> Result<(Part, Vec<serde_json::Value>)> {
+/// the first part and the study's results in index order.
+pub fn merge_parts(mut parts: Vec<Part>) -> Result<(Part, Merged)> {
     let Some(first) = parts.first().cloned() else {
         return Err(Error::invalid(
             "merge",
@@ -792,6 +870,16 @@ pub fn merge_parts(mut parts: Vec<Part>) -> Result<(Part, Vec<serde_json::Value>
                 "is not a part of the same study (kind, resolved scenario, grid or seed, size differ)",
             ));
         }
+    }
+    if first.kind != first.study.kind() {
+        return Err(Error::invalid(
+            "merge",
+            &first.kind,
+            format!(
+                "the part's kind differs from its study, a {}",
+                first.study.kind()
+            ),
+        ));
     }
     parts.sort_by_key(|p| p.range.0);
     let mut next = 0;
@@ -822,5 +910,54 @@ pub fn merge_parts(mut parts: Vec<Part>) -> Result<(Part, Vec<serde_json::Value>
             "the shards do not cover the study",
         ));
     }
-    Ok((first, out))
+    let typed = |e: serde_json::Error| {
+        Error::invalid(
+            "merge",
+            format!("a {} part", first.kind),
+            format!("its results are not those of its kind: {e}"),
+        )
+    };
+    let merged = match &first.study {
+        Study::Sweep {
+            vary,
+            analysis,
+            set,
+        } => Merged::Sweep {
+            sweep: Sweep {
+                vary: vary.clone(),
+                analysis: *analysis,
+                set: set.clone(),
+            },
+            points: out
+                .into_iter()
+                .map(serde_json::from_value)
+                .collect::<std::result::Result<_, _>>()
+                .map_err(typed)?,
+        },
+        Study::MonteCarlo {
+            runs,
+            seed,
+            set,
+            sample,
+            quantity,
+        } => Merged::MonteCarlo {
+            study: MonteCarlo {
+                runs: *runs,
+                seed: *seed,
+                set: set.clone(),
+                sample: sample.clone(),
+            },
+            quantities: if quantity.is_empty() {
+                vec![Quantity::MaxContactForce]
+            } else {
+                quantity.clone()
+            },
+            runs: out
+                .into_iter()
+                .map(serde_json::from_value)
+                .collect::<std::result::Result<_, _>>()
+                .map_err(typed)?,
+        },
+    };
+    Ok((first, merged))
 }

@@ -9,8 +9,8 @@ use super::Realisation;
 use crate::error::{Error, Result};
 
 /// One scalar of a run's results.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(into = "String")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Quantity {
     /// The largest contact force of any wheel (N).
     MaxContactForce,
@@ -34,6 +34,13 @@ pub enum Quantity {
 impl From<Quantity> for String {
     fn from(q: Quantity) -> String {
         q.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Quantity {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Quantity> {
+        Quantity::parse(&s)
     }
 }
 

@@ -18,9 +18,7 @@ use std::sync::{Arc, OnceLock};
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use trackdyn::output::Files;
 use trackdyn::plot::Styled;
-use trackdyn::scenario::Scenario;
 use trackdyn::solver::observe::StopFlag;
 
 use trackdyn::resources::Limits;
@@ -205,17 +203,6 @@ pub fn limits(a: &LimitArgs) -> Result<Limits> {
     Ok(l)
 }
 
-/// `scenario.toml` (resolved) and `run.json` of a command.
-pub fn write_provenance(dir: &mut dyn Files, sc: &Scenario, c: &Common) -> Result<()> {
-    Ok(trackdyn::jobs::write_provenance(
-        dir,
-        sc,
-        &c.scenario,
-        &c.set,
-        &command_line(),
-    )?)
-}
-
 /// The command line, for `run.json` (args_os: a non-UTF-8 argument, a
 /// path, would panic std::env::args; recorded lossily).
 pub fn command_line() -> Vec<String> {
@@ -261,6 +248,24 @@ pub fn watched<T>(
         stop: Some(&stop),
         loop_done: Some(&mut loop_done),
     })?)
+}
+
+/// Print `estimate`'s announcement of a long job (unless `quiet`).
+pub fn announce(estimate: &trackdyn::resources::Estimate, quiet: bool) {
+    if let (false, Some(line)) = (quiet, estimate.announcement()) {
+        tell!("{line}");
+    }
+}
+
+/// "`kind` part a..b of N: wrote PATH".
+pub fn say_part(kind: &str, s: &trackdyn::jobs::Shard, path: &Path) {
+    say!(
+        "{kind} part {}..{} of {}: wrote {}",
+        s.range.start,
+        s.range.end,
+        s.total,
+        path.display()
+    );
 }
 
 /// Print a finished job's warnings and figure defects (stderr, also with

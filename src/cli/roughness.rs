@@ -134,9 +134,7 @@ pub fn main(a: &Args) -> Result<()> {
         super::command_line(),
     )?;
     let estimate = job.check()?;
-    if let (false, Some(line)) = (a.quiet, estimate.announcement()) {
-        tell!("{line}");
-    }
+    super::announce(&estimate, a.quiet);
     let _ = super::interrupt_flag(false);
     let done = job.execute()?;
     super::tell_finished(&done);

@@ -2,14 +2,11 @@
 //! (or its modes computed) in parallel; `sweep.csv`, `sweep.json`, figures.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Result;
 
-use trackdyn::batch::{Analysis, Sweep, Vary};
-use trackdyn::output::OutputDir;
-use trackdyn::report;
-use trackdyn::resources::{free_disk_bytes, Estimate};
+use trackdyn::batch::{Analysis, Vary};
+use trackdyn::jobs;
 
 /// Arguments of `sweep`.
 #[derive(clap::Args, Debug)]
@@ -52,111 +49,50 @@ pub fn main(args: &Args) -> Result<()> {
     // 130 (they were left beside --out).
     let _ = super::interrupt_flag(false);
     let a = &args.common;
-    let sweep = Sweep {
-        vary: args
-            .vary
-            .iter()
-            .map(|v| Vary::parse(v))
-            .collect::<Result<_, _>>()?,
-        analysis: match args.analysis {
-            AnalysisArg::Run => Analysis::Run,
-            AnalysisArg::Modes => Analysis::Modes,
-            AnalysisArg::Receptance => Analysis::Receptance,
-        },
-        set: a.set.clone(),
+    let mut req = super::request(a)?;
+    if a.out.is_none() {
+        req.out = PathBuf::from("out").join(format!("{}-sweep", super::stem(&a.scenario)));
+    }
+    let vary = args
+        .vary
+        .iter()
+        .map(|v| Vary::parse(v))
+        .collect::<Result<_, _>>()?;
+    let analysis = match args.analysis {
+        AnalysisArg::Run => Analysis::Run,
+        AnalysisArg::Modes => Analysis::Modes,
+        AnalysisArg::Receptance => Analysis::Receptance,
     };
-    let all = sweep.points()?;
-    let range = match &args.shard {
-        Some(spec) => trackdyn::batch::shard_range(spec, all.len())?,
-        None => 0..all.len(),
-    };
-    let points = all[range.clone()].to_vec();
-    let target = a.out.clone().unwrap_or_else(|| {
-        PathBuf::from("out").join(format!("{}-sweep", super::stem(&a.scenario)))
-    });
-    // The whole sweep's work, and the memory of the points run at once.
-    let threads = rayon::current_num_threads().min(points.len()) as f64;
-    let mut total = Estimate {
-        job: format!("sweep of {} points", points.len()),
-        ..Default::default()
-    };
-    let mut kept = 0.0;
-    for p in &points {
-        let sc = sweep.scenario(&a.scenario, p)?;
-        let e = match sweep.analysis {
-            Analysis::Run => sc.estimate_run(),
-            Analysis::Modes => sc.estimate_modes(false),
-            Analysis::Receptance => sc.estimate_receptance(trackdyn::batch::RECEPTANCE_GRID.1),
-        };
-        total.memory_bytes = total.memory_bytes.max(e.memory_bytes * threads);
-        total.steps += e.steps;
-        total.flops += e.flops;
-        total.seconds += e.seconds / threads;
-        // Each point's modes and shapes are kept for tracking until the
-        // grid is done: at most one mode per DOF.
-        if sweep.analysis != Analysis::Run {
-            let dofs = sc.run_sizes().dofs;
-            kept += trackdyn::analysis::modes::tracking::ModeSet::bytes(dofs, dofs);
-        }
-    }
-    total.memory_bytes += kept;
-    total.output_bytes = 4e6;
-    total.check(&super::limits(&a.limits)?, free_disk_bytes(&target))?;
-    if let (false, Some(line)) = (a.quiet, total.announcement()) {
-        tell!("{line}");
-    }
-    let mut dir = trackdyn::plot::Styled::new(OutputDir::create(&target)?, a.figure.style());
-    let pb = super::progress(points.len(), a.quiet, "sweep");
-    let done = AtomicUsize::new(0);
-    let mut results = sweep.run_range(&a.scenario, range.clone(), &|| {
-        done.fetch_add(1, Ordering::Relaxed);
-        pb.inc(1);
-    })?;
-    pb.finish_and_clear();
-    let base = trackdyn::scenario::Scenario::load(&a.scenario, &a.set)?;
-    if args.shard.is_some() {
-        let study = serde_json::json!({
-            "vary": sweep.vary, "analysis": sweep.analysis, "set": sweep.set,
-        });
-        return super::merge::write_part(
-            "sweep",
-            a,
-            &base,
-            study,
-            all.len(),
-            range,
-            serde_json::to_value(&results)?,
-            dir,
-        );
-    }
-    let warnings = trackdyn::batch::tracked::track(&sweep.vary, &mut results);
-    for w in &warnings {
-        tell!("warning: {w}");
-    }
-    report::sweep::write(
-        &sweep,
-        &results,
-        &base.title,
-        &args.modes,
-        &warnings,
-        &mut dir,
+    let job = jobs::Sweep::new(
+        req,
+        vary,
+        analysis,
+        args.modes.clone(),
+        args.shard.as_deref(),
     )?;
-    super::write_provenance(&mut dir, &base, a)?;
-    let files = dir.file_count();
-    let path = super::publish(dir)?;
+    super::announce(&job.estimate()?, a.quiet);
+    let pb = super::progress(job.range().len(), a.quiet, "sweep");
+    let done = job.execute(&|| pb.inc(1))?;
+    pb.finish_and_clear();
+    super::tell_finished(&done);
     if !a.quiet {
-        say!(
-            "{}: {} points ({}), wrote {files} files to {}",
-            base.title,
-            results.len(),
-            sweep
-                .vary
-                .iter()
-                .map(|v| format!("{} × {}", v.key, v.values.len()))
-                .collect::<Vec<_>>()
-                .join(", "),
-            path.display()
-        );
+        let r = &done.result;
+        match &r.shard {
+            Some(s) => super::say_part("sweep", s, &done.path),
+            None => say!(
+                "{}: {} points ({}), wrote {} files to {}",
+                r.title,
+                r.points.len(),
+                r.sweep
+                    .vary
+                    .iter()
+                    .map(|v| format!("{} × {}", v.key, v.values.len()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                done.files,
+                done.path.display()
+            ),
+        }
     }
     Ok(())
 }

@@ -7,12 +7,15 @@
 //! Each job is built from a [`Request`] (what the command line says), tells
 //! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
 //! the typed result, where it was published and what to tell the user.
-//! Jobs so far: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`], [`Roughness`].
+//! Jobs: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`], [`Roughness`],
+//! [`Sweep`], [`MonteCarlo`], [`Merge`].
 
 use std::path::{Path, PathBuf};
 
+pub mod batch;
 pub mod roughness;
 pub mod spectrum;
+pub use batch::{Merge, MergeResult, MonteCarlo, MonteCarloResult, Shard, Sweep, SweepResult};
 pub use roughness::Roughness;
 pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};
 
