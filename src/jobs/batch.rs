@@ -320,7 +320,7 @@ impl MonteCarlo {
 #[derive(Debug)]
 pub enum MergeResult {
     Sweep(SweepResult),
-    MonteCarlo(MonteCarloResult),
+    MonteCarlo(Box<MonteCarloResult>),
 }
 
 impl MergeResult {
@@ -449,7 +449,7 @@ impl Merge {
                     dir,
                     &self.base,
                     &self.req,
-                    MergeResult::MonteCarlo(result),
+                    MergeResult::MonteCarlo(Box::new(result)),
                     warnings,
                 )
             }
