@@ -152,6 +152,8 @@ enum Command {
         quiet: bool,
         #[command(flatten)]
         figure: FigureArgs,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// A grid of one or two scenario values, every point run (or its modes
     /// computed) in parallel: sweep.csv, sweep.json, figures.
@@ -238,7 +240,8 @@ fn main() -> ExitCode {
             analyses,
             quiet,
             figure,
-        } => cli::figures::main(&analyses, &out, quiet, figure.style()),
+            limits,
+        } => cli::figures::main(&analyses, &out, quiet, figure.style(), &limits),
         Command::Config { scenario, set } => cli::config(&scenario, &set),
         Command::Schema { json } => cli::schema(json),
         Command::CheckFigures { dir } => cli::check_figures(&dir),

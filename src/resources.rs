@@ -102,6 +102,18 @@ impl Estimate {
         }
     }
 
+    /// This job, then `next` (the same memory freed and reused): the larger
+    /// peak memory, the sums of the rest.
+    pub fn then(mut self, next: Estimate) -> Estimate {
+        self.memory_bytes = self.memory_bytes.max(next.memory_bytes);
+        self.steps += next.steps;
+        self.flops += next.flops;
+        self.output_bytes += next.output_bytes;
+        self.seconds += next.seconds;
+        self.flops_hint = self.flops_hint.or(next.flops_hint);
+        self
+    }
+
     /// Jobs estimated to take longer than this (s of wall time) say so
     /// before they start.
     pub const ANNOUNCE_S: f64 = 20.0;

@@ -18,7 +18,6 @@ use std::sync::{Arc, OnceLock};
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use trackdyn::plot::Styled;
 use trackdyn::solver::observe::StopFlag;
 
 use trackdyn::resources::Limits;
@@ -77,33 +76,6 @@ pub fn interrupt_flag(cooperative: bool) -> StopFlag {
     .clone()
 }
 
-/// Publish `dir` after printing, as warnings, what the figure check found
-/// in the figures written there.
-pub fn publish(dir: Styled<trackdyn::output::OutputDir>) -> Result<std::path::PathBuf> {
-    for d in dir.figure_defects() {
-        tell!("warning: figure {d}");
-    }
-    Ok(dir.files.publish()?)
-}
-
-/// The scenario's warnings before `model` (the model's own), all printed
-/// to stderr (also with `--quiet`).
-fn report_warnings(sc: &trackdyn::scenario::Scenario, mut model: Vec<String>) -> Vec<String> {
-    let mut w = sc.warnings();
-    w.append(&mut model);
-    for line in &w {
-        tell!("warning: {line}");
-    }
-    w
-}
-
-/// Put the scenario's warnings before the run's own in `out`'s summary
-/// and print them all.
-pub fn add_warnings(sc: &trackdyn::scenario::Scenario, out: &mut trackdyn::simulation::RunOutput) {
-    let run = std::mem::take(&mut out.summary.warnings);
-    out.summary.warnings = report_warnings(sc, run);
-}
-
 /// `trackdyn check-figures DIR`: every defect of every figure below `dir`,
 /// one a line; an error (exit 1) when there is one.
 pub fn check_figures(dir: &std::path::Path) -> Result<()> {
@@ -143,20 +115,6 @@ pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
         tell!("warning: {w}");
     }
     Ok(())
-}
-
-/// Run a simulation with a progress bar (unless `quiet`) and the interrupt
-/// flag; an interrupted run is an error.
-pub fn simulate(
-    sim: &trackdyn::simulation::Simulation,
-    quiet: bool,
-    label: &str,
-    extra: Option<&mut dyn trackdyn::solver::observe::Observer>,
-    sink: Option<&mut dyn trackdyn::results::RowSink>,
-) -> Result<trackdyn::simulation::RunOutput> {
-    watched(sim.settings.steps, quiet, label, |w| {
-        trackdyn::jobs::simulate(sim, w, extra, sink)
-    })
 }
 
 /// The limits given on the command line, over the defaults.
@@ -223,31 +181,48 @@ pub fn request(c: &Common) -> Result<trackdyn::jobs::Request> {
     })
 }
 
-/// Run a job's time loop of `steps` steps under the CLI's watch: a progress
-/// bar labelled `label` (none with `quiet` or no steps), SIGINT/SIGTERM
-/// stopping the loop cooperatively, and ending the process at once outside
-/// it (after the loop the staging directory is abandoned on a signal).
+/// The CLI's watch over a job's time loops: a progress bar labelled by
+/// the loop (none with `quiet` or no steps), SIGINT/SIGTERM stopping the
+/// loop cooperatively, and ending the process at once outside it (after
+/// the loop the staging directory is abandoned on a signal).
+pub struct Console {
+    pub quiet: bool,
+}
+
+impl trackdyn::jobs::Watcher for Console {
+    fn watch<T>(
+        &mut self,
+        label: &str,
+        steps: usize,
+        run: impl FnOnce(trackdyn::jobs::Watch<'_>) -> trackdyn::Result<T>,
+    ) -> trackdyn::Result<T> {
+        let stop = interrupt_flag(steps > 0);
+        let pb = progress(steps, self.quiet || steps == 0, label);
+        let mut progress = trackdyn::solver::observe::Progress {
+            every: 1000,
+            report: |k| pb.set_position(k as u64),
+        };
+        let mut loop_done = || {
+            pb.finish_and_clear();
+            interrupt_flag(false);
+        };
+        run(trackdyn::jobs::Watch {
+            observer: Some(&mut progress),
+            stop: Some(&stop),
+            loop_done: Some(&mut loop_done),
+        })
+    }
+}
+
+/// Run a job's time loop of `steps` steps under the [`Console`]'s watch.
 pub fn watched<T>(
     steps: usize,
     quiet: bool,
     label: &str,
     job: impl FnOnce(trackdyn::jobs::Watch<'_>) -> trackdyn::Result<T>,
 ) -> Result<T> {
-    let stop = interrupt_flag(steps > 0);
-    let pb = progress(steps, quiet || steps == 0, label);
-    let mut progress = trackdyn::solver::observe::Progress {
-        every: 1000,
-        report: |k| pb.set_position(k as u64),
-    };
-    let mut loop_done = || {
-        pb.finish_and_clear();
-        interrupt_flag(false);
-    };
-    Ok(job(trackdyn::jobs::Watch {
-        observer: Some(&mut progress),
-        stop: Some(&stop),
-        loop_done: Some(&mut loop_done),
-    })?)
+    use trackdyn::jobs::Watcher as _;
+    Ok(Console { quiet }.watch(label, steps, job)?)
 }
 
 /// Print `estimate`'s announcement of a long job (unless `quiet`).

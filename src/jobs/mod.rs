@@ -8,14 +8,16 @@
 //! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
 //! the typed result, where it was published and what to tell the user.
 //! Jobs: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`], [`Roughness`],
-//! [`Sweep`], [`MonteCarlo`], [`Merge`].
+//! [`Sweep`], [`MonteCarlo`], [`Merge`], [`Figures`].
 
 use std::path::{Path, PathBuf};
 
 pub mod batch;
+pub mod figures;
 pub mod roughness;
 pub mod spectrum;
 pub use batch::{Merge, MergeResult, MonteCarlo, MonteCarloResult, Shard, Sweep, SweepResult};
+pub use figures::{Figures, FiguresResult};
 pub use roughness::Roughness;
 pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};
 
@@ -73,6 +75,33 @@ pub struct Watch<'a> {
     pub observer: Option<&'a mut dyn Observer>,
     pub stop: Option<&'a StopFlag>,
     pub loop_done: Option<&'a mut dyn FnMut()>,
+}
+
+/// Who watches the time loops of a job that runs several ([`Figures`]):
+/// `watch` is given each loop's label and step count and runs it with the
+/// [`Watch`] it chooses (a progress bar, a stop flag).
+pub trait Watcher {
+    /// Run `run` (one time loop of `steps` steps, called `label`) watched.
+    fn watch<T>(
+        &mut self,
+        label: &str,
+        steps: usize,
+        run: impl FnOnce(Watch<'_>) -> Result<T>,
+    ) -> Result<T>;
+}
+
+/// No one watches: the loops run to their end.
+pub struct Unwatched;
+
+impl Watcher for Unwatched {
+    fn watch<T>(
+        &mut self,
+        _: &str,
+        _: usize,
+        run: impl FnOnce(Watch<'_>) -> Result<T>,
+    ) -> Result<T> {
+        run(Watch::default())
+    }
 }
 
 /// Check `estimate` against the request's limits and the free space where

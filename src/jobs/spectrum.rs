@@ -188,21 +188,10 @@ impl Spectrum {
                 params,
             )?,
             None => {
-                let mut rec = SpectrumRecorder::new(
-                    channels.clone(),
-                    sim.settings.monitor_sleeper,
-                    settings.settle_s,
-                    dt_run,
-                    1,
-                    params,
-                )?;
-                simulate(&sim, watch, Some(&mut rec), None).map_err(|e| {
-                    super::in_context(
-                        format!("simulation of {} failed", self.req.scenario.display()),
-                        e,
-                    )
-                })?;
-                rec.finish()
+                run_recording(&sim, &channels, settings.settle_s, params, watch, || {
+                    format!("simulation of {} failed", self.req.scenario.display())
+                })?
+                .1
             }
         };
         let run_s = clock.elapsed().as_secs_f64();
@@ -226,6 +215,30 @@ impl Spectrum {
         };
         finish(dir, sc, &self.req, result, all_warnings)
     }
+}
+
+/// A run of `sim` with every step of `channels` after `settle_s` streamed
+/// into Welch accumulators: the run's output and the PSDs. A failure is
+/// put in `context`.
+pub fn run_recording(
+    sim: &Simulation,
+    channels: &[Channel],
+    settle_s: f64,
+    params: WelchParams,
+    watch: Watch<'_>,
+    context: impl FnOnce() -> String,
+) -> Result<(crate::simulation::RunOutput, Vec<(Channel, Psd)>)> {
+    let mut rec = SpectrumRecorder::new(
+        channels.to_vec(),
+        sim.settings.monitor_sleeper,
+        settle_s,
+        sim.settings.newmark.dt,
+        1,
+        params,
+    )?;
+    let out =
+        simulate(sim, watch, Some(&mut rec), None).map_err(|e| super::in_context(context(), e))?;
+    Ok((out, rec.finish()))
 }
 
 /// The PSDs of `channels` from a finished run's `history.csv` (rows every

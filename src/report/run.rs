@@ -23,8 +23,19 @@ pub fn write(
     impact_window: Option<[f64; 2]>,
     dir: &mut dyn FigureFiles,
 ) -> Result<()> {
-    dir.write_json("summary.json", &out.summary)?;
     dir.write_json("timing.json", &out.timing)?;
+    write_results(out, impact_window, dir)
+}
+
+/// `summary.json` and the figures of a run: what [`write`] writes but the
+/// timing (which differs from run to run; the committed `figures/` leave it
+/// out).
+pub fn write_results(
+    out: &RunOutput,
+    impact_window: Option<[f64; 2]>,
+    dir: &mut dyn FigureFiles,
+) -> Result<()> {
+    dir.write_json("summary.json", &out.summary)?;
     for (name, fig) in charts(out, impact_window) {
         render_figure(&fig, name, dir)?;
     }
