@@ -7,7 +7,7 @@
 //! for byte.
 
 use std::ops::Range;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::{finish, open, Finished, Request};
 use crate::analysis::modes::tracking::ModeSet;
@@ -44,6 +44,46 @@ fn shard_of(spec: Option<&str>, total: usize) -> Result<Option<Shard>> {
 /// Threads a batch of `count` independent jobs runs on at once.
 fn threads(count: usize) -> usize {
     rayon::current_num_threads().min(count.max(1))
+}
+
+/// The work of the sweep's `points` of the scenario file `path` and the
+/// memory of the points run at once (and, for modes and receptance, of
+/// every point's modes kept for the tracking: at most one mode per DOF);
+/// every point's scenario is loaded and checked.
+pub fn sweep_estimate(sweep: &batch::Sweep, path: &Path, points: &[Vec<f64>]) -> Result<Estimate> {
+    let mut kept = 0.0;
+    let mut each = Vec::with_capacity(points.len());
+    for p in points {
+        let sc = sweep.scenario(path, p)?;
+        each.push(match sweep.analysis {
+            Analysis::Run => sc.estimate_run(),
+            Analysis::Modes => sc.estimate_modes(false),
+            Analysis::Receptance => sc.estimate_receptance(batch::RECEPTANCE_GRID.1),
+        });
+        if sweep.analysis != Analysis::Run {
+            let dofs = sc.run_sizes().dofs;
+            kept += ModeSet::bytes(dofs, dofs);
+        }
+    }
+    Ok(resources::batch(
+        format!("sweep of {} points", points.len()),
+        each,
+        threads(points.len()),
+        kept,
+        TABLE_ROW_BYTES,
+    ))
+}
+
+/// The work of `count` runs like `first` (run 0 of a Monte Carlo) and the
+/// memory of those run at once.
+pub fn monte_carlo_estimate(first: &Scenario, count: usize) -> Estimate {
+    resources::batch(
+        format!("Monte Carlo of {count} runs"),
+        std::iter::repeat_n(first.estimate_run(), count),
+        threads(count),
+        0.0,
+        TABLE_ROW_BYTES,
+    )
 }
 
 /// A shard's `part.json`, then the one finish path (provenance, publish).
@@ -134,33 +174,10 @@ impl Sweep {
             .map_or(0..self.grid.len(), |s| s.range.clone())
     }
 
-    /// The whole sweep's work and the memory of the points run at once
-    /// (and, for modes and receptance, of every point's modes kept for the
-    /// tracking: at most one mode per DOF); every point's scenario is
-    /// checked.
+    /// The whole sweep's work; every point's scenario is checked
+    /// ([`sweep_estimate`]).
     pub fn estimate(&self) -> Result<Estimate> {
-        let points = &self.grid[self.range()];
-        let mut kept = 0.0;
-        let mut each = Vec::with_capacity(points.len());
-        for p in points {
-            let sc = self.sweep.scenario(&self.req.scenario, p)?;
-            each.push(match self.sweep.analysis {
-                Analysis::Run => sc.estimate_run(),
-                Analysis::Modes => sc.estimate_modes(false),
-                Analysis::Receptance => sc.estimate_receptance(batch::RECEPTANCE_GRID.1),
-            });
-            if self.sweep.analysis != Analysis::Run {
-                let dofs = sc.run_sizes().dofs;
-                kept += ModeSet::bytes(dofs, dofs);
-            }
-        }
-        Ok(resources::batch(
-            format!("sweep of {} points", points.len()),
-            each,
-            threads(points.len()),
-            kept,
-            TABLE_ROW_BYTES,
-        ))
+        sweep_estimate(&self.sweep, &self.req.scenario, &self.grid[self.range()])
     }
 
     /// Run the points (`done` after each, from any thread) and publish the
@@ -271,18 +288,9 @@ impl MonteCarlo {
             .map_or(0..self.mc.runs, |s| s.range.clone())
     }
 
-    /// The runs' work and the memory of those run at once (run 0's
-    /// estimate for each).
+    /// The runs' work ([`monte_carlo_estimate`]).
     pub fn estimate(&self) -> Estimate {
-        let count = self.range().len();
-        let one = self.first.estimate_run();
-        resources::batch(
-            format!("Monte Carlo of {count} runs"),
-            std::iter::repeat_n(one, count),
-            threads(count),
-            0.0,
-            TABLE_ROW_BYTES,
-        )
+        monte_carlo_estimate(&self.first, self.range().len())
     }
 
     /// Run (`done` after each run, from any thread) and publish the report,

@@ -35,61 +35,80 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
 /// The rough-track study's scenario stem.
 pub const ROUGH_TRACK: &str = "rough-track-fra4";
 
-/// The sweeps: the folder, the scenario stem, the analysis and the varied
-/// keys. Example 4's dipped joint over speed (P1, P2, the Jenkins P2) and
-/// over speed and pad stiffness (heat maps); Newton & Clark's track over
-/// pad stiffness, its modes tracked by shape and its receptance peaks.
-const SWEEPS: [(&str, &str, Analysis, &[&str]); 4] = [
-    (
-        "sweep-zhai-1996-speed",
-        "zhai-1996",
-        Analysis::Run,
-        &["run.speed_kmh=20:150:10"],
-    ),
-    (
-        "sweep-zhai-1996-speed-pads",
-        "zhai-1996",
-        Analysis::Run,
-        &[
+/// A sweep of `figures`: its folder, scenario stem, analysis and varied
+/// keys (`--vary` syntax).
+struct SweepStudy {
+    folder: &'static str,
+    stem: &'static str,
+    analysis: Analysis,
+    vary: &'static [&'static str],
+}
+
+/// Example 4's dipped joint over speed (P1, P2, the Jenkins P2) and over
+/// speed and pad stiffness (heat maps); Newton & Clark's track over pad
+/// stiffness, its modes tracked by shape and its receptance peaks.
+const SWEEPS: [SweepStudy; 4] = [
+    SweepStudy {
+        folder: "sweep-zhai-1996-speed",
+        stem: "zhai-1996",
+        analysis: Analysis::Run,
+        vary: &["run.speed_kmh=20:150:10"],
+    },
+    SweepStudy {
+        folder: "sweep-zhai-1996-speed-pads",
+        stem: "zhai-1996",
+        analysis: Analysis::Run,
+        vary: &[
             "run.speed_kmh=40:120:20",
             "pad.stiffness_n_per_m=100e6,200e6,400e6",
         ],
-    ),
-    (
-        "sweep-newton-clark-1979-pads",
-        "newton-clark-1979",
-        Analysis::Modes,
-        &["pad.stiffness_n_per_m=50e6:500e6:25e6"],
-    ),
-    (
-        "sweep-newton-clark-1979-pads-receptance",
-        "newton-clark-1979",
-        Analysis::Receptance,
-        &["pad.stiffness_n_per_m=50e6:500e6:75e6"],
-    ),
+    },
+    SweepStudy {
+        folder: "sweep-newton-clark-1979-pads",
+        stem: "newton-clark-1979",
+        analysis: Analysis::Modes,
+        vary: &["pad.stiffness_n_per_m=50e6:500e6:25e6"],
+    },
+    SweepStudy {
+        folder: "sweep-newton-clark-1979-pads-receptance",
+        stem: "newton-clark-1979",
+        analysis: Analysis::Receptance,
+        vary: &["pad.stiffness_n_per_m=50e6:500e6:75e6"],
+    },
 ];
 
-/// The Monte Carlo studies: the folder, the scenario stem, runs,
-/// overrides, draws and the summarised quantity. 100 realisations of 100 m
-/// of FRA class 4 track at 100 km/h; Example 4's dipped joint on random
-/// pads (lognormal, mean 44 MN/m, cov 0.3), 30 runs, for P2.
-const MONTE_CARLOS: [(&str, &str, usize, &[&str], &[&str], Quantity); 2] = [
-    (
-        "montecarlo-rough-track-fra4",
-        ROUGH_TRACK,
-        100,
-        &["run.distance_m=100", "run.speed_kmh=100"],
-        &[],
-        Quantity::MaxContactForce,
-    ),
-    (
-        "montecarlo-zhai-1996-p2",
-        "zhai-1996",
-        30,
-        &[],
-        &["pad.stiffness_n_per_m=lognormal:44e6:0.3"],
-        Quantity::P2,
-    ),
+/// A Monte Carlo study of `figures`: its folder, scenario stem, runs
+/// (master seed 1), overrides, draws (`--sample` syntax) and summarised
+/// quantity.
+struct MonteCarloStudy {
+    folder: &'static str,
+    stem: &'static str,
+    runs: usize,
+    set: &'static [&'static str],
+    sample: &'static [&'static str],
+    quantity: Quantity,
+}
+
+/// 100 realisations of 100 m of FRA class 4 track at 100 km/h; Example
+/// 4's dipped joint on random pads (lognormal, mean 44 MN/m, cov 0.3), 30
+/// runs, for P2.
+const MONTE_CARLOS: [MonteCarloStudy; 2] = [
+    MonteCarloStudy {
+        folder: "montecarlo-rough-track-fra4",
+        stem: ROUGH_TRACK,
+        runs: 100,
+        set: &["run.distance_m=100", "run.speed_kmh=100"],
+        sample: &[],
+        quantity: Quantity::MaxContactForce,
+    },
+    MonteCarloStudy {
+        folder: "montecarlo-zhai-1996-p2",
+        stem: "zhai-1996",
+        runs: 30,
+        set: &[],
+        sample: &["pad.stiffness_n_per_m=lognormal:44e6:0.3"],
+        quantity: Quantity::P2,
+    },
 ];
 
 /// One folder written: where, how many files, what the figure check found.
@@ -133,20 +152,25 @@ impl Figures {
         Scenario::load(&self.analyses.join(format!("{stem}.toml")), set)
     }
 
-    fn sweep(analysis: Analysis, vary: &[&str]) -> Result<batch::Sweep> {
+    fn sweep(s: &SweepStudy) -> Result<batch::Sweep> {
         Ok(batch::Sweep {
-            vary: vary.iter().map(|v| Vary::parse(v)).collect::<Result<_>>()?,
-            analysis,
+            vary: s
+                .vary
+                .iter()
+                .map(|v| Vary::parse(v))
+                .collect::<Result<_>>()?,
+            analysis: s.analysis,
             set: Vec::new(),
         })
     }
 
-    fn monte_carlo(runs: usize, set: &[&str], sample: &[&str]) -> Result<batch::MonteCarlo> {
+    fn monte_carlo(m: &MonteCarloStudy) -> Result<batch::MonteCarlo> {
         Ok(batch::MonteCarlo {
-            runs,
+            runs: m.runs,
             seed: 1,
-            set: set.iter().map(|s| s.to_string()).collect(),
-            sample: sample
+            set: m.set.iter().map(|s| s.to_string()).collect(),
+            sample: m
+                .sample
                 .iter()
                 .map(|s| Sample::parse(s))
                 .collect::<Result<_>>()?,
@@ -166,41 +190,19 @@ impl Figures {
         let rough = self.scenario(ROUGH_TRACK, &[])?;
         parts.push(rough.estimate_run());
         parts.push(rough.estimate_receptance(2000));
-        let threads = rayon::current_num_threads();
-        for (_, stem, analysis, vary) in SWEEPS {
-            let sweep = Self::sweep(analysis, vary)?;
-            let path = self.analyses.join(format!("{stem}.toml"));
-            let each = sweep
-                .points()?
-                .iter()
-                .map(|p| {
-                    let sc = sweep.scenario(&path, p)?;
-                    Ok(match analysis {
-                        Analysis::Run => sc.estimate_run(),
-                        Analysis::Modes => sc.estimate_modes(false),
-                        Analysis::Receptance => sc.estimate_receptance(batch::RECEPTANCE_GRID.1),
-                    })
-                })
-                .collect::<Result<Vec<_>>>()?;
-            let n = each.len();
-            parts.push(resources::batch(
-                String::new(),
-                each,
-                threads.min(n),
-                0.0,
-                resources::TABLE_ROW_BYTES,
-            ));
+        for st in &SWEEPS {
+            let sweep = Self::sweep(st)?;
+            let path = self.analyses.join(format!("{}.toml", st.stem));
+            parts.push(super::batch::sweep_estimate(
+                &sweep,
+                &path,
+                &sweep.points()?,
+            )?);
         }
-        for (_, stem, runs, set, sample, _) in MONTE_CARLOS {
-            let mc = Self::monte_carlo(runs, set, sample)?;
-            let (sc, _, _) = mc.scenario(&self.analyses.join(format!("{stem}.toml")), 0)?;
-            parts.push(resources::batch(
-                String::new(),
-                std::iter::repeat_n(sc.estimate_run(), runs),
-                threads.min(runs),
-                0.0,
-                resources::TABLE_ROW_BYTES,
-            ));
+        for m in &MONTE_CARLOS {
+            let mc = Self::monte_carlo(m)?;
+            let (sc, _, _) = mc.scenario(&self.analyses.join(format!("{}.toml", m.stem)), 0)?;
+            parts.push(super::batch::monte_carlo_estimate(&sc, m.runs));
         }
         let mut total = parts
             .into_iter()
@@ -222,27 +224,27 @@ impl Figures {
             done.examples.push((name.to_string(), summary));
         }
         self.rough_track(watcher, &mut done)?;
-        for (folder, stem, analysis, vary) in SWEEPS {
-            let sweep = Self::sweep(analysis, vary)?;
-            let path = self.analyses.join(format!("{stem}.toml"));
+        for st in &SWEEPS {
+            let sweep = Self::sweep(st)?;
+            let path = self.analyses.join(format!("{}.toml", st.stem));
             let mut points = sweep.run(&path, &|| {})?;
-            let warnings = if analysis == Analysis::Run {
+            let warnings = if st.analysis == Analysis::Run {
                 Vec::new()
             } else {
                 batch::tracked::track(&sweep.vary, &mut points)
             };
-            let title = self.scenario(stem, &[])?.title;
-            let mut dir = self.create(folder)?;
+            let title = self.scenario(st.stem, &[])?.title;
+            let mut dir = self.create(st.folder)?;
             report::sweep::write(&sweep, &points, &title, &[], &warnings, &mut dir)?;
             self.publish(dir, &mut done)?;
         }
-        for (folder, stem, runs, set, sample, quantity) in MONTE_CARLOS {
-            let mc = Self::monte_carlo(runs, set, sample)?;
-            let path = self.analyses.join(format!("{stem}.toml"));
+        for m in &MONTE_CARLOS {
+            let mc = Self::monte_carlo(m)?;
+            let path = self.analyses.join(format!("{}.toml", m.stem));
             let results = mc.run(&path, 0..mc.runs, &|| {})?;
-            let stats = batch::monte_carlo_stats(mc.seed, &mc.sample, &[quantity], &results);
-            let title = self.scenario(stem, &[])?.title;
-            let mut dir = self.create(folder)?;
+            let stats = batch::monte_carlo_stats(mc.seed, &mc.sample, &[m.quantity], &results);
+            let title = self.scenario(m.stem, &[])?.title;
+            let mut dir = self.create(m.folder)?;
             report::montecarlo::write(&results, &stats, &title, &mut dir)?;
             self.publish(dir, &mut done)?;
         }
