@@ -68,6 +68,66 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// The defaults with the command line's `--max-memory` (a size, e.g.
+    /// `8GiB`), `--max-steps` (a count ≥ 1) and `--max-gflop` (> 0, in
+    /// 10⁹ flops) over them; each checked, naming the option.
+    pub fn with(
+        max_memory: Option<&str>,
+        max_steps: Option<f64>,
+        max_gflop: Option<f64>,
+    ) -> Result<Limits> {
+        let mut l = Limits::default();
+        if let Some(m) = max_memory {
+            l.max_memory_bytes =
+                parse_bytes(m).map_err(|e| Error::invalid("--max-memory", m, e))?;
+            // Above what the process may allocate, a job that fits the
+            // flag would abort in the allocator.
+            if let Some(p) = process_memory_limit_bytes() {
+                if l.max_memory_bytes > p {
+                    return Err(Error::invalid(
+                        "--max-memory",
+                        m,
+                        format!(
+                            "exceeds what this process may allocate, {:.1} GiB (its address-space limit, ulimit -v, or its cgroup's memory limit)",
+                            p / GIB
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Some(n) = max_steps {
+            if !(n.is_finite() && n >= 1.0) {
+                return Err(Error::invalid(
+                    "--max-steps",
+                    n,
+                    "must be a finite count of at least 1",
+                ));
+            }
+            l.max_steps = n;
+        }
+        if let Some(g) = max_gflop {
+            if !(g.is_finite() && g > 0.0) {
+                return Err(Error::invalid(
+                    "--max-gflop",
+                    g,
+                    "must be positive and finite",
+                ));
+            }
+            l.max_flops = g * 1e9;
+        }
+        Ok(l)
+    }
+}
+
+/// Peak resident memory of this process (bytes), from `/proc` (Linux).
+pub fn peak_rss_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 /// What a job will need.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Estimate {
@@ -334,6 +394,28 @@ pub fn batch(
     total.memory_bytes += kept;
     total.output_bytes = REPORT_FIGURES_BYTES + row_bytes * count;
     total
+}
+
+/// [`batch`] of `count` jobs like `one` (the runs of a Monte Carlo), in
+/// closed form.
+pub fn batch_of(
+    job: String,
+    one: Estimate,
+    count: usize,
+    threads: usize,
+    row_bytes: f64,
+) -> Estimate {
+    let n = count as f64;
+    let threads = threads.max(1) as f64;
+    Estimate {
+        job,
+        memory_bytes: one.memory_bytes * threads,
+        steps: one.steps * n,
+        flops: one.flops * n,
+        output_bytes: REPORT_FIGURES_BYTES + row_bytes * n,
+        seconds: one.seconds * n / threads,
+        flops_hint: one.flops_hint,
+    }
 }
 
 /// The estimate of `trackdyn bench`: `repeats` times the bare loop and the

@@ -562,13 +562,8 @@ impl MonteCarlo {
         Ok((sc, seeds, values))
     }
 
-    /// The runs `range` (all: `0..runs`) in parallel, in run order.
-    pub fn run(
-        &self,
-        path: &Path,
-        range: std::ops::Range<usize>,
-        done: &(dyn Fn() + Sync),
-    ) -> Result<Vec<Realisation>> {
+    /// `runs` within 1 to [`MAX_POINTS`].
+    pub fn check_runs(&self) -> Result<()> {
         if self.runs == 0 || self.runs > MAX_POINTS {
             return Err(Error::invalid(
                 "--runs",
@@ -576,6 +571,17 @@ impl MonteCarlo {
                 format!("must be 1 to {MAX_POINTS}"),
             ));
         }
+        Ok(())
+    }
+
+    /// The runs `range` (all: `0..runs`) in parallel, in run order.
+    pub fn run(
+        &self,
+        path: &Path,
+        range: std::ops::Range<usize>,
+        done: &(dyn Fn() + Sync),
+    ) -> Result<Vec<Realisation>> {
+        self.check_runs()?;
         self.scenario(path, 0)?;
         range
             .into_par_iter()

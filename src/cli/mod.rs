@@ -119,46 +119,11 @@ pub fn config(path: &std::path::Path, set: &[String]) -> Result<()> {
 
 /// The limits given on the command line, over the defaults.
 pub fn limits(a: &LimitArgs) -> Result<Limits> {
-    let mut l = Limits::default();
-    if let Some(m) = &a.max_memory {
-        l.max_memory_bytes = trackdyn::resources::parse_bytes(m)
-            .map_err(|e| trackdyn::Error::invalid("--max-memory", m, e))?;
-        // Above what the process may allocate, a job that fits the flag
-        // would abort in the allocator.
-        if let Some(p) = trackdyn::resources::process_memory_limit_bytes() {
-            if l.max_memory_bytes > p {
-                return Err(trackdyn::Error::invalid(
-                    "--max-memory",
-                    m,
-                    format!(
-                        "exceeds what this process may allocate, {:.1} GiB (its address-space limit, ulimit -v, or its cgroup's memory limit)",
-                        p / (1u64 << 30) as f64
-                    ),
-                )
-                .into());
-            }
-        }
-    }
-    if let Some(n) = a.max_steps {
-        if !(n.is_finite() && n >= 1.0) {
-            return Err(trackdyn::Error::invalid(
-                "--max-steps",
-                n,
-                "must be a finite count of at least 1",
-            )
-            .into());
-        }
-        l.max_steps = n;
-    }
-    if let Some(g) = a.max_gflop {
-        if !(g.is_finite() && g > 0.0) {
-            return Err(
-                trackdyn::Error::invalid("--max-gflop", g, "must be positive and finite").into(),
-            );
-        }
-        l.max_flops = g * 1e9;
-    }
-    Ok(l)
+    Ok(Limits::with(
+        a.max_memory.as_deref(),
+        a.max_steps,
+        a.max_gflop,
+    )?)
 }
 
 /// The command line, for `run.json` (args_os: a non-UTF-8 argument, a

@@ -77,29 +77,12 @@ pub fn main(args: &Args) -> Result<()> {
         (Some(s), _) => super::say_part("montecarlo", s, &done.path),
         (None, Some(stats)) => {
             say!("{}: {} runs", r.title, stats.runs);
-            say_stats(stats);
+            for line in trackdyn::report::montecarlo::console_lines(stats) {
+                say!("  {line}");
+            }
             say!("  wrote {} files to {}", done.files, done.path.display());
         }
         (None, None) => {}
     }
     Ok(())
-}
-
-/// Each summarised quantity's mean, interval, spread and p99, one a line.
-pub fn say_stats(stats: &trackdyn::batch::MonteCarloStats) {
-    for q in &stats.quantities {
-        let Some(s) = &q.summary else { continue };
-        let (k, unit) = q.quantity.display_unit();
-        let ci = s.mean.ci95.unwrap_or((f64::NAN, f64::NAN));
-        say!(
-            "  {}: mean {:.4} {unit} (95 % CI {:.4}–{:.4}), std {:.4}, p99 {:.4} ({} runs)",
-            q.quantity.words(),
-            s.mean.value * k,
-            ci.0 * k,
-            ci.1 * k,
-            s.std * k,
-            s.percentiles[2].1.value * k,
-            q.runs_with_value
-        );
-    }
 }

@@ -4,9 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 
-use trackdyn::model::excitation::profile::{Generation, Method};
-use trackdyn::model::excitation::roughness::{parse_table, Spectrum};
-use trackdyn::scenario::{read_limited, MAX_DATA_BYTES};
+use trackdyn::jobs::roughness;
+use trackdyn::model::excitation::profile::Generation;
 
 /// Arguments of `roughness`.
 #[derive(clap::Args, Debug)]
@@ -53,56 +52,10 @@ pub struct Args {
     pub figure: crate::FigureArgs,
 }
 
-fn spectrum(arg: &str) -> Result<Spectrum> {
-    let mut parts = Vec::new();
-    for name in arg.split('+').map(str::trim) {
-        if name.to_ascii_lowercase().ends_with(".csv") {
-            let text = read_limited(std::path::Path::new(name), MAX_DATA_BYTES)?;
-            parts.push(Spectrum::Table(parse_table(&text, name)?));
-        } else {
-            parts.push(Spectrum::named(name).map_err(|_| {
-                trackdyn::Error::invalid(
-                    "--spectrum",
-                    format!("\"{name}\""),
-                    "must be fra1 … fra6, german_low, german_high, iso3095 or a .csv table (several joined by +)",
-                )
-            })?);
-        }
-    }
-    Ok(if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Spectrum::Sum(parts)
-    })
-}
-
-fn band(arg: &Option<String>, s: &Spectrum) -> Result<(f64, f64)> {
-    let Some(b) = arg else {
-        return Ok(s.natural_band_m());
-    };
-    let parsed = b
-        .split_once(':')
-        .and_then(|(a, c)| Some((a.trim().parse::<f64>().ok()?, c.trim().parse::<f64>().ok()?)));
-    parsed.ok_or_else(|| {
-        trackdyn::Error::invalid(
-            "--band-m",
-            b,
-            "must be shortest:longest in metres, e.g. 0.1:30",
-        )
-        .into()
-    })
-}
-
 pub fn main(a: &Args) -> Result<()> {
-    let s = spectrum(&a.spectrum)?;
-    let (lo, hi) = band(&a.band_m, &s)?;
-    let method = match a.method.as_str() {
-        "fft" => Method::Fft,
-        "cosines" => Method::Cosines,
-        m => {
-            return Err(trackdyn::Error::invalid("--method", m, "must be fft or cosines").into());
-        }
-    };
+    let s = roughness::spectrum_of(&a.spectrum)?;
+    let (lo, hi) = roughness::band_of(a.band_m.as_deref(), &s)?;
+    let method = roughness::method_of(&a.method)?;
     let gen = Generation {
         spectrum: s,
         min_wavelength_m: lo,
@@ -125,7 +78,7 @@ pub fn main(a: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("roughness-{safe}-seed{}", a.seed)));
-    let job = trackdyn::jobs::Roughness::new(
+    let job = roughness::Roughness::new(
         &a.spectrum,
         gen,
         target,
@@ -140,21 +93,7 @@ pub fn main(a: &Args) -> Result<()> {
     super::tell_finished(&done);
     let (summary, files, path) = (&done.result, done.files, &done.path);
     if !a.quiet {
-        say!(
-            "{}: {} samples at {} m over {} m, band {}–{} m, seed {}",
-            a.spectrum,
-            summary.samples,
-            summary.spacing_m,
-            summary.length_m,
-            lo,
-            hi,
-            a.seed
-        );
-        say!(
-            "  rms {:.4} mm (target sqrt(∫S) {:.4} mm)",
-            summary.rms_m * 1e3,
-            summary.target_rms_m * 1e3
-        );
+        say!("{}", summary.console_line(&a.spectrum));
         say!("  wrote {files} files to {}", path.display());
     }
     Ok(())

@@ -104,46 +104,8 @@ pub fn main(a: &Args) -> Result<()> {
     let (spectra, sim) = (&done.result.spectra, &done.result.simulation);
     if !a.quiet {
         say!("{}", report::heading(&sim.title, &sim.subtitle));
-        let s0 = &spectra.signals[0];
-        say!(
-            "  Welch: {} segments of {:.4} s (Δf {:.3} Hz), {:.2}–{:.0} Hz",
-            s0.psd.segments,
-            spectra.settings.segment_s,
-            s0.psd.df(),
-            spectra.settings.f_min_hz,
-            spectra.settings.f_max_hz
-        );
-        for x in &spectra.signals {
-            let named: Vec<String> = x
-                .peaks
-                .iter()
-                .filter_map(|p| {
-                    p.name.as_ref().map(|n| {
-                        format!(
-                            "{:.1} Hz {}",
-                            p.frequency_hz,
-                            n.split(" (").next().unwrap_or(n)
-                        )
-                    })
-                })
-                .take(3)
-                .collect();
-            say!(
-                "  {}: rms {:.4e} {}; {}",
-                x.signal,
-                x.rms,
-                x.unit,
-                named.join(", ")
-            );
-        }
-        for c in &spectra.comparisons {
-            say!(
-                "  {}: rms {:.4e} (time) vs {:.4e} (prediction), ratio {:.3}",
-                c.signal,
-                c.rms_time_domain,
-                c.rms_predicted,
-                c.rms_time_domain / c.rms_predicted
-            );
+        for line in report::spectrum::console_lines(spectra) {
+            say!("  {line}");
         }
         say!("  wrote {files} files to {}", path.display());
     }

@@ -77,11 +77,11 @@ pub fn sweep_estimate(sweep: &batch::Sweep, path: &Path, points: &[Vec<f64>]) ->
 /// The work of `count` runs like `first` (run 0 of a Monte Carlo) and the
 /// memory of those run at once.
 pub fn monte_carlo_estimate(first: &Scenario, count: usize) -> Estimate {
-    resources::batch(
+    resources::batch_of(
         format!("Monte Carlo of {count} runs"),
-        std::iter::repeat_n(first.estimate_run(), count),
+        first.estimate_run(),
+        count,
         threads(count),
-        0.0,
         TABLE_ROW_BYTES,
     )
 }
@@ -268,6 +268,7 @@ impl MonteCarlo {
         } else {
             quantities
         };
+        mc.check_runs()?;
         let (first, _, _) = mc.scenario(&req.scenario, 0)?;
         let shard = shard_of(shard, runs)?;
         let base = Scenario::load(&req.scenario, &req.set)?;

@@ -8,15 +8,17 @@
 //! its [`Estimate`] before any work, and `execute`s into a [`Finished`]:
 //! the typed result, where it was published and what to tell the user.
 //! Jobs: [`Run`], [`Modes`], [`Receptance`], [`Spectrum`], [`Roughness`],
-//! [`Sweep`], [`MonteCarlo`], [`Merge`], [`Figures`].
+//! [`Sweep`], [`MonteCarlo`], [`Merge`], [`Figures`], [`Bench`].
 
 use std::path::{Path, PathBuf};
 
 pub mod batch;
+pub mod bench;
 pub mod figures;
 pub mod roughness;
 pub mod spectrum;
 pub use batch::{Merge, MergeResult, MonteCarlo, MonteCarloResult, Shard, Sweep, SweepResult};
+pub use bench::{Bench, BenchResult};
 pub use figures::{Figures, FiguresResult};
 pub use roughness::Roughness;
 pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};

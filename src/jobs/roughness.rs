@@ -4,12 +4,14 @@
 use std::path::PathBuf;
 
 use super::Finished;
-use crate::error::Result;
-use crate::model::excitation::profile::Generation;
+use crate::error::{Error, Result};
+use crate::model::excitation::profile::{Generation, Method};
+use crate::model::excitation::roughness::{parse_table, Spectrum};
 use crate::output::{Files, OutputDir};
 use crate::plot::{FigureStyle, Styled};
 use crate::report::roughness::RoughnessSummary;
 use crate::resources::{free_disk_bytes, Estimate, Limits};
+use crate::scenario::{read_limited, MAX_DATA_BYTES};
 
 /// The roughness job: `generation` (checked by [`Roughness::new`]) under
 /// the spectrum's `name` (as the summary and figures give it).
@@ -92,5 +94,57 @@ impl Roughness {
             files,
             figure_defects,
         })
+    }
+}
+
+/// The spectrum of `--spectrum`: a named one, a CSV table (`*.csv`), or
+/// several joined by `+` (summed).
+pub fn spectrum_of(arg: &str) -> Result<Spectrum> {
+    let mut parts = Vec::new();
+    for name in arg.split('+').map(str::trim) {
+        if name.to_ascii_lowercase().ends_with(".csv") {
+            let text = read_limited(std::path::Path::new(name), MAX_DATA_BYTES)?;
+            parts.push(Spectrum::Table(parse_table(&text, name)?));
+        } else {
+            parts.push(Spectrum::named(name).map_err(|_| {
+                Error::invalid(
+                    "--spectrum",
+                    format!("\"{name}\""),
+                    "must be fra1 … fra6, german_low, german_high, iso3095 or a .csv table (several joined by +)",
+                )
+            })?);
+        }
+    }
+    Ok(if parts.len() == 1 {
+        parts.remove(0)
+    } else {
+        Spectrum::Sum(parts)
+    })
+}
+
+/// The wavelength band of `--band-m` (`shortest:longest`, m), default the
+/// spectrum's stated band.
+pub fn band_of(arg: Option<&str>, s: &Spectrum) -> Result<(f64, f64)> {
+    let Some(b) = arg else {
+        return Ok(s.natural_band_m());
+    };
+    let parsed = b
+        .split_once(':')
+        .and_then(|(a, c)| Some((a.trim().parse::<f64>().ok()?, c.trim().parse::<f64>().ok()?)));
+    parsed.ok_or_else(|| {
+        Error::invalid(
+            "--band-m",
+            b,
+            "must be shortest:longest in metres, e.g. 0.1:30",
+        )
+    })
+}
+
+/// The generation method of `--method`: `fft` or `cosines`.
+pub fn method_of(arg: &str) -> Result<Method> {
+    match arg {
+        "fft" => Ok(Method::Fft),
+        "cosines" => Ok(Method::Cosines),
+        m => Err(Error::invalid("--method", m, "must be fft or cosines")),
     }
 }

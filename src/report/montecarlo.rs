@@ -259,3 +259,25 @@ fn stats_md(stats: &MonteCarloStats, title: &str) -> String {
     }
     m
 }
+
+/// The console's summary of `stats`: each summarised quantity's mean, its
+/// 95 % interval, spread and p99, one a line.
+pub fn console_lines(stats: &MonteCarloStats) -> Vec<String> {
+    let mut lines = Vec::new();
+    for q in &stats.quantities {
+        let Some(s) = &q.summary else { continue };
+        let (k, unit) = q.quantity.display_unit();
+        let ci = s.mean.ci95.unwrap_or((f64::NAN, f64::NAN));
+        lines.push(format!(
+            "{}: mean {:.4} {unit} (95 % CI {:.4}–{:.4}), std {:.4}, p99 {:.4} ({} runs)",
+            q.quantity.words(),
+            s.mean.value * k,
+            ci.0 * k,
+            ci.1 * k,
+            s.std * k,
+            s.percentiles[2].1.value * k,
+            q.runs_with_value
+        ));
+    }
+    lines
+}

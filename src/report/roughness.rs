@@ -37,6 +37,24 @@ pub struct RoughnessSummary {
 }
 
 /// Welch segment (samples) for a profile: a power of two covering at least
+impl RoughnessSummary {
+    /// The console's summary, the spectrum called `name`: samples, band,
+    /// seed, and the rms against the target's.
+    pub fn console_line(&self, name: &str) -> String {
+        format!(
+            "{name}: {} samples at {} m over {} m, band {}–{} m, seed {}\n  rms {:.4} mm (target sqrt(∫S) {:.4} mm)",
+            self.samples,
+            self.spacing_m,
+            self.length_m,
+            self.band_m[0],
+            self.band_m[1],
+            self.seed,
+            self.rms_m * 1e3,
+            self.target_rms_m * 1e3
+        )
+    }
+}
+
 /// four of the longest wavelengths, at most an eighth of the samples.
 pub fn welch_segment(n: usize, spacing_m: f64, longest_m: f64) -> usize {
     let want = (4.0 * longest_m / spacing_m).ceil() as usize;

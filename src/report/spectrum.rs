@@ -561,6 +561,55 @@ fn report_md(r: &ResponseSpectra, title: &str, subtitle: &str, warnings: &[Strin
     m
 }
 
+/// The console's summary of `spectra`, one line a signal: the Welch
+/// settings, each signal's rms and first three named peaks, each
+/// comparison with the prediction.
+pub fn console_lines(spectra: &ResponseSpectra) -> Vec<String> {
+    let mut lines = Vec::new();
+    let s0 = &spectra.signals[0];
+    lines.push(format!(
+        "Welch: {} segments of {:.4} s (Δf {:.3} Hz), {:.2}–{:.0} Hz",
+        s0.psd.segments,
+        spectra.settings.segment_s,
+        s0.psd.df(),
+        spectra.settings.f_min_hz,
+        spectra.settings.f_max_hz
+    ));
+    for x in &spectra.signals {
+        let named: Vec<String> = x
+            .peaks
+            .iter()
+            .filter_map(|p| {
+                p.name.as_ref().map(|n| {
+                    format!(
+                        "{:.1} Hz {}",
+                        p.frequency_hz,
+                        n.split(" (").next().unwrap_or(n)
+                    )
+                })
+            })
+            .take(3)
+            .collect();
+        lines.push(format!(
+            "{}: rms {:.4e} {}; {}",
+            x.signal,
+            x.rms,
+            x.unit,
+            named.join(", ")
+        ));
+    }
+    for c in &spectra.comparisons {
+        lines.push(format!(
+            "{}: rms {:.4e} (time) vs {:.4e} (prediction), ratio {:.3}",
+            c.signal,
+            c.rms_time_domain,
+            c.rms_predicted,
+            c.rms_time_domain / c.rms_predicted
+        ));
+    }
+    lines
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
