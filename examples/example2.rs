@@ -13,8 +13,8 @@ use trackdyn::model::foundation::{
 use trackdyn::model::rail::RailSpec;
 use trackdyn::model::track::TrackSpec;
 use trackdyn::model::wagon::WagonSpec;
-use trackdyn::model::{ModelSpec, Operation};
-use trackdyn::simulation::{RunSettings, Simulation};
+use trackdyn::model::ModelSpec;
+use trackdyn::simulation::{Plan, RunRequest, RunSettings, Simulation};
 use trackdyn::solver::newmark::NewmarkParams;
 use trackdyn::solver::observe::{Control, StepView};
 
@@ -114,21 +114,18 @@ pub fn example2_model() -> ModelSpec {
     }
 }
 
-/// The run of `analyses/newton-clark-1979.toml`: 117 km/h, the leading
-/// wheel 0.05 s of travel before the indentation, 0.45 s of Δt = 2e-5 s.
+/// The run of `analyses/newton-clark-1979.toml`: 117 km/h for 0.45 s (all
+/// four wheels pass the indentation) at Δt = 2e-5 s, planned by the
+/// library's planner as the scenario file is: the leading wheel 0.05 s of
+/// travel before the indentation, the sleeper nearest it monitored.
 pub fn example2() -> trackdyn::Result<Simulation> {
     let spec = example2_model();
-    let speed = 117.0 / 3.6;
-    let indentation = spec.track_length_m() / 2.0;
-    let op = Operation {
-        speed_m_per_s: speed,
-        start_position_m: indentation - 0.05 * speed,
-        track_self_weight: true,
-        gravity_m_per_s2: 9.81,
-        track_origin_m: 0.0,
-        path_m: (0.0, spec.track_length_m()),
+    let run = RunRequest {
+        duration_s: Some(0.45),
+        ..RunRequest::at_speed(117.0 / 3.6)
     };
-    let system = spec.build(&op)?;
+    let plan = Plan::new(&spec, &run);
+    let system = spec.build(&plan.operation)?;
     let dt = 2e-5;
     Ok(Simulation {
         title: "Newton & Clark (1979)".into(),
@@ -139,11 +136,10 @@ pub fn example2() -> trackdyn::Result<Simulation> {
                 dt,
                 ..NewmarkParams::default()
             },
-            steps: (0.45f64 / dt).round() as usize,
+            steps: plan.steps(dt),
             record_every: 5,
             anti_alias: false,
-            // Nearest the indentation (1-based 51).
-            monitor_sleeper: 50,
+            monitor_sleeper: plan.monitor_sleeper,
             window: None,
             // P1/P2 windows and filter from the model's P2 mode.
             impacts: Default::default(),

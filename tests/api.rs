@@ -173,3 +173,49 @@ fn two_identical_runs_give_identical_bytes() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&copy);
 }
+
+/// A sweep point two ways: the TOML route (`trackdyn sweep` loads the file
+/// with the point's value as an override) and a program's route (the base
+/// scenario's `ModelSpec` varied in Rust and planned by the library's
+/// planner, as a study that builds its models in code would). The two
+/// runs agree to the last bit.
+#[test]
+fn a_sweep_point_from_a_varied_model_spec_equals_the_toml_route() {
+    use trackdyn::batch::{Analysis, Sweep, Vary};
+    use trackdyn::simulation::{Plan, RunSettings, Simulation};
+    let path = common::analysis("zhai-1996");
+    let sweep = Sweep {
+        vary: vec![Vary::parse("pad.stiffness_n_per_m=90e6,300e6").unwrap()],
+        analysis: Analysis::Run,
+        set: vec!["run.duration_s=0.05".into()],
+    };
+    let by_toml = sweep.scenario(&path, &[300e6]).unwrap().build().unwrap();
+    let base = trackdyn::scenario::Scenario::load(&path, &sweep.set).unwrap();
+    let mut spec = base.model.clone();
+    assert_ne!(spec.support.pad.stiffness_n_per_m, 300e6);
+    spec.support.pad.stiffness_n_per_m = 300e6;
+    let plan = Plan::new(&spec, &base.run_request());
+    let dt = base.run.dt_s;
+    let by_spec = Simulation {
+        title: base.title.clone(),
+        subtitle: base.subtitle(),
+        system: spec.build(&plan.operation).unwrap(),
+        settings: RunSettings {
+            steps: plan.steps(dt),
+            monitor_sleeper: plan.monitor_sleeper,
+            ..base.settings()
+        },
+    };
+    assert_eq!(by_spec.settings.steps, 2500);
+    let (a, b) = (by_toml.run(&mut []).unwrap(), by_spec.run(&mut []).unwrap());
+    assert_eq!(a.history.data, b.history.data);
+    assert_eq!(
+        serde_json::to_value(&a.summary).unwrap(),
+        serde_json::to_value(&b.summary).unwrap()
+    );
+    // The stiffer pads changed the run (the comparison is not of two
+    // copies of the base).
+    let soft = sweep.scenario(&path, &[90e6]).unwrap().build().unwrap();
+    let c = soft.run(&mut []).unwrap();
+    assert_ne!(c.summary.max_contact_force_n, a.summary.max_contact_force_n);
+}

@@ -14,10 +14,9 @@ pub const CONTACT_TOLERANCE: f64 = 1e-9;
 pub const CONTACT_ITERATIONS: usize = 50;
 /// Record every n-th step.
 pub const RECORD_EVERY: usize = 10;
-/// Travel time (s) before the first and after the last excitation.
-pub const LEAD_TIME_S: f64 = 0.05;
-/// Duration (s) of a run without excitations.
-pub const PERFECT_TRACK_DURATION_S: f64 = 0.2;
+/// Travel time (s) before the first and after the last excitation; a run
+/// without excitations lasts 0.2 s (the planner's rules).
+pub use crate::simulation::plan::{LEAD_TIME_S, PERFECT_TRACK_DURATION_S};
 
 pub(crate) fn dt() -> f64 {
     DT_S

@@ -14,7 +14,9 @@ use crate::solver::statics::{static_equilibrium, track_static_stiffness};
 pub use crate::solver::window::WindowSettings;
 use crate::solver::State;
 
+pub mod plan;
 pub mod summary;
+pub use plan::{Plan, RunRequest};
 pub use summary::{RunSummary, Timing};
 
 /// How to run a built system.
