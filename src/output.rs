@@ -70,6 +70,7 @@ pub struct OutputDir {
     published: bool,
     /// Held from creation to publishing or abandoning.
     _lock: Lock,
+    #[cfg(feature = "testing")]
     fault: Option<Fault>,
     /// How figures written here are drawn.
     /// What the figure check found in the figures written here
@@ -77,20 +78,28 @@ pub struct OutputDir {
     figure_defects: Vec<String>,
 }
 
-/// A failure injected into publishing, for the fault tests: each stage of
-/// writing and publishing a directory can be made to fail.
-#[doc(hidden)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fault {
-    /// The n-th file (0-based, after the marker) cannot be created.
-    File(usize),
-    /// Syncing the staged files fails.
-    Sync,
-    /// The rename or exchange into place fails.
-    Publish,
-    /// The process "dies" right after the exchange: the old directory is
-    /// left at the staging path, nothing is cleaned up.
-    DieAfterExchange,
+#[cfg(feature = "testing")]
+pub use fault::Fault;
+#[cfg(not(feature = "testing"))]
+use fault::Fault;
+
+mod fault {
+    /// A failure injected into publishing, for the fault tests (the
+    /// `testing` feature): each stage of writing and publishing a directory
+    /// can be made to fail.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[cfg_attr(not(feature = "testing"), allow(dead_code))]
+    pub enum Fault {
+        /// The n-th file (0-based, after the marker) cannot be created.
+        File(usize),
+        /// Syncing the staged files fails.
+        Sync,
+        /// The rename or exchange into place fails.
+        Publish,
+        /// The process "dies" right after the exchange: the old directory is
+        /// left at the staging path, nothing is cleaned up.
+        DieAfterExchange,
+    }
 }
 
 /// An exclusive advisory lock (`flock`) on `.<name>.lock` beside the
@@ -232,6 +241,7 @@ impl OutputDir {
             files: Vec::new(),
             published: false,
             _lock: lock,
+            #[cfg(feature = "testing")]
             fault: None,
             figure_defects: Vec::new(),
         };
@@ -267,16 +277,24 @@ impl OutputDir {
         }
     }
 
-    /// Make a later stage fail (fault tests only).
-    #[doc(hidden)]
+    /// Make a later stage fail (fault tests; the `testing` feature).
+    #[cfg(feature = "testing")]
     pub fn inject(&mut self, fault: Fault) {
         self.fault = Some(fault);
+    }
+
+    /// The injected failure, if any (never without the `testing` feature).
+    fn fault(&self) -> Option<Fault> {
+        #[cfg(feature = "testing")]
+        return self.fault;
+        #[cfg(not(feature = "testing"))]
+        None
     }
 
     /// Publish the staged directory as the target, atomically.
     pub fn publish(mut self) -> Result<PathBuf> {
         let injected = |f: Fault| io_err(&self.target, format!("injected failure ({f:?})"));
-        if self.fault == Some(Fault::Sync) {
+        if self.fault() == Some(Fault::Sync) {
             return Err(injected(Fault::Sync));
         }
         sync_tree(&self.staging).map_err(|e| io_err(&self.target, e))?;
@@ -287,10 +305,10 @@ impl OutputDir {
                 "abandoned (interrupted) before publishing",
             ));
         }
-        if self.fault == Some(Fault::Publish) {
+        if self.fault() == Some(Fault::Publish) {
             return Err(injected(Fault::Publish));
         }
-        let die = self.fault == Some(Fault::DieAfterExchange);
+        let die = self.fault() == Some(Fault::DieAfterExchange);
         publish_dir(&self.staging, &self.target, die)?;
         a.retain(|p| p != &self.staging);
         self.published = true;
@@ -310,7 +328,7 @@ impl Drop for OutputDir {
 
 impl Files for OutputDir {
     fn path_for(&mut self, rel: &str) -> Result<PathBuf> {
-        if let Some(Fault::File(n)) = self.fault {
+        if let Some(Fault::File(n)) = self.fault() {
             // The marker is file 0 of the list; user files count from 1.
             if self.files.len() == n + 1 {
                 return Err(io_err(&self.target.join(rel), "injected failure (File)"));

@@ -77,11 +77,26 @@ pub struct ImpactSettings {
     pub p2_mode_hz: Option<f64>,
 }
 
-/// What a user sets (`[impact]`); `None` takes the default.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// What a user sets: a scenario's `[impact]`, windows and cut-off of the
+/// P1/P2 extraction; each left out (`None`) takes its default.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+#[serde(deny_unknown_fields)]
+// The schema keeps the name and words of the scenario's `[impact]` table.
+#[schemars(
+    rename = "ImpactSpec",
+    description = "`[impact]`: windows and cut-off of the P1/P2 extraction (see\n[`crate::analysis::impact`]; each left out takes its default)."
+)]
 pub struct ImpactOptions {
+    /// P1 search window after the impact (s), default 2e-3.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub p1_window_s: Option<f64>,
+    /// P2 search window (s), default one period of the model's P2 mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub p2_window_s: Option<f64>,
+    /// Low-pass cut-off of the P2 force (Hz), default twice the P2 mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub cutoff_hz: Option<f64>,
 }
 

@@ -97,6 +97,26 @@ pub enum Analysis {
     Receptance,
 }
 
+impl Analysis {
+    /// Every analysis by its name (`--analysis`).
+    pub const NAMES: [(&'static str, Analysis); 3] = [
+        ("run", Analysis::Run),
+        ("modes", Analysis::Modes),
+        ("receptance", Analysis::Receptance),
+    ];
+}
+
+impl std::str::FromStr for Analysis {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Analysis> {
+        Analysis::NAMES
+            .iter()
+            .find(|(n, _)| *n == s)
+            .map(|(_, a)| *a)
+            .ok_or_else(|| Error::invalid("--analysis", s, "must be run, modes or receptance"))
+    }
+}
+
 /// The grid of a receptance sweep point (lowest frequency in Hz, points):
 /// the defaults of `trackdyn receptance`, whose top is the point's own
 /// [`default_max_frequency_hz`](crate::analysis::receptance::default_max_frequency_hz).

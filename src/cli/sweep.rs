@@ -22,8 +22,8 @@ pub struct Args {
     /// What each point computes: run (impact forces, extremes), modes
     /// (named natural frequencies and damping ratios) or receptance (the
     /// labelled receptance peaks, 1–5000 Hz, 2000 points).
-    #[arg(long, value_enum, default_value = "run")]
-    pub analysis: AnalysisArg,
+    #[arg(long, default_value = "run", value_parser = analysis_names())]
+    pub analysis: Analysis,
     /// Mode families drawn in sweep_frequencies (modes and receptance
     /// sweeps), comma-separated: car_body_bounce, car_body_pitch,
     /// bogie_bounce, bogie_pitch, p2, rail_on_pads, pinned_pinned. Default:
@@ -37,11 +37,11 @@ pub struct Args {
     pub shard: Option<String>,
 }
 
-#[derive(clap::ValueEnum, Clone, Copy, Debug)]
-pub enum AnalysisArg {
-    Run,
-    Modes,
-    Receptance,
+/// `--analysis`: one of [`Analysis::NAMES`], shown in the help.
+fn analysis_names() -> impl clap::builder::TypedValueParser<Value = Analysis> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(Analysis::NAMES.map(|(n, _)| n))
+        .map(|s| s.parse::<Analysis>().unwrap_or(Analysis::Run))
 }
 
 pub fn main(args: &Args) -> Result<()> {
@@ -58,15 +58,10 @@ pub fn main(args: &Args) -> Result<()> {
         .iter()
         .map(|v| Vary::parse(v))
         .collect::<Result<_, _>>()?;
-    let analysis = match args.analysis {
-        AnalysisArg::Run => Analysis::Run,
-        AnalysisArg::Modes => Analysis::Modes,
-        AnalysisArg::Receptance => Analysis::Receptance,
-    };
     let job = jobs::Sweep::new(
         req,
         vary,
-        analysis,
+        args.analysis,
         args.modes.clone(),
         args.shard.as_deref(),
     )?;

@@ -150,11 +150,7 @@ impl Scenario {
             steps: self.steps(),
             record_every: self.output.record_every,
             anti_alias: self.output.anti_alias,
-            impacts: crate::analysis::impact::ImpactOptions {
-                p1_window_s: self.impact.p1_window_s,
-                p2_window_s: self.impact.p2_window_s,
-                cutoff_hz: self.impact.cutoff_hz,
-            },
+            impacts: self.impact,
             monitor_sleeper: self.monitor_sleeper(),
             settle_s: self.output.settle_s,
             window: self.is_window().then(|| WindowSettings {

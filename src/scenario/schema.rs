@@ -25,23 +25,7 @@ pub struct Scenario {
     /// How P1 and P2 are read (`[impact]`; see
     /// [`crate::analysis::impact`]).
     #[serde(default)]
-    pub impact: ImpactSpec,
-}
-
-/// `[impact]`: windows and cut-off of the P1/P2 extraction (see
-/// [`crate::analysis::impact`]; each left out takes its default).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ImpactSpec {
-    /// P1 search window after the impact (s), default 2e-3.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub p1_window_s: Option<f64>,
-    /// P2 search window (s), default one period of the model's P2 mode.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub p2_window_s: Option<f64>,
-    /// Low-pass cut-off of the P2 force (Hz), default twice the P2 mode.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cutoff_hz: Option<f64>,
+    pub impact: crate::analysis::impact::ImpactOptions,
 }
 
 /// Every top-level key a scenario file may hold.
