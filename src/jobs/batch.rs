@@ -183,9 +183,9 @@ impl Sweep {
     /// Run the points (`done` after each, from any thread) and publish the
     /// report, or the shard's part.
     pub fn execute(self, done: &(dyn Fn() + Sync)) -> Result<Finished<SweepResult>> {
-        let mut dir = open(&self.req, self.estimate()?)?;
+        let dir = open(&self.req, self.estimate()?)?;
         let range = self.range();
-        let mut points = self.sweep.run_range(&self.req.scenario, range, done)?;
+        let points = self.sweep.run_range(&self.req.scenario, range, done)?;
         let title = self.base.title.clone();
         if let Some(shard) = &self.shard {
             let results = points.clone();
@@ -198,22 +198,14 @@ impl Sweep {
             let study = Study::of_sweep(&self.sweep);
             return write_part(dir, &self.req, &self.base, study, shard, &results, result);
         }
-        let warnings = batch::tracked::track(&self.sweep.vary, &mut points);
-        report::sweep::write(
-            &self.sweep,
-            &points,
-            &title,
-            &self.families,
-            &warnings,
-            &mut dir,
-        )?;
-        let result = SweepResult {
-            title,
-            sweep: self.sweep,
+        sweep_report(
+            dir,
+            &self.req,
+            &self.base,
+            self.sweep,
             points,
-            shard: None,
-        };
-        finish(dir, &self.base, &self.req, result, warnings)
+            &self.families,
+        )
     }
 }
 
@@ -297,7 +289,7 @@ impl MonteCarlo {
     /// Run (`done` after each run, from any thread) and publish the report,
     /// or the shard's part.
     pub fn execute(self, done: &(dyn Fn() + Sync)) -> Result<Finished<MonteCarloResult>> {
-        let mut dir = open(&self.req, self.estimate())?;
+        let dir = open(&self.req, self.estimate())?;
         let runs = self.mc.run(&self.req.scenario, self.range(), done)?;
         let title = self.first.title.clone();
         if let Some(shard) = &self.shard {
@@ -311,17 +303,10 @@ impl MonteCarlo {
             };
             return write_part(dir, &self.req, &self.base, study, shard, &results, result);
         }
-        let stats =
-            batch::monte_carlo_stats(self.mc.seed, &self.mc.sample, &self.quantities, &runs);
-        report::montecarlo::write(&runs, &stats, &title, &mut dir)?;
-        let warnings = stats.warnings.clone();
-        let result = MonteCarloResult {
-            title,
-            runs,
-            stats: Some(stats),
-            shard: None,
-        };
-        finish(dir, &self.base, &self.req, result, warnings)
+        let quantities = &self.quantities;
+        monte_carlo_report(
+            dir, &self.req, &self.base, title, &self.mc, quantities, runs,
+        )
     }
 }
 
@@ -420,48 +405,68 @@ impl Merge {
 
     /// Write the whole study's report and publish.
     pub fn execute(self) -> Result<Finished<MergeResult>> {
-        let mut dir = open(&self.req, self.estimate())?;
+        let dir = open(&self.req, self.estimate())?;
         let title = self.base.title.clone();
+        let (req, base) = (&self.req, &self.base);
         match self.merged {
-            Merged::Sweep { sweep, mut points } => {
-                let warnings = batch::tracked::track(&sweep.vary, &mut points);
-                report::sweep::write(&sweep, &points, &title, &self.families, &warnings, &mut dir)?;
-                let result = SweepResult {
-                    title,
-                    sweep,
-                    points,
-                    shard: None,
-                };
-                finish(
-                    dir,
-                    &self.base,
-                    &self.req,
-                    MergeResult::Sweep(result),
-                    warnings,
-                )
+            Merged::Sweep { sweep, points } => {
+                Ok(sweep_report(dir, req, base, sweep, points, &self.families)?
+                    .map(MergeResult::Sweep))
             }
             Merged::MonteCarlo {
                 study,
                 quantities,
                 runs,
-            } => {
-                let stats = batch::monte_carlo_stats(study.seed, &study.sample, &quantities, &runs);
-                report::montecarlo::write(&runs, &stats, &title, &mut dir)?;
-                let warnings = stats.warnings.clone();
-                let result = MonteCarloResult {
-                    title,
-                    runs,
-                    stats: Some(stats),
-                    shard: None,
-                };
-                finish(
-                    dir,
-                    &self.base,
-                    &self.req,
-                    MergeResult::MonteCarlo(Box::new(result)),
-                    warnings,
-                )
-            }
+            } => Ok(
+                monte_carlo_report(dir, req, base, title, &study, &quantities, runs)?
+                    .map(|r| MergeResult::MonteCarlo(Box::new(r))),
+            ),
         }
     }
+}
+
+/// A whole sweep's report: the points tracked, `sweep.csv`, `sweep.json`
+/// and figures written, then the one finish path.
+fn sweep_report(
+    mut dir: Styled<OutputDir>,
+    req: &Request,
+    base: &Scenario,
+    sweep: batch::Sweep,
+    mut points: Vec<Point>,
+    families: &[String],
+) -> Result<Finished<SweepResult>> {
+    let title = base.title.clone();
+    let warnings = batch::tracked::track(&sweep.vary, &mut points);
+    report::sweep::write(&sweep, &points, &title, families, &warnings, &mut dir)?;
+    let result = SweepResult {
+        title,
+        sweep,
+        points,
+        shard: None,
+    };
+    finish(dir, base, req, result, warnings)
+}
+
+/// A whole Monte Carlo's report: the statistics of `quantities` over
+/// `runs`, `runs.csv`, `stats.json`, `stats.md` and figures written, then
+/// the one finish path.
+fn monte_carlo_report(
+    mut dir: Styled<OutputDir>,
+    req: &Request,
+    base: &Scenario,
+    title: String,
+    mc: &batch::MonteCarlo,
+    quantities: &[Quantity],
+    runs: Vec<Realisation>,
+) -> Result<Finished<MonteCarloResult>> {
+    let stats = batch::monte_carlo_stats(mc.seed, &mc.sample, quantities, &runs);
+    report::montecarlo::write(&runs, &stats, &title, &mut dir)?;
+    let warnings = stats.warnings.clone();
+    let result = MonteCarloResult {
+        title,
+        runs,
+        stats: Some(stats),
+        shard: None,
+    };
+    finish(dir, base, req, result, warnings)
 }

@@ -67,6 +67,19 @@ pub struct Finished<T> {
     pub figure_defects: Vec<String>,
 }
 
+impl<T> Finished<T> {
+    /// The same job's end with its result mapped by `f`.
+    pub fn map<U>(self, f: impl FnOnce(T) -> U) -> Finished<U> {
+        Finished {
+            result: f(self.result),
+            path: self.path,
+            files: self.files,
+            warnings: self.warnings,
+            figure_defects: self.figure_defects,
+        }
+    }
+}
+
 /// How a run is watched from outside: progress and the like observe every
 /// step; a raised `stop` flag ends the run with [`Error::Interrupted`]
 /// before anything is published; `loop_done` is called as the time loop
