@@ -136,3 +136,119 @@ fn a_job_is_refused_by_its_estimate_before_any_work() {
     assert!(e.contains("time steps") && e.contains("limit"), "{e}");
     assert!(!out.exists());
 }
+
+/// `sweep`, `montecarlo` (whole, and as two shards merged) and `roughness`
+/// through the jobs write the command line's bytes.
+#[test]
+fn the_batch_jobs_write_the_clis_bytes() {
+    use trackdyn::batch::{Analysis, Vary};
+    use trackdyn::jobs::{Merge, MonteCarlo, Roughness, Sweep};
+    let dir = |d: &Path| d.to_str().unwrap().to_string();
+    // sweep: two pad stiffnesses of the dipped joint, 20 ms each.
+    let (cli, lib) = (tmp("sweep-cli"), tmp("sweep-lib"));
+    let zhai = common::analysis("zhai-1996");
+    common::trackdyn(&[
+        "sweep",
+        zhai.to_str().unwrap(),
+        "--set",
+        "run.duration_s=0.02",
+        "--vary",
+        "pad.stiffness_n_per_m=100e6,300e6",
+        "--quiet",
+        "--out",
+        &dir(&cli),
+    ]);
+    let vary = vec![Vary::parse("pad.stiffness_n_per_m=100e6,300e6").unwrap()];
+    let req = request("zhai-1996", &["run.duration_s=0.02"], &lib);
+    let job = Sweep::new(req, vary, Analysis::Run, Vec::new(), None).unwrap();
+    assert_eq!(job.estimate().unwrap().steps, 2.0 * 1000.0);
+    let done = job.execute(&|| {}).unwrap();
+    assert_eq!(done.result.points.len(), 2);
+    same_files(&cli, &lib);
+    // montecarlo: three runs of 2 m of rough track, whole through the CLI;
+    // through the jobs as shards 1/2 and 2/2 merged.
+    let (cli, lib) = (tmp("mc-cli"), tmp("mc-lib"));
+    let (p1, p2) = (tmp("mc-part1"), tmp("mc-part2"));
+    let set = ["run.distance_m=2"];
+    common::trackdyn(&[
+        "montecarlo",
+        common::analysis("rough-track-fra4").to_str().unwrap(),
+        "--set",
+        set[0],
+        "--runs",
+        "3",
+        "--quiet",
+        "--out",
+        &dir(&cli),
+    ]);
+    for (shard, out) in [("1/2", &p1), ("2/2", &p2)] {
+        let req = request("rough-track-fra4", &set, out);
+        let done = MonteCarlo::new(req, 3, 1, Vec::new(), Vec::new(), Some(shard))
+            .unwrap()
+            .execute(&|| {})
+            .unwrap();
+        assert!(done.result.stats.is_none() && done.result.shard.is_some());
+    }
+    let merge = Merge::new(
+        &[p2.clone(), p1.clone()],
+        lib.clone(),
+        FigureStyle::default(),
+        Vec::new(),
+        vec!["trackdyn".into()],
+    )
+    .unwrap();
+    let done = merge.execute().unwrap();
+    assert_eq!(done.result.count(), 3);
+    same_files(&cli, &lib);
+    // roughness
+    let (cli, lib) = (tmp("rough-cli"), tmp("rough-lib"));
+    common::trackdyn(&[
+        "roughness",
+        "--spectrum",
+        "fra4",
+        "--length-m",
+        "50",
+        "--quiet",
+        "--out",
+        &dir(&cli),
+    ]);
+    let spectrum = trackdyn::jobs::roughness::spectrum_of("fra4").unwrap();
+    let (lo, hi) = trackdyn::jobs::roughness::band_of(None, &spectrum).unwrap();
+    let generation = trackdyn::model::excitation::profile::Generation {
+        spectrum,
+        min_wavelength_m: lo,
+        max_wavelength_m: hi,
+        spacing_m: (lo / 10.0).min(0.05),
+        length_m: 50.0,
+        start_m: 0.0,
+        seed: 1,
+        stream: 0,
+        method: trackdyn::jobs::roughness::method_of("fft").unwrap(),
+        cosines: 1000,
+        random_amplitudes: false,
+    };
+    let job = Roughness::new(
+        "fra4",
+        generation,
+        lib.clone(),
+        FigureStyle::default(),
+        Limits::default(),
+        vec!["trackdyn".into()],
+    )
+    .unwrap();
+    job.check().unwrap();
+    job.execute().unwrap();
+    same_files(&cli, &lib);
+    for d in [
+        "sweep-cli",
+        "sweep-lib",
+        "mc-cli",
+        "mc-lib",
+        "mc-part1",
+        "mc-part2",
+        "rough-cli",
+        "rough-lib",
+    ] {
+        let _ = std::fs::remove_dir_all(tmp(d));
+    }
+}
