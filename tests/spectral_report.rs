@@ -37,8 +37,7 @@ fn spectra(sc: &Scenario, options: SpectralOptions) -> ResponseSpectra {
     let duration = sim.settings.steps as f64 * dt;
     let settings = options.settings(sys, &inputs, duration, dt).unwrap();
     let mut rec = SpectrumRecorder::new(
-        options.channels(sys),
-        sim.settings.monitor_sleeper,
+        options.channels(sys, sim.settings.monitor_sleeper),
         settings.settle_s,
         dt,
         1,
@@ -355,7 +354,7 @@ fn a_window_report_analyses_the_signals_under_the_wheel() {
         ..Default::default()
     };
     let names: Vec<String> = options
-        .channels(&sim.system)
+        .channels(&sim.system, sim.settings.monitor_sleeper)
         .iter()
         .map(|c| c.name())
         .collect();
@@ -369,7 +368,7 @@ fn a_window_report_analyses_the_signals_under_the_wheel() {
         ]
     );
     let fixed: Vec<String> = SpectralOptions::default()
-        .channels(&sim.system)
+        .channels(&sim.system, sim.settings.monitor_sleeper)
         .iter()
         .map(|c| c.name())
         .collect();

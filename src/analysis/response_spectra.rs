@@ -149,24 +149,29 @@ pub const MIN_BINS_IN_RANGE: usize = 4;
 /// the wheel acceleration, the rail displacement and acceleration; at the monitored sleeper the rail,
 /// sleeper and (four layers) ballast accelerations, the rail-seat and
 /// sleeper-support forces.
-pub fn default_signals(sys: &System) -> Vec<Channel> {
+pub fn default_signals(sys: &System, sleeper: usize) -> Vec<Channel> {
     let lead = sys.n_wheels() - 1;
     let mut c = vec![
         Channel::ContactForce { wheel: lead },
         Channel::WheelAcceleration { wheel: lead },
         Channel::RailDisplacement { wheel: lead },
         Channel::RailAcceleration { wheel: lead },
-        Channel::RailAboveSleeperAcceleration,
+        Channel::RailAboveSleeperAcceleration { sleeper },
         Channel::BedAcceleration {
             layer: BedLayer::Sleeper,
+            sleeper,
         },
     ];
     if sys.track.bed.layers > 1 {
         c.push(Channel::BedAcceleration {
             layer: BedLayer::Ballast,
+            sleeper,
         });
     }
-    c.extend([Channel::PadForce, Channel::SleeperSupportForce]);
+    c.extend([
+        Channel::PadForce { sleeper },
+        Channel::SleeperSupportForce { sleeper },
+    ]);
     c
 }
 
@@ -336,16 +341,10 @@ pub struct SpectralOptions {
     pub moving_window: bool,
 }
 
-/// Whether a channel is taken at the monitored sleeper (fixed on the
-/// line), not under a wheel.
+/// Whether a channel is taken at a sleeper (fixed on the line), not under
+/// a wheel.
 pub fn at_monitored_sleeper(c: &Channel) -> bool {
-    matches!(
-        c,
-        Channel::RailAboveSleeperAcceleration
-            | Channel::BedAcceleration { .. }
-            | Channel::PadForce
-            | Channel::SleeperSupportForce
-    )
+    c.sleeper().is_some()
 }
 
 impl Default for SpectralOptions {
@@ -365,10 +364,11 @@ impl Default for SpectralOptions {
 }
 
 impl SpectralOptions {
-    /// The signals analysed for `sys`.
-    pub fn channels(&self, sys: &System) -> Vec<Channel> {
+    /// The signals analysed for `sys` monitoring `sleeper` (0-based on the
+    /// line).
+    pub fn channels(&self, sys: &System, sleeper: usize) -> Vec<Channel> {
         if self.signals.is_empty() {
-            let mut all = default_signals(sys);
+            let mut all = default_signals(sys, sleeper);
             if self.moving_window {
                 all.retain(|c| !at_monitored_sleeper(c));
             }
@@ -388,7 +388,8 @@ impl SpectralOptions {
         dt_s: f64,
     ) -> Result<SpectralSettings> {
         let mut st = SpectralSettings::defaults(
-            self.channels(sys).iter().map(|c| c.name()).collect(),
+            // The names only (they do not carry the sleeper).
+            self.channels(sys, 0).iter().map(|c| c.name()).collect(),
             duration_s,
             dt_s,
             inputs.roughness_band_hz.map(|b| b.0),

@@ -316,7 +316,7 @@ impl Figures {
         let dt = sim.settings.newmark.dt;
         let settings =
             options.settings(&sim.system, &inputs, sim.settings.steps as f64 * dt, dt)?;
-        let channels = options.channels(&sim.system);
+        let channels = options.channels(&sim.system, sim.settings.monitor_sleeper);
         let (mut out, psds) = watcher.watch(ROUGH_TRACK, sim.settings.steps, |w| {
             run_recording(
                 &sim,

@@ -123,14 +123,17 @@ impl Spectrum {
         let mut all_warnings = warnings(sc, sim.model_warnings());
         let sys = &sim.system;
         let inputs = sc.spectral_inputs()?;
+        let monitor = sim.settings.monitor_sleeper;
         let signals = self
             .options
             .signals
             .iter()
             .map(|n| {
-                Channel::parse(n, sys).ok_or_else(|| {
-                    let all: Vec<String> =
-                        Channel::standard(sys).iter().map(|c| c.name()).collect();
+                Channel::parse(n, sys, monitor).ok_or_else(|| {
+                    let all: Vec<String> = Channel::standard(sys, monitor)
+                        .iter()
+                        .map(|c| c.name())
+                        .collect();
                     Error::invalid("--signal", n, format!("must be one of {}", all.join(", ")))
                 })
             })
@@ -153,7 +156,7 @@ impl Spectrum {
                         / (sim.settings.newmark.dt * sim.settings.record_every as f64)
                 }),
         };
-        let channels = options.channels(sys);
+        let channels = options.channels(sys, monitor);
         let clock = std::time::Instant::now();
         let dt_run = sim.settings.newmark.dt;
         let duration = sim.settings.steps as f64 * dt_run;
@@ -230,7 +233,6 @@ pub fn run_recording(
 ) -> Result<(crate::simulation::RunOutput, Vec<(Channel, Psd)>)> {
     let mut rec = SpectrumRecorder::new(
         channels.to_vec(),
-        sim.settings.monitor_sleeper,
         settle_s,
         sim.settings.newmark.dt,
         1,

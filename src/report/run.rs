@@ -71,7 +71,7 @@ impl HistoryWriter {
         let path = dir.path_for("history.csv")?;
         let shown = dir.shown("history.csv");
         let file = std::fs::File::create(&path).map_err(|e| Error::write(&shown, e))?;
-        let channels = Channel::standard(&sim.system);
+        let channels = Channel::standard(&sim.system, sim.settings.monitor_sleeper);
         let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
         let header: Vec<String> = channels.iter().map(|c| c.name()).collect();
         let header = format!("{}\n", header.join(","));
@@ -454,8 +454,10 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         "Time (s)",
         "Displacement, down (mm)",
     );
+    // The summary's sleeper is 1-based (an output); the channel's 0-based.
+    let sleeper = s.monitored_sleeper.saturating_sub(1);
     for layer in BedLayer::ALL {
-        let c = Channel::BedDisplacement { layer };
+        let c = Channel::BedDisplacement { layer, sleeper };
         if h.channel(&c).is_some() {
             layers = layers.with(layer.name(), tw, &scaled(c, 1e3));
         }

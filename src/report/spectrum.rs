@@ -390,7 +390,8 @@ pub fn write(
             &rows,
         )?;
         for x in s {
-            let Some(c) = Channel::parse_name(&x.signal) else {
+            // Only wheel channels are predicted: the sleeper is not needed.
+            let Some(c) = Channel::parse_name(&x.signal, 0) else {
                 continue;
             };
             let Some(pred) = predicted_for(p, &c) else {

@@ -98,7 +98,9 @@ impl Quantity {
     }
 }
 
-/// One recorded signal. Wheels are 0-based here and 1-based in names.
+/// One recorded signal. Wheels are 0-based here and 1-based in names;
+/// sleepers are 0-based on the line (the track's channels are those of the
+/// run's monitored sleeper, and their names do not carry it: `pad_force_n`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Channel {
     /// Time (s).
@@ -117,21 +119,21 @@ pub enum Channel {
     RailAcceleration { wheel: usize },
     /// Irregularity under the wheel (m, positive = surface lower).
     Irregularity { wheel: usize },
-    /// Rail deflection above the monitored sleeper (a fixed section), m.
-    RailAboveSleeperDisplacement,
-    /// Rail acceleration above the monitored sleeper, m/s².
-    RailAboveSleeperAcceleration,
-    /// Displacement of a bed layer at the monitored sleeper, downward (m).
-    BedDisplacement { layer: BedLayer },
-    /// Acceleration of a bed layer at the monitored sleeper, downward (m/s²).
-    BedAcceleration { layer: BedLayer },
-    /// Rail-seat force at the monitored sleeper: pad and fastener, Eq. (4),
+    /// Rail deflection above `sleeper` (a fixed section), m.
+    RailAboveSleeperDisplacement { sleeper: usize },
+    /// Rail acceleration above `sleeper`, m/s².
+    RailAboveSleeperAcceleration { sleeper: usize },
+    /// Displacement of a bed layer at `sleeper`, downward (m).
+    BedDisplacement { layer: BedLayer, sleeper: usize },
+    /// Acceleration of a bed layer at `sleeper`, downward (m/s²).
+    BedAcceleration { layer: BedLayer, sleeper: usize },
+    /// Rail-seat force at `sleeper`: pad and fastener, Eq. (4),
     /// compression positive (N).
-    PadForce,
-    /// Force in the element below the monitored sleeper (sleeper element
-    /// and ballast in series, Eq. 12; the support of a two-layer track),
-    /// compression positive (N).
-    SleeperSupportForce,
+    PadForce { sleeper: usize },
+    /// Force in the element below `sleeper` (sleeper element and ballast in
+    /// series, Eq. 12; the support of a two-layer track), compression
+    /// positive (N).
+    SleeperSupportForce { sleeper: usize },
     /// Force in a suspension element (N, compression positive).
     SuspensionForce { name: &'static str },
 }
@@ -148,12 +150,16 @@ impl Channel {
             Channel::RailDisplacement { .. } => "rail_displacement".into(),
             Channel::RailAcceleration { .. } => "rail_acceleration".into(),
             Channel::Irregularity { .. } => "irregularity".into(),
-            Channel::RailAboveSleeperDisplacement => "rail_above_sleeper_displacement".into(),
-            Channel::RailAboveSleeperAcceleration => "rail_above_sleeper_acceleration".into(),
-            Channel::BedDisplacement { layer } => format!("{}_displacement", layer.name()),
-            Channel::BedAcceleration { layer } => format!("{}_acceleration", layer.name()),
-            Channel::PadForce => "pad_force".into(),
-            Channel::SleeperSupportForce => "sleeper_support_force".into(),
+            Channel::RailAboveSleeperDisplacement { .. } => {
+                "rail_above_sleeper_displacement".into()
+            }
+            Channel::RailAboveSleeperAcceleration { .. } => {
+                "rail_above_sleeper_acceleration".into()
+            }
+            Channel::BedDisplacement { layer, .. } => format!("{}_displacement", layer.name()),
+            Channel::BedAcceleration { layer, .. } => format!("{}_acceleration", layer.name()),
+            Channel::PadForce { .. } => "pad_force".into(),
+            Channel::SleeperSupportForce { .. } => "sleeper_support_force".into(),
             Channel::SuspensionForce { name } => format!("{name}_force"),
         }
     }
@@ -164,11 +170,11 @@ impl Channel {
             Channel::Time => Quantity::Time,
             Channel::ContactForce { .. }
             | Channel::SuspensionForce { .. }
-            | Channel::PadForce
-            | Channel::SleeperSupportForce => Quantity::Force,
+            | Channel::PadForce { .. }
+            | Channel::SleeperSupportForce { .. } => Quantity::Force,
             Channel::WheelAcceleration { .. }
             | Channel::RailAcceleration { .. }
-            | Channel::RailAboveSleeperAcceleration
+            | Channel::RailAboveSleeperAcceleration { .. }
             | Channel::BedAcceleration { .. } => Quantity::Acceleration,
             _ => Quantity::Displacement,
         }
@@ -201,27 +207,32 @@ impl Channel {
     }
 
     /// The channel whose column is `name`, among the standard ones of
-    /// `system`.
-    pub fn parse(name: &str, system: &crate::model::system::System) -> Option<Channel> {
-        Channel::standard(system)
+    /// `system` with the track's channels at `sleeper`.
+    pub fn parse(
+        name: &str,
+        system: &crate::model::system::System,
+        sleeper: usize,
+    ) -> Option<Channel> {
+        Channel::standard(system, sleeper)
             .into_iter()
             .find(|c| c.name() == name)
     }
 
-    /// The channel whose column is `name`, for every channel but the
-    /// suspension forces (whose names belong to a vehicle: see [`Channel::parse`]).
-    pub fn parse_name(name: &str) -> Option<Channel> {
+    /// The channel whose column is `name`, the track's at `sleeper`, for
+    /// every channel but the suspension forces (whose names belong to a
+    /// vehicle: see [`Channel::parse`]).
+    pub fn parse_name(name: &str, sleeper: usize) -> Option<Channel> {
         let fixed = [
             Channel::Time,
-            Channel::RailAboveSleeperDisplacement,
-            Channel::RailAboveSleeperAcceleration,
-            Channel::PadForce,
-            Channel::SleeperSupportForce,
+            Channel::RailAboveSleeperDisplacement { sleeper },
+            Channel::RailAboveSleeperAcceleration { sleeper },
+            Channel::PadForce { sleeper },
+            Channel::SleeperSupportForce { sleeper },
         ];
         let beds = BedLayer::ALL.iter().flat_map(|&layer| {
             [
-                Channel::BedDisplacement { layer },
-                Channel::BedAcceleration { layer },
+                Channel::BedDisplacement { layer, sleeper },
+                Channel::BedAcceleration { layer, sleeper },
             ]
         });
         let wheel: usize = name
@@ -251,15 +262,27 @@ impl Channel {
         }
     }
 
-    /// The value of this channel in `view`; `monitor` is the monitored
-    /// sleeper (0-based, on the line).
-    pub fn value(&self, view: &StepView<'_>, monitor: usize) -> f64 {
-        self.value_in(view, monitor, &mut RowCache::default())
+    /// The sleeper this channel belongs to, if any (0-based on the line).
+    pub fn sleeper(&self) -> Option<usize> {
+        match self {
+            Channel::RailAboveSleeperDisplacement { sleeper }
+            | Channel::RailAboveSleeperAcceleration { sleeper }
+            | Channel::BedDisplacement { sleeper, .. }
+            | Channel::BedAcceleration { sleeper, .. }
+            | Channel::PadForce { sleeper }
+            | Channel::SleeperSupportForce { sleeper } => Some(*sleeper),
+            _ => None,
+        }
+    }
+
+    /// The value of this channel in `view`.
+    pub fn value(&self, view: &StepView<'_>) -> f64 {
+        self.value_in(view, &mut RowCache::default())
     }
 
     /// [`Channel::value`] with what the channels of one row share kept in
     /// `cache` (call [`RowCache::next_row`] between rows).
-    pub fn value_in(&self, view: &StepView<'_>, monitor: usize, cache: &mut RowCache) -> f64 {
+    pub fn value_in(&self, view: &StepView<'_>, cache: &mut RowCache) -> f64 {
         let sys = view.system();
         let (xv, vv, av) = view.vehicle_motion();
         match *self {
@@ -273,20 +296,24 @@ impl Channel {
                 view.rail_acceleration(view.wheel_positions()[wheel], &mut cache.moving)
             }
             Channel::Irregularity { wheel } => view.irregularities()[wheel],
-            Channel::RailAboveSleeperDisplacement => cache.rail(view, monitor)[0],
-            Channel::RailAboveSleeperAcceleration => cache.rail(view, monitor)[2],
-            Channel::BedDisplacement { layer } => cache.bed(view, monitor, layer.index())[0],
-            Channel::BedAcceleration { layer } => cache.bed(view, monitor, layer.index())[2],
-            Channel::PadForce => {
-                let r = cache.rail(view, monitor);
-                let s = cache.bed(view, monitor, 0);
+            Channel::RailAboveSleeperDisplacement { sleeper } => cache.rail(view, sleeper)[0],
+            Channel::RailAboveSleeperAcceleration { sleeper } => cache.rail(view, sleeper)[2],
+            Channel::BedDisplacement { layer, sleeper } => {
+                cache.bed(view, sleeper, layer.index())[0]
+            }
+            Channel::BedAcceleration { layer, sleeper } => {
+                cache.bed(view, sleeper, layer.index())[2]
+            }
+            Channel::PadForce { sleeper } => {
+                let r = cache.rail(view, sleeper);
+                let s = cache.bed(view, sleeper, 0);
                 let (k, c) = (sys.track.pad_stiffness[0], sys.track.pad_damping[0]);
                 k * (r[0] - s[0]) + c * (r[1] - s[1])
             }
-            Channel::SleeperSupportForce => {
-                let s = cache.bed(view, monitor, 0);
+            Channel::SleeperSupportForce { sleeper } => {
+                let s = cache.bed(view, sleeper, 0);
                 let b = if sys.track.bed.layers > 1 {
-                    cache.bed(view, monitor, 1)
+                    cache.bed(view, sleeper, 1)
                 } else {
                     [0.0; 3]
                 };
@@ -308,20 +335,14 @@ impl Channel {
     pub fn row(
         channels: &[Channel],
         view: &StepView<'_>,
-        monitor: usize,
         cache: &mut RowCache,
         out: &mut Vec<f64>,
     ) {
         cache.next_row();
         out.clear();
-        out.extend(channels.iter().map(|c| c.value_in(view, monitor, cache)));
+        out.extend(channels.iter().map(|c| c.value_in(view, cache)));
     }
 
-    /// The standard channels of a run of `system`: per wheel position,
-    /// contact force, wheel and rail displacement and acceleration,
-    /// irregularity; the rail above the monitored sleeper, the bed layers
-    /// there (displacement, acceleration), the rail-seat and sleeper-support
-    /// forces; every suspension force.
     /// The channels of one wheel (0-based), in history order.
     pub fn of_wheel(wheel: usize) -> [Channel; 7] {
         [
@@ -335,22 +356,30 @@ impl Channel {
         ]
     }
 
-    pub fn standard(system: &crate::model::system::System) -> Vec<Channel> {
+    /// The standard channels of a run of `system` monitoring `sleeper`
+    /// (0-based on the line): per wheel position, contact force, wheel and
+    /// rail displacement and acceleration, irregularity; the rail above the
+    /// sleeper, its bed layers (displacement, acceleration), the rail-seat
+    /// and sleeper-support forces; every suspension force.
+    pub fn standard(system: &crate::model::system::System, sleeper: usize) -> Vec<Channel> {
         let mut c = vec![Channel::Time];
         for wheel in 0..system.n_wheels() {
             c.extend(Channel::of_wheel(wheel));
         }
         c.extend([
-            Channel::RailAboveSleeperDisplacement,
-            Channel::RailAboveSleeperAcceleration,
+            Channel::RailAboveSleeperDisplacement { sleeper },
+            Channel::RailAboveSleeperAcceleration { sleeper },
         ]);
-        for layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
-            c.push(Channel::BedDisplacement { layer: *layer });
+        for &layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
+            c.push(Channel::BedDisplacement { layer, sleeper });
         }
-        for layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
-            c.push(Channel::BedAcceleration { layer: *layer });
+        for &layer in BedLayer::ALL.iter().take(system.track.bed.layers) {
+            c.push(Channel::BedAcceleration { layer, sleeper });
         }
-        c.extend([Channel::PadForce, Channel::SleeperSupportForce]);
+        c.extend([
+            Channel::PadForce { sleeper },
+            Channel::SleeperSupportForce { sleeper },
+        ]);
         for s in &system.vehicle.suspensions {
             c.push(Channel::SuspensionForce { name: s.name });
         }
@@ -358,14 +387,14 @@ impl Channel {
     }
 }
 
-/// What the channels of one row share: the rail above the monitored
-/// sleeper and its bed layers, evaluated once a row, and the mode shapes of
-/// the rail there, kept between rows while the section stays put on the
-/// modelled track.
+/// What the channels of one row share: the rail above a sleeper and its
+/// bed layers, evaluated once a row (for the last sleeper asked), and the
+/// mode shapes of the rail there, kept between rows while the section
+/// stays put on the modelled track.
 #[derive(Debug, Clone, Default)]
 pub struct RowCache {
-    rail: Option<[f64; 3]>,
-    bed: [Option<[f64; 3]>; 3],
+    rail: Option<(usize, [f64; 3])>,
+    bed: [Option<(usize, [f64; 3])>; 3],
     sleeper_shapes: RailShapes,
     moving: RailShapes,
 }
@@ -377,22 +406,31 @@ impl RowCache {
         self.bed = [None; 3];
     }
 
-    /// The rail above sleeper `monitor` (0-based on the line).
-    fn rail(&mut self, view: &StepView<'_>, monitor: usize) -> [f64; 3] {
-        if let Some(r) = self.rail {
-            return r;
+    /// The rail above sleeper `sleeper` (0-based on the line).
+    fn rail(&mut self, view: &StepView<'_>, sleeper: usize) -> [f64; 3] {
+        if let Some((k, r)) = self.rail {
+            if k == sleeper {
+                return r;
+            }
         }
         let sys = view.system();
         let d = sys.track.rail.length / sys.track.n_sleepers() as f64;
-        let x = (monitor as f64 + 0.5) * d;
+        let x = (sleeper as f64 + 0.5) * d;
         let r = view.rail_motion_at(x, &mut self.sleeper_shapes);
-        self.rail = Some(r);
+        self.rail = Some((sleeper, r));
         r
     }
 
-    /// Bed layer `layer` of sleeper `monitor`.
-    fn bed(&mut self, view: &StepView<'_>, monitor: usize, layer: usize) -> [f64; 3] {
-        *self.bed[layer].get_or_insert_with(|| view.bed_motion(monitor, layer))
+    /// Bed layer `layer` of sleeper `sleeper`.
+    fn bed(&mut self, view: &StepView<'_>, sleeper: usize, layer: usize) -> [f64; 3] {
+        match self.bed[layer] {
+            Some((k, b)) if k == sleeper => b,
+            _ => {
+                let b = view.bed_motion(sleeper, layer);
+                self.bed[layer] = Some((sleeper, b));
+                b
+            }
+        }
     }
 }
 
@@ -418,7 +456,8 @@ mod tests {
         );
         assert_eq!(
             Channel::BedDisplacement {
-                layer: BedLayer::Subballast
+                layer: BedLayer::Subballast,
+                sleeper: 7
             }
             .name(),
             "subballast_displacement_m"
@@ -436,7 +475,7 @@ mod tests {
             Channel::ContactForce { wheel: 3 }.psd_name(),
             "contact_force_psd_n2_per_hz_w4"
         );
-        assert_eq!(Channel::PadForce.name(), "pad_force_n");
+        assert_eq!(Channel::PadForce { sleeper: 0 }.name(), "pad_force_n");
         assert_eq!(Channel::Irregularity { wheel: 1 }.wheel(), Some(1));
     }
 }

@@ -64,7 +64,6 @@ pub trait RowSink {
 pub struct HistoryRecorder<'s> {
     channels: Vec<Channel>,
     every: usize,
-    monitor: usize,
     dt: f64,
     rows: Vec<f64>,
     max_rows: usize,
@@ -87,14 +86,12 @@ impl std::fmt::Debug for HistoryRecorder<'_> {
 }
 
 impl<'s> HistoryRecorder<'s> {
-    /// `monitor_sleeper` (0-based on the line) is where the bed channels are
-    /// taken; `dt` is the time step (s).
-    pub fn new(channels: Vec<Channel>, every: usize, monitor_sleeper: usize, dt: f64) -> Self {
+    /// `dt` is the time step (s).
+    pub fn new(channels: Vec<Channel>, every: usize, dt: f64) -> Self {
         let every = every.max(1);
         HistoryRecorder {
             channels,
             every,
-            monitor: monitor_sleeper,
             dt,
             rows: Vec::new(),
             max_rows: MAX_ROWS,
@@ -160,13 +157,7 @@ impl Observer for HistoryRecorder<'_> {
         if !to_sink && !to_memory {
             return Control::Continue;
         }
-        Channel::row(
-            &self.channels,
-            v,
-            self.monitor,
-            &mut self.cache,
-            &mut self.row,
-        );
+        Channel::row(&self.channels, v, &mut self.cache, &mut self.row);
         if to_memory {
             self.rows.extend_from_slice(&self.row);
         }
@@ -201,7 +192,7 @@ mod tests {
 
     #[test]
     fn halving_keeps_every_other_row_and_doubles_the_interval() {
-        let mut h = HistoryRecorder::new(vec![Channel::Time], 1, 0, 0.5).with_max_rows(4);
+        let mut h = HistoryRecorder::new(vec![Channel::Time], 1, 0.5).with_max_rows(4);
         for k in 0..4 {
             h.rows.push(k as f64);
         }

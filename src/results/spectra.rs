@@ -14,7 +14,6 @@ use crate::solver::observe::{Control, Observer, StepView};
 pub struct SpectrumRecorder {
     channels: Vec<Channel>,
     acc: Vec<WelchAccumulator>,
-    monitor: usize,
     settle_s: f64,
     every: usize,
     /// Samples taken.
@@ -26,7 +25,6 @@ impl SpectrumRecorder {
     /// `dt` the time step (s): the sampling rate is `1/(every dt)`.
     pub fn new(
         channels: Vec<Channel>,
-        monitor: usize,
         settle_s: f64,
         dt: f64,
         every: usize,
@@ -41,7 +39,6 @@ impl SpectrumRecorder {
         Ok(SpectrumRecorder {
             channels,
             acc,
-            monitor,
             settle_s,
             every,
             samples: 0,
@@ -71,7 +68,7 @@ impl Observer for SpectrumRecorder {
         }
         self.cache.next_row();
         for (c, a) in self.channels.iter().zip(self.acc.iter_mut()) {
-            a.push(c.value_in(v, self.monitor, &mut self.cache));
+            a.push(c.value_in(v, &mut self.cache));
         }
         self.samples += 1;
         Control::Continue

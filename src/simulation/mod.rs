@@ -106,9 +106,8 @@ impl Simulation {
         let mut nm = self.integrator()?;
         let static_loads = nm.state().contact.clone();
         let mut hist = HistoryRecorder::new(
-            Channel::standard(sys),
+            Channel::standard(sys, set.monitor_sleeper),
             set.record_every,
-            set.monitor_sleeper,
             set.newmark.dt,
         );
         if let Some(sink) = sink {
