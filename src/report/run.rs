@@ -27,7 +27,7 @@ pub fn write(
     write_results(out, impact_window, dir)
 }
 
-/// `summary.json` and the figures of a run: what [`write`] writes but the
+/// `summary.json` and the figures of a run: what [`write()`] writes but the
 /// timing (which differs from run to run; the committed `figures/` leave it
 /// out).
 pub fn write_results(
