@@ -207,6 +207,7 @@ impl ModalRail {
     /// (`sin(a+8θ) = sin a cos 8θ + cos a sin 8θ`, likewise for cos), eight
     /// independent lanes instead of one long dependency chain. Accurate to
     /// ~1e-13 for a few thousand modes (tested against direct sines).
+    #[inline(always)]
     pub fn deflection_shapes(&self, x: f64, out: &mut [f64]) {
         const B: usize = 8;
         let theta = PI * x / self.length;

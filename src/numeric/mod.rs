@@ -2,6 +2,7 @@
 
 /// Dot product with eight independent partial sums (vectorisable and not
 /// bound by the latency of one long addition chain).
+#[inline(always)]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);

@@ -72,11 +72,13 @@ impl TrackBasis {
     }
 
     /// `dst[m] += Σ_{h→m} σ_h src[h]` (the fold), by contiguous chunks.
+    #[inline(always)]
     pub fn fold(&self, src: &[f64], dst: &mut [f64]) {
         fold_into(&src[..self.nc], dst, self.ns);
     }
 
     /// `dst[h] = σ_h src[m(h)]` (the unfold), by contiguous chunks.
+    #[inline(always)]
     pub fn unfold(&self, src: &[f64], dst: &mut [f64]) {
         unfold_from(src, &mut dst[..self.nc], self.ns);
     }
@@ -148,6 +150,7 @@ fn chunks(nc: usize, ns: usize) -> impl Iterator<Item = (usize, usize, bool, f64
 }
 
 /// `dst[m] += Σ_{h → m} σ_h src[h]` (the fold), by contiguous chunks.
+#[inline(always)]
 pub(crate) fn fold_into(src: &[f64], dst: &mut [f64], ns: usize) {
     for (start, len, reversed, sign) in chunks(src.len(), ns) {
         let part = &src[start..start + len];
@@ -166,6 +169,7 @@ pub(crate) fn fold_into(src: &[f64], dst: &mut [f64], ns: usize) {
 }
 
 /// `dst[h] = σ_h src[m(h)]` (the unfold), by contiguous chunks.
+#[inline(always)]
 pub(crate) fn unfold_from(src: &[f64], dst: &mut [f64], ns: usize) {
     for (start, len, reversed, sign) in chunks(dst.len(), ns) {
         let part = &mut dst[start..start + len];

@@ -231,6 +231,7 @@ impl ModalOperator {
     }
 
     /// `x ← A_d⁻¹ x` (the bed with antisymmetric ends), in place.
+    #[inline(always)]
     pub fn solve_diagonal(&self, x: &mut [f64], sc: &mut Scratch) {
         let b = &self.basis;
         let (nc, nl) = (b.nc, b.layers);
@@ -263,6 +264,7 @@ impl ModalOperator {
     }
 
     /// `W_h −= g_h a_h`, `U_h −= g_h b_h` (the rail response to the pads).
+    #[inline(always)]
     fn subtract_pad_part(&self, g: &[f64], x: &mut [f64]) {
         let nc = self.basis.nc;
         let (w, rest) = x.split_at_mut(nc);
@@ -280,6 +282,7 @@ impl ModalOperator {
     /// The bed classes of [`Self::solve_diagonal`]: `y = B_m⁻¹ r`, the pad
     /// amplitude `u_m`, `x = y + u_m B_m⁻¹ e₀`; `t_m` (the folded rail
     /// solution) becomes `√c_m u_m`.
+    #[inline(always)]
     fn bed_classes<const L: usize>(&self, bed: &mut [f64], t: &mut [f64]) {
         let b = &self.basis;
         for m in 0..b.ns {
@@ -301,6 +304,7 @@ impl ModalOperator {
         }
     }
 
+    #[inline(always)]
     fn bed_classes_general(&self, bed: &mut [f64], t: &mut [f64]) {
         let b = &self.basis;
         let nl = b.layers;
@@ -320,6 +324,7 @@ impl ModalOperator {
     }
 
     /// `Vᵀ x`: the physical end-block values the corrections act on.
+    #[inline(always)]
     pub fn correction_weights(&self, x: &[f64]) -> [f64; MAX_CORRECTIONS] {
         let b = &self.basis;
         let (ns, nl, off) = (b.ns, b.layers, b.bed_offset());
@@ -336,6 +341,7 @@ impl ModalOperator {
     }
 
     /// `H w` (the correction amplitudes for weights `w = Vᵀ A_d⁻¹ r`).
+    #[inline(always)]
     pub fn correction_amplitudes(&self, w: &[f64; MAX_CORRECTIONS]) -> [f64; MAX_CORRECTIONS] {
         let r = self.ends.len();
         let mut z = [0.0f64; MAX_CORRECTIONS];
@@ -353,6 +359,7 @@ impl ModalOperator {
     /// amplitude `u = −(B_m⁻¹)_{0l} / denom_m` (bed `u B_m⁻¹ e₀`, rail
     /// `−σ_h √c_m u [a_h; b_h]`); the bed and pad parts of each `Y_e` are
     /// precomputed (`ye_bed`, `ye_pad`). O(r N_s + N_c).
+    #[inline(always)]
     pub fn add_correction(&self, z: &[f64; MAX_CORRECTIONS], x: &mut [f64], sc: &mut Scratch) {
         if self.ends.is_empty() {
             return;
@@ -385,6 +392,7 @@ impl ModalOperator {
 
     /// `A_d⁻¹` of a load `s` on the rail modes only, summarised for the
     /// contact condensation (see [`WheelLoad`]).
+    #[inline(always)]
     pub fn wheel_load(&self, s: &[f64], out: &mut WheelLoad) {
         let b = &self.basis;
         let (nc, ns) = (b.nc, b.ns);
@@ -404,6 +412,7 @@ impl ModalOperator {
     }
 
     /// `bᵀ A⁻¹ b'` for the rail-mode loads `s` (of `a`) and that of `bl`.
+    #[inline(always)]
     pub fn flexibility(&self, s: &[f64], a: &WheelLoad, bl: &WheelLoad) -> f64 {
         let direct = dot(&s[..self.basis.nc], &bl.as_);
         let pad = dot(&a.t, &bl.u);
@@ -419,6 +428,7 @@ impl ModalOperator {
 
     /// `s·(A⁻¹ r)_W` from `z_d = A_d⁻¹ r` and its amplitudes `zc = H Vᵀ z_d`:
     /// the correction enters through `Yᵀb = Vᵀ A_d⁻¹ b = w` of the load.
+    #[inline(always)]
     pub fn rail_response(
         &self,
         s: &[f64],
@@ -435,6 +445,7 @@ impl ModalOperator {
 
     /// `out += A_d⁻¹ Σ_k p_k b_k` (the loads summarised in `loads`, mode
     /// shapes `shapes`); returns its correction weights `Σ_k p_k w_k`.
+    #[inline(always)]
     pub fn rail_loads_response(
         &self,
         p: &[f64],
@@ -497,6 +508,7 @@ impl ModalOperator {
 }
 
 /// The first `L²` entries of a bed block in a fixed-size array.
+#[inline(always)]
 fn pad9(v: &[f64]) -> [f64; 9] {
     let mut a = [0.0; 9];
     a[..v.len()].copy_from_slice(v);

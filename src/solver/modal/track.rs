@@ -204,6 +204,7 @@ impl ModalTrack {
     }
 
     /// Bed blocks of the internal force, L fixed.
+    #[inline(always)]
     fn bed_force<const L: usize>(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
         for (m, (o, (xm, vm))) in out
             .chunks_exact_mut(L)
@@ -221,6 +222,7 @@ impl ModalTrack {
         }
     }
 
+    #[inline(always)]
     fn bed_force_general(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
         let nl = self.basis.layers;
         for m in 0..self.basis.ns {
@@ -237,6 +239,7 @@ impl ModalTrack {
     }
 
     /// Pad compressions `q_m = √c_m Ŵ_m − β_{m,0}` of a track vector.
+    #[inline(always)]
     fn pad_coordinates(&self, xt: &[f64], q: &mut [f64]) {
         let b = &self.basis;
         q.iter_mut().for_each(|v| *v = 0.0);
@@ -249,6 +252,7 @@ impl ModalTrack {
 
     /// `out = K x + C v` (N, generalised) in solver coordinates; `scratch`
     /// holds at least 2 N_s + N_c values.
+    #[inline(always)]
     pub fn internal_force(&self, x: &[f64], v: &[f64], out: &mut [f64], scratch: &mut [f64]) {
         let b = &self.basis;
         let (nc, ns, nl) = (b.nc, b.ns, b.layers);

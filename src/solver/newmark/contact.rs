@@ -8,6 +8,7 @@ use crate::model::contact::Hertz;
 
 /// Newton on the compressions: `f(δ) = δ − c + F H(δ) = 0`.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(super) fn solve(
     h: Hertz,
     p: &NewmarkParams,
@@ -72,6 +73,7 @@ pub(super) fn solve(
 }
 
 /// Gaussian elimination with partial pivoting for the small contact systems.
+#[inline(always)]
 fn solve_small(a: &mut [[f64; 8]; 8], b: &mut [f64; 8], n: usize) -> [f64; 8] {
     for col in 0..n {
         let piv = (col..n)

@@ -149,8 +149,64 @@ impl Work {
 /// One step from `s` (time t) to `t1` = t + Δt; `xw`, `rail`, `depth`
 /// receive the wheel positions, rails under the wheels and irregularities
 /// at t1.
+///
+/// On an x86-64 processor with AVX2 the step runs as compiled for it (the
+/// kernels it calls are inlined into that copy): about 1.2 × faster, and
+/// the same bytes, since the compiler neither reassociates floating-point
+/// sums nor fuses a multiply and an add unasked (README, "Performance").
 #[allow(clippy::too_many_arguments)]
 pub(super) fn advance(
+    sys: &System,
+    prm: &NewmarkParams,
+    w: &mut Work,
+    s: &mut SolverState,
+    t1: f64,
+    xw: &mut [f64],
+    rail: &mut [f64],
+    depth: &mut [f64],
+) -> Result<()> {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the processor has AVX2 (checked just above), the only
+        // feature the copy is compiled for.
+        return unsafe { advance_avx2(sys, prm, w, s, t1, xw, rail, depth) };
+    }
+    advance_any(sys, prm, w, s, t1, xw, rail, depth)
+}
+
+/// Whether the step runs as compiled for AVX2: the processor has it and
+/// `TRACKDYN_NO_AVX2` is not set (that variable selects the baseline copy,
+/// to compare the two: `tests/simd.rs`). Decided once per process.
+#[cfg(target_arch = "x86_64")]
+fn avx2() -> bool {
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| {
+        std::arch::is_x86_feature_detected!("avx2")
+            && std::env::var_os("TRACKDYN_NO_AVX2").is_none()
+    })
+}
+
+/// [`advance`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance_avx2(
+    sys: &System,
+    prm: &NewmarkParams,
+    w: &mut Work,
+    s: &mut SolverState,
+    t1: f64,
+    xw: &mut [f64],
+    rail: &mut [f64],
+    depth: &mut [f64],
+) -> Result<()> {
+    advance_any(sys, prm, w, s, t1, xw, rail, depth)
+}
+
+/// The step itself, inlined into each copy of [`advance`].
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance_any(
     sys: &System,
     prm: &NewmarkParams,
     w: &mut Work,
