@@ -161,7 +161,7 @@ fn the_batch_jobs_write_the_clis_bytes() {
     let vary = vec![Vary::parse("pad.stiffness_n_per_m=100e6,300e6").unwrap()];
     let req = request("zhai-1996", &["run.duration_s=0.02"], &lib);
     let job = Sweep::new(req, vary, Analysis::Run, Vec::new(), None).unwrap();
-    assert_eq!(job.estimate().unwrap().steps, 2.0 * 1000.0);
+    assert_eq!(job.estimate().steps, 2.0 * 1000.0);
     let done = job.execute(&|| {}).unwrap();
     assert_eq!(done.result.points.len(), 2);
     same_files(&cli, &lib);

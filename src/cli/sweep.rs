@@ -65,7 +65,7 @@ pub fn main(args: &Args) -> Result<()> {
         args.modes.clone(),
         args.shard.as_deref(),
     )?;
-    super::announce(&job.estimate()?, a.quiet);
+    super::announce(&job.estimate(), a.quiet);
     let pb = super::progress(job.range().len(), a.quiet, "sweep");
     let done = job.execute(&|| pb.inc(1))?;
     pb.finish_and_clear();

@@ -137,6 +137,8 @@ pub struct Sweep {
     shard: Option<Shard>,
     /// Every point of the grid, in order.
     grid: Vec<Vec<f64>>,
+    /// The work of the points run (computed once: it loads every point).
+    estimate: Estimate,
 }
 
 impl Sweep {
@@ -157,6 +159,8 @@ impl Sweep {
         let grid = sweep.points()?;
         let shard = shard_of(shard, grid.len())?;
         let base = Scenario::load(&req.scenario, &req.set)?;
+        let range = shard.as_ref().map_or(0..grid.len(), |s| s.range.clone());
+        let estimate = sweep_estimate(&sweep, &req.scenario, &grid[range])?;
         Ok(Sweep {
             req,
             base,
@@ -164,6 +168,7 @@ impl Sweep {
             families,
             shard,
             grid,
+            estimate,
         })
     }
 
@@ -174,16 +179,16 @@ impl Sweep {
             .map_or(0..self.grid.len(), |s| s.range.clone())
     }
 
-    /// The whole sweep's work; every point's scenario is checked
-    /// ([`sweep_estimate`]).
-    pub fn estimate(&self) -> Result<Estimate> {
-        sweep_estimate(&self.sweep, &self.req.scenario, &self.grid[self.range()])
+    /// The whole sweep's work ([`sweep_estimate`]; every point's scenario
+    /// was checked by [`Sweep::new`]).
+    pub fn estimate(&self) -> Estimate {
+        self.estimate.clone()
     }
 
     /// Run the points (`done` after each, from any thread) and publish the
     /// report, or the shard's part.
     pub fn execute(self, done: &(dyn Fn() + Sync)) -> Result<Finished<SweepResult>> {
-        let dir = open(&self.req, self.estimate()?)?;
+        let dir = open(&self.req, self.estimate())?;
         let range = self.range();
         let points = self.sweep.run_range(&self.req.scenario, range, done)?;
         let title = self.base.title.clone();

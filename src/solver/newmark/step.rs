@@ -37,6 +37,8 @@ pub(crate) struct Work {
     steps_done: u64,
     /// The end correction of a moving window (see [`EndCorrection`]).
     pub(super) end: Option<EndCorrection>,
+    /// The step runs as compiled for AVX2 ([`avx2`]).
+    avx2: bool,
 }
 
 impl Work {
@@ -108,6 +110,7 @@ impl Work {
             pending_impulses: pending,
             steps_done: 0,
             end: None,
+            avx2: avx2(),
             track,
         })
     }
@@ -166,7 +169,7 @@ pub(super) fn advance(
     depth: &mut [f64],
 ) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
+    if w.avx2 {
         // SAFETY: the processor has AVX2 (checked just above), the only
         // feature the copy is compiled for.
         return unsafe { advance_avx2(sys, prm, w, s, t1, xw, rail, depth) };
@@ -176,14 +179,13 @@ pub(super) fn advance(
 
 /// Whether the step runs as compiled for AVX2: the processor has it and
 /// `TRACKDYN_NO_AVX2` is not set (that variable selects the baseline copy,
-/// to compare the two: `tests/simd.rs`). Decided once per process.
-#[cfg(target_arch = "x86_64")]
+/// to compare the two: `tests/simd.rs`). Decided once per integrator.
 fn avx2() -> bool {
-    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *AVX2.get_or_init(|| {
-        std::arch::is_x86_feature_detected!("avx2")
-            && std::env::var_os("TRACKDYN_NO_AVX2").is_none()
-    })
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2")
+        && std::env::var_os("TRACKDYN_NO_AVX2").is_none();
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 /// [`advance`] compiled for AVX2.
