@@ -148,6 +148,7 @@ pub fn example2() -> trackdyn::Result<Simulation> {
             // P1/P2 windows and filter from the model's P2 mode.
             impacts: Default::default(),
             settle_s: None,
+            sleeper_loads: None,
         },
     })
 }

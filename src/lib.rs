@@ -104,6 +104,7 @@
 //!         // P1/P2 windows and filter from the model's P2 mode.
 //!         impacts: Default::default(),
 //!         settle_s: None,
+//!         sleeper_loads: None,
 //!     },
 //! };
 //! let out = sim.run(&mut [])?;

@@ -61,7 +61,7 @@ fn force_spectrum(sc: &Scenario) -> ResponseSpectra {
     spectra(
         sc,
         SpectralOptions {
-            signals: vec![Channel::ContactForce { wheel: 0 }],
+            signals: vec![Channel::ContactForce { wheel: 0.into() }],
             segment_s: Some(0.6),
             ..Default::default()
         },
@@ -163,9 +163,9 @@ fn the_prediction_matches_the_time_domain_band_by_band() {
         &sc,
         SpectralOptions {
             signals: vec![
-                Channel::ContactForce { wheel: 0 },
-                Channel::WheelAcceleration { wheel: 0 },
-                Channel::RailDisplacement { wheel: 0 },
+                Channel::ContactForce { wheel: 0.into() },
+                Channel::WheelAcceleration { wheel: 0.into() },
+                Channel::RailDisplacement { wheel: 0.into() },
             ],
             predict_points: Some(2000),
             ..Default::default()

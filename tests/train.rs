@@ -107,7 +107,7 @@ fn two_wagons_far_apart_run_as_alone_to_the_modal_truncation() {
                     .column(&format!("contact_force_n_w{}", j + 1))
                     .unwrap(),
                 b.history
-                    .column(&format!("contact_force_n_w{}", j + 5))
+                    .column(&format!("contact_force_n_v1a{}", j + 1))
                     .unwrap(),
             );
             for (p, q) in x.iter().zip(&y) {
@@ -246,4 +246,109 @@ fn a_consist_of_loaded_and_empty_wagons_has_each_vehicle_s_static_loads() {
             .to_string();
         assert!(e.contains(words), "{bad}: {e}");
     }
+}
+
+/// Zhai's wagon (Example 4's dipped joint) leading a second, identical
+/// wagon whose body centre is 14 m behind (its leading wheel 2.1 m behind
+/// the leading wagon's rear wheel) against the same wagon alone: the
+/// leading vehicle's contact forces differ only by what reaches it through
+/// the track from the trailing one. Measured through the joint and the P2
+/// response: the largest difference is 0.23 % of the static load (the
+/// nearest wheels' rail deflection basins overlap at their edges: a wheel
+/// load's deflection 2.1 m away is a few per cent of its peak, and the
+/// trailing wagon's own impact on the joint, 14 m later, has not yet
+/// happened); the P1 and P2 of the leading wheel agree to 0.1 %.
+#[test]
+fn the_leading_vehicle_on_a_dipped_joint_runs_as_the_wagon_alone() {
+    let sim = common::load(
+        "zhai-1996",
+        &[
+            "track.sleepers=160",
+            "output.record_every=1",
+            "run.duration_s=0.08",
+        ],
+    )
+    .build()
+    .unwrap();
+    let train = with_train(&sim, &[0.0, -14.0]);
+    let (a, b) = (sim.run(&mut []).unwrap(), train.run(&mut []).unwrap());
+    let p0 = a.summary.static_wheel_load_n[3];
+    let mut worst = 0.0f64;
+    for j in 1..=4 {
+        let x = a.history.column(&format!("contact_force_n_w{j}")).unwrap();
+        let y = b
+            .history
+            .column(&format!("contact_force_n_v1a{j}"))
+            .unwrap();
+        for (p, q) in x.iter().zip(&y) {
+            worst = worst.max((p - q).abs() / p0);
+        }
+    }
+    eprintln!("leading vehicle, train against alone: {worst:.2e} of P0");
+    assert!(worst > 1e-6 && worst < 5e-3, "{worst:e}");
+    // P1 and P2 of the leading wheel (the wagon's last, the train's v1a4).
+    let lead = |o: &trackdyn::simulation::RunOutput, j: usize| {
+        let i = &o.summary.impacts[j].impacts[0];
+        (i.p1_n, i.p2_n)
+    };
+    let ((p1a, p2a), (p1b, p2b)) = (lead(&a, 3), lead(&b, 7));
+    assert!((p1b / p1a - 1.0).abs() < 1e-3, "{p1a} {p1b}");
+    assert!((p2b / p2a - 1.0).abs() < 1e-3, "{p2a} {p2b}");
+    // The axle table names it and states that it leads.
+    let row = &b.summary.axles[0];
+    assert_eq!(
+        (row.wheel.as_str(), row.vehicle, row.axle, row.leading),
+        ("v1a4", 1, 4, true)
+    );
+    assert_eq!(row.p1_n, Some(p1b));
+    assert_eq!(b.summary.axles.len(), 8);
+    assert!(a.summary.axles.is_empty());
+}
+
+/// The sleeper-load recorder's forces are the channels' at every sleeper:
+/// at the monitored sleeper its largest rail-seat and support forces are
+/// the history's (the same samples: every `record_every`-th step), and
+/// every sleeper an axle passed carries at least a share of the static
+/// load (the rail seat of a sleeper under a wheel takes 30–60 % of it).
+#[test]
+fn sleeper_loads_are_the_channels_at_every_sleeper() {
+    let sim = long_example2(&["run.duration_s=0.05", "output.record_every=4"]);
+    let mut train = with_train(&sim, &[0.0, -15.0]);
+    train.settings.sleeper_loads = Some(trackdyn::results::SleeperLoadSettings {
+        every: 4,
+        cycle_threshold_n: None,
+    });
+    let out = train.run(&mut []).unwrap();
+    let l = out.summary.sleeper_loads.as_ref().unwrap();
+    let m = out.summary.monitored_sleeper;
+    let k = l.sleeper.iter().position(|&s| s == m).unwrap();
+    let max = |name: &str| {
+        out.history
+            .column(name)
+            .unwrap()
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (seat, support) = (max("pad_force_n"), max("sleeper_support_force_n"));
+    assert!(
+        (l.max_rail_seat_force_n[k] / seat - 1.0).abs() < 1e-9,
+        "{} {seat}",
+        l.max_rail_seat_force_n[k]
+    );
+    assert!(
+        (l.max_support_force_n[k] / support - 1.0).abs() < 1e-9,
+        "{} {support}",
+        l.max_support_force_n[k]
+    );
+    let p0 = out.summary.static_wheel_load_n[0];
+    let passed: Vec<usize> = (0..l.sleeper.len())
+        .filter(|&k| l.axles_passed[k] > 0)
+        .collect();
+    assert!(!passed.is_empty());
+    for &k in &passed {
+        let f = l.max_rail_seat_force_n[k] / p0;
+        assert!((0.3..1.0).contains(&f), "sleeper {}: {f}", l.sleeper[k]);
+    }
+    // The default threshold: 10 % of the mean static load.
+    assert_eq!(l.cycle_threshold_n, 0.1 * p0);
 }

@@ -91,6 +91,9 @@ pub struct Prediction {
     /// point, not of a rail section: see the module docs).
     pub rail_displacement: Vec<Vec<f64>>,
     pub rail_acceleration: Vec<Vec<f64>>,
+    /// The wheels, in the order of the per-wheel rows (for their names).
+    #[serde(skip)]
+    pub wheels: Vec<crate::results::channel::Wheel>,
     /// Wheel positions within a bay the receptances were averaged over.
     pub positions: usize,
     pub speed_m_per_s: f64,
@@ -267,6 +270,9 @@ pub fn predict(
         rail_displacement: scale(&t.rail_displacement, false),
         rail_acceleration: scale(&t.rail_displacement, true),
         roughness_m2_per_hz: g,
+        wheels: (0..sys.n_wheels())
+            .map(|j| crate::results::channel::Wheel::of(sys, j))
+            .collect(),
         positions: t.positions,
         speed_m_per_s: v,
     })

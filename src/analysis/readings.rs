@@ -46,9 +46,9 @@ pub fn readings(h: &History, first_defect_s: &[Option<f64>], settle_s: Option<f6
     let mut compression = Vec::with_capacity(wheels);
     let mut rise = Vec::with_capacity(wheels);
     for (j, meets) in first_defect_s.iter().enumerate() {
-        let p = col(Channel::ContactForce { wheel: j }).unwrap_or_default();
-        let w = col(Channel::WheelDisplacement { wheel: j }).unwrap_or_default();
-        let r = col(Channel::RailDisplacement { wheel: j }).unwrap_or_default();
+        let p = col(Channel::ContactForce { wheel: j.into() }).unwrap_or_default();
+        let w = col(Channel::WheelDisplacement { wheel: j.into() }).unwrap_or_default();
+        let r = col(Channel::RailDisplacement { wheel: j.into() }).unwrap_or_default();
         let f = if p.len() == n && k0 < n {
             crate::analysis::spectrum::dominant_frequency(&p[k0..], fs, 10.0)
         } else {

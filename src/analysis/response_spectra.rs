@@ -15,7 +15,7 @@ use super::spectral_checks::{model_range_warnings, signal_warnings};
 use super::spectrum::{peaks_db, third_octave_bands, Band, Psd};
 use crate::error::{Error, Result};
 use crate::model::system::System;
-use crate::results::channel::{BedLayer, Channel};
+use crate::results::channel::{BedLayer, Channel, Wheel};
 
 /// What is analysed and how.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -150,7 +150,7 @@ pub const MIN_BINS_IN_RANGE: usize = 4;
 /// sleeper and (four layers) ballast accelerations, the rail-seat and
 /// sleeper-support forces.
 pub fn default_signals(sys: &System, sleeper: usize) -> Vec<Channel> {
-    let lead = sys.n_wheels() - 1;
+    let lead = Wheel::of(sys, sys.n_wheels() - 1);
     let mut c = vec![
         Channel::ContactForce { wheel: lead },
         Channel::WheelAcceleration { wheel: lead },
@@ -278,10 +278,10 @@ pub struct ResponseSpectra {
 /// The predicted PSD for a channel, if the prediction covers it.
 pub fn predicted_for<'a>(p: &'a Prediction, c: &Channel) -> Option<&'a [f64]> {
     let rows = match c {
-        Channel::ContactForce { wheel } => (&p.contact_force, *wheel),
-        Channel::WheelDisplacement { wheel } => (&p.wheel_displacement, *wheel),
-        Channel::WheelAcceleration { wheel } => (&p.wheel_acceleration, *wheel),
-        Channel::RailDisplacement { wheel } => (&p.rail_displacement, *wheel),
+        Channel::ContactForce { wheel } => (&p.contact_force, wheel.index),
+        Channel::WheelDisplacement { wheel } => (&p.wheel_displacement, wheel.index),
+        Channel::WheelAcceleration { wheel } => (&p.wheel_acceleration, wheel.index),
+        Channel::RailDisplacement { wheel } => (&p.rail_displacement, wheel.index),
         // The recorded rail acceleration is that of the material section
         // under the wheel (∂²w/∂t²); the prediction's is the second
         // derivative along the wheel's path (it includes the convective

@@ -1,6 +1,7 @@
 //! `trackdyn figures`: the committed `figures/` rebuilt from the scenarios
 //! in `analyses/` — the paper's four examples (run, modes, receptance), the
 //! rough-track study (run, profile, spectral report with the prediction),
+//! the freight train (run with its sleeper loads, modes by vehicle),
 //! speed and pad sweeps of the dipped joint, the natural-frequency study
 //! over pad stiffness, and two Monte Carlo studies. Each folder is its own
 //! output directory, replaced whole; other folders under the output (e.g.
@@ -34,6 +35,9 @@ pub const PAPER_EXAMPLES: [&str; 4] = [
 
 /// The rough-track study's scenario stem.
 pub const ROUGH_TRACK: &str = "rough-track-fra4";
+
+/// The freight train's scenario stem (20 axles, 500 m on the window).
+pub const FREIGHT_TRAIN: &str = "freight-train";
 
 /// A sweep of `figures`: its folder, scenario stem, analysis and varied
 /// keys (`--vary` syntax).
@@ -139,7 +143,8 @@ pub struct Folder {
 pub struct FiguresResult {
     /// Every folder, in the order written.
     pub folders: Vec<Folder>,
-    /// Each paper example's run summary, by scenario stem.
+    /// Each paper example's run summary (and the freight train's), by
+    /// scenario stem.
     pub examples: Vec<(String, RunSummary)>,
     /// The scenarios' and the runs' warnings.
     pub warnings: Vec<String>,
@@ -204,6 +209,9 @@ impl Figures {
         let rough = self.scenario(ROUGH_TRACK, &[])?;
         parts.push(rough.estimate_run());
         parts.push(rough.estimate_receptance(2000));
+        let train = self.scenario(FREIGHT_TRAIN, &[])?;
+        parts.push(train.estimate_run());
+        parts.push(train.estimate_modes(false));
         for st in &SWEEPS {
             let sweep = Self::sweep(st)?;
             let path = self.analyses.join(format!("{}.toml", st.stem));
@@ -234,10 +242,12 @@ impl Figures {
         estimate.check(&self.limits, free_disk_bytes(&self.out))?;
         let mut done = FiguresResult::default();
         for name in PAPER_EXAMPLES {
-            let summary = self.example(name, watcher, &mut done)?;
+            let summary = self.example(name, true, watcher, &mut done)?;
             done.examples.push((name.to_string(), summary));
         }
         self.rough_track(watcher, &mut done)?;
+        let summary = self.example(FREIGHT_TRAIN, false, watcher, &mut done)?;
+        done.examples.push((FREIGHT_TRAIN.to_string(), summary));
         for st in &SWEEPS {
             let sweep = Self::sweep(st)?;
             let path = self.analyses.join(format!("{}.toml", st.stem));
@@ -285,10 +295,11 @@ impl Figures {
     }
 
     /// A paper example: the run's summary and figures, `modes/`,
-    /// `receptance/` (its default grid).
+    /// `receptance/` (its default grid) if `receptance`.
     fn example(
         &self,
         name: &str,
+        receptance: bool,
         watcher: &mut impl Watcher,
         done: &mut FiguresResult,
     ) -> Result<RunSummary> {
@@ -307,9 +318,11 @@ impl Figures {
         let heading = report::heading(&sim.title, &sim.subtitle);
         let modal = ModalAnalysis::compute(&sim.system, 2000.0, false)?;
         report::modes::write(&sim.system, &heading, &modal, &mut dir.subdir("modes"))?;
-        let f_max = default_max_frequency_hz(&sim.system);
-        let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, f_max, 2000))?;
-        report::receptance::write(&heading, &rec, None, &[], &mut dir.subdir("receptance"))?;
+        if receptance {
+            let f_max = default_max_frequency_hz(&sim.system);
+            let rec = ReceptanceAnalysis::compute(&sim.system, (1.0, f_max, 2000))?;
+            report::receptance::write(&heading, &rec, None, &[], &mut dir.subdir("receptance"))?;
+        }
         self.publish(dir, done)?;
         Ok(out.summary)
     }

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::wagon::{Suspension, Vehicle, VehicleSpec, WagonSpec};
+use super::wagon::{intern, Suspension, Vehicle, VehicleSpec, WagonSpec};
 use crate::error::{Error, Result};
 
 /// One vehicle of a train (`[[train]]`, the leading vehicle first): a
@@ -112,6 +112,7 @@ impl Vehicle {
             load: DVector::zeros(n),
             wheel_dofs: Vec::new(),
             wheel_offsets: Vec::new(),
+            wheel_labels: Vec::new(),
             suspensions: Vec::new(),
         };
         let mut at = 0;
@@ -126,6 +127,8 @@ impl Vehicle {
             out.damping.view_mut((at, at), (m, m)).copy_from(&v.damping);
             out.load.rows_mut(at, m).copy_from(&v.load);
             out.wheel_dofs.extend(v.wheel_dofs.iter().map(|d| d + at));
+            out.wheel_labels
+                .extend((1..=v.wheel_dofs.len()).map(|axle| intern(format!("v{number}a{axle}"))));
             out.wheel_offsets
                 .extend(v.wheel_offsets.iter().map(|x| x + off));
             for s in &v.suspensions {
@@ -147,25 +150,6 @@ impl Vehicle {
 /// `[wagon]` keys that may be absent from a type's table (defaults apply)
 /// and can still be set per vehicle.
 const WAGON_OPTIONAL_KEYS: [&str; 1] = ["static_wheel_load_n"];
-
-/// A name made once and kept for the process (a train's `v2.primary_3`):
-/// names are `&'static str` throughout the outputs, and a train has a few
-/// per vehicle, so the interned set stays small however many runs.
-fn intern(name: String) -> &'static str {
-    use std::collections::HashSet;
-    use std::sync::{Mutex, OnceLock};
-    static NAMES: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
-    let mut set = NAMES
-        .get_or_init(|| Mutex::new(HashSet::new()))
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(s) = set.get(name.as_str()) {
-        return s;
-    }
-    let s: &'static str = Box::leak(name.into_boxed_str());
-    set.insert(s);
-    s
-}
 
 /// The name without a train's vehicle tag (`v2.body_bounce` →
 /// `body_bounce`).

@@ -427,6 +427,9 @@ pub struct Vehicle {
     pub wheel_offsets: Vec<f64>,
     /// Suspension elements (for force outputs); empty for the single wheel.
     pub suspensions: Vec<Suspension>,
+    /// Each wheel's name in outputs: `w1`… on one vehicle, `v2a4` in a
+    /// train (see `results::channel::Wheel`).
+    pub wheel_labels: Vec<&'static str>,
 }
 
 impl Vehicle {
@@ -509,6 +512,7 @@ impl Vehicle {
             wheel_dofs: vec![6, 7, 8, 9],
             wheel_offsets: vec![-lc - lw, -lc + lw, lc - lw, lc + lw],
             suspensions,
+            wheel_labels: (0..4).map(plain_wheel_label).collect(),
         }
     }
 
@@ -524,7 +528,23 @@ impl Vehicle {
             wheel_dofs: vec![0],
             wheel_offsets: vec![0.0],
             suspensions: Vec::new(),
+            wheel_labels: vec![plain_wheel_label(0)],
         }
+    }
+
+    /// The name of wheel `j` (0-based) in outputs.
+    pub fn wheel_label(&self, j: usize) -> &'static str {
+        self.wheel_labels
+            .get(j)
+            .copied()
+            .unwrap_or_else(|| plain_wheel_label(j))
+    }
+
+    /// Whether the wheels carry a train's names (`v2a4`).
+    pub fn is_train(&self) -> bool {
+        self.wheel_labels
+            .first()
+            .is_some_and(|l| l.starts_with('v'))
     }
 
     pub fn n_dofs(&self) -> usize {
@@ -621,6 +641,30 @@ impl Vehicle {
     pub fn suspension_forces(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
         self.suspensions.iter().map(|s| s.force(x, v)).collect()
     }
+}
+
+/// `w<j+1>`: the name of wheel `j` (0-based) of one vehicle.
+pub fn plain_wheel_label(j: usize) -> &'static str {
+    intern(format!("w{}", j + 1))
+}
+
+/// A name made once and kept for the process (a train's `v2.primary_3`):
+/// names are `&'static str` throughout the outputs, and a train has a few
+/// per vehicle, so the interned set stays small however many runs.
+pub(crate) fn intern(name: String) -> &'static str {
+    use std::collections::HashSet;
+    use std::sync::{Mutex, OnceLock};
+    static NAMES: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
+    let mut set = NAMES
+        .get_or_init(|| Mutex::new(HashSet::new()))
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(s) = set.get(name.as_str()) {
+        return s;
+    }
+    let s: &'static str = Box::leak(name.into_boxed_str());
+    set.insert(s);
+    s
 }
 
 #[cfg(test)]

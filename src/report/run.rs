@@ -199,39 +199,82 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
             .map(|v| v.to_vec())
             .unwrap_or_else(|| vec![f64::NAN; t.len()])
     };
-    // Wheels are numbered from the rear: the highest number leads.
+    // Wheels are numbered from the rear: the highest number leads. A
+    // train's wheels carry their vehicle and axle (`v2a4`).
+    let label = |j: usize| -> Option<&'static str> {
+        h.channels.iter().find_map(|c| match c {
+            Channel::ContactForce { wheel } if wheel.index + 1 == j => Some(wheel.label),
+            _ => None,
+        })
+    };
+    let train = label(1).is_some_and(|l| l.starts_with('v'));
     let name = |j: usize| {
+        let base = match label(j) {
+            Some(l) if train => l.to_string(),
+            _ => format!("wheel {j}"),
+        };
         if j == nw && nw > 1 {
-            format!("wheel {j} (leading)")
+            format!("{base} (leading)")
         } else {
-            format!("wheel {j}")
+            base
         }
     };
     let one = |c: Chart| Figure::new(&c.title.clone(), vec![c]);
     let mut charts = Vec::new();
-    let mut cf = Chart::new(
-        &format!("{}: contact force", super::heading(&s.title, &s.subtitle)),
-        "Time (s)",
-        "Contact force factor P/P₀ (-)",
-    );
-    for j in 1..=nw {
-        let p: Vec<f64> = col(Channel::ContactForce { wheel: j - 1 })
-            .iter()
-            .map(|v| v / s.static_wheel_load_n[j - 1])
-            .collect();
-        cf = cf.with(&name(j), &t, &p);
+    // One panel for a vehicle; a train's, one per vehicle (the leading
+    // first), each of its axles.
+    let vehicle_of = |j: usize| -> usize {
+        label(j)
+            .and_then(|l| l.strip_prefix('v')?.split_once('a')?.0.parse().ok())
+            .unwrap_or(1)
+    };
+    let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+    for j in (1..=nw).rev() {
+        let v = if train { vehicle_of(j) } else { 1 };
+        match groups.iter_mut().find(|(k, _)| *k == v) {
+            Some((_, g)) => g.push(j),
+            None => groups.push((v, vec![j])),
+        }
     }
+    groups.sort_by_key(|(v, _)| *v);
     let jmax = (0..nw)
         .max_by(|&a, &b| s.peak_factor[a].total_cmp(&s.peak_factor[b]))
         .unwrap_or(0);
-    cf = cf.annotate(
-        s.time_of_max_contact_force_s[jmax],
-        s.peak_factor[jmax],
-        &format!(
-            "peak {:.3} at {:.4} s",
-            s.peak_factor[jmax], s.time_of_max_contact_force_s[jmax]
-        ),
-    );
+    let heading = format!("{}: contact force", super::heading(&s.title, &s.subtitle));
+    let mut panels: Vec<Chart> = Vec::new();
+    for (v, wheels) in &groups {
+        let title = if train {
+            format!("vehicle {v}")
+        } else {
+            heading.clone()
+        };
+        let y = if train {
+            "P/P₀ (-)"
+        } else {
+            "Contact force factor P/P₀ (-)"
+        };
+        let mut cf = Chart::new(&title, "Time (s)", y);
+        for &j in wheels.iter().rev() {
+            let p: Vec<f64> = col(Channel::ContactForce {
+                wheel: (j - 1).into(),
+            })
+            .iter()
+            .map(|v| v / s.static_wheel_load_n[j - 1])
+            .collect();
+            cf = cf.with(&name(j), &t, &p);
+        }
+        if wheels.contains(&(jmax + 1)) {
+            cf = cf.annotate(
+                s.time_of_max_contact_force_s[jmax],
+                s.peak_factor[jmax],
+                &format!(
+                    "peak {:.3} at {:.4} s",
+                    s.peak_factor[jmax], s.time_of_max_contact_force_s[jmax]
+                ),
+            );
+        }
+        panels.push(cf);
+    }
     // The losses of `wheels` within [from, to] shaded; one label: their
     // durations when three or fewer (at the last), else their count and
     // the longest (at the longest: "10 losses, longest 2.28 ms").
@@ -268,12 +311,28 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         }
         c
     };
-    let all: Vec<usize> = (0..nw).collect();
     let (t_first, t_last) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(0.0),
     );
-    charts.push(("contact_force", one(loss_bands(cf, &all, t_first, t_last))));
+    let panels: Vec<Chart> = panels
+        .into_iter()
+        .zip(&groups)
+        .map(|(c, (_, wheels))| {
+            // Rear wheel first, as the wagon's figure has always listed them.
+            let mut idx: Vec<usize> = wheels.iter().map(|j| j - 1).collect();
+            idx.sort_unstable();
+            loss_bands(c, &idx, t_first, t_last)
+        })
+        .collect();
+    charts.push((
+        "contact_force",
+        if train {
+            Figure::new(&heading, panels)
+        } else {
+            one(panels.into_iter().next().expect("one vehicle, one panel"))
+        },
+    ));
     // The wheel and instant shown around "the impact": the first impact
     // of any wheel; without one the largest peak.
     let first_impact = s
@@ -304,7 +363,9 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     };
     if impact {
         let p = scaled(
-            Channel::ContactForce { wheel: j - 1 },
+            Channel::ContactForce {
+                wheel: (j - 1).into(),
+            },
             1.0 / s.static_wheel_load_n[j - 1],
         );
         // The peak from the history's samples, or a P1 in the window taken
@@ -361,7 +422,9 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     };
     if let Some((w, i)) = pick(true).or_else(|| pick(false)) {
         use crate::analysis::impact::{low_pass_zero_phase_from, p1_end_smoothing};
-        let raw = col(Channel::ContactForce { wheel: w.wheel - 1 });
+        let raw = col(Channel::ContactForce {
+            wheel: (w.wheel - 1).into(),
+        });
         let set = &s.impact_settings;
         let fs = if t.len() > 1 {
             1.0 / (t[1] - t[0])
@@ -388,9 +451,13 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         let low = low_pass_zero_phase_from(&segment, fs, set.cutoff_hz, level);
         let chart = Chart::new(
             &format!(
-                "{}: P1 and P2, wheel {} ({})",
+                "{}: P1 and P2, {} ({})",
                 super::heading(&s.title, &s.subtitle),
-                w.wheel,
+                if train {
+                    label(w.wheel).unwrap_or_default().to_string()
+                } else {
+                    format!("wheel {}", w.wheel)
+                },
                 i.cause
             ),
             "Time after the impact (ms)",
@@ -419,7 +486,12 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         );
         charts.push(("impact_p1_p2", one(chart)));
     }
-    let irregularity = scaled(Channel::Irregularity { wheel: j - 1 }, 1e3);
+    let irregularity = scaled(
+        Channel::Irregularity {
+            wheel: (j - 1).into(),
+        },
+        1e3,
+    );
     let mut disp = Figure::new(
         &format!("Displacements at the contact point{suffix}"),
         vec![
@@ -427,12 +499,22 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
                 .with(
                     "wheel",
                     tw,
-                    &scaled(Channel::WheelDisplacement { wheel: j - 1 }, 1e3),
+                    &scaled(
+                        Channel::WheelDisplacement {
+                            wheel: (j - 1).into(),
+                        },
+                        1e3,
+                    ),
                 )
                 .with(
                     "rail under wheel",
                     tw,
-                    &scaled(Channel::RailDisplacement { wheel: j - 1 }, 1e3),
+                    &scaled(
+                        Channel::RailDisplacement {
+                            wheel: (j - 1).into(),
+                        },
+                        1e3,
+                    ),
                 ),
             Chart::new("", "Time (s)", "Irregularity depth (mm)").with(
                 "irregularity depth",
@@ -465,6 +547,11 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     charts.push(("track_layers", one(layers)));
     if let Some(p) = &s.track_profile {
         charts.push(("track_properties", track_properties(p, &s.title)));
+    }
+    if let Some(l) = &s.sleeper_loads {
+        if let Some(f) = sleeper_loads(l, &s.title) {
+            charts.push(("sleeper_loads", f));
+        }
     }
     if nw > 1 {
         // Secondary and primary forces differ by about 2×: a panel each. A
@@ -500,6 +587,65 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
         ));
     }
     charts
+}
+
+/// Every sleeper's loads during the passage (`summary.json`
+/// `sleeper_loads`): the largest rail-seat and support forces along the
+/// line, the rail-seat cycles above the threshold, and the rainflow ranges
+/// of the sleepers every axle passed. None when no axle passed a sleeper.
+fn sleeper_loads(l: &crate::results::SleeperLoads, title: &str) -> Option<Figure> {
+    let shown: Vec<usize> = (0..l.sleeper.len())
+        .filter(|&k| l.axles_passed[k] > 0)
+        .collect();
+    if shown.is_empty() {
+        return None;
+    }
+    let x: Vec<f64> = shown.iter().map(|&k| l.position_m[k]).collect();
+    let kn = |v: &[f64]| -> Vec<f64> { shown.iter().map(|&k| v[k] / 1e3).collect() };
+    let forces = Chart::new("", "Position on the line (m)", "Largest force (kN)")
+        .with("rail seat", &x, &kn(&l.max_rail_seat_force_n))
+        .with("sleeper support", &x, &kn(&l.max_support_force_n));
+    let cycles = Chart::new(
+        "",
+        "Position on the line (m)",
+        &format!("Rail-seat cycles > {:.1} kN (-)", l.cycle_threshold_n / 1e3),
+    )
+    .with_markers(
+        "rainflow count",
+        &x,
+        &shown
+            .iter()
+            .map(|&k| l.cycles_above_threshold[k])
+            .collect::<Vec<_>>(),
+    );
+    let mut panels = vec![forces, cycles];
+    if l.passed_by_all_axles > 0 && !l.range_histogram.is_empty() {
+        let w = l.range_bin_width_n;
+        let (bx, by): (Vec<f64>, Vec<f64>) = l
+            .range_histogram
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0.0)
+            .map(|(k, c)| ((k as f64 + 0.5) * w / 1e3, c / l.passed_by_all_axles as f64))
+            .unzip();
+        panels.push(
+            Chart::new(
+                "",
+                &format!("Rail-seat force range, {:.1} kN bins (kN)", w / 1e3),
+                "Cycles per sleeper (-)",
+            )
+            .with_markers(
+                &format!("{} sleepers, every axle", l.passed_by_all_axles),
+                &bx,
+                &by,
+            )
+            .log(false, true),
+        );
+    }
+    Some(Figure::new(
+        &format!("{title}: sleeper loads during the passage"),
+        panels,
+    ))
 }
 
 /// The support along a non-uniform track: each sleeper's pad, foundation

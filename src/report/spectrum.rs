@@ -76,17 +76,29 @@ fn psd_floor(ys: &[f64]) -> Option<f64> {
 }
 
 /// A signal's name in words for a figure title: the unit suffix dropped,
-/// a trailing `_w<N>` read as the wheel (`wheel_acceleration_m_per_s2_w4`
+/// a trailing `_w<N>` or a train's `_v<K>a<N>` read as the wheel
+/// (`wheel_acceleration_m_per_s2_w4`
 /// → "wheel acceleration at wheel 4", `sleeper_acceleration_m_per_s2` →
 /// "sleeper acceleration").
 fn words(name: &str) -> String {
-    let (stem, wheel) = match name.rsplit_once("_w") {
-        Some((a, n)) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => (a, Some(n)),
+    let digits = |n: &str| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit());
+    // `_w4` (one vehicle) or `_v2a4` (a train's vehicle 2, axle 4).
+    let (stem, wheel) = match name.rsplit_once('_') {
+        Some((a, n)) if n.strip_prefix('w').is_some_and(digits) => {
+            (a, Some(format!("wheel {}", &n[1..])))
+        }
+        Some((a, n))
+            if n.strip_prefix('v')
+                .and_then(|r| r.split_once('a'))
+                .is_some_and(|(v, x)| digits(v) && digits(x)) =>
+        {
+            (a, Some(n.to_string()))
+        }
         _ => (name, None),
     };
     let text = crate::scenario::annotate::key_words(stem);
     match wheel {
-        Some(n) => format!("{text} at wheel {n}"),
+        Some(n) => format!("{text} at {n}"),
         None => text,
     }
 }
@@ -330,18 +342,18 @@ pub fn write(
     if let Some(p) = &spectra.prediction {
         let nw = p.contact_force.len();
         let mut names = vec!["frequency_hz".to_string(), "roughness_psd_m2_per_hz".into()];
-        for j in 0..nw {
+        for &wheel in p.wheels.iter().take(nw) {
             for c in [
-                Channel::ContactForce { wheel: j },
-                Channel::WheelDisplacement { wheel: j },
-                Channel::WheelAcceleration { wheel: j },
-                Channel::RailDisplacement { wheel: j },
+                Channel::ContactForce { wheel },
+                Channel::WheelDisplacement { wheel },
+                Channel::WheelAcceleration { wheel },
+                Channel::RailDisplacement { wheel },
             ] {
                 names.push(c.psd_name());
             }
             names.push(format!(
-                "rail_contact_point_acceleration_psd_m2_per_s4_per_hz_w{}",
-                j + 1
+                "rail_contact_point_acceleration_psd_m2_per_s4_per_hz_{}",
+                wheel.label
             ));
         }
         dir.write_table(
@@ -636,5 +648,9 @@ mod tests {
             "sleeper acceleration"
         );
         assert_eq!(words("contact_force_n_w1"), "contact force at wheel 1");
+        assert_eq!(
+            words("rail_acceleration_m_per_s2_v1a4"),
+            "rail acceleration at v1a4"
+        );
     }
 }

@@ -1,5 +1,5 @@
 //! Channels: what a history column measures, where, in which unit. The
-//! column name (`<quantity>_<unit>[_w<j>]`, SI) is made here and only here.
+//! column name (`<quantity>_<unit>[_<wheel>]`, SI) is made here and only here.
 
 use std::fmt;
 
@@ -98,7 +98,53 @@ impl Quantity {
     }
 }
 
-/// One recorded signal. Wheels are 0-based here and 1-based in names;
+/// A wheel of the vehicle: its index (0-based, from the rear wheel of the
+/// rear vehicle to the leading wheel, the last) and its name in column
+/// names and legends (`w4` on one vehicle; `v2a4` in a train: vehicle 2
+/// from the front, its axle 4, each vehicle's axles numbered as the
+/// wagon's, its leading axle the highest). Two wheels are equal when their
+/// indices are: a channel built from an index finds the named column.
+#[derive(Debug, Clone, Copy)]
+pub struct Wheel {
+    /// 0-based index into the vehicle's wheels.
+    pub index: usize,
+    /// The name, without the `_` of a column suffix.
+    pub label: &'static str,
+}
+
+impl Wheel {
+    /// Wheel `index` of `system`, with its vehicle's name for it.
+    pub fn of(system: &crate::model::system::System, index: usize) -> Wheel {
+        Wheel {
+            index,
+            label: system.vehicle.wheel_label(index),
+        }
+    }
+}
+
+impl From<usize> for Wheel {
+    /// Wheel `index` of a single vehicle, named `w<index+1>`.
+    fn from(index: usize) -> Wheel {
+        Wheel {
+            index,
+            label: crate::model::wagon::plain_wheel_label(index),
+        }
+    }
+}
+
+impl PartialEq for Wheel {
+    fn eq(&self, other: &Wheel) -> bool {
+        self.index == other.index
+    }
+}
+impl Eq for Wheel {}
+impl std::hash::Hash for Wheel {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.index.hash(h)
+    }
+}
+
+/// One recorded signal. Wheels are 0-based here and named in names;
 /// sleepers are 0-based on the line (the track's channels are those of the
 /// run's monitored sleeper, and their names do not carry it: `pad_force_n`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -106,19 +152,19 @@ pub enum Channel {
     /// Time (s).
     Time,
     /// Position of the wheel on the line (m).
-    WheelPosition { wheel: usize },
+    WheelPosition { wheel: Wheel },
     /// Wheel–rail contact force (N), Eq. (5).
-    ContactForce { wheel: usize },
+    ContactForce { wheel: Wheel },
     /// Wheel displacement, downward (m).
-    WheelDisplacement { wheel: usize },
+    WheelDisplacement { wheel: Wheel },
     /// Wheel acceleration, downward (m/s²).
-    WheelAcceleration { wheel: usize },
+    WheelAcceleration { wheel: Wheel },
     /// Rail deflection under the wheel, downward (m).
-    RailDisplacement { wheel: usize },
+    RailDisplacement { wheel: Wheel },
     /// Acceleration of the rail section under the wheel, downward (m/s²).
-    RailAcceleration { wheel: usize },
+    RailAcceleration { wheel: Wheel },
     /// Irregularity under the wheel (m, positive = surface lower).
-    Irregularity { wheel: usize },
+    Irregularity { wheel: Wheel },
     /// Rail deflection above `sleeper` (a fixed section), m.
     RailAboveSleeperDisplacement { sleeper: usize },
     /// Rail acceleration above `sleeper`, m/s².
@@ -181,17 +227,17 @@ impl Channel {
     }
 
     fn suffix(&self) -> String {
-        self.wheel()
-            .map(|w| format!("_w{}", w + 1))
+        self.wheel_of()
+            .map(|w| format!("_{}", w.label))
             .unwrap_or_default()
     }
 
-    /// The CSV column name `<base>_<unit>[_w<j>]`.
+    /// The CSV column name `<base>_<unit>[_<wheel>]`.
     pub fn name(&self) -> String {
         format!("{}_{}{}", self.base(), self.quantity().tag(), self.suffix())
     }
 
-    /// The column name of its PSD, `<base>_psd_<unit²>_per_hz[_w<j>]`.
+    /// The column name of its PSD, `<base>_psd_<unit²>_per_hz[_<wheel>]`.
     pub fn psd_name(&self) -> String {
         format!(
             "{}_psd_{}{}",
@@ -240,7 +286,7 @@ impl Channel {
             .and_then(|(_, w)| w.parse::<usize>().ok())
             .filter(|w| *w >= 1)
             .map_or(0, |w| w - 1);
-        let wheeled = Channel::of_wheel(wheel);
+        let wheeled = Channel::of_wheel(wheel.into());
         fixed
             .into_iter()
             .chain(beds)
@@ -250,6 +296,11 @@ impl Channel {
 
     /// The wheel this channel belongs to, if any (0-based).
     pub fn wheel(&self) -> Option<usize> {
+        self.wheel_of().map(|w| w.index)
+    }
+
+    /// The wheel this channel belongs to, with its name.
+    pub fn wheel_of(&self) -> Option<Wheel> {
         match self {
             Channel::WheelPosition { wheel }
             | Channel::ContactForce { wheel }
@@ -287,15 +338,15 @@ impl Channel {
         let (xv, vv, av) = view.vehicle_motion();
         match *self {
             Channel::Time => view.time(),
-            Channel::WheelPosition { wheel } => view.wheel_positions()[wheel],
-            Channel::ContactForce { wheel } => view.contact_forces()[wheel],
-            Channel::WheelDisplacement { wheel } => xv[sys.vehicle.wheel_dofs[wheel]],
-            Channel::WheelAcceleration { wheel } => av[sys.vehicle.wheel_dofs[wheel]],
-            Channel::RailDisplacement { wheel } => view.rail_under_wheels()[wheel],
+            Channel::WheelPosition { wheel } => view.wheel_positions()[wheel.index],
+            Channel::ContactForce { wheel } => view.contact_forces()[wheel.index],
+            Channel::WheelDisplacement { wheel } => xv[sys.vehicle.wheel_dofs[wheel.index]],
+            Channel::WheelAcceleration { wheel } => av[sys.vehicle.wheel_dofs[wheel.index]],
+            Channel::RailDisplacement { wheel } => view.rail_under_wheels()[wheel.index],
             Channel::RailAcceleration { wheel } => {
-                view.rail_acceleration(view.wheel_positions()[wheel], &mut cache.moving)
+                view.rail_acceleration(view.wheel_positions()[wheel.index], &mut cache.moving)
             }
-            Channel::Irregularity { wheel } => view.irregularities()[wheel],
+            Channel::Irregularity { wheel } => view.irregularities()[wheel.index],
             Channel::RailAboveSleeperDisplacement { sleeper } => cache.rail(view, sleeper)[0],
             Channel::RailAboveSleeperAcceleration { sleeper } => cache.rail(view, sleeper)[2],
             Channel::BedDisplacement { layer, sleeper } => {
@@ -351,8 +402,8 @@ impl Channel {
         out.extend(channels.iter().map(|c| c.value_in(view, cache)));
     }
 
-    /// The channels of one wheel (0-based), in history order.
-    pub fn of_wheel(wheel: usize) -> [Channel; 7] {
+    /// The channels of one wheel, in history order.
+    pub fn of_wheel(wheel: Wheel) -> [Channel; 7] {
         [
             Channel::WheelPosition { wheel },
             Channel::ContactForce { wheel },
@@ -372,7 +423,7 @@ impl Channel {
     pub fn standard(system: &crate::model::system::System, sleeper: usize) -> Vec<Channel> {
         let mut c = vec![Channel::Time];
         for wheel in 0..system.n_wheels() {
-            c.extend(Channel::of_wheel(wheel));
+            c.extend(Channel::of_wheel(Wheel::of(system, wheel)));
         }
         c.extend([
             Channel::RailAboveSleeperDisplacement { sleeper },
@@ -455,11 +506,11 @@ mod tests {
     #[test]
     fn names_carry_the_unit_and_the_one_based_wheel() {
         assert_eq!(
-            Channel::ContactForce { wheel: 0 }.name(),
+            Channel::ContactForce { wheel: 0.into() }.name(),
             "contact_force_n_w1"
         );
         assert_eq!(
-            Channel::RailDisplacement { wheel: 3 }.name(),
+            Channel::RailDisplacement { wheel: 3.into() }.name(),
             "rail_displacement_m_w4"
         );
         assert_eq!(
@@ -476,14 +527,26 @@ mod tests {
         );
         assert_eq!(Channel::Time.unit(), "s");
         assert_eq!(
-            Channel::RailAcceleration { wheel: 3 }.name(),
+            Channel::RailAcceleration { wheel: 3.into() }.name(),
             "rail_acceleration_m_per_s2_w4"
         );
         assert_eq!(
-            Channel::ContactForce { wheel: 3 }.psd_name(),
+            Channel::ContactForce { wheel: 3.into() }.psd_name(),
             "contact_force_psd_n2_per_hz_w4"
         );
         assert_eq!(Channel::PadForce { sleeper: 0 }.name(), "pad_force_n");
-        assert_eq!(Channel::Irregularity { wheel: 1 }.wheel(), Some(1));
+        assert_eq!(Channel::Irregularity { wheel: 1.into() }.wheel(), Some(1));
+        let v2a4 = Wheel {
+            index: 5,
+            label: "v2a4",
+        };
+        assert_eq!(
+            Channel::ContactForce { wheel: v2a4 }.name(),
+            "contact_force_n_v2a4"
+        );
+        assert_eq!(
+            Channel::ContactForce { wheel: v2a4 },
+            Channel::ContactForce { wheel: 5.into() }
+        );
     }
 }

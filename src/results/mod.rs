@@ -8,10 +8,12 @@ pub mod channel;
 pub mod decimate;
 pub mod gaps;
 pub mod history;
+pub mod sleeper_loads;
 pub mod spectra;
 pub mod stats;
 
 pub use channel::{BedLayer, Channel, RowCache};
 pub use gaps::{GapClosures, GapRecorder};
 pub use history::{History, HistoryRecorder, RowSink};
+pub use sleeper_loads::{SleeperLoadRecorder, SleeperLoadSettings, SleeperLoads};
 pub use stats::ContactStats;

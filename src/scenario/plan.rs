@@ -12,6 +12,7 @@ use super::defaults as d;
 use super::Scenario;
 use crate::model::excitation::Context;
 use crate::model::Operation;
+use crate::results::SleeperLoadSettings;
 use crate::simulation::plan::size_fixed_track;
 use crate::simulation::{Plan, RunRequest};
 use crate::simulation::{RunSettings, WindowSettings};
@@ -36,6 +37,19 @@ impl Scenario {
     /// Number of rail modes.
     pub fn rail_modes(&self) -> usize {
         self.model.rail_modes()
+    }
+
+    /// How the sleeper loads are recorded, if they are: `[output]
+    /// sleeper_loads`, by default on for a train of two or more vehicles.
+    pub fn sleeper_load_settings(&self) -> Option<SleeperLoadSettings> {
+        let train = self.model.train.len() > 1;
+        self.output
+            .sleeper_loads
+            .unwrap_or(train)
+            .then_some(SleeperLoadSettings {
+                every: self.output.record_every,
+                cycle_threshold_n: self.output.cycle_threshold_n,
+            })
     }
 
     /// The track is a moving window.
@@ -153,6 +167,7 @@ impl Scenario {
             impacts: self.impact,
             monitor_sleeper: self.monitor_sleeper(),
             settle_s: self.output.settle_s,
+            sleeper_loads: self.sleeper_load_settings(),
             window: self.is_window().then(|| WindowSettings {
                 front_margin_m: self.end_margin_m(),
             }),

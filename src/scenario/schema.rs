@@ -120,6 +120,16 @@ pub struct OutputSpec {
     /// default half-way through the run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub settle_s: Option<f64>,
+    /// Record every sleeper's rail-seat and support loads and count its
+    /// load cycles (`summary.json` `sleeper_loads`, the `sleeper_loads`
+    /// figure), sampled every `record_every` steps. Default: on for a
+    /// train of two or more vehicles, off otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sleeper_loads: Option<bool>,
+    /// Rail-seat load cycles are counted above this range (N). Default:
+    /// 10 % of the mean static wheel load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cycle_threshold_n: Option<f64>,
 }
 
 impl Default for OutputSpec {
@@ -130,6 +140,8 @@ impl Default for OutputSpec {
             monitor_sleeper: None,
             impact_window_s: None,
             settle_s: None,
+            sleeper_loads: None,
+            cycle_threshold_n: None,
         }
     }
 }

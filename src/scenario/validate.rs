@@ -98,6 +98,9 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        if let Some(v) = self.output.cycle_threshold_n {
+            crate::model::rules::between("output.cycle_threshold_n", v, 1.0, 1e8)?;
+        }
         let im = &self.impact;
         if let Some(v) = im.p1_window_s {
             crate::model::rules::between("impact.p1_window_s", v, 1e-5, 1.0)?;

@@ -56,27 +56,69 @@ impl Scenario {
                 continue;
             }
             let (a, b) = e.extent(&ctx);
+            let names = self.wheel_names();
+            // Per case: the wheels and the position that tells (the end of
+            // the run of the last to miss it, or the start of the first).
+            let mut cases: [(Vec<&str>, f64); 3] = [
+                (Vec::new(), f64::NEG_INFINITY),
+                (Vec::new(), f64::INFINITY),
+                (Vec::new(), f64::NEG_INFINITY),
+            ];
             for (j, o) in offsets.iter().enumerate() {
                 let from = x0 + o - lead;
                 let to = from + travel;
-                let what = format!(
-                    "wheel {} never passes excitation.{k} ({}, {a:.3}–{b:.3} m)",
-                    j + 1,
-                    e.kind()
-                );
+                let name = names.get(j).map_or("?", |n| n.as_str());
                 if to < a {
-                    w.push(format!(
-                        "{what}: the run ends with it at {to:.3} m; lengthen run.duration_s or run.distance_m"
-                    ));
+                    cases[0].0.push(name);
+                    cases[0].1 = cases[0].1.max(to);
                 } else if from > b {
-                    w.push(format!(
-                        "{what}: it starts past it at {from:.3} m; see run.start_position_m"
-                    ));
+                    cases[1].0.push(name);
+                    cases[1].1 = cases[1].1.min(from);
                 } else if to < b {
-                    w.push(format!("{what} whole: the run ends with it at {to:.3} m"));
+                    cases[2].0.push(name);
+                    cases[2].1 = cases[2].1.max(to);
                 }
+            }
+            let n = offsets.len();
+            for (case, (who, at)) in cases.iter().enumerate() {
+                let what = match who.as_slice() {
+                    [] => continue,
+                    [one] => format!("{one} never passes"),
+                    many if many.len() == n => format!("no wheel ({n}) passes"),
+                    many => format!("{} ({} of {n}) never pass", many.join(", "), many.len()),
+                };
+                let what = format!("{what} excitation.{k} ({}, {a:.3}–{b:.3} m)", e.kind());
+                let it = if who.len() == 1 {
+                    "it"
+                } else {
+                    "the last of them"
+                };
+                w.push(match case {
+                    0 => format!(
+                        "{what}: the run ends with {it} at {at:.3} m; lengthen run.duration_s or run.distance_m"
+                    ),
+                    1 => format!(
+                        "{what}: {} past it at {at:.3} m; see run.start_position_m",
+                        if who.len() == 1 { "it starts" } else { "the first of them starts" }
+                    ),
+                    _ => format!("{what} whole: the run ends with {it} at {at:.3} m"),
+                });
             }
         }
         w
+    }
+
+    /// The wheels' names in warnings, rear wheel first: `wheel 3` on one
+    /// vehicle, `v2a4` in a train (vehicle 2 from the front, axle 4).
+    pub fn wheel_names(&self) -> Vec<String> {
+        let n = self.wheel_offsets().len();
+        let vehicles = self.model.train.len();
+        if vehicles > 1 && n == 4 * vehicles {
+            (0..n)
+                .map(|j| format!("v{}a{}", vehicles - j / 4, j % 4 + 1))
+                .collect()
+        } else {
+            (1..=n).map(|j| format!("wheel {j}")).collect()
+        }
     }
 }

@@ -2,4 +2,5 @@
 //! power spectral densities, windows, bands and peaks. It knows nothing of
 //! the model, the solver or the records (`results` streams into its Welch
 //! accumulator; `analysis` builds on its spectra).
+pub mod rainflow;
 pub mod spectrum;

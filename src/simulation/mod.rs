@@ -7,7 +7,10 @@ use crate::analysis::impact::{first_positive_peak, jenkins_reference, p2_mode, I
 use crate::analysis::impact_recorder::ImpactRecorder;
 use crate::error::Result;
 use crate::model::system::System;
-use crate::results::{Channel, ContactStats, GapRecorder, History, HistoryRecorder, RowSink};
+use crate::results::{
+    Channel, ContactStats, GapRecorder, History, HistoryRecorder, RowSink, SleeperLoadRecorder,
+    SleeperLoadSettings,
+};
 use crate::solver::newmark::{Newmark, NewmarkParams};
 use crate::solver::observe::{notify, Control, Observer};
 use crate::solver::statics::{static_equilibrium, track_static_stiffness};
@@ -40,6 +43,9 @@ pub struct RunSettings {
     /// Where the settled window of `summary.json` `readings` starts (s);
     /// `None`: half-way through the run.
     pub settle_s: Option<f64>,
+    /// Record every sleeper's loads (`summary.json` `sleeper_loads`); on by
+    /// default for a train.
+    pub sleeper_loads: Option<SleeperLoadSettings>,
 }
 
 /// A system ready to run.
@@ -126,12 +132,18 @@ impl Simulation {
         let impact_settings = set.impacts.resolve(p2.as_ref().map(|m| m.frequency_hz));
         let mut impacts = ImpactRecorder::new(sys, duration, impact_settings);
         let mut gaps = GapRecorder::new(&sys.track.gaps);
+        let mut loads = set
+            .sleeper_loads
+            .map(|l| SleeperLoadRecorder::new(l, &static_loads));
         let setup = start.elapsed().as_secs_f64();
         let loop_start = Instant::now();
         let outcome = {
             let mut all: Vec<&mut dyn Observer> = vec![&mut hist, &mut stats, &mut impacts];
             if !sys.track.gaps.is_empty() {
                 all.push(&mut gaps);
+            }
+            if let Some(l) = loads.as_mut() {
+                all.push(l);
             }
             all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
             if notify(&mut all, &nm.view()) == Control::Stop {
@@ -156,7 +168,8 @@ impl Simulation {
         let first_positive_peak = (0..sys.n_wheels())
             .map(|j| {
                 let f = history
-                    .column(&Channel::ContactForce { wheel: j }.name())
+                    .channel(&Channel::ContactForce { wheel: j.into() })
+                    .map(|c| c.to_vec())
                     .unwrap_or_default();
                 first_positive_peak(&t_hist, &f, static_loads[j], 0.05)
             })
@@ -175,7 +188,7 @@ impl Simulation {
         let readings = crate::analysis::readings::readings(&history, &first_defect, set.settle_s);
         let (std, p99) = stats.std_and_p99();
         let steps = outcome.steps;
-        let summary = RunSummary {
+        let mut summary = RunSummary {
             title: self.title.clone(),
             subtitle: self.subtitle.clone(),
             contact_force_std_n: std,
@@ -229,7 +242,10 @@ impl Simulation {
                 None => crate::model::track::profile(&sys.track),
             },
             gaps: gaps.finish(end),
+            sleeper_loads: loads.map(|l| l.finish(d)),
+            axles: Vec::new(),
         };
+        summary.axles = summary::axles(sys, &summary);
         let wall = start.elapsed().as_secs_f64();
         let per_step = integration / steps.max(1) as f64;
         let timing = Timing {

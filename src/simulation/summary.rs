@@ -77,6 +77,77 @@ pub struct RunSummary {
     /// The closures of the gaps under sleepers (`gap_m`), per sleeper.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub gaps: Vec<crate::results::GapClosures>,
+    /// Every sleeper's rail-seat and support loads and load cycles during
+    /// the passage (a train's by default; `[output] sleeper_loads`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sleeper_loads: Option<crate::results::SleeperLoads>,
+    /// A train's axles by vehicle, the leading first (empty for one
+    /// vehicle: the per-wheel vectors above hold it).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub axles: Vec<AxleSummary>,
+}
+
+/// One axle of a train: its name, loads and impacts.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AxleSummary {
+    /// `v2a4`: vehicle 2 from the front, its axle 4 (each vehicle's axles
+    /// numbered as the wagon's wheels, 4 leading).
+    pub wheel: String,
+    pub vehicle: usize,
+    pub axle: usize,
+    /// The train's leading axle.
+    pub leading: bool,
+    pub static_load_n: f64,
+    pub max_contact_force_n: f64,
+    pub peak_factor: f64,
+    pub min_contact_force_n: f64,
+    /// The largest P1 and P2 of its impacts (N); None without impacts.
+    pub p1_n: Option<f64>,
+    pub p2_n: Option<f64>,
+}
+
+/// The [`AxleSummary`] rows of a train, leading vehicle first and each
+/// vehicle's leading axle first; empty for one vehicle.
+pub fn axles(sys: &crate::model::system::System, s: &RunSummary) -> Vec<AxleSummary> {
+    let v = &sys.vehicle;
+    if !v.is_train() {
+        return Vec::new();
+    }
+    let nw = v.wheel_dofs.len();
+    let mut rows: Vec<AxleSummary> = (0..nw)
+        .map(|j| {
+            let label = v.wheel_label(j);
+            let (vehicle, axle) = parse_label(label).unwrap_or((0, j + 1));
+            let impacts = s
+                .impacts
+                .get(j)
+                .map(|w| w.impacts.as_slice())
+                .unwrap_or(&[]);
+            let largest = |f: fn(&crate::analysis::impact::Impact) -> f64| {
+                impacts.iter().map(f).reduce(f64::max)
+            };
+            AxleSummary {
+                wheel: label.to_string(),
+                vehicle,
+                axle,
+                leading: j + 1 == nw,
+                static_load_n: s.static_wheel_load_n[j],
+                max_contact_force_n: s.max_contact_force_n[j],
+                peak_factor: s.peak_factor[j],
+                min_contact_force_n: s.min_contact_force_n[j],
+                p1_n: largest(|i| i.p1_n),
+                p2_n: largest(|i| i.p2_n),
+            }
+        })
+        .collect();
+    rows.sort_by_key(|r| (r.vehicle, std::cmp::Reverse(r.axle)));
+    rows
+}
+
+/// `v2a4` → (2, 4).
+fn parse_label(label: &str) -> Option<(usize, usize)> {
+    let (v, a) = label.strip_prefix('v')?.split_once('a')?;
+    Some((v.parse().ok()?, a.parse().ok()?))
 }
 
 /// Wall times and machine facts of a run (`timing.json`): not results, and

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use super::newmark::Newmark;
-pub use super::newmark::RailShapes;
+pub use super::newmark::{RailShapes, SleeperForces};
 use super::State;
 use crate::model::system::System;
 
@@ -106,6 +106,12 @@ impl<'a> StepView<'a> {
     /// (0 = sleeper) of sleeper `i` (0-based), O(N_s).
     pub fn bed_motion(&self, i: usize, layer: usize) -> [f64; 3] {
         self.nm.bed_motion(i, layer)
+    }
+    /// Rail-seat and sleeper-support forces at every sleeper of the
+    /// modelled track (N), into `out`, O(N_c + N_s²) (see
+    /// [`Newmark::sleeper_forces`]).
+    pub fn sleeper_forces(&self, out: &mut SleeperForces) {
+        self.nm.sleeper_forces(out)
     }
 }
 

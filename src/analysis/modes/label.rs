@@ -26,6 +26,33 @@ pub struct ModeInfo {
     pub strain: Vec<f64>,
     pub contact_share: f64,
     pub sleeper_node_ratio: f64,
+    /// A train's vehicles that hold the mode's vehicle kinetic energy:
+    /// each with at least [`VEHICLE_SHARE_SHOWN`] of it, by share
+    /// (vehicle numbers from the front); empty for one vehicle or a mode
+    /// without vehicle motion.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub vehicles: Vec<(usize, f64)>,
+}
+
+/// Share of a mode's vehicle kinetic energy a vehicle must hold to be
+/// named in its label.
+pub const VEHICLE_SHARE_SHOWN: f64 = 0.2;
+
+/// Fewest share of the whole kinetic energy in the vehicles for a mode to
+/// be attributed to vehicles.
+const VEHICLE_MODE_MIN: f64 = 0.05;
+
+/// A train's vehicle of each vehicle DOF (1 = leading), from its tagged
+/// name (`v2.body_bounce`); None for one vehicle.
+fn vehicle_of_dofs(sys: &System) -> Option<Vec<usize>> {
+    if !sys.vehicle.is_train() {
+        return None;
+    }
+    sys.vehicle
+        .dof_names
+        .iter()
+        .map(|n| n.strip_prefix('v')?.split_once('.')?.0.parse().ok())
+        .collect()
 }
 
 /// Label of the pinned-pinned mode.
@@ -257,6 +284,7 @@ pub fn describe(
     let mut phi = vec![0.0; n];
     // The global DOF of each hanging sleeper (a non-uniform track).
     let nv = sys.vehicle.n_dofs();
+    let vehicle_of = vehicle_of_dofs(sys);
     let hanging: Vec<(usize, usize)> = (0..sys.track.n_sleepers())
         .filter(|&i| sys.track.bed.supports[i].is_hanging())
         .map(|i| (i, nv + sys.track.sleeper_index(i)))
@@ -302,7 +330,34 @@ pub fn describe(
                 }
             }
         }
+        // A train: which vehicles move in it (and the label says so).
+        let mut vehicles: Vec<(usize, f64)> = Vec::new();
+        if let Some(of) = &vehicle_of {
+            let e = |d: usize| lin.mass[d] * phi[d] * phi[d];
+            let total: f64 = (0..n).map(e).sum();
+            let mut per: Vec<(usize, f64)> = Vec::new();
+            for (d, &v) in of.iter().enumerate() {
+                match per.iter_mut().find(|(k, _)| *k == v) {
+                    Some(p) => p.1 += e(d),
+                    None => per.push((v, e(d))),
+                }
+            }
+            let veh: f64 = per.iter().map(|p| p.1).sum();
+            if veh >= VEHICLE_MODE_MIN * total && veh > 0.0 {
+                vehicles = per
+                    .into_iter()
+                    .map(|(v, x)| (v, x / veh))
+                    .filter(|(_, x)| *x >= VEHICLE_SHARE_SHOWN)
+                    .collect();
+                vehicles.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+                let names: Vec<String> = vehicles.iter().map(|(v, _)| format!("v{v}")).collect();
+                if !names.is_empty() {
+                    label = format!("{label} ({})", names.join(" + "));
+                }
+            }
+        }
         out.push(ModeInfo {
+            vehicles,
             mode: k + 1,
             frequency_hz: f,
             damping_ratio: if omega > 0.0 {

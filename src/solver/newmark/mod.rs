@@ -109,6 +109,23 @@ pub struct Newmark {
     window: Option<Window>,
 }
 
+/// Forces at every sleeper of the modelled track ([`Newmark::sleeper_forces`])
+/// and the scratch that computes them (kept between steps: no allocation).
+#[derive(Debug, Clone, Default)]
+pub struct SleeperForces {
+    /// Rail-seat force per sleeper (N, compression positive).
+    pub pad_n: Vec<f64>,
+    /// Force of the element below each sleeper (N, compression positive).
+    pub support_n: Vec<f64>,
+    rail_x: Vec<f64>,
+    rail_v: Vec<f64>,
+    sleeper_x: Vec<f64>,
+    sleeper_v: Vec<f64>,
+    below_x: Vec<f64>,
+    below_v: Vec<f64>,
+    coef: Vec<f64>,
+}
+
 impl Newmark {
     /// Factor the step operator of `sys` for `p` and start from `initial`
     /// (usually [`crate::solver::statics::static_equilibrium`]).
@@ -425,6 +442,66 @@ impl Newmark {
             self.work.bed_at(&self.s.a[nv..], li, layer),
         ]
     }
+    /// The rail-seat force (pads and fasteners, Eq. 4) and the force of
+    /// the element below (sleeper element and ballast in series, Eq. 12;
+    /// the gap force over a gap) at every sleeper of the modelled track,
+    /// compression positive (N), in track order (line sleeper
+    /// `i + round(origin/d)`), into `out`. The values of the channels
+    /// `pad_force_n` and `sleeper_support_force_n` at each sleeper, all at
+    /// once in O(N_c + N_s²) rather than O(N_c N_s).
+    pub fn sleeper_forces(&self, out: &mut SleeperForces) {
+        let nv = self.sys.vehicle.n_dofs();
+        let nc = self.sys.track.n_modes();
+        let ns = self.sys.track.n_sleepers();
+        let w = &self.work;
+        let sc = out;
+        for v in [
+            &mut sc.rail_x,
+            &mut sc.rail_v,
+            &mut sc.sleeper_x,
+            &mut sc.sleeper_v,
+            &mut sc.below_x,
+            &mut sc.below_v,
+            &mut sc.pad_n,
+            &mut sc.support_n,
+        ] {
+            v.clear();
+            v.resize(ns, 0.0);
+        }
+        w.rail_at_sleepers(&self.s.x[nv..nv + nc], &mut sc.rail_x, &mut sc.coef);
+        w.rail_at_sleepers(&self.s.v[nv..nv + nc], &mut sc.rail_v, &mut sc.coef);
+        w.bed_layer(&self.s.x[nv..], 0, &mut sc.sleeper_x, &mut sc.coef);
+        w.bed_layer(&self.s.v[nv..], 0, &mut sc.sleeper_v, &mut sc.coef);
+        let layered = self.sys.track.bed.layers > 1;
+        if layered {
+            w.bed_layer(&self.s.x[nv..], 1, &mut sc.below_x, &mut sc.coef);
+            w.bed_layer(&self.s.v[nv..], 1, &mut sc.below_v, &mut sc.coef);
+        }
+        let d = self.sys.track.rail.length / ns as f64;
+        let gaps = self.gap_forces();
+        let t = &self.sys.track;
+        for i in 0..ns {
+            // A window's gravity state replaced by the long track's, as the
+            // channels do.
+            let (ro, so, bo) = w.end.as_ref().map_or((0.0, 0.0, 0.0), |e| {
+                (
+                    e.rail_offset((i as f64 + 0.5) * d),
+                    e.bed_offset(i, 0),
+                    if layered { e.bed_offset(i, 1) } else { 0.0 },
+                )
+            });
+            let (k, c) = (t.pad_stiffness[i], t.pad_damping[i]);
+            sc.pad_n[i] = k * (sc.rail_x[i] + ro - sc.sleeper_x[i] - so)
+                + c * (sc.rail_v[i] - sc.sleeper_v[i]);
+            let (ks, cs) = t.bed.supports[i].sleeper_element();
+            sc.support_n[i] = ks * (sc.sleeper_x[i] + so - sc.below_x[i] - bo)
+                + cs * (sc.sleeper_v[i] - sc.below_v[i]);
+        }
+        for (g, f) in t.gaps.iter().zip(gaps) {
+            sc.support_n[g.sleeper] = *f;
+        }
+    }
+
     /// The system being integrated.
     pub fn system(&self) -> &System {
         &self.sys

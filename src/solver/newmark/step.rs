@@ -97,6 +97,42 @@ impl Work {
 }
 
 impl Work {
+    /// Bed layer `l` at every sleeper of the modelled track (physical),
+    /// from a track vector in the operator's coordinates, into `out`
+    /// (N_s): O(N_s²) for the modal bed, O(N_s) for the physical one.
+    pub(super) fn bed_layer(&self, xt: &[f64], l: usize, out: &mut [f64], coef: &mut Vec<f64>) {
+        let b = &self.track.basis;
+        let (ns, nl, off) = (b.ns, b.layers, b.bed_offset());
+        if self.op.physical_bed() {
+            for (i, o) in out.iter_mut().enumerate().take(ns) {
+                *o = xt[off + i * nl + l];
+            }
+        } else {
+            coef.clear();
+            coef.extend((0..ns).map(|m| xt[off + m * nl + l]));
+            for (i, o) in out.iter_mut().enumerate().take(ns) {
+                *o = crate::numeric::dot(b.row(i), coef);
+            }
+        }
+    }
+
+    /// The rail above every sleeper from rail-mode values `w` (N_c), into
+    /// `out` (N_s): `Σ_h sin(k_h x_i) w_h = Σ_m √c_m Ĉ[i,m] (fold w)_m`,
+    /// O(N_c + N_s²) instead of O(N_c N_s).
+    pub(super) fn rail_at_sleepers(&self, w: &[f64], out: &mut [f64], class: &mut Vec<f64>) {
+        let b = &self.track.basis;
+        let ns = b.ns;
+        class.clear();
+        class.resize(ns, 0.0);
+        b.fold(w, class);
+        for (c, s) in class.iter_mut().zip(&b.sqrt_c) {
+            *c *= s;
+        }
+        for (i, o) in out.iter_mut().enumerate().take(ns) {
+            *o = crate::numeric::dot(b.row(i), class);
+        }
+    }
+
     pub(super) fn new(sys: &System, p: &NewmarkParams) -> Result<Self> {
         let c = Combination {
             mass: 1.0,
