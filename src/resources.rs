@@ -129,7 +129,7 @@ pub fn peak_rss_bytes() -> Option<u64> {
 }
 
 /// What a job will need.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct Estimate {
     /// What the job is (for messages), e.g. "trackdyn run of 910 DOF".
     pub job: String,

@@ -232,6 +232,12 @@ impl Run {
         Ok(Run { req, scenario })
     }
 
+    /// With a scenario already loaded (a program's, built from a dict);
+    /// `req.scenario` and `req.set` only name it in the provenance.
+    pub fn with_scenario(req: Request, scenario: Scenario) -> Self {
+        Run { req, scenario }
+    }
+
     /// The scenario as loaded.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
@@ -316,12 +322,17 @@ impl Modes {
     /// Load the scenario of `req`.
     pub fn new(req: Request, max_hz: f64, damped: bool) -> Result<Self> {
         let scenario = Scenario::load(&req.scenario, &req.set)?;
-        Ok(Modes {
+        Ok(Modes::with_scenario(req, scenario, max_hz, damped))
+    }
+
+    /// With a scenario already loaded (see [`Run::with_scenario`]).
+    pub fn with_scenario(req: Request, scenario: Scenario, max_hz: f64, damped: bool) -> Self {
+        Modes {
             req,
             scenario,
             max_hz,
             damped,
-        })
+        }
     }
 
     /// The scenario as loaded.
@@ -375,7 +386,20 @@ impl Receptance {
     /// Load the scenario of `req`.
     pub fn new(req: Request, f_min_hz: f64, f_max_hz: Option<f64>, points: usize) -> Result<Self> {
         let scenario = Scenario::load(&req.scenario, &req.set)?;
-        Ok(Receptance {
+        Ok(Receptance::with_scenario(
+            req, scenario, f_min_hz, f_max_hz, points,
+        ))
+    }
+
+    /// With a scenario already loaded (see [`Run::with_scenario`]).
+    pub fn with_scenario(
+        req: Request,
+        scenario: Scenario,
+        f_min_hz: f64,
+        f_max_hz: Option<f64>,
+        points: usize,
+    ) -> Self {
+        Receptance {
             req,
             scenario,
             f_min_hz,
@@ -383,7 +407,7 @@ impl Receptance {
             points,
             decay_from_m: None,
             at_m: None,
-        })
+        }
     }
 
     /// Memory and work of the frequency sweep (and of the decay rate's

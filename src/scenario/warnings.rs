@@ -59,6 +59,7 @@ impl Scenario {
             let names = self.wheel_names();
             // Per case: the wheels and the position that tells (the end of
             // the run of the last to miss it, or the start of the first).
+            let mut per_wheel: Vec<(usize, usize, f64)> = Vec::new();
             let mut cases: [(Vec<&str>, f64); 3] = [
                 (Vec::new(), f64::NEG_INFINITY),
                 (Vec::new(), f64::INFINITY),
@@ -71,16 +72,34 @@ impl Scenario {
                 if to < a {
                     cases[0].0.push(name);
                     cases[0].1 = cases[0].1.max(to);
+                    per_wheel.push((0, j, to));
                 } else if from > b {
                     cases[1].0.push(name);
                     cases[1].1 = cases[1].1.min(from);
+                    per_wheel.push((1, j, from));
                 } else if to < b {
                     cases[2].0.push(name);
                     cases[2].1 = cases[2].1.max(to);
+                    per_wheel.push((2, j, to));
                 }
             }
             let n = offsets.len();
-            for (case, (who, at)) in cases.iter().enumerate() {
+            // One line per wheel of one vehicle; a train's wheels in one
+            // line per case (twenty lines would bury the rest).
+            let lines: Vec<(usize, Vec<&str>, f64)> = if self.model.train.len() > 1 {
+                cases
+                    .iter()
+                    .enumerate()
+                    .map(|(c, (who, at))| (c, who.clone(), *at))
+                    .collect()
+            } else {
+                per_wheel
+                    .iter()
+                    .map(|&(c, j, at)| (c, vec![names[j].as_str()], at))
+                    .collect()
+            };
+            for (case, who, at) in &lines {
+                let (case, at) = (*case, *at);
                 let what = match who.as_slice() {
                     [] => continue,
                     [one] => format!("{one} never passes"),

@@ -1,0 +1,289 @@
+"""trackdyn: vertical dynamic interaction of a railway wagon (or a train) and
+a ballasted track (Sun & Dhanasekar 2002), from Python.
+
+The Rust core does the work with the GIL released; numpy arrays and dicts
+come back. Every function that takes ``out`` writes there the very output
+directory the ``trackdyn`` command line writes (published whole or not at
+all).
+
+    >>> import trackdyn as td
+    >>> sc = td.Scenario.load("analyses/newton-clark-1979.toml", set=["run.duration_s=0.05"])
+    >>> r = td.run(sc)
+    >>> r["contact_force_n_w4"].max()          # N
+    >>> r.summary["peak_factor"]
+
+Errors are :class:`TrackdynError` subclasses carrying the CLI's messages:
+:class:`ScenarioError` (a bad key, TOML value or file),
+:class:`InvalidValueError` (``field``, ``value``, ``rule``),
+:class:`ResourceError`, :class:`SimulationError`, :class:`OutputError`,
+:class:`Interrupted` (Ctrl-C or a callback returning ``False``).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
+
+from . import _core
+from ._core import (
+    Interrupted,
+    InvalidValueError,
+    OutputError,
+    ResourceError,
+    RunResult,
+    Scenario,
+    ScenarioError,
+    SimulationError,
+    TrackdynError,
+    schema,
+)
+
+__version__ = _core.__version__
+
+__all__ = [
+    "Scenario",
+    "RunResult",
+    "run",
+    "modes",
+    "receptance",
+    "sweep",
+    "montecarlo",
+    "spectrum",
+    "schema",
+    "scenario",
+    "TrackdynError",
+    "ScenarioError",
+    "InvalidValueError",
+    "ResourceError",
+    "SimulationError",
+    "OutputError",
+    "Interrupted",
+]
+
+ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
+
+
+def scenario(source: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
+    """A :class:`Scenario` from a scenario, a TOML file path or a dict, with
+    ``set`` overrides (``["run.speed_kmh=80"]``, as ``--set``) applied."""
+    extra = list(set or [])
+    if isinstance(source, Scenario):
+        return source.with_set(extra) if extra else source
+    if isinstance(source, Mapping):
+        return Scenario.from_dict(dict(source), extra)
+    if isinstance(source, (str, os.PathLike)):
+        return Scenario.load(os.fspath(source), extra)
+    raise TypeError(
+        f"a scenario is a trackdyn.Scenario, a TOML file path or a dict, not {type(source).__name__}"
+    )
+
+
+def _progress_callback(progress: bool, callback: Optional[Callable], label: str):
+    """The callback the core calls: the user's, and a tqdm bar if asked for
+    and installed (silently none without tqdm)."""
+    bar = None
+    if progress:
+        try:
+            from tqdm.auto import tqdm  # type: ignore
+
+            bar = tqdm(total=None, desc=label, unit="step")
+        except ImportError:
+            bar = None
+    if bar is None and callback is None:
+        return None, None
+
+    def cb(step: int, steps: int, time_s: float):
+        if bar is not None:
+            if bar.total is None:
+                bar.total = steps
+            bar.n = step
+            bar.refresh()
+        if callback is not None:
+            return callback(step, steps, time_s)
+        return True
+
+    return cb, bar
+
+
+def run(
+    source: ScenarioLike,
+    *,
+    set: Optional[Sequence[str]] = None,
+    out: Optional[Union[str, os.PathLike]] = None,
+    progress: bool = False,
+    callback: Optional[Callable[[int, int, float], Optional[bool]]] = None,
+    max_memory: Optional[str] = None,
+    max_steps: Optional[float] = None,
+) -> RunResult:
+    """Run the time-domain simulation of a scenario.
+
+    ``callback(step, steps, time_s)`` is called about 200 times a run;
+    returning ``False`` stops it (:class:`Interrupted`). ``progress`` shows
+    a tqdm bar when tqdm is installed. With ``out`` the CLI's output
+    directory is written (``history.csv``/``.npy``, ``summary.json``,
+    figures, ``scenario.toml``, ``run.json``). ``max_memory`` (``"8GiB"``)
+    and ``max_steps`` are the CLI's limits; the estimate is checked before
+    any work.
+    """
+    sc = scenario(source, set)
+    cb, bar = _progress_callback(progress, callback, sc.title)
+    try:
+        return _core.run(
+            sc,
+            out=None if out is None else os.fspath(out),
+            callback=cb,
+            max_memory=max_memory,
+            max_steps=max_steps,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def modes(
+    source: ScenarioLike,
+    *,
+    set: Optional[Sequence[str]] = None,
+    max_frequency_hz: float = 2000.0,
+    damped: bool = True,
+    out: Optional[Union[str, os.PathLike]] = None,
+    max_memory: Optional[str] = None,
+) -> dict:
+    """The labelled natural frequencies up to ``max_frequency_hz``: a dict of
+    ``frequency_hz``, ``damping_ratio``, ``label``, ``kinetic`` (modes ×
+    ``kinetic_groups`` energy shares), ``strain``, ``contact_share``; with
+    ``out`` the CLI's ``modes`` directory is written too."""
+    return _core.modes(
+        scenario(source, set),
+        max_frequency_hz=max_frequency_hz,
+        damped=damped,
+        out=None if out is None else os.fspath(out),
+        max_memory=max_memory,
+    )
+
+
+def receptance(
+    source: ScenarioLike,
+    out: Union[str, os.PathLike],
+    *,
+    set: Optional[Sequence[str]] = None,
+    f_min_hz: float = 1.0,
+    f_max_hz: Optional[float] = None,
+    points: int = 2000,
+    max_memory: Optional[str] = None,
+) -> dict:
+    """The track and coupled receptances (``trackdyn receptance``) written to
+    ``out``; returns ``receptance.json`` as a dict (its tables are
+    ``receptance.npy``/``.csv`` in ``out``)."""
+    return _core.receptance(
+        scenario(source, set),
+        os.fspath(out),
+        f_min_hz=f_min_hz,
+        f_max_hz=f_max_hz,
+        points=points,
+        max_memory=max_memory,
+    )
+
+
+def sweep(
+    source: ScenarioLike,
+    out: Union[str, os.PathLike],
+    vary: Sequence[str],
+    *,
+    set: Optional[Sequence[str]] = None,
+    analysis: str = "run",
+    threads: Optional[int] = None,
+    max_memory: Optional[str] = None,
+) -> str:
+    """A sweep (``vary`` as ``--vary``: ``["run.speed_kmh=20:150:10"]``) of
+    ``analysis`` (``"run"``, ``"modes"``, ``"receptance"``) in parallel on
+    ``threads``, written to ``out``; returns the directory."""
+    return _core.sweep(
+        scenario(source, set),
+        os.fspath(out),
+        list(vary),
+        analysis=analysis,
+        threads=threads,
+        max_memory=max_memory,
+    )
+
+
+def montecarlo(
+    source: ScenarioLike,
+    out: Union[str, os.PathLike],
+    runs: int,
+    *,
+    set: Optional[Sequence[str]] = None,
+    seed: int = 1,
+    sample: Optional[Sequence[str]] = None,
+    quantities: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+    max_memory: Optional[str] = None,
+) -> dict:
+    """``runs`` Monte Carlo realisations (master ``seed``, ``sample`` as
+    ``--sample``) in parallel on ``threads``, written to ``out``; returns
+    ``stats.json`` as a dict. The same seed gives the same bytes on every
+    thread count."""
+    return _core.montecarlo(
+        scenario(source, set),
+        os.fspath(out),
+        runs,
+        seed=seed,
+        sample=list(sample or []),
+        quantities=list(quantities or []),
+        threads=threads,
+        max_memory=max_memory,
+    )
+
+
+def spectrum(
+    source: Optional[ScenarioLike],
+    out: Union[str, os.PathLike],
+    *,
+    from_run: Optional[Union[str, os.PathLike, RunResult]] = None,
+    set: Optional[Sequence[str]] = None,
+    signals: Optional[Sequence[str]] = None,
+    predict: bool = False,
+    points: int = 2000,
+    settle_s: Optional[float] = None,
+    segment_s: Optional[float] = None,
+    f_min_hz: Optional[float] = None,
+    f_max_hz: Optional[float] = None,
+    prominence_db: float = 6.0,
+    progress: bool = False,
+    callback: Optional[Callable[[int, int, float], Optional[bool]]] = None,
+    max_memory: Optional[str] = None,
+) -> dict:
+    """Welch spectra, one-third-octave bands and peaks of a run's signals
+    (``trackdyn spectrum``), written to ``out``; returns ``spectrum.json`` as
+    a dict (``spectrum.npy``, ``bands.npy`` and the figures are in ``out``).
+
+    Of ``source`` run here, or of a finished run: ``from_run`` is a
+    :class:`RunResult` written with ``out`` or its directory. ``predict``
+    adds the frequency-domain prediction from the roughness spectrum.
+    """
+    if isinstance(from_run, RunResult):
+        if from_run.path is None:
+            raise ValueError("from_run: the run was not written (run it with out=...)")
+        from_run = from_run.path
+    sc = None if source is None else scenario(source, set)
+    cb, bar = _progress_callback(progress, callback, "spectrum")
+    try:
+        return _core.spectrum(
+            sc,
+            os.fspath(out),
+            from_run=None if from_run is None else os.fspath(from_run),
+            signals=None if signals is None else list(signals),
+            predict=predict,
+            points=points,
+            settle_s=settle_s,
+            segment_s=segment_s,
+            f_min_hz=f_min_hz,
+            f_max_hz=f_max_hz,
+            prominence_db=prominence_db,
+            callback=cb,
+            max_memory=max_memory,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
