@@ -324,6 +324,19 @@ impl Scenario {
         self.inner.warnings()
     }
 
+    /// The provenance a run of it records (`run.json`): tool, version,
+    /// scenario file, overrides, resolved start, monitored sleeper, …
+    fn provenance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let file = self.path.as_ref().map(|p| p.display().to_string());
+        let p = trackdyn::report::Provenance::new(
+            &self.inner,
+            &["python".to_string(), "trackdyn".to_string()],
+            file.as_deref(),
+            &self.set,
+        );
+        to_py(py, &json(&p)?)
+    }
+
     /// The overrides applied, in order.
     #[getter]
     fn set(&self) -> Vec<String> {
@@ -956,6 +969,98 @@ fn spectrum<'py>(
     read_json(py, &path.join("spectrum.json"), &path)
 }
 
+/// A random rail profile from a roughness spectrum (`trackdyn
+/// roughness`): `spectrum` a name (`"fra4"`, `"german_low"`, `"iso3095"`),
+/// a CSV table or several joined by `+`; `band_m` the wavelengths kept
+/// (default the spectrum's band). Returns `{"x_m", "depth_m"}` (numpy) and
+/// the target one-sided PSD `S(Ω)` (m²/(rad/m)) at the wavenumbers of the
+/// profile's FFT bins; with `out`, the CLI's directory (`summary.json` with
+/// the rms against the target, the figures) and its summary under
+/// `"summary"`.
+#[pyfunction]
+#[pyo3(signature = (spectrum, out=None, band_m=None, length_m=1000.0, dx_m=None, start_m=0.0, seed=1, method="fft".to_string(), cosines=1000, random_amplitudes=false, max_memory=None))]
+#[allow(clippy::too_many_arguments)]
+fn roughness<'py>(
+    py: Python<'py>,
+    spectrum: String,
+    out: Option<PathBuf>,
+    band_m: Option<(f64, f64)>,
+    length_m: f64,
+    dx_m: Option<f64>,
+    start_m: f64,
+    seed: u64,
+    method: String,
+    cosines: usize,
+    random_amplitudes: bool,
+    max_memory: Option<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use trackdyn::jobs::roughness as rj;
+    let limits = limits(max_memory, None)?;
+    let s = rj::spectrum_of(&spectrum).py()?;
+    let (lo, hi) = match band_m {
+        Some(b) => b,
+        None => rj::band_of(None, &s).py()?,
+    };
+    let gen = trackdyn::model::excitation::profile::Generation {
+        spectrum: s,
+        min_wavelength_m: lo,
+        max_wavelength_m: hi,
+        spacing_m: dx_m.unwrap_or((lo / 10.0).min(0.05)),
+        length_m,
+        start_m,
+        seed,
+        stream: 0,
+        method: rj::method_of(&method).py()?,
+        cosines,
+        random_amplitudes,
+    };
+    let dir = out.clone().unwrap_or_default();
+    let job = rj::Roughness::new(
+        &spectrum,
+        gen.clone(),
+        dir,
+        FigureStyle::default(),
+        limits,
+        vec!["python".into(), "trackdyn.roughness".into()],
+    )
+    .py()?;
+    job.check().py()?;
+    let (profile, path) = py
+        .detach(|| -> trackdyn::error::Result<_> {
+            let profile = gen.generate();
+            let path = match out {
+                Some(_) => Some(job.execute()?.path),
+                None => None,
+            };
+            Ok((profile, path))
+        })
+        .py()?;
+    let d = PyDict::new(py);
+    let n = profile.depth.len();
+    let x: Vec<f64> = (0..n)
+        .map(|k| profile.start + k as f64 * profile.spacing)
+        .collect();
+    // The target at the FFT bins of the profile: Ω_k = 2π k / (n Δx).
+    let omega: Vec<f64> = (1..=n / 2)
+        .map(|k| 2.0 * std::f64::consts::PI * k as f64 / (n as f64 * profile.spacing))
+        .collect();
+    let target: Vec<f64> = omega.iter().map(|&w| gen.spectrum.psd(w)).collect();
+    d.set_item("x_m", PyArray1::from_vec(py, x))?;
+    d.set_item("depth_m", PyArray1::from_vec(py, profile.depth))?;
+    d.set_item("wavenumber_rad_per_m", PyArray1::from_vec(py, omega))?;
+    d.set_item(
+        "target_psd_m2_per_rad_per_m",
+        PyArray1::from_vec(py, target),
+    )?;
+    d.set_item("band_m", (lo, hi))?;
+    if let Some(p) = path {
+        let summary = read_json(py, &p.join("summary.json"), &p)?;
+        d.set_item("summary", summary)?;
+        d.set_item("path", p.display().to_string())?;
+    }
+    Ok(d)
+}
+
 /// The Python module `trackdyn._core`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -969,6 +1074,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;
+    m.add_function(wrap_pyfunction!(roughness, m)?)?;
     m.add("TrackdynError", py.get_type::<TrackdynError>())?;
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("InvalidValueError", py.get_type::<InvalidValueError>())?;

@@ -254,3 +254,26 @@ def test_spectrum_equals_the_cli_from_a_scenario_and_from_a_run(cli, analyses, t
     f = td.spectrum(None, tmp_path / "from", from_run=r)
     assert npy_bytes(tmp_path / "from" / "spectrum.npy") == npy_bytes(tmp_path / "cli-from" / "spectrum.npy")
     assert [x["signal"] for x in f["signals"]] == [x["signal"] for x in s["signals"]]
+
+
+def test_roughness_equals_the_cli_and_its_target(cli, tmp_path):
+    cli("roughness", "--spectrum", "fra4", "--band-m", "1.5:30", "--length-m", "500", "--quiet", "--out", str(tmp_path / "cli"))
+    r = td.roughness("fra4", band_m=(1.5, 30.0), length_m=500.0, out=tmp_path / "py")
+    for name in ["profile.npy", "summary.json"]:
+        if (tmp_path / "cli" / name).exists():
+            assert npy_bytes(tmp_path / "cli" / name) == npy_bytes(tmp_path / "py" / name), name
+    ref = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert r["summary"] == {**ref, "path": str(tmp_path / "py")}
+    # The profile's variance against the target's integral over the band
+    # (σ² = ∫ S dΩ): within the statistical scatter of one 500 m draw.
+    z, w, s = r["depth_m"], r["wavenumber_rad_per_m"], r["target_psd_m2_per_rad_per_m"]
+    band = (w >= 2 * np.pi / 30.0) & (w <= 2 * np.pi / 1.5)
+    target = np.trapezoid(s[band], w[band]) if hasattr(np, "trapezoid") else np.trapz(s[band], w[band])
+    assert abs(np.var(z) / target - 1.0) < 0.3, (np.var(z), target)
+    assert r["x_m"][1] - r["x_m"][0] == pytest.approx(0.05)
+
+
+def test_provenance_names_the_scenario(analyses):
+    sc = td.Scenario.load(analyses / f"{EX2}.toml", SHORT)
+    p = sc.provenance()
+    assert p["tool"] == "trackdyn" and p["overrides"] == SHORT

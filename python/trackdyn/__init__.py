@@ -49,6 +49,7 @@ __all__ = [
     "sweep",
     "montecarlo",
     "spectrum",
+    "roughness",
     "schema",
     "scenario",
     "TrackdynError",
@@ -287,3 +288,39 @@ def spectrum(
     finally:
         if bar is not None:
             bar.close()
+
+
+def roughness(
+    spectrum: str,
+    *,
+    out: Optional[Union[str, os.PathLike]] = None,
+    band_m: Optional[Sequence[float]] = None,
+    length_m: float = 1000.0,
+    dx_m: Optional[float] = None,
+    start_m: float = 0.0,
+    seed: int = 1,
+    method: str = "fft",
+    cosines: int = 1000,
+    random_amplitudes: bool = False,
+    max_memory: Optional[str] = None,
+) -> dict:
+    """A random rail profile from a roughness spectrum (``trackdyn
+    roughness``): ``spectrum`` is ``"fra1"`` … ``"fra6"``, ``"german_low"``,
+    ``"german_high"``, ``"iso3095"``, a CSV table, or several joined by
+    ``+``. Returns ``x_m`` and ``depth_m`` (numpy, m), and the target
+    one-sided PSD ``target_psd_m2_per_rad_per_m`` at the profile's FFT
+    wavenumbers ``wavenumber_rad_per_m``; with ``out`` also the CLI's
+    directory and its ``summary`` (rms against the target)."""
+    return _core.roughness(
+        spectrum,
+        out=None if out is None else os.fspath(out),
+        band_m=None if band_m is None else (float(band_m[0]), float(band_m[1])),
+        length_m=length_m,
+        dx_m=dx_m,
+        start_m=start_m,
+        seed=seed,
+        method=method,
+        cosines=cosines,
+        random_amplitudes=random_amplitudes,
+        max_memory=max_memory,
+    )

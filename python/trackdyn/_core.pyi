@@ -33,6 +33,7 @@ class Scenario:
     def estimate(self) -> dict: ...
     @property
     def warnings(self) -> list[str]: ...
+    def provenance(self) -> dict: ...
     @property
     def set(self) -> list[str]: ...
     @property
@@ -116,5 +117,18 @@ def spectrum(
     f_max_hz: Optional[float] = None,
     prominence_db: float = 6.0,
     callback: Optional[Callable[[int, int, float], Optional[bool]]] = None,
+    max_memory: Optional[str] = None,
+) -> dict[str, Any]: ...
+def roughness(
+    spectrum: str,
+    out: Optional[str] = None,
+    band_m: Optional[tuple[float, float]] = None,
+    length_m: float = 1000.0,
+    dx_m: Optional[float] = None,
+    start_m: float = 0.0,
+    seed: int = 1,
+    method: str = "fft",
+    cosines: int = 1000,
+    random_amplitudes: bool = False,
     max_memory: Optional[str] = None,
 ) -> dict[str, Any]: ...
