@@ -20,7 +20,7 @@ out.mkdir(parents=True, exist_ok=True)
 
 sc = td.Scenario.load(ROOT / "analyses" / "rough-track-fra4.toml", ["run.distance_m=60"])
 stats = td.montecarlo(sc, out / "montecarlo", 24, seed=7)
-runs = np.load(out / "montecarlo" / "runs.npy")  # a structured array, runs.csv's columns
+runs = stats["table"]  # runs.npy, a structured array: one record per run
 x = np.sort(runs["max_contact_force_n"]) / 1e3  # kN
 p = 1.0 - (np.arange(1, len(x) + 1) - 0.5) / len(x)
 q = stats["quantities"][0]

@@ -20,13 +20,13 @@ out.mkdir(parents=True, exist_ok=True)
 pads = np.geomspace(50e6, 1000e6, 9)  # N/m
 # The sweep runs the points in parallel and tracks every mode by its shape
 # (MAC) from one stiffness to the next: sweep.csv has one column per family.
-folder = td.sweep(
+res = td.sweep(
     ROOT / "analyses" / "newton-clark-1979.toml",
     out / "pad-sweep",
     ["pad.stiffness_n_per_m=" + ",".join(f"{k:.6g}" for k in pads)],
     analysis="modes",
 )
-table = np.load(pathlib.Path(folder) / "sweep.npy")  # a structured array: sweep.csv's columns
+table = res["table"]  # sweep.npy, a structured array: sweep.csv's columns
 families = {"P2 (wheelset on track)": "p2_hz", "rail on pads": "rail_on_pads_hz", "pinned-pinned": "pinned_pinned_hz"}
 k = table["pad.stiffness_n_per_m"]
 for i in range(len(k)):

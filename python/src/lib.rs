@@ -479,10 +479,17 @@ struct RunResult {
     timing: serde_json::Value,
     warnings: Vec<String>,
     path: Option<PathBuf>,
+    provenance: serde_json::Value,
 }
 
 #[pymethods]
 impl RunResult {
+    /// Where the run came from (`run.json`): tool, version, scenario file,
+    /// overrides, resolved start and monitored sleeper.
+    #[getter]
+    fn provenance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.provenance)
+    }
     /// Column names of the history (SI units in the names).
     #[getter]
     fn columns(&self) -> Vec<String> {
@@ -563,7 +570,11 @@ impl RunResult {
         PyArray1::from_vec(py, v)
     }
 
-    fn of(out: &trackdyn::simulation::RunOutput, path: Option<PathBuf>) -> PyResult<RunResult> {
+    fn of(
+        out: &trackdyn::simulation::RunOutput,
+        path: Option<PathBuf>,
+        provenance: serde_json::Value,
+    ) -> PyResult<RunResult> {
         let h = &out.history;
         Ok(RunResult {
             columns: h.names(),
@@ -574,6 +585,7 @@ impl RunResult {
             timing: json(&out.timing)?,
             warnings: out.summary.warnings.clone(),
             path,
+            provenance,
         })
     }
 }
@@ -629,7 +641,14 @@ fn run(
     if o.summary.stopped_early {
         return Err(Interrupted::new_err("the run stopped before its end"));
     }
-    RunResult::of(&o, path)
+    let file = scenario.path.as_ref().map(|p| p.display().to_string());
+    let provenance = json(&trackdyn::report::Provenance::new(
+        &scenario.inner,
+        &["python".to_string(), "trackdyn.run".to_string()],
+        file.as_deref(),
+        &scenario.set,
+    ))?;
+    RunResult::of(&o, path, provenance)
 }
 
 /// The labelled natural frequencies of the coupled system up to

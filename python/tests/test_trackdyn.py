@@ -86,7 +86,11 @@ def test_receptance_equals_the_cli(cli, analyses, tmp_path):
     cli("receptance", str(path), *args, "--quiet", "--out", str(tmp_path / "cli"))
     r = td.receptance(path, tmp_path / "py", points=200)
     assert npy_bytes(tmp_path / "cli" / "receptance.npy") == npy_bytes(tmp_path / "py" / "receptance.npy")
+    table = r.pop("table")
     assert r == {**json.loads((tmp_path / "cli" / "receptance.json").read_text()), "path": str(tmp_path / "py")}
+    cli_table = np.load(tmp_path / "cli" / "receptance.npy")
+    first = next(iter(table.values())) if isinstance(table, dict) else table[cli_table.dtype.names[0]]
+    assert len(first) == 200
 
 
 def test_montecarlo_equals_the_cli_on_any_thread_count(cli, analyses, tmp_path):
@@ -99,6 +103,8 @@ def test_montecarlo_equals_the_cli_on_any_thread_count(cli, analyses, tmp_path):
         ref = npy_bytes(tmp_path / "cli" / name)
         assert npy_bytes(tmp_path / "py1" / name) == ref, name
         assert npy_bytes(tmp_path / "py2" / name) == ref, name
+    assert np.array_equal(one.pop("table"), np.load(tmp_path / "cli" / "runs.npy"))
+    two.pop("table")
     one.pop("path"), two.pop("path")
     assert one == two
 
@@ -277,3 +283,15 @@ def test_provenance_names_the_scenario(analyses):
     sc = td.Scenario.load(analyses / f"{EX2}.toml", SHORT)
     p = sc.provenance()
     assert p["tool"] == "trackdyn" and p["overrides"] == SHORT
+    r = td.run(sc)
+    assert r.provenance["overrides"] == SHORT and r.provenance["wheels"] == p["wheels"]
+
+
+def test_sweep_equals_the_cli(cli, analyses, tmp_path):
+    path = analyses / "zhai-1996.toml"
+    vary = "run.speed_kmh=40:80:20"
+    cli("sweep", str(path), "--vary", vary, "--set", "run.duration_s=0.05", "--quiet", "--out", str(tmp_path / "cli"))
+    s = td.sweep(path, tmp_path / "py", [vary], set=["run.duration_s=0.05"], threads=2)
+    for name in ["sweep.npy", "sweep.csv", "sweep.json"]:
+        assert npy_bytes(tmp_path / "cli" / name) == npy_bytes(tmp_path / "py" / name), name
+    assert list(s["table"]["run.speed_kmh"]) == [40.0, 60.0, 80.0]

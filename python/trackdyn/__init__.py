@@ -24,6 +24,8 @@ from __future__ import annotations
 import os
 from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
+import numpy as _np
+
 from . import _core
 from ._core import (
     Interrupted,
@@ -62,6 +64,20 @@ __all__ = [
 ]
 
 ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
+
+
+def _table(folder: Union[str, os.PathLike], stem: str):
+    """``stem.npy`` of an output folder as numpy: a structured array as
+    written, or a 2-D array with the CSV header's column names as a dict."""
+    folder = os.fspath(folder)
+    arr = _np.load(os.path.join(folder, stem + ".npy"))
+    if arr.dtype.names is not None:
+        return arr
+    with open(os.path.join(folder, stem + ".csv"), encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    if arr.ndim == 2 and arr.shape[1] == len(header):
+        return {name: arr[:, k] for k, name in enumerate(header)}
+    return arr
 
 
 def scenario(source: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
@@ -174,9 +190,9 @@ def receptance(
     max_memory: Optional[str] = None,
 ) -> dict:
     """The track and coupled receptances (``trackdyn receptance``) written to
-    ``out``; returns ``receptance.json`` as a dict (its tables are
-    ``receptance.npy``/``.csv`` in ``out``)."""
-    return _core.receptance(
+    ``out``; returns ``receptance.json`` as a dict with the table under
+    ``"table"`` (``receptance.npy``: numpy columns by name)."""
+    d = _core.receptance(
         scenario(source, set),
         os.fspath(out),
         f_min_hz=f_min_hz,
@@ -184,6 +200,8 @@ def receptance(
         points=points,
         max_memory=max_memory,
     )
+    d["table"] = _table(d["path"], "receptance")
+    return d
 
 
 def sweep(
@@ -198,8 +216,10 @@ def sweep(
 ) -> str:
     """A sweep (``vary`` as ``--vary``: ``["run.speed_kmh=20:150:10"]``) of
     ``analysis`` (``"run"``, ``"modes"``, ``"receptance"``) in parallel on
-    ``threads``, written to ``out``; returns the directory."""
-    return _core.sweep(
+    ``threads``, written to ``out``; returns ``sweep.json`` as a dict with
+    ``sweep.npy`` (a structured array, one field per column: the varied
+    values, then each result or tracked mode family) under ``"table"``."""
+    path = _core.sweep(
         scenario(source, set),
         os.fspath(out),
         list(vary),
@@ -207,6 +227,15 @@ def sweep(
         threads=threads,
         max_memory=max_memory,
     )
+    import json
+
+    with open(os.path.join(path, "sweep.json"), encoding="utf-8") as f:
+        d = json.load(f)
+    if not isinstance(d, dict):
+        d = {"points": d}
+    d["path"] = path
+    d["table"] = _table(path, "sweep")
+    return d
 
 
 def montecarlo(
@@ -223,9 +252,10 @@ def montecarlo(
 ) -> dict:
     """``runs`` Monte Carlo realisations (master ``seed``, ``sample`` as
     ``--sample``) in parallel on ``threads``, written to ``out``; returns
-    ``stats.json`` as a dict. The same seed gives the same bytes on every
-    thread count."""
-    return _core.montecarlo(
+    ``stats.json`` as a dict, with ``runs.npy`` (a structured array: one
+    record per run) under ``"table"``. The same seed gives the same bytes on
+    every thread count."""
+    d = _core.montecarlo(
         scenario(source, set),
         os.fspath(out),
         runs,
@@ -235,6 +265,8 @@ def montecarlo(
         threads=threads,
         max_memory=max_memory,
     )
+    d["table"] = _table(d["path"], "runs")
+    return d
 
 
 def spectrum(
@@ -257,7 +289,8 @@ def spectrum(
 ) -> dict:
     """Welch spectra, one-third-octave bands and peaks of a run's signals
     (``trackdyn spectrum``), written to ``out``; returns ``spectrum.json`` as
-    a dict (``spectrum.npy``, ``bands.npy`` and the figures are in ``out``).
+    a dict with the PSD table (``spectrum.npy``, columns by name) under
+    ``"table"`` (``bands.npy`` and the figures are in ``out``).
 
     Of ``source`` run here, or of a finished run: ``from_run`` is a
     :class:`RunResult` written with ``out`` or its directory. ``predict``
@@ -270,7 +303,7 @@ def spectrum(
     sc = None if source is None else scenario(source, set)
     cb, bar = _progress_callback(progress, callback, "spectrum")
     try:
-        return _core.spectrum(
+        d = _core.spectrum(
             sc,
             os.fspath(out),
             from_run=None if from_run is None else os.fspath(from_run),
@@ -288,6 +321,8 @@ def spectrum(
     finally:
         if bar is not None:
             bar.close()
+    d["table"] = _table(d["path"], "spectrum")
+    return d
 
 
 def roughness(
