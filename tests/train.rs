@@ -352,3 +352,92 @@ fn sleeper_loads_are_the_channels_at_every_sleeper() {
     // The default threshold: 10 % of the mean static load.
     assert_eq!(l.cycle_threshold_n, 0.1 * p0);
 }
+
+/// A vertical coupler between a loaded and an empty wagon: the two bodies'
+/// ends sit at different heights in statics, so the coupler carries a
+/// force F and moves load from one vehicle to the other. Each vehicle is
+/// in equilibrium as a whole, exactly (the model is linear in its
+/// geometry): its wheels carry its weight plus F (the trailing vehicle,
+/// F downward on its front end) or minus F (the leading one), and their
+/// moment about its body centre is F's, F·L/2 (the weights of the
+/// symmetric wagon have none).
+#[test]
+fn a_coupler_moves_load_between_vehicles_in_equilibrium() {
+    let text = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n\
+         coupler = { stiffness_n_per_m = 50e6, damping_n_s_per_m = 20e3 }\n",
+    );
+    let set = vec![
+        "track.sleepers=140".to_string(),
+        "run.duration_s=0.01".to_string(),
+    ];
+    let sim = trackdyn::scenario::Scenario::from_toml_str(&text, &set, "coupled")
+        .unwrap()
+        .build()
+        .unwrap();
+    let v = &sim.system.vehicle;
+    let c = v
+        .suspensions
+        .iter()
+        .find(|s| s.name == "coupler_2")
+        .unwrap();
+    assert_eq!((c.stiffness, c.damping), (25e6, 10e3)); // rail_share 0.5
+    let st = static_equilibrium(&sim.system).unwrap();
+    let nv = v.n_dofs();
+    let f = c.force(&st.x[..nv], &vec![0.0; nv]);
+    let p = &st.contact;
+    // Weights: the load vector of each vehicle's DOFs (v2 first).
+    let w2: f64 = v.load.rows(0, 10).sum();
+    let w1: f64 = v.load.rows(10, 10).sum();
+    let (c2, c1) = (
+        v.wheel_offsets[..4].iter().sum::<f64>() / 4.0,
+        v.wheel_offsets[4..].iter().sum::<f64>() / 4.0,
+    );
+    let sum = |r: std::ops::Range<usize>| -> f64 { p[r].iter().sum() };
+    let moment = |r: std::ops::Range<usize>, centre: f64| -> f64 {
+        r.map(|j| p[j] * (v.wheel_offsets[j] - centre)).sum()
+    };
+    eprintln!(
+        "coupler force {f:.1} N; trailing {:.1} vs {:.1} N",
+        sum(0..4),
+        w2 + f
+    );
+    assert!(f.abs() > 500.0, "{f}");
+    let tol = 1e-9 * (w1 + w2);
+    assert!(
+        (sum(0..4) - (w2 + f)).abs() < tol,
+        "{} {}",
+        sum(0..4),
+        w2 + f
+    );
+    assert!(
+        (sum(4..8) - (w1 - f)).abs() < tol,
+        "{} {}",
+        sum(4..8),
+        w1 - f
+    );
+    assert!(
+        (moment(0..4, c2) - f * 7.0).abs() < 1e-9 * w2 * 10.0,
+        "{} {}",
+        moment(0..4, c2),
+        f * 7.0
+    );
+    assert!(
+        (moment(4..8, c1) - f * 8.0).abs() < 1e-9 * w1 * 10.0,
+        "{} {}",
+        moment(4..8, c1),
+        f * 8.0
+    );
+    // The run records it.
+    let out = sim.run(&mut []).unwrap();
+    assert!(out.history.column("coupler_2_force_n").is_some());
+    // On the leading vehicle it is refused, naming the field.
+    let bad = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\ncoupler = { stiffness_n_per_m = 1e6 }\n",
+    );
+    let e = trackdyn::scenario::Scenario::from_toml_str(&bad, &set, "bad")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("train[0].coupler"), "{e}");
+}

@@ -29,6 +29,46 @@ pub struct TrainVehicleSpec {
     /// `body_mass_kg` alone would change nothing).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub set: BTreeMap<String, f64>,
+    /// A vertical spring–damper between this vehicle's body and the one's
+    /// ahead of it, at their coupler ends (not on the leading vehicle);
+    /// none by default (the paper's vehicles are coupled only through the
+    /// track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupler: Option<CouplerSpec>,
+}
+
+/// A vertical coupler between two car bodies: a spring and a damper
+/// between the trailing body's front end and the leading body's rear end
+/// (each at half its vehicle's length from its body centre). Values of the
+/// whole coupler; the one-rail model carries the trailing vehicle's
+/// `rail_share` of them, as it does the wagon's masses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CouplerSpec {
+    /// Vertical stiffness (N/m), ≥ 0.
+    pub stiffness_n_per_m: f64,
+    /// Vertical damping (N·s/m), ≥ 0.
+    #[serde(default)]
+    pub damping_n_s_per_m: f64,
+}
+
+impl CouplerSpec {
+    /// Both values finite and non-negative (fields `prefix.…`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        for (name, v) in [
+            ("stiffness_n_per_m", self.stiffness_n_per_m),
+            ("damping_n_s_per_m", self.damping_n_s_per_m),
+        ] {
+            if !(v.is_finite() && (0.0..=1e12).contains(&v)) {
+                return Err(Error::invalid(
+                    format!("{prefix}.{name}"),
+                    v,
+                    "must be finite, at least 0 and at most 1e12",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl VehicleSpec {
@@ -69,7 +109,17 @@ impl VehicleSpec {
             }
             let w: WagonSpec = serde_json::from_value(value)
                 .map_err(|e| Error::invalid(format!("{prefix}.set"), "-", e.to_string()))?;
-            out.push((w, t.length_m));
+            if let Some(c) = &t.coupler {
+                if k == 0 {
+                    return Err(Error::invalid(
+                        format!("{prefix}.coupler"),
+                        "a coupler",
+                        "the leading vehicle has none ahead: give a coupler on a trailing vehicle (it couples it to the one before it)",
+                    ));
+                }
+                c.validate(&format!("{prefix}.coupler"))?;
+            }
+            out.push((w, t.length_m, t.coupler));
         }
         Ok(VehicleSpec::Train(out))
     }
@@ -77,7 +127,7 @@ impl VehicleSpec {
 
 /// The reference-point offset of each vehicle of a train from the
 /// leading one's (m): its body centre, half of each length apart.
-pub(super) fn centres(train: &[(WagonSpec, f64)]) -> Vec<f64> {
+pub(super) fn centres(train: &[(WagonSpec, f64, Option<CouplerSpec>)]) -> Vec<f64> {
     let mut c = vec![0.0];
     for w in train.windows(2) {
         let last = c[c.len() - 1];
@@ -144,6 +194,63 @@ impl Vehicle {
             at += m;
         }
         out
+    }
+}
+
+/// A coupler of an assembled train (see [`Vehicle::couple`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    /// The vehicles' numbers (1 = leading): the trailing one and the one
+    /// ahead of it.
+    pub trailing: usize,
+    pub leading: usize,
+    /// Coupler ends from each body centre (m, forward positive): the
+    /// trailing body's front `+L/2`, the leading body's rear `−L/2`.
+    pub trailing_end_m: f64,
+    pub leading_end_m: f64,
+    /// As carried by this rail (N/m, N·s/m).
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+impl Vehicle {
+    /// `self` (a [`Vehicle::train`]) with vertical couplers between car
+    /// bodies: each adds the element `e = z_t − a_t φ_t − (z_l − a_l φ_l)`
+    /// (a body point at `a` forward of its centre moves by `z − aφ`, z down,
+    /// as the wagon's secondary suspension takes it) to the stiffness and
+    /// damping (`K += k g gᵀ`, `C += c g gᵀ`) and a suspension output
+    /// `coupler_<trailing>`: the force on the trailing body's end, downward
+    /// positive, `−(k e + c ė)`.
+    pub fn couple(mut self, couplings: &[Coupling]) -> Vehicle {
+        let n = self.n_dofs();
+        let dof = |v: usize, name: &str| {
+            let tag = format!("v{v}.{name}");
+            self.dof_names.iter().position(|d| *d == tag)
+        };
+        for c in couplings {
+            let (Some(zt), Some(pt), Some(zl), Some(pl)) = (
+                dof(c.trailing, "body_bounce"),
+                dof(c.trailing, "body_pitch"),
+                dof(c.leading, "body_bounce"),
+                dof(c.leading, "body_pitch"),
+            ) else {
+                continue;
+            };
+            let mut g = DVector::zeros(n);
+            g[zt] += 1.0;
+            g[pt] -= c.trailing_end_m;
+            g[zl] -= 1.0;
+            g[pl] += c.leading_end_m;
+            self.stiffness += &g * g.transpose() * c.stiffness;
+            self.damping += &g * g.transpose() * c.damping;
+            self.suspensions.push(Suspension {
+                name: intern(format!("coupler_{}", c.trailing)),
+                g,
+                stiffness: c.stiffness,
+                damping: c.damping,
+            });
+        }
+        self
     }
 }
 

@@ -259,9 +259,10 @@ impl SingleWheelSpec {
 pub enum VehicleSpec {
     Wagon(WagonSpec),
     SingleWheel(SingleWheelSpec),
-    /// A train: each vehicle's wagon (its type with its values set) and its
-    /// length over couplers (m), the leading vehicle first.
-    Train(Vec<(WagonSpec, f64)>),
+    /// A train: each vehicle's wagon (its type with its values set), its
+    /// length over couplers (m) and its coupler to the vehicle ahead, the
+    /// leading vehicle first.
+    Train(Vec<(WagonSpec, f64, Option<super::train::CouplerSpec>)>),
 }
 
 impl VehicleSpec {
@@ -278,7 +279,7 @@ impl VehicleSpec {
                         "give at least one [[train]] vehicle",
                     ));
                 }
-                for (k, (w, len)) in t.iter().enumerate() {
+                for (k, (w, len, _)) in t.iter().enumerate() {
                     let prefix = format!("train[{k}]");
                     w.validate(&prefix)?;
                     let span = w.bogie_centre_distance_m + w.wheelset_base_m;
@@ -360,7 +361,21 @@ impl VehicleSpec {
                 for k in (0..t.len()).rev() {
                     parts.push((k + 1, Vehicle::wagon(&t[k].0.params(g)?, g), c[k]));
                 }
-                Vehicle::train(&parts)
+                let couplings: Vec<super::train::Coupling> = (1..t.len())
+                    .filter_map(|k| {
+                        let s = t[k].2?;
+                        let share = t[k].0.rail_share;
+                        Some(super::train::Coupling {
+                            trailing: k + 1,
+                            leading: k,
+                            trailing_end_m: 0.5 * t[k].1,
+                            leading_end_m: -0.5 * t[k - 1].1,
+                            stiffness: share * s.stiffness_n_per_m,
+                            damping: share * s.damping_n_s_per_m,
+                        })
+                    })
+                    .collect();
+                Vehicle::train(&parts).couple(&couplings)
             }
         })
     }

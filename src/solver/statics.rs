@@ -23,18 +23,98 @@ use crate::numeric::dot;
 pub fn static_equilibrium(sys: &System) -> Result<State> {
     let track = &sys.track;
     let veh = &sys.vehicle;
-    let nc = track.n_modes();
-    let nv = veh.n_dofs();
-    let nw = sys.n_wheels();
     let mt = ModalTrack::new(track)?;
     let mut op = TrackSolver::new(track, &mt, Combination::STIFFNESS, SolverForm::from_env())?;
-    let loads = veh.static_wheel_loads();
+    let mut loads = veh.static_wheel_loads();
     if let Some((j, p)) = loads.iter().enumerate().find(|(_, p)| **p <= 0.0) {
         return Err(Error::NonPositiveLoad {
             wheel: j + 1,
             load_n: *p,
         });
     }
+    // A train with couplers between bodies is statically indeterminate:
+    // its wheel loads depend on how far each wheel sinks into the track.
+    // Fixed point: loads → track and wheels → the vehicle's sprung static
+    // state on those wheels → loads, until they change by less than 1e-12
+    // of the largest (a wagon alone is determinate: one pass, as before).
+    let coupled = veh
+        .suspensions
+        .iter()
+        .any(|s| crate::model::train::untagged(s.name).starts_with("coupler"));
+    let scale = loads.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    let mut pass = 0;
+    let (xt, vt, shapes, wheel_x, wheel_v) = loop {
+        let solved = track_under(sys, &mt, &mut op, &loads)?;
+        pass += 1;
+        if !coupled {
+            break solved;
+        }
+        let wheel_x = &solved.3;
+        let xs = veh.sprung_static(wheel_x, true);
+        let xv = veh.assemble(&xs, wheel_x);
+        let kx = &veh.stiffness * &xv;
+        let next: Vec<f64> = veh
+            .wheel_dofs
+            .iter()
+            .map(|&d| veh.load[d] - kx[d])
+            .collect();
+        let change = next
+            .iter()
+            .zip(&loads)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        if let Some((j, p)) = next.iter().enumerate().find(|(_, p)| **p <= 0.0) {
+            return Err(Error::NonPositiveLoad {
+                wheel: j + 1,
+                load_n: *p,
+            });
+        }
+        loads = next;
+        if change <= 1e-12 * scale || pass >= MAX_COUPLED_PASSES {
+            if change > 1e-9 * scale {
+                return Err(Error::Derived {
+                    quantity: "the static wheel loads of the coupled train".into(),
+                    value: format!("a change of {change:.3e} N after {pass} passes"),
+                    inputs: "the couplers' stiffness and the track's".into(),
+                    rule: "must settle (a coupler far stiffer than the track: lower its stiffness)"
+                        .into(),
+                });
+            }
+            break track_under(sys, &mt, &mut op, &loads)?;
+        }
+    };
+    let xv = veh.assemble(&veh.sprung_static(&wheel_x, true), &wheel_x);
+    let vv = veh.assemble(&veh.sprung_static(&wheel_v, false), &wheel_v);
+    let mut x = xv.as_slice().to_vec();
+    x.extend_from_slice(&xt);
+    let mut v = vv.as_slice().to_vec();
+    v.extend_from_slice(&vt);
+    let a = accelerations(sys, &x, &v, &loads, &shapes);
+    Ok(State {
+        t: 0.0,
+        x,
+        v,
+        a,
+        contact: loads,
+    })
+}
+
+/// Most passes of the coupled train's static fixed point.
+const MAX_COUPLED_PASSES: usize = 200;
+
+/// The track (physical coordinates) and its rate of the moving
+/// quasi-static state under the wheel loads `loads`, the wheels' mode
+/// shapes, and the wheels' displacements and velocities (rail under the
+/// wheel + Hertz compression + defect depth).
+#[allow(clippy::type_complexity)]
+fn track_under(
+    sys: &System,
+    mt: &ModalTrack,
+    op: &mut TrackSolver,
+    loads: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>, Vec<Vec<f64>>, Vec<f64>, Vec<f64>)> {
+    let track = &sys.track;
+    let nc = track.n_modes();
+    let nw = sys.n_wheels();
     // Solved in the operator's coordinates (gravity transformed), then back.
     let mut xt = op.to_solver(&mt.basis, &track.gravity_load);
     let mut vt = vec![0.0; track.n_dofs()];
@@ -51,11 +131,10 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
     }
     op.solve(&mut xt);
     op.solve(&mut vt);
-    settle_gaps(track, &mt.basis, &mut op, &mut xt, &mut vt)?;
+    settle_gaps(track, &mt.basis, op, &mut xt, &mut vt)?;
     let xt = op.to_physical(&mt.basis, &xt);
     let vt = op.to_physical(&mt.basis, &vt);
     check_static_deflection(&xt, nc, &sys.track.bed.properties)?;
-    // Wheels: rail under the wheel + Hertz compression + defect depth.
     let mut wheel_x = vec![0.0; nw];
     let mut wheel_v = vec![0.0; nw];
     for j in 0..nw {
@@ -66,21 +145,7 @@ pub fn static_equilibrium(sys: &System) -> Result<State> {
         wheel_x[j] = dot(&shapes[j], &xt[..nc]) + sys.hertz.compression(loads[j]) + depth;
         wheel_v[j] = sys.speed * dot(&slopes, &xt[..nc]) + dot(&shapes[j], &vt[..nc]) + rate;
     }
-    let xv = veh.assemble(&veh.sprung_static(&wheel_x, true), &wheel_x);
-    let vv = veh.assemble(&veh.sprung_static(&wheel_v, false), &wheel_v);
-    let mut x = xv.as_slice().to_vec();
-    x.extend_from_slice(&xt);
-    let mut v = vv.as_slice().to_vec();
-    v.extend_from_slice(&vt);
-    let a = accelerations(sys, &x, &v, &loads, &shapes);
-    let _ = nv;
-    Ok(State {
-        t: 0.0,
-        x,
-        v,
-        a,
-        contact: loads,
-    })
+    Ok((xt, vt, shapes, wheel_x, wheel_v))
 }
 
 /// The static state over gaps: with `y_i = K⁻¹ ĝ_i` (the stiffness without

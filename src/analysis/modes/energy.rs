@@ -80,7 +80,10 @@ pub fn strain_energies(sys: &System, lin: &LinearSystem, phi: &[f64]) -> Vec<f64
     let mut e = vec![0.0; STRAIN_GROUPS.len()];
     for s in &veh.suspensions {
         let ext: f64 = s.g.iter().zip(&phi[..nv]).map(|(a, b)| a * b).sum();
-        let g = if crate::model::train::untagged(s.name).starts_with("secondary") {
+        // A coupler between car bodies counts with the secondary
+        // suspension: both act on the bodies.
+        let name = crate::model::train::untagged(s.name);
+        let g = if name.starts_with("secondary") || name.starts_with("coupler") {
             0
         } else {
             1
