@@ -295,3 +295,16 @@ def test_sweep_equals_the_cli(cli, analyses, tmp_path):
     for name in ["sweep.npy", "sweep.csv", "sweep.json"]:
         assert npy_bytes(tmp_path / "cli" / name) == npy_bytes(tmp_path / "py" / name), name
     assert list(s["table"]["run.speed_kmh"]) == [40.0, 60.0, 80.0]
+
+
+def test_without_out_the_tables_come_back_and_nothing_stays(analyses, tmp_path, monkeypatch):
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    import tempfile
+
+    tempfile.tempdir = None
+    r = td.receptance(analyses / f"{EX2}.toml", points=50)
+    assert r["path"] is None and r["table"] is not None
+    m = td.montecarlo(analyses / "rough-track-fra4.toml", None, 2, set=["run.distance_m=3"])
+    assert m["path"] is None and len(m["table"]) == 2
+    assert list(tmp_path.iterdir()) == []
+    tempfile.tempdir = None

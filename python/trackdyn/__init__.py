@@ -4,7 +4,9 @@ a ballasted track (Sun & Dhanasekar 2002), from Python.
 The Rust core does the work with the GIL released; numpy arrays and dicts
 come back. Every function that takes ``out`` writes there the very output
 directory the ``trackdyn`` command line writes (published whole or not at
-all).
+all); without ``out`` the results come back in memory (receptance,
+spectrum, sweep and Monte Carlo go through a temporary directory, removed
+after, and say ``path: None``).
 
     >>> import trackdyn as td
     >>> sc = td.Scenario.load("analyses/newton-clark-1979.toml", set=["run.duration_s=0.05"])
@@ -21,7 +23,9 @@ Errors are :class:`TrackdynError` subclasses carrying the CLI's messages:
 
 from __future__ import annotations
 
+import contextlib
 import os
+import tempfile
 from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as _np
@@ -78,6 +82,17 @@ def _table(folder: Union[str, os.PathLike], stem: str):
     if arr.ndim == 2 and arr.shape[1] == len(header):
         return {name: arr[:, k] for k, name in enumerate(header)}
     return arr
+
+
+@contextlib.contextmanager
+def _output(out):
+    """``out``, or a temporary directory removed afterwards (the result
+    then says ``path: None``)."""
+    if out is not None:
+        yield os.fspath(out), False
+        return
+    with tempfile.TemporaryDirectory(prefix="trackdyn-") as tmp:
+        yield os.path.join(tmp, "out"), True
 
 
 def scenario(source: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
@@ -181,7 +196,7 @@ def modes(
 
 def receptance(
     source: ScenarioLike,
-    out: Union[str, os.PathLike],
+    out: Optional[Union[str, os.PathLike]] = None,
     *,
     set: Optional[Sequence[str]] = None,
     f_min_hz: float = 1.0,
@@ -192,21 +207,24 @@ def receptance(
     """The track and coupled receptances (``trackdyn receptance``) written to
     ``out``; returns ``receptance.json`` as a dict with the table under
     ``"table"`` (``receptance.npy``: numpy columns by name)."""
-    d = _core.receptance(
-        scenario(source, set),
-        os.fspath(out),
-        f_min_hz=f_min_hz,
-        f_max_hz=f_max_hz,
-        points=points,
-        max_memory=max_memory,
-    )
-    d["table"] = _table(d["path"], "receptance")
+    with _output(out) as (folder, temporary):
+        d = _core.receptance(
+            scenario(source, set),
+            folder,
+            f_min_hz=f_min_hz,
+            f_max_hz=f_max_hz,
+            points=points,
+            max_memory=max_memory,
+        )
+        d["table"] = _table(d["path"], "receptance")
+        if temporary:
+            d["path"] = None
     return d
 
 
 def sweep(
     source: ScenarioLike,
-    out: Union[str, os.PathLike],
+    out: Optional[Union[str, os.PathLike]],
     vary: Sequence[str],
     *,
     set: Optional[Sequence[str]] = None,
@@ -219,28 +237,29 @@ def sweep(
     ``threads``, written to ``out``; returns ``sweep.json`` as a dict with
     ``sweep.npy`` (a structured array, one field per column: the varied
     values, then each result or tracked mode family) under ``"table"``."""
-    path = _core.sweep(
-        scenario(source, set),
-        os.fspath(out),
-        list(vary),
-        analysis=analysis,
-        threads=threads,
-        max_memory=max_memory,
-    )
     import json
 
-    with open(os.path.join(path, "sweep.json"), encoding="utf-8") as f:
-        d = json.load(f)
-    if not isinstance(d, dict):
-        d = {"points": d}
-    d["path"] = path
-    d["table"] = _table(path, "sweep")
+    with _output(out) as (folder, temporary):
+        path = _core.sweep(
+            scenario(source, set),
+            folder,
+            list(vary),
+            analysis=analysis,
+            threads=threads,
+            max_memory=max_memory,
+        )
+        with open(os.path.join(path, "sweep.json"), encoding="utf-8") as f:
+            d = json.load(f)
+        if not isinstance(d, dict):
+            d = {"points": d}
+        d["path"] = None if temporary else path
+        d["table"] = _table(path, "sweep")
     return d
 
 
 def montecarlo(
     source: ScenarioLike,
-    out: Union[str, os.PathLike],
+    out: Optional[Union[str, os.PathLike]],
     runs: int,
     *,
     set: Optional[Sequence[str]] = None,
@@ -255,23 +274,26 @@ def montecarlo(
     ``stats.json`` as a dict, with ``runs.npy`` (a structured array: one
     record per run) under ``"table"``. The same seed gives the same bytes on
     every thread count."""
-    d = _core.montecarlo(
-        scenario(source, set),
-        os.fspath(out),
-        runs,
-        seed=seed,
-        sample=list(sample or []),
-        quantities=list(quantities or []),
-        threads=threads,
-        max_memory=max_memory,
-    )
-    d["table"] = _table(d["path"], "runs")
+    with _output(out) as (folder, temporary):
+        d = _core.montecarlo(
+            scenario(source, set),
+            folder,
+            runs,
+            seed=seed,
+            sample=list(sample or []),
+            quantities=list(quantities or []),
+            threads=threads,
+            max_memory=max_memory,
+        )
+        d["table"] = _table(d["path"], "runs")
+        if temporary:
+            d["path"] = None
     return d
 
 
 def spectrum(
     source: Optional[ScenarioLike],
-    out: Union[str, os.PathLike],
+    out: Optional[Union[str, os.PathLike]] = None,
     *,
     from_run: Optional[Union[str, os.PathLike, RunResult]] = None,
     set: Optional[Sequence[str]] = None,
@@ -302,26 +324,30 @@ def spectrum(
         from_run = from_run.path
     sc = None if source is None else scenario(source, set)
     cb, bar = _progress_callback(progress, callback, "spectrum")
-    try:
-        d = _core.spectrum(
-            sc,
-            os.fspath(out),
-            from_run=None if from_run is None else os.fspath(from_run),
-            signals=None if signals is None else list(signals),
-            predict=predict,
-            points=points,
-            settle_s=settle_s,
-            segment_s=segment_s,
-            f_min_hz=f_min_hz,
-            f_max_hz=f_max_hz,
-            prominence_db=prominence_db,
-            callback=cb,
-            max_memory=max_memory,
-        )
-    finally:
-        if bar is not None:
-            bar.close()
-    d["table"] = _table(d["path"], "spectrum")
+    with contextlib.ExitStack() as stack:
+        folder, temporary = stack.enter_context(_output(out))
+        try:
+            d = _core.spectrum(
+                sc,
+                folder,
+                from_run=None if from_run is None else os.fspath(from_run),
+                signals=None if signals is None else list(signals),
+                predict=predict,
+                points=points,
+                settle_s=settle_s,
+                segment_s=segment_s,
+                f_min_hz=f_min_hz,
+                f_max_hz=f_max_hz,
+                prominence_db=prominence_db,
+                callback=cb,
+                max_memory=max_memory,
+            )
+        finally:
+            if bar is not None:
+                bar.close()
+        d["table"] = _table(d["path"], "spectrum")
+        if temporary:
+            d["path"] = None
     return d
 
 
