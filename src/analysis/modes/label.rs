@@ -27,7 +27,7 @@ pub struct ModeInfo {
     pub contact_share: f64,
     pub sleeper_node_ratio: f64,
     /// A train's vehicles that hold the mode's vehicle kinetic energy:
-    /// each with at least [`VEHICLE_SHARE_SHOWN`] of it, by share
+    /// each with at least `VEHICLE_SHARE_SHOWN` (20 %) of it, by share
     /// (vehicle numbers from the front); empty for one vehicle or a mode
     /// without vehicle motion.
     #[serde(skip_serializing_if = "Vec::is_empty")]
