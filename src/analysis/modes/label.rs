@@ -27,8 +27,8 @@ pub struct ModeInfo {
     pub contact_share: f64,
     pub sleeper_node_ratio: f64,
     /// A train's vehicles that hold the mode's vehicle kinetic energy:
-    /// each with at least `VEHICLE_SHARE_SHOWN` (20 %) of it, by share
-    /// (vehicle numbers from the front); empty for one vehicle or a mode
+    /// each with at least `VEHICLE_SHARE_SHOWN` (20 %) of it, with its
+    /// share, in vehicle order (numbers from the front); empty for one vehicle or a mode
     /// without vehicle motion.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub vehicles: Vec<(usize, f64)>,
@@ -349,7 +349,9 @@ pub fn describe(
                     .map(|(v, x)| (v, x / veh))
                     .filter(|(_, x)| *x >= VEHICLE_SHARE_SHOWN)
                     .collect();
-                vehicles.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+                // By vehicle number: a pair of identical wagons' two modes
+                // read alike (`v2 + v3`), whichever holds more of each.
+                vehicles.sort_by_key(|v| v.0);
                 let names: Vec<String> = vehicles.iter().map(|(v, _)| format!("v{v}")).collect();
                 if !names.is_empty() {
                     label = format!("{label} ({})", names.join(" + "));
