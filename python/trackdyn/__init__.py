@@ -95,6 +95,15 @@ def _output(out):
         yield os.path.join(tmp, "out"), True
 
 
+def _with_table(d: dict, stem: str, temporary: bool) -> dict:
+    """``d`` with its folder's ``stem.npy`` under ``"table"``; a temporary
+    folder's path dropped (it is removed when the call returns)."""
+    d["table"] = _table(d["path"], stem)
+    if temporary:
+        d["path"] = None
+    return d
+
+
 def scenario(source: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
     """A :class:`Scenario` from a scenario, a TOML file path or a dict, with
     ``set`` overrides (``["run.speed_kmh=80"]``, as ``--set``) applied."""
@@ -216,9 +225,7 @@ def receptance(
             points=points,
             max_memory=max_memory,
         )
-        d["table"] = _table(d["path"], "receptance")
-        if temporary:
-            d["path"] = None
+        d = _with_table(d, "receptance", temporary)
     return d
 
 
@@ -285,9 +292,7 @@ def montecarlo(
             threads=threads,
             max_memory=max_memory,
         )
-        d["table"] = _table(d["path"], "runs")
-        if temporary:
-            d["path"] = None
+        d = _with_table(d, "runs", temporary)
     return d
 
 
@@ -345,9 +350,7 @@ def spectrum(
         finally:
             if bar is not None:
                 bar.close()
-        d["table"] = _table(d["path"], "spectrum")
-        if temporary:
-            d["path"] = None
+        d = _with_table(d, "spectrum", temporary)
     return d
 
 
