@@ -9,7 +9,7 @@
 
 use thiserror::Error;
 
-/// `Result` with the library's [`Error`].
+/// `Result` with the library's [`enum@Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Everything that can go wrong in trackdyn.
@@ -20,46 +20,71 @@ pub enum Error {
     Invalid {
         /// Dotted path of the parameter, e.g. `wagon.body_mass_kg`.
         field: String,
+        /// The offending value as written.
         value: String,
+        /// The rule it breaks, in words.
         rule: String,
     },
     /// A quantity derived from valid-looking inputs is non-finite or absurd.
     #[error("{quantity} = {value} (from {inputs}): {rule}")]
     Derived {
+        /// Name of the derived quantity.
         quantity: String,
+        /// Its value.
         value: String,
         /// The inputs it was computed from.
         inputs: String,
+        /// The rule it breaks.
         rule: String,
     },
     /// A size or amount of work beyond a limit, with the estimate.
     #[error("{what} needs {requested}, more than the limit {limit}{hint}")]
     Capacity {
+        /// What needs the resource (`the history in memory`).
         what: String,
+        /// The estimate (`3.2 GiB`).
         requested: String,
+        /// The limit.
         limit: String,
         /// How to raise the limit or reduce the need (starts with "; ").
         hint: String,
     },
     /// The static equilibrium needs every wheel to press on the rail.
     #[error("wheel {wheel} carries a non-positive static load {load_n:.1} N")]
-    NonPositiveLoad { wheel: usize, load_n: f64 },
+    NonPositiveLoad {
+        /// Wheel (0-based).
+        wheel: usize,
+        /// Its static load (N).
+        load_n: f64,
+    },
     /// A matrix that must be positive definite is not.
     #[error("cannot factor the {matrix}: not positive definite at {pivot}")]
-    Factorisation { matrix: String, pivot: String },
+    Factorisation {
+        /// Which matrix.
+        matrix: String,
+        /// Where factorisation failed.
+        pivot: String,
+    },
     /// A non-finite or unbounded value appeared during a run.
     #[error("simulation unstable at t = {time:.6} s: {quantity} = {value:.4e}")]
     Unstable {
+        /// Simulated time (s).
         time: f64,
+        /// Name of the quantity.
         quantity: String,
+        /// Its value.
         value: f64,
     },
     /// A result left the range where the model applies.
     #[error("at t = {time:.6} s: {quantity} = {value:.4e}: {rule}")]
     Unphysical {
+        /// Simulated time (s).
         time: f64,
+        /// Name of the quantity.
         quantity: String,
+        /// Its value.
         value: f64,
+        /// The range it left, in words.
         rule: String,
     },
     /// Newton on the contact compressions did not converge.
@@ -67,8 +92,11 @@ pub enum Error {
         "contact did not converge at t = {time:.6} s (wheel {wheel}) after {iterations} iterations"
     )]
     ContactNotConverged {
+        /// Simulated time (s).
         time: f64,
+        /// Wheel (0-based).
         wheel: usize,
+        /// Newton iterations spent.
         iterations: usize,
     },
     /// Newton on the compressions did not converge at a gap under a sleeper.
@@ -76,16 +104,23 @@ pub enum Error {
         "the gap under sleeper {sleeper} did not converge at t = {time:.6} s after {iterations} iterations"
     )]
     GapNotConverged {
+        /// Simulated time (s).
         time: f64,
+        /// Sleeper (1-based).
         sleeper: usize,
+        /// Newton iterations spent.
         iterations: usize,
     },
     /// A wheel reached the end of the modelled track.
     #[error("wheel {wheel} at x = {position:.3} m left the modelled track (0..{length:.3} m) at t = {time:.6} s")]
     LeftTrack {
+        /// Simulated time (s).
         time: f64,
+        /// Wheel (0-based).
         wheel: usize,
+        /// Its position (m).
         position: f64,
+        /// Length of the modelled track (m).
         length: f64,
     },
     /// An eigenvalue solver failed.
@@ -94,19 +129,44 @@ pub enum Error {
     /// A file could not be read. The cause is part of the message and not
     /// a `source` too: an error chain would print it twice.
     #[error("cannot read {path}: {cause}")]
-    Read { path: String, cause: std::io::Error },
+    Read {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        cause: std::io::Error,
+    },
     /// A scenario (file or `--set` value) does not fit the schema.
     #[error("{origin}: {message}")]
-    Parse { origin: String, message: String },
+    Parse {
+        /// Where the text came from (a file or `--set`).
+        origin: String,
+        /// What does not fit.
+        message: String,
+    },
     /// A `--set key=value` argument is malformed or addresses nothing.
     #[error("--set {arg}: {message}")]
-    Override { arg: String, message: String },
+    Override {
+        /// The argument as given.
+        arg: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// An output could not be written.
     #[error("cannot write {path}: {message}")]
-    Write { path: String, message: String },
+    Write {
+        /// The path.
+        path: String,
+        /// The cause.
+        message: String,
+    },
     /// The run was stopped from outside (signal) before it finished.
     #[error("interrupted at t = {time:.6} s ({reason}); no outputs were written")]
-    Interrupted { time: f64, reason: String },
+    Interrupted {
+        /// Simulated time (s).
+        time: f64,
+        /// The signal or reason.
+        reason: String,
+    },
     /// A rule's message already phrased in the caller's terms (a
     /// command's option names).
     #[error("{0}")]
@@ -114,7 +174,12 @@ pub enum Error {
     /// A step of a job failed (the cause is part of the message, not a
     /// `source`: an error chain would print it twice).
     #[error("{context}: {cause}")]
-    Failed { context: String, cause: Box<Error> },
+    Failed {
+        /// The step that failed.
+        context: String,
+        /// Its error.
+        cause: Box<Error>,
+    },
 }
 
 /// A value as messages show it: a number written out in hundreds of digits

@@ -421,6 +421,7 @@ pub trait Files {
 pub mod erased {
     /// Anything serde can write as pretty JSON.
     pub trait Json {
+        /// Pretty JSON.
         fn to_json(&self) -> serde_json::Result<String>;
         /// The path and value of the first non-finite number, if any.
         fn first_non_finite(&self) -> Option<(String, f64)>;

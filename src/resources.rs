@@ -268,12 +268,19 @@ pub fn extra_figure_bytes(style: &crate::plot::FigureStyle) -> f64 {
 /// Sizes of a time-domain run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSizes {
+    /// Number of DOFs.
     pub dofs: usize,
+    /// Number of rail modes.
     pub rail_modes: usize,
+    /// Number of sleepers.
     pub sleepers: usize,
+    /// Whether the moving window is used.
     pub window: bool,
+    /// Number of wheels.
     pub wheels: usize,
+    /// Number of time steps.
     pub steps: usize,
+    /// Steps between recorded rows.
     pub record_every: usize,
     /// Columns of the history.
     pub channels: usize,

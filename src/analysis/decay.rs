@@ -116,6 +116,7 @@ pub struct TrackDecay {
     pub truncated: usize,
     /// Band centres (Hz, exact base-10) and nominal centres.
     pub bands_hz: Vec<f64>,
+    /// Nominal one-third-octave centre frequencies of the bands (Hz).
     pub nominal_bands_hz: Vec<f64>,
     /// Decay rate per band (dB/m).
     pub decay_db_per_m: Vec<f64>,

@@ -104,6 +104,7 @@ pub struct ImpactOptions {
 pub const P1_WINDOW_S: f64 = 2e-3;
 /// Cut-off and P2 window without a P2 mode (Hz, s).
 pub const FALLBACK_CUTOFF_HZ: f64 = 100.0;
+/// P2 window (s) used where the model has no P2 mode to derive it from.
 pub const FALLBACK_P2_WINDOW_S: f64 = 20e-3;
 /// The default P2 cut-off as a multiple of the P2 mode's frequency.
 pub const CUTOFF_PER_P2_MODE: f64 = 4.0;
@@ -186,15 +187,18 @@ pub struct Impact {
     pub cause: String,
     /// The instant the wheel met the defect, and the impact instant (s).
     pub meets_defect_s: f64,
+    /// The impact instant (s).
     pub impact_s: f64,
     /// P1 (N) and its time after the impact (s).
     pub p1_n: f64,
+    /// Time of P1 after the impact (s).
     pub p1_after_s: f64,
     /// The end of the P1 pulse after the impact (s): P2 is read after it
     /// (0 where the P1 and P2 responses merge; module step 3).
     pub p1_end_after_s: f64,
     /// P2 (N, from the low-passed force) and its time after the impact (s).
     pub p2_n: f64,
+    /// Time of P2 after the impact (s).
     pub p2_after_s: f64,
 }
 
@@ -202,8 +206,11 @@ pub struct Impact {
 /// (s), and what it is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Span {
+    /// When the wheel meets the defect (s).
     pub from_s: f64,
+    /// When the wheel leaves the defect (s).
     pub to_s: f64,
+    /// What the defect is (`"excitation 2"`).
     pub cause: String,
 }
 
@@ -473,14 +480,21 @@ pub fn equivalent_track(kt: f64, mu: f64, f_p2: f64, zeta: f64) -> (f64, f64) {
 pub struct JenkinsReference {
     /// The formula's inputs.
     pub static_wheel_load_n: f64,
+    /// Total joint angle 2α (rad).
     pub total_angle_rad: f64,
+    /// Train speed V (m/s).
     pub speed_m_per_s: f64,
+    /// Unsprung mass M_u per wheel (kg).
     pub unsprung_mass_kg: f64,
+    /// Equivalent track stiffness K_t (N/m), from the P2 mode.
     pub track_stiffness_n_per_m: f64,
+    /// Equivalent track mass M_t (kg), from the P2 mode.
     pub track_mass_kg: f64,
+    /// Equivalent track damping C_t (N·s/m), from the P2 mode.
     pub track_damping_n_s_per_m: f64,
     /// The model's P2 mode they come from.
     pub p2_mode_hz: f64,
+    /// Damping ratio of that mode (1).
     pub p2_mode_damping_ratio: f64,
     /// Table 2's impact velocity `2α V` (m/s).
     pub impact_velocity_m_per_s: f64,

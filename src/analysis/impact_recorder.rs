@@ -22,6 +22,7 @@ const FILTER_MARGINS: f64 = 3.0;
 pub struct WheelImpacts {
     /// 1-based, as in the history's column names.
     pub wheel: usize,
+    /// Every impact of this wheel, in time order.
     pub impacts: Vec<Impact>,
     /// Every contact loss: start (s) and duration (s).
     pub contact_losses: Vec<(f64, f64)>,

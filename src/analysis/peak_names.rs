@@ -11,7 +11,9 @@ use serde::Serialize;
 /// A frequency a spectral peak may be named after.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Reference {
+    /// Frequency of the reference (Hz).
     pub frequency_hz: f64,
+    /// Its name (a mode label or a passing frequency).
     pub name: String,
     /// Relative tolerance of the match (kinematic frequencies are exact,
     /// resonances broad and shifted by damping).

@@ -78,6 +78,7 @@ impl RoughnessInput {
 /// Predicted one-sided PSDs (per Hz) at each wheel.
 #[derive(Debug, Clone, Serialize)]
 pub struct Prediction {
+    /// Frequencies of the prediction (Hz).
     pub frequency_hz: Vec<f64>,
     /// Irregularity at the contact, m²/Hz.
     pub roughness_m2_per_hz: Vec<f64>,
@@ -85,17 +86,20 @@ pub struct Prediction {
     pub contact_force: Vec<Vec<f64>>,
     /// Per wheel: wheel displacement (m²/Hz) and acceleration ((m/s²)²/Hz).
     pub wheel_displacement: Vec<Vec<f64>>,
+    /// Wheel acceleration PSD per wheel ((m/s²)²/Hz).
     pub wheel_acceleration: Vec<Vec<f64>>,
     /// Per wheel: rail displacement under the wheel, and its second
     /// derivative along the wheel's path (the acceleration of the contact
     /// point, not of a rail section: see the module docs).
     pub rail_displacement: Vec<Vec<f64>>,
+    /// Rail acceleration PSD under each wheel ((m/s²)²/Hz).
     pub rail_acceleration: Vec<Vec<f64>>,
     /// The wheels, in the order of the per-wheel rows (for their names).
     #[serde(skip)]
     pub wheels: Vec<crate::results::channel::Wheel>,
     /// Wheel positions within a bay the receptances were averaged over.
     pub positions: usize,
+    /// Speed the spatial spectrum was converted at (m/s).
     pub speed_m_per_s: f64,
 }
 
@@ -137,10 +141,15 @@ impl Prediction {
 /// a bay: contact force (N²/m²), wheel and rail displacement (m²/m²).
 #[derive(Debug, Clone, Serialize)]
 pub struct Transfer {
+    /// Frequencies (Hz).
     pub frequency_hz: Vec<f64>,
+    /// Contact-force transfer per wheel, |H| (N/m of roughness).
     pub contact_force: Vec<Vec<f64>>,
+    /// Wheel-displacement transfer per wheel, |H| (m/m).
     pub wheel_displacement: Vec<Vec<f64>>,
+    /// Rail-displacement transfer under each wheel, |H| (m/m).
     pub rail_displacement: Vec<Vec<f64>>,
+    /// Number of positions in a bay averaged over.
     pub positions: usize,
 }
 

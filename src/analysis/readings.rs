@@ -20,7 +20,9 @@ pub struct Readings {
     /// the contact force (N) and of the wheel's displacement minus the
     /// rail's under it (m; the Hertz compression `(P/C_H)^{2/3}`).
     pub dominant_period_s: Vec<Option<f64>>,
+    /// Mean contact force per wheel over the settled part of the run (N); None where nothing settled.
     pub settled_mean_contact_force_n: Vec<Option<f64>>,
+    /// Mean wheel-minus-rail displacement per wheel over the settled part (m).
     pub settled_wheel_minus_rail_m: Vec<Option<f64>>,
     /// Per wheel with an impact: the largest wheel displacement after it
     /// meets its first defect over the mean before, minus 1 (-).

@@ -192,6 +192,7 @@ pub fn log_grid(f_min: f64, f_max: f64, n: usize) -> Vec<f64> {
 /// A response of the track alone to a unit vertical force on the rail.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrackPoint {
+    /// Name of the point (`above sleeper`, `midspan`, `sleeper`).
     pub name: String,
     /// Rail position of the force (m).
     pub force_at: f64,
@@ -200,8 +201,11 @@ pub struct TrackPoint {
 }
 
 #[derive(Debug, Clone, Copy, Serialize)]
+/// Which response the receptance is read at.
 pub enum Response {
+    /// Rail deflection at this position along the track (m).
     Rail(f64),
+    /// Sleeper of this index (0-based).
     Sleeper(usize),
 }
 
@@ -482,6 +486,7 @@ pub struct Peak {
     pub frequency_hz: f64,
     /// |H| at the refined frequency (m/N).
     pub magnitude_m_per_n: f64,
+    /// Name of the mode or feature the peak is matched to.
     pub label: String,
     /// Width of the final bracket of the search (Hz): the peak lies within
     /// it. The grid step at the peak is 100 to 1000 times wider.
@@ -553,6 +558,7 @@ pub fn peaks(freqs: &[f64], h: &[C64], prominence: f64) -> Vec<(usize, f64)> {
 pub struct ReceptanceAnalysis {
     /// The requested grid: (f_min, f_max, points).
     pub grid: (f64, f64, usize),
+    /// Frequencies (Hz).
     pub freqs: Vec<f64>,
     /// `(name, H(f))` per response: `rail_midspan`, `rail_above_sleeper`,
     /// `sleeper_transfer`, `wheel<j>`, `rail_under_wheel<j>`.
@@ -566,13 +572,16 @@ pub struct ReceptanceAnalysis {
     /// Where the track's responses are: the sleeper (1-based on the
     /// modelled track), its rail seat and the mid-span before it (m).
     pub sleeper: usize,
+    /// Position of the above-sleeper point (m).
     pub above_sleeper_m: f64,
+    /// Position of the mid-span point (m).
     pub midspan_m: f64,
     /// The coupled system's modes up to 1.2 × f_max, for tracking across a
     /// sweep.
     pub mode_set: crate::analysis::modes::tracking::ModeSet,
     /// Wall times (s).
     pub track_time_s: f64,
+    /// Wall time of the coupled solve (s).
     pub coupled_time_s: f64,
 }
 

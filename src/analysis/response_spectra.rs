@@ -26,12 +26,15 @@ pub struct SpectralSettings {
     pub settle_s: f64,
     /// Welch segment (samples) and its length (s).
     pub nperseg: usize,
+    /// Welch segment length (s).
     pub segment_s: f64,
     /// Analysis range (Hz): tables, bands, peaks, prediction.
     pub f_min_hz: f64,
+    /// Highest frequency reported (Hz).
     pub f_max_hz: f64,
     /// Smallest prominence of a reported peak (dB) and most peaks per signal.
     pub prominence_db: f64,
+    /// Most peaks named per signal.
     pub max_peaks: usize,
 }
 
@@ -178,11 +181,13 @@ pub fn default_signals(sys: &System, sleeper: usize) -> Vec<Channel> {
 /// A spectral peak.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NamedPeak {
+    /// Frequency of the peak (Hz).
     pub frequency_hz: f64,
     /// PSD value (units²/Hz).
     pub psd: f64,
     /// `10 log10(PSD / ref²)` per hertz (dB).
     pub level_db: f64,
+    /// Prominence over the surrounding floor (dB).
     pub prominence_db: f64,
     /// What makes it, if a reference lies within tolerance.
     pub name: Option<String>,
@@ -195,14 +200,20 @@ pub struct SignalSpectrum {
     pub signal: String,
     /// Column name of its PSD.
     pub psd_name: String,
+    /// Unit of the signal (`N`, `m/s²`).
     pub unit: String,
+    /// Unit of its PSD (`N²/Hz`).
     pub psd_unit: String,
     /// Reference of the dB levels.
     pub reference: f64,
+    /// The dB reference in words (`re 1 N`).
     pub reference_words: String,
     #[serde(skip)]
+    /// The one-sided Welch PSD.
     pub psd: Psd,
+    /// One-third-octave band levels.
     pub bands: Vec<Band>,
+    /// Named peaks, highest first.
     pub peaks: Vec<NamedPeak>,
     /// rms over the analysis range (units).
     pub rms: f64,
@@ -223,9 +234,11 @@ pub struct SignalSpectrum {
 /// Time domain against the prediction in one band.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BandComparison {
+    /// Nominal band centre (Hz).
     pub nominal_hz: f64,
     /// Band powers (units²).
     pub time_domain: f64,
+    /// Band power of the prediction (signal units²).
     pub predicted: f64,
     /// time / predicted.
     pub ratio: f64,
@@ -246,28 +259,38 @@ pub const LINE_HALF_WIDTH_BINS: f64 = 2.0;
 /// Time domain against the prediction for one signal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SignalComparison {
+    /// Name of the signal (a history column).
     pub signal: String,
     /// The range compared (Hz): the roughness band within the analysis range.
     pub f_lo_hz: f64,
+    /// Upper end of the compared range (Hz).
     pub f_hi_hz: f64,
+    /// RMS of the time-domain signal in the range (signal units).
     pub rms_time_domain: f64,
+    /// RMS of the prediction in the range (signal units).
     pub rms_predicted: f64,
     /// Both over the bins off the sleeper-passing lines (see
     /// [`BandComparison::ratio_off_lines`]): what the prediction describes.
     pub rms_time_domain_off_lines: f64,
+    /// RMS of the time-domain signal with the sleeper-passing lines removed (signal units).
     pub rms_predicted_off_lines: f64,
+    /// Band-by-band comparison.
     pub bands: Vec<BandComparison>,
 }
 
 /// The whole spectral analysis of a run.
 #[derive(Debug, Clone, Serialize)]
 pub struct ResponseSpectra {
+    /// The settings used.
     pub settings: SpectralSettings,
     /// The frequencies peaks are named after.
     pub references: Vec<Reference>,
+    /// One spectrum per signal.
     pub signals: Vec<SignalSpectrum>,
     #[serde(skip)]
+    /// The frequency-domain prediction, where asked for.
     pub prediction: Option<Prediction>,
+    /// Time domain against prediction, per compared signal.
     pub comparisons: Vec<SignalComparison>,
     /// What makes some of these numbers less than they seem (transients,
     /// power above the analysis range or the model's resolved range),
@@ -294,8 +317,11 @@ pub fn predicted_for<'a>(p: &'a Prediction, c: &Channel) -> Option<&'a [f64]> {
 /// Scenario facts for the spectral analysis.
 #[derive(Debug, Clone)]
 pub struct SpectralInputs {
+    /// Train speed (m/s).
     pub speed_m_per_s: f64,
+    /// Sleeper spacing (m), for the passing frequency.
     pub sleeper_spacing_m: f64,
+    /// Wheel radius (m), for the wheel's rotation frequency.
     pub wheel_radius_m: f64,
     /// A wheel excitation (flat, wheel roughness) makes the wheel-revolution
     /// harmonics meaningful.
@@ -317,10 +343,13 @@ pub struct SpectralInputs {
 pub struct SpectralOptions {
     /// Signals (empty: [`default_signals`]).
     pub signals: Vec<Channel>,
+    /// Time discarded at the start (s); None: from the settling rule.
     pub settle_s: Option<f64>,
     /// Welch segment (s), rounded down to a power of two of samples.
     pub segment_s: Option<f64>,
+    /// Lowest frequency reported (Hz); None: from the segment.
     pub f_min_hz: Option<f64>,
+    /// Highest frequency reported (Hz); None: from the sampling.
     pub f_max_hz: Option<f64>,
     /// Smallest prominence of a reported peak (dB).
     pub prominence_db: f64,
@@ -450,8 +479,11 @@ impl SpectralOptions {
 /// Wall times of the parts of [`complete`] (s).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct SpectralTiming {
+    /// Wall time of the natural frequencies (s).
     pub natural_frequencies_s: f64,
+    /// Wall time of the prediction (s).
     pub prediction_s: f64,
+    /// Wall time of bands and peaks (s).
     pub bands_and_peaks_s: f64,
 }
 

@@ -12,6 +12,7 @@ pub const PERCENTILES: [f64; 4] = [50.0, 95.0, 99.0, 99.9];
 /// A value with its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Estimate {
+    /// The estimate.
     pub value: f64,
     /// 95 % confidence interval; None where the sample is too small.
     pub ci95: Option<(f64, f64)>,
@@ -22,30 +23,37 @@ pub struct Estimate {
 pub struct Fit {
     /// Normal: mean and standard deviation; Gumbel: location μ and scale β.
     pub location: f64,
+    /// Scale parameter (units of the data).
     pub scale: f64,
     /// Kolmogorov–Smirnov statistic `D = sup |F_n − F|` and its asymptotic
     /// p-value (parameters fitted from the same sample: the p-value is
     /// then conservative, i.e. too large).
     pub ks_statistic: f64,
+    /// Kolmogorov–Smirnov p-value of the fit (1).
     pub ks_p_value: f64,
 }
 
 /// Everything reported of one quantity.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// Number of finite samples.
     pub n: usize,
     /// Mean with the Student-t interval `x̄ ± t_{0.975, n−1} s/√n`.
     pub mean: Estimate,
     /// Sample standard deviation (n − 1).
     pub std: f64,
+    /// Smallest sample.
     pub min: f64,
+    /// Largest sample.
     pub max: f64,
     /// `(p, estimate)`: the percentile by linear interpolation between
     /// order statistics (numpy's default), and the distribution-free
     /// interval of order statistics `[x_(l), x_(u)]` with `l`, `u` from
     /// the Binomial(n, p) quantiles at 2.5 % and 97.5 %.
     pub percentiles: Vec<(f64, Estimate)>,
+    /// Normal fit (None for fewer than 3 samples or zero spread).
     pub normal: Option<Fit>,
+    /// Gumbel (largest values) fit (same rule).
     pub gumbel: Option<Fit>,
 }
 

@@ -36,7 +36,9 @@ pub const MAX_POINTS: usize = 100_000;
 /// One varied value: a dotted scenario key and its values.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Vary {
+    /// Dotted scenario key, e.g. `track.sleeper_spacing_m`.
     pub key: String,
+    /// Its values, in order.
     pub values: Vec<f64>,
 }
 
@@ -129,9 +131,13 @@ pub const RECEPTANCE_GRID: (f64, usize) = (1.0, 2000);
 /// peak (`Point::peaks`, labelled by the family's name).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct PeakRow {
+    /// Which receptance (`rail above sleeper`, `coupled`).
     pub response: String,
+    /// Name of the peak.
     pub label: String,
+    /// Frequency of the peak (Hz).
     pub frequency_hz: f64,
+    /// Magnitude of the peak (m/N).
     pub magnitude_m_per_n: f64,
     /// The width of the refined bracket (Hz).
     #[serde(default)]
@@ -143,14 +149,19 @@ pub struct PeakRow {
 pub struct RunRow {
     /// Largest P1 and P2 over the wheels and impacts (None without impact).
     pub p1_max_n: Option<f64>,
+    /// Largest P2 over the wheels (N), where a defect was passed.
     pub p2_max_n: Option<f64>,
+    /// Jenkins P2 of the dipped joint (N), where one is modelled.
     pub jenkins_p2_n: Option<f64>,
+    /// Largest contact force over the wheels (N).
     pub max_contact_force_n: f64,
+    /// Smallest contact force over the wheels (N).
     pub min_contact_force_n: f64,
     /// Longest total contact loss of a wheel (s).
     pub contact_loss_max_s: f64,
     /// Largest compression of a secondary and of a primary suspension (N).
     pub secondary_force_max_n: Option<f64>,
+    /// Largest primary suspension force (N), for a wagon.
     pub primary_force_max_n: Option<f64>,
     /// Largest force below the monitored sleeper (N): the sleeper element
     /// on the ballast (Eq. 12), or its gap element.
@@ -169,7 +180,9 @@ pub struct ModeRow {
     pub family: String,
     /// 1-based mode number at the point.
     pub mode: usize,
+    /// Natural frequency (Hz).
     pub frequency_hz: f64,
+    /// Damping ratio (1).
     pub damping_ratio: f64,
     /// MAC with the family's mode at the neighbouring point it was tracked
     /// from (None at the first point of its track).
@@ -186,6 +199,7 @@ pub const MODES_MAX_FREQUENCY_HZ: f64 = 2000.0;
 pub struct Point {
     /// The varied values, in the order of the `Vary`s.
     pub values: Vec<f64>,
+    /// The run's readings, for a run sweep.
     pub run: Option<RunRow>,
     /// The tracked families (after [`tracked::track`]).
     pub modes: Vec<ModeRow>,
@@ -209,7 +223,9 @@ pub struct Point {
 /// at `frequencies_hz`.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Curves {
+    /// Frequencies of the curves (Hz).
     pub frequencies_hz: Vec<f64>,
+    /// Named receptance magnitudes (m/N).
     pub responses: Vec<(String, Vec<f64>)>,
 }
 
@@ -227,7 +243,9 @@ impl Point {
 /// A sweep: the scenario, the grid, the analysis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
+    /// The varied keys: one or two.
     pub vary: Vec<Vary>,
+    /// What each point computes.
     pub analysis: Analysis,
     /// `--set` overrides applied before each point's values.
     pub set: Vec<String>,
@@ -476,7 +494,9 @@ pub fn run_row(out: &crate::simulation::RunOutput) -> RunRow {
 /// same results on any thread count and any split into shards.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MonteCarlo {
+    /// Number of realisations.
     pub runs: usize,
+    /// Seed of the first; run `i` uses a seed derived from it and `i`.
     pub seed: u64,
     /// `--set` overrides applied to every run.
     pub set: Vec<String>,
@@ -488,6 +508,7 @@ pub struct MonteCarlo {
 /// One realisation's results.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Realisation {
+    /// Index of the realisation (0-based).
     pub run: usize,
     /// The seed of each random excitation, in scenario order, then of each
     /// random track field (`[[track.field]]`).
@@ -495,11 +516,15 @@ pub struct Realisation {
     /// The value of each sampled parameter, in `--sample` order.
     #[serde(default)]
     pub parameters: Vec<f64>,
+    /// Largest contact force over the wheels (N).
     pub max_contact_force_n: f64,
     /// Largest max / static of a wheel.
     pub dynamic_factor: f64,
+    /// Smallest contact force over the wheels (N).
     pub min_contact_force_n: f64,
+    /// Standard deviation of the contact force (N).
     pub contact_force_std_n: f64,
+    /// Longest contact loss (s).
     pub contact_loss_max_s: f64,
     /// Largest P2 (N) where the run has impacts.
     pub p2_max_n: Option<f64>,
@@ -510,6 +535,7 @@ pub struct Realisation {
     #[serde(default)]
     pub secondary_force_max_n: Option<f64>,
     #[serde(default)]
+    /// Largest primary suspension force (N), for a wagon.
     pub primary_force_max_n: Option<f64>,
 }
 
@@ -681,11 +707,17 @@ impl MonteCarlo {
 /// The statistics of a Monte Carlo study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MonteCarloStats {
+    /// Number of realisations.
     pub runs: usize,
+    /// Seed of the study.
     pub seed: u64,
+    /// Statistics of the largest contact force (N).
     pub max_contact_force_n: Option<crate::analysis::statistics::Summary>,
+    /// Statistics of the dynamic factor (largest over static force, 1).
     pub dynamic_factor: Option<crate::analysis::statistics::Summary>,
+    /// Statistics of the contact force's standard deviation (N).
     pub contact_force_std_n: Option<crate::analysis::statistics::Summary>,
+    /// Statistics of P2 (N).
     pub p2_max_n: Option<crate::analysis::statistics::Summary>,
     /// Each sampled parameter: its distribution, the sample's statistics
     /// and its correlation with the largest contact force.
@@ -702,6 +734,7 @@ pub struct MonteCarloStats {
 /// One quantity over the study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct QuantityStats {
+    /// The quantity summarised.
     pub quantity: Quantity,
     /// Runs that have a value (P1, P2: those with an impact).
     pub runs_with_value: usize,
@@ -715,8 +748,11 @@ pub struct QuantityStats {
 /// A sampled parameter over the study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParameterStats {
+    /// Dotted scenario key of the drawn parameter.
     pub key: String,
+    /// The distribution it was drawn from.
     pub dist: Distribution,
+    /// Statistics of the drawn values.
     pub sample: Option<crate::analysis::statistics::Summary>,
     /// Pearson's correlation with the run's largest contact force.
     pub correlation_with_max_contact_force: Option<f64>,

@@ -17,6 +17,7 @@ pub enum Quantity {
     /// The largest P1 and P2 over the wheels and impacts (N; none without
     /// an impact).
     P1,
+    /// P2 of the run's defect (N).
     P2,
     /// The largest contact force over the static load of its wheel (-).
     DynamicFactor,
@@ -28,6 +29,7 @@ pub enum Quantity {
     ContactLoss,
     /// The largest compression of a secondary, of a primary suspension (N).
     SecondaryForce,
+    /// Largest primary suspension force (N).
     PrimaryForce,
 }
 

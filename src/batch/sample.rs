@@ -16,14 +16,29 @@ use crate::Result;
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Distribution {
     /// Normal of mean `mean` and standard deviation `sd` (> 0).
-    Normal { mean: f64, sd: f64 },
+    Normal {
+        /// Mean (units of the key).
+        mean: f64,
+        /// Standard deviation (units of the key).
+        sd: f64,
+    },
     /// Log-normal of mean `mean` (> 0) and coefficient of variation `cov`
     /// (> 0): `ln X ~ N(μ, σ²)` with `σ² = ln(1 + cov²)`,
     /// `μ = ln mean − σ²/2` (so `E X = mean`, `sd X = cov · mean`). For a
     /// stiffness or a mass, which must stay positive.
-    LogNormal { mean: f64, cov: f64 },
+    LogNormal {
+        /// Mean (units of the key).
+        mean: f64,
+        /// Coefficient of variation (1).
+        cov: f64,
+    },
     /// Uniform on `[lo, hi]` (`lo < hi`).
-    Uniform { lo: f64, hi: f64 },
+    Uniform {
+        /// Lower bound (units of the key).
+        lo: f64,
+        /// Upper bound (units of the key).
+        hi: f64,
+    },
 }
 
 impl Distribution {
@@ -56,7 +71,9 @@ impl Distribution {
 /// One sampled parameter: a dotted scenario key and its distribution.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
+    /// Dotted scenario key drawn.
     pub key: String,
+    /// The distribution drawn from.
     pub dist: Distribution,
 }
 

@@ -35,16 +35,23 @@ pub fn shard_range(spec: &str, total: usize) -> Result<std::ops::Range<usize>> {
 pub enum Study {
     /// `trackdyn sweep --shard`.
     Sweep {
+        /// The varied keys.
         vary: Vec<Vary>,
+        /// What each point computes.
         analysis: Analysis,
+        /// The command's `--set` overrides.
         set: Vec<String>,
     },
     /// `trackdyn montecarlo --shard`.
     MonteCarlo {
+        /// Number of realisations.
         runs: usize,
+        /// Seed of the study.
         seed: u64,
+        /// The command's `--set` overrides.
         set: Vec<String>,
         #[serde(default)]
+        /// Drawn parameters.
         sample: Vec<Sample>,
         /// The summarised quantities (empty: the largest contact force).
         #[serde(default)]
@@ -92,15 +99,20 @@ impl Study {
 /// The results of one shard, as written to `part.json` and read by `merge`.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Part {
+    /// Name and version of the tool that wrote the part.
     pub tool: String,
     /// `"sweep"` or `"montecarlo"` (as [`Study::kind`]).
     pub kind: String,
     /// What must be equal in every part of one study: the scenario file as
     /// given, its resolved text, the overrides, the grid or runs and seed.
     pub scenario_path: String,
+    /// The fully resolved scenario (TOML).
     pub scenario_resolved: String,
+    /// The study the part belongs to.
     pub study: Study,
+    /// Number of points or runs in the whole study.
     pub total: usize,
+    /// The part's index range `[from, to)`.
     pub range: (usize, usize),
     /// The points ([`Point`]) or runs ([`Realisation`]) of `range`.
     pub results: serde_json::Value,
@@ -109,14 +121,20 @@ pub struct Part {
 /// A merged study: the whole grid's points or every run, in index order.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Merged {
+    /// A sweep's grid and its points.
     Sweep {
+        /// The sweep.
         sweep: Sweep,
+        /// Every point, in index order.
         points: Vec<Point>,
     },
+    /// A Monte Carlo and its runs.
     MonteCarlo {
+        /// The study.
         study: MonteCarlo,
         /// The quantities the study summarises (never empty).
         quantities: Vec<Quantity>,
+        /// Every run, in index order.
         runs: Vec<Realisation>,
     },
 }

@@ -118,7 +118,9 @@ fn write_part<T>(
 pub struct SweepResult {
     /// The scenario's title.
     pub title: String,
+    /// The sweep that ran.
     pub sweep: batch::Sweep,
+    /// Every point, in grid order.
     pub points: Vec<Point>,
     /// `Some` for a shard (its `part.json` written, no report).
     pub shard: Option<Shard>,
@@ -220,6 +222,7 @@ impl Sweep {
 pub struct MonteCarloResult {
     /// The scenario's title.
     pub title: String,
+    /// Every realisation, in run order.
     pub runs: Vec<Realisation>,
     /// `None` for a shard.
     pub stats: Option<MonteCarloStats>,
@@ -318,7 +321,9 @@ impl MonteCarlo {
 /// A merged study's results.
 #[derive(Debug)]
 pub enum MergeResult {
+    /// A merged sweep.
     Sweep(SweepResult),
+    /// A merged Monte Carlo.
     MonteCarlo(Box<MonteCarloResult>),
 }
 

@@ -23,7 +23,9 @@ pub struct Bench {
 /// The medians of a benchmark (s) and the model timed.
 #[derive(Debug)]
 pub struct BenchResult {
+    /// The simulation timed.
     pub simulation: Simulation,
+    /// How many times the time loop ran.
     pub repeats: usize,
     /// The bare loop (whole, s).
     pub loop_s: f64,

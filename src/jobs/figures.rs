@@ -132,7 +132,9 @@ const MONTE_CARLOS: [MonteCarloStudy; 2] = [
 /// One folder written: where, how many files, what the figure check found.
 #[derive(Debug, Clone)]
 pub struct Folder {
+    /// The folder written.
     pub path: PathBuf,
+    /// Number of files in it.
     pub files: usize,
     /// `path: defect` of every figure the figure check flagged.
     pub figure_defects: Vec<String>,
@@ -160,9 +162,13 @@ impl FiguresResult {
 /// The figures job: scenarios from `analyses`, folders under `out`.
 #[derive(Debug)]
 pub struct Figures {
+    /// Folder of the scenario files (`analyses/`).
     pub analyses: PathBuf,
+    /// Folder the figure folders are written into.
     pub out: PathBuf,
+    /// Figure style.
     pub style: FigureStyle,
+    /// Resource limits.
     pub limits: Limits,
 }
 

@@ -56,6 +56,7 @@ pub struct Request {
 /// order, then what the figure check found).
 #[derive(Debug)]
 pub struct Finished<T> {
+    /// The job's typed result.
     pub result: T,
     /// The published output directory.
     pub path: PathBuf,
@@ -87,8 +88,11 @@ impl<T> Finished<T> {
 /// process at once from there on).
 #[derive(Default)]
 pub struct Watch<'a> {
+    /// Called on every step of a time loop.
     pub observer: Option<&'a mut dyn Observer>,
+    /// Raised from outside (a signal) to stop the job.
     pub stop: Option<&'a StopFlag>,
+    /// Called once when the time loop ends (to close a progress bar).
     pub loop_done: Option<&'a mut dyn FnMut()>,
 }
 
@@ -314,7 +318,9 @@ pub fn simulate(
 pub struct Modes {
     req: Request,
     scenario: Scenario,
+    /// Highest frequency of the modes listed (Hz).
     pub max_hz: f64,
+    /// Also compute the damped (complex) roots.
     pub damped: bool,
 }
 
@@ -371,8 +377,11 @@ pub const DECAY_F_MIN_HZ: f64 = 100.0;
 pub struct Receptance {
     req: Request,
     scenario: Scenario,
+    /// Lowest frequency (Hz).
     pub f_min_hz: f64,
+    /// Highest frequency (Hz); None: the default.
     pub f_max_hz: Option<f64>,
+    /// Number of frequencies, log-spaced.
     pub points: usize,
     /// Where the decay rate's excitation acts (m on the modelled rail);
     /// `None`: the mid-span nearest the rail's centre.

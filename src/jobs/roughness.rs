@@ -17,10 +17,15 @@ use crate::scenario::{read_limited, MAX_DATA_BYTES};
 /// the spectrum's `name` (as the summary and figures give it).
 #[derive(Debug)]
 pub struct Roughness {
+    /// Name of the profile (file stem).
     pub name: String,
+    /// What to generate.
     pub generation: Generation,
+    /// Output folder.
     pub out: PathBuf,
+    /// Figure style.
     pub style: FigureStyle,
+    /// Resource limits.
     pub limits: Limits,
     /// The command line recorded in `run.json`.
     pub command: Vec<String>,

@@ -24,9 +24,13 @@ use crate::simulation::Simulation;
 pub struct SpectrumOptions {
     /// Signals by column name (empty: the defaults).
     pub signals: Vec<String>,
+    /// Time discarded at the start (s); None: the settling rule.
     pub settle_s: Option<f64>,
+    /// Welch segment length (s); None: the default.
     pub segment_s: Option<f64>,
+    /// Lowest frequency reported (Hz).
     pub f_min_hz: Option<f64>,
+    /// Highest frequency reported (Hz).
     pub f_max_hz: Option<f64>,
     /// Smallest prominence of a reported peak (dB).
     pub prominence_db: f64,
@@ -48,7 +52,9 @@ pub struct Spectrum {
 /// The spectra and the model they are of.
 #[derive(Debug)]
 pub struct SpectrumResult {
+    /// The spectra and the comparisons.
     pub spectra: ResponseSpectra,
+    /// The simulation that was run.
     pub simulation: Simulation,
 }
 

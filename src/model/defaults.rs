@@ -35,6 +35,7 @@ pub const SHEAR_FACTOR: f64 = 0.3;
 pub const SUBGRADE_DAMPING_N_S_PER_M: f64 = 31.15e3;
 /// Effective rail-seat support length L_s (m) and width B_s (m) under one rail.
 pub const SEAT_LENGTH_M: f64 = 0.18;
+/// Width of the rail seat along the rail (m).
 pub const SEAT_WIDTH_M: f64 = 0.164;
 /// Length of each ramp of a dipped joint modelled as geometry (m).
 pub const RAMP_LENGTH_M: f64 = 0.5;

@@ -16,6 +16,7 @@ pub struct Line {
     pub first: i64,
     /// Sleeper spacing d (m).
     pub spacing: f64,
+    /// Support properties of each sleeper, in track order.
     pub supports: Vec<SupportProperties>,
     /// The nominal support (beyond the stretch, and the bed's reference).
     pub nominal: SupportProperties,

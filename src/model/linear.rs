@@ -16,9 +16,13 @@ use super::system::System;
 /// it (mode shapes `shapes` at the wheel position).
 #[derive(Debug, Clone)]
 pub struct ContactSpring {
+    /// Wheel (0-based).
     pub wheel: usize,
+    /// Its DOF in the global order.
     pub wheel_dof: usize,
+    /// Rail position of the wheel (m).
     pub position: f64,
+    /// Rail mode shapes at the wheel.
     pub shapes: Vec<f64>,
     /// Tangent stiffness (N/m).
     pub stiffness: f64,
@@ -29,12 +33,16 @@ pub struct ContactSpring {
 pub struct LinearSystem {
     /// Diagonal mass matrix (kg, kg·m²).
     pub mass: Vec<f64>,
+    /// Damping matrix (N·s/m, N·m·s).
     pub damping: Mat<f64>,
+    /// Stiffness matrix with the contact springs (N/m, N·m).
     pub stiffness: Mat<f64>,
+    /// The linearised contacts.
     pub contacts: Vec<ContactSpring>,
 }
 
 impl LinearSystem {
+    /// Number of DOFs.
     pub fn n_dofs(&self) -> usize {
         self.mass.len()
     }

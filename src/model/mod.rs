@@ -14,7 +14,7 @@
 //!
 //! [`ModelSpec`] holds every physical parameter (SI, units in the names, the
 //! shape of a scenario file); [`ModelSpec::build`] validates it once and
-//! assembles the [`System`](system::System). After that nothing can fail on
+//! assembles the [`System`]. After that nothing can fail on
 //! a parameter value.
 
 pub mod contact;
@@ -52,8 +52,10 @@ use wagon::{SingleWheelSpec, VehicleSpec, WagonSpec};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ModelSpec {
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// The paper's 10-DOF wagon (Examples 2–4).
     pub wagon: Option<WagonSpec>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// A single wheel on the rail (Example 1).
     pub single_wheel: Option<SingleWheelSpec>,
     /// Named vehicle types of a train (`[vehicle_types.loaded]`: a
     /// `[wagon]` table each).
@@ -62,11 +64,15 @@ pub struct ModelSpec {
     /// A train (`[[train]]`, the leading vehicle first), instead of `wagon`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub train: Vec<train::TrainVehicleSpec>,
+    /// Track size and discretisation.
     pub track: TrackSpec,
+    /// Rail section (Table 4).
     pub rail: RailSpec,
     #[serde(flatten)]
+    /// Pads, sleepers and the bed layers below them.
     pub support: SupportSpec,
     #[serde(default)]
+    /// Hertz contact.
     pub contact: ContactSpec,
     /// Excitations of the contact (defects, profiles); irregularities add up.
     #[serde(default, rename = "excitation", skip_serializing_if = "Vec::is_empty")]

@@ -142,6 +142,7 @@ impl RailSection {
 /// The modal rail: `n_modes` sine/cosine mode pairs on a simply supported span.
 #[derive(Debug, Clone)]
 pub struct ModalRail {
+    /// Section properties.
     pub section: RailSection,
     /// Span length L (m).
     pub length: f64,
@@ -158,14 +159,18 @@ pub struct ModalRail {
 /// Per-mode 2×2 stiffness block `[[k_ww, k_wu], [k_wu, k_uu]]` of (W_h, U_h).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeStiffness {
+    /// Deflection–deflection entry (N/m).
     pub k_ww: f64,
+    /// Deflection–rotation entry (N/rad).
     pub k_wu: f64,
+    /// Rotation–rotation entry (N·m/rad).
     pub k_uu: f64,
     /// `k_ww k_uu − k_wu² = (L/2)² κGA EI k⁴`, evaluated without cancellation.
     pub det: f64,
 }
 
 impl ModalRail {
+    /// `n_modes` modes of a rail span of `length` (m).
     pub fn new(section: RailSection, length: f64, n_modes: usize) -> Self {
         let wavenumber: Vec<f64> = (1..=n_modes).map(|h| h as f64 * PI / length).collect();
         let half = length / 2.0;
@@ -190,6 +195,7 @@ impl ModalRail {
         }
     }
 
+    /// Number of mode pairs.
     pub fn n_modes(&self) -> usize {
         self.wavenumber.len()
     }

@@ -18,8 +18,11 @@ use crate::numeric::dot;
 /// The complete wagon–track system with its contact and excitation.
 #[derive(Debug, Clone)]
 pub struct System {
+    /// The vehicle (wagon, single wheel or train).
     pub vehicle: Vehicle,
+    /// The track.
     pub track: Track,
+    /// The Hertz contact law.
     pub hertz: Hertz,
     /// Everything that excites the contact; irregularities add up.
     pub excitations: Vec<Arc<dyn Excitation>>,
@@ -43,9 +46,11 @@ pub struct System {
 }
 
 impl System {
+    /// Number of DOFs (vehicle, rail modes, bed).
     pub fn n_dofs(&self) -> usize {
         self.vehicle.n_dofs() + self.track.n_dofs()
     }
+    /// Number of wheels.
     pub fn n_wheels(&self) -> usize {
         self.vehicle.n_wheels()
     }

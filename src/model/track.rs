@@ -170,7 +170,9 @@ impl TrackSpec {
 /// The linear track: modal rail on discrete pads over the bed layers.
 #[derive(Debug, Clone)]
 pub struct Track {
+    /// The modal rail.
     pub rail: ModalRail,
+    /// The bed under it.
     pub bed: TrackBed,
     /// Sleeper (rail seat) positions x_i (m).
     pub sleeper_positions: Vec<f64>,
@@ -210,9 +212,11 @@ pub struct Gap {
     pub gap_m: f64,
     /// The element's stiffness K (N/m) and damping C (N·s/m) when closed.
     pub stiffness: f64,
+    /// Damping when closed (N·s/m).
     pub damping: f64,
     /// Bed DOFs (in the bed) above and below the element; `None`: ground.
     pub upper: usize,
+    /// Bed DOF below the element; `None`: ground.
     pub lower: Option<usize>,
     /// The sleeper's support with the gap closed (its bed entry hangs).
     #[serde(skip)]
@@ -261,6 +265,7 @@ impl Gap {
 }
 
 impl Track {
+    /// The track of a rail and its supports.
     pub fn new(
         rail: ModalRail,
         bed: TrackBed,
@@ -345,7 +350,7 @@ impl Track {
     /// same spacing and modes per unit length, every sleeper on the nominal
     /// support ([`TrackBed::properties`]), under `gravity` (m/s²). The long-track
     /// reference of what the simply supported ends of a finite track do to
-    /// its static flexibility ([`crate::solver::window::EndFlexibility`]);
+    /// its static flexibility ([`crate::solver::window::EndCorrection`]);
     /// a point at x on this track is at `x + extra d` on the longer one.
     pub fn extended(&self, extra: usize, gravity: f64) -> Track {
         let ns = self.n_sleepers();
@@ -365,12 +370,15 @@ impl Track {
         )
     }
 
+    /// Number of rail modes.
     pub fn n_modes(&self) -> usize {
         self.rail.n_modes()
     }
+    /// Number of sleepers.
     pub fn n_sleepers(&self) -> usize {
         self.sleeper_positions.len()
     }
+    /// Number of DOFs (rail modes and bed).
     pub fn n_dofs(&self) -> usize {
         2 * self.n_modes() + self.bed.n_dofs()
     }
@@ -499,17 +507,22 @@ pub struct TrackProfile {
     /// (sleeper element, ballast, subballast, subgrade; N/m): 0 for a
     /// hanging sleeper. Shear coupling left out.
     pub foundation_stiffness_n_per_m: Vec<f64>,
+    /// Sleeper mass of each sleeper (kg).
     pub sleeper_mass_kg: Vec<f64>,
     /// The same three of the nominal support.
     pub nominal_pad_stiffness_n_per_m: f64,
+    /// Nominal foundation stiffness (N/m).
     pub nominal_foundation_stiffness_n_per_m: f64,
+    /// Nominal sleeper mass (kg).
     pub nominal_sleeper_mass_kg: f64,
     /// Sleepers (1-based) whose support differs from the nominal, the
     /// hanging ones among them, and those over gaps with the gap (m; their
     /// support shown closed).
     pub varied_sleepers: Vec<i64>,
+    /// Hanging sleepers (1-based).
     pub hanging_sleepers: Vec<i64>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
+    /// Sleepers over gaps (1-based) and the gap (m).
     pub gap_sleepers: Vec<(i64, f64)>,
 }
 

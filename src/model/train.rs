@@ -203,13 +203,16 @@ pub struct Coupling {
     /// The vehicles' numbers (1 = leading): the trailing one and the one
     /// ahead of it.
     pub trailing: usize,
+    /// Number of the vehicle ahead (1 = leading).
     pub leading: usize,
     /// Coupler ends from each body centre (m, forward positive): the
     /// trailing body's front `+L/2`, the leading body's rear `−L/2`.
     pub trailing_end_m: f64,
+    /// The leading body's coupler end from its centre (m).
     pub leading_end_m: f64,
     /// As carried by this rail (N/m, N·s/m).
     pub stiffness: f64,
+    /// Damping (N·s/m).
     pub damping: f64,
 }
 

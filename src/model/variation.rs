@@ -292,7 +292,9 @@ pub struct SupportValues(pub BTreeMap<String, SupportValue>);
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum SupportValue {
+    /// One value for every sleeper.
     Value(f64),
+    /// Values by support table key.
     Table(BTreeMap<String, f64>),
 }
 

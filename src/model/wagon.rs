@@ -257,7 +257,9 @@ impl SingleWheelSpec {
 /// The vehicle of a model.
 #[derive(Debug, Clone, PartialEq)]
 pub enum VehicleSpec {
+    /// The paper's 10-DOF wagon.
     Wagon(WagonSpec),
+    /// A single wheel (Example 1).
     SingleWheel(SingleWheelSpec),
     /// A train: each vehicle's wagon (its type with its values set), its
     /// length over couplers (m) and its coupler to the vehicle ahead, the
@@ -396,9 +398,11 @@ pub struct WagonParams {
     pub wheel_mass: f64,
     /// Secondary suspension per bogie side: K_sc (N/m), C_sc (N·s/m).
     pub secondary_stiffness: f64,
+    /// Secondary damping C_sc (N·s/m).
     pub secondary_damping: f64,
     /// Primary suspension per wheel: K_pr (N/m), C_pr (N·s/m).
     pub primary_stiffness: f64,
+    /// Primary damping C_pr (N·s/m).
     pub primary_damping: f64,
     /// Half the distance between bogie centres, L_c (m).
     pub half_bogie_distance: f64,
@@ -409,10 +413,13 @@ pub struct WagonParams {
 /// A spring-damper of the vehicle, between DOF combinations.
 #[derive(Debug, Clone)]
 pub struct Suspension {
+    /// Name of the suspension element (`primary 1`).
     pub name: &'static str,
     /// Connection vector: extension = gᵀx (m).
     pub g: DVector<f64>,
+    /// Stiffness (N/m).
     pub stiffness: f64,
+    /// Damping (N·s/m).
     pub damping: f64,
 }
 
@@ -428,10 +435,13 @@ impl Suspension {
 /// The vehicle subsystem, linear (the contact is added by the coupled system).
 #[derive(Debug, Clone)]
 pub struct Vehicle {
+    /// Names of the DOFs, in order.
     pub dof_names: Vec<&'static str>,
     /// Diagonal mass matrix (kg or kg·m²).
     pub mass: Vec<f64>,
+    /// Stiffness matrix (N/m, N·m).
     pub stiffness: DMatrix<f64>,
+    /// Damping matrix (N·s/m, N·m·s).
     pub damping: DMatrix<f64>,
     /// Constant applied loads (N, N·m): gravity and, for the single wheel, the
     /// static load.
@@ -562,10 +572,12 @@ impl Vehicle {
             .is_some_and(|l| l.starts_with('v'))
     }
 
+    /// Number of DOFs.
     pub fn n_dofs(&self) -> usize {
         self.mass.len()
     }
 
+    /// Number of wheels.
     pub fn n_wheels(&self) -> usize {
         self.wheel_dofs.len()
     }

@@ -13,12 +13,19 @@ use crate::error::{Error, Result};
 /// perceptually ordered blue–yellow scale with a colour bar.
 #[derive(Debug, Clone)]
 pub struct HeatMap {
+    /// Title.
     pub title: String,
+    /// x-axis label with unit.
     pub x_label: String,
+    /// y-axis label with unit.
     pub y_label: String,
+    /// Colour bar label with unit.
     pub z_label: String,
+    /// x of each column, ascending.
     pub x: Vec<f64>,
+    /// y of each row, ascending.
     pub y: Vec<f64>,
+    /// `z[row][column]`; non-finite cells left blank.
     pub z: Vec<Vec<f64>>,
     /// Point series drawn over the map, each with its legend entry (a
     /// legend box in the upper left corner of the plot).

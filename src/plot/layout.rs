@@ -5,13 +5,18 @@
 /// An axis-aligned box (device units, y down).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
+    /// Left edge.
     pub x0: f64,
+    /// Top edge.
     pub y0: f64,
+    /// Right edge.
     pub x1: f64,
+    /// Bottom edge.
     pub y1: f64,
 }
 
 impl Rect {
+    /// A box from its top-left corner, width and height.
     pub fn new(x0: f64, y0: f64, w: f64, h: f64) -> Self {
         Rect {
             x0,
@@ -29,9 +34,11 @@ impl Rect {
             y1: a.1.max(b.1),
         }
     }
+    /// Whether the boxes overlap (touching edges do not).
     pub fn overlaps(&self, o: &Rect) -> bool {
         self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
     }
+    /// Whether the point lies inside.
     pub fn contains(&self, p: (f64, f64)) -> bool {
         p.0 >= self.x0 && p.0 <= self.x1 && p.1 >= self.y0 && p.1 <= self.y1
     }
@@ -42,12 +49,15 @@ impl Rect {
             && o.y0 >= self.y0 - tol
             && o.y1 <= self.y1 + tol
     }
+    /// Width.
     pub fn width(&self) -> f64 {
         self.x1 - self.x0
     }
+    /// Height.
     pub fn height(&self) -> f64 {
         self.y1 - self.y0
     }
+    /// The box grown by `d` on every side.
     pub fn grown(&self, d: f64) -> Rect {
         Rect {
             x0: self.x0 - d,

@@ -73,9 +73,13 @@ pub(crate) fn text_size(text: &str, size: f64) -> (f64, f64) {
 /// One curve (or a set of markers when `points`).
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Legend entry.
     pub label: String,
+    /// x values.
     pub x: Vec<f64>,
+    /// y values.
     pub y: Vec<f64>,
+    /// How it is drawn.
     pub mark: Mark,
 }
 
@@ -92,9 +96,11 @@ pub enum Mark {
 }
 
 impl Mark {
+    /// Whether a line is drawn.
     pub fn line(self) -> bool {
         self != Mark::Points
     }
+    /// Whether markers are drawn.
     pub fn markers(self) -> bool {
         self != Mark::Line
     }
@@ -104,11 +110,17 @@ impl Mark {
 /// is drawn behind and on top of them.
 #[derive(Debug, Clone, Default)]
 pub struct Chart {
+    /// Panel title.
     pub title: String,
+    /// x-axis label with unit.
     pub x_label: String,
+    /// y-axis label with unit.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series>,
+    /// Logarithmic x axis.
     pub log_x: bool,
+    /// Logarithmic y axis.
     pub log_y: bool,
     /// Text at data coordinates, placed beside the point.
     pub annotations: Vec<(f64, f64, String)>,
@@ -120,6 +132,7 @@ pub struct Chart {
     pub hlines: Vec<(f64, String)>,
     /// Axis limits; the data's range (with a 5 % margin) when `None`.
     pub x_range: Option<(f64, f64)>,
+    /// y-axis limits; from the data when `None`.
     pub y_range: Option<(f64, f64)>,
     /// The lowest the data's y range may start (with `y_range` unset): a
     /// PSD's noise floor left out, the top still found from the data.
@@ -127,6 +140,7 @@ pub struct Chart {
 }
 
 impl Chart {
+    /// An empty chart with a title and axis labels.
     pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
         Chart {
             title: title.into(),
@@ -144,6 +158,7 @@ impl Chart {
         });
         self
     }
+    /// Adds a line.
     pub fn with(self, label: &str, x: &[f64], y: &[f64]) -> Self {
         self.push_series(label, x, y, Mark::Line)
     }
@@ -151,39 +166,48 @@ impl Chart {
     pub fn with_markers(self, label: &str, x: &[f64], y: &[f64]) -> Self {
         self.push_series(label, x, y, Mark::LineAndMarkers)
     }
+    /// Adds points without a line.
     pub fn with_points(self, label: &str, x: &[f64], y: &[f64]) -> Self {
         self.push_series(label, x, y, Mark::Points)
     }
+    /// Sets logarithmic axes.
     pub fn log(mut self, x: bool, y: bool) -> Self {
         self.log_x = x;
         self.log_y = y;
         self
     }
+    /// Adds text at data coordinates.
     pub fn annotate(mut self, x: f64, y: f64, text: &str) -> Self {
         self.annotations.push((x, y, text.trim().into()));
         self
     }
+    /// Adds a shaded x interval with a label.
     pub fn band(mut self, from: f64, to: f64, label: &str) -> Self {
         self.bands.push((from.min(to), from.max(to), label.into()));
         self
     }
+    /// Adds a shaded y interval with a label.
     pub fn y_band(mut self, from: f64, to: f64, label: &str) -> Self {
         self.y_bands
             .push((from.min(to), from.max(to), label.into()));
         self
     }
+    /// Adds a dashed horizontal line with a label.
     pub fn hline(mut self, y: f64, label: &str) -> Self {
         self.hlines.push((y, label.into()));
         self
     }
+    /// Sets the x-axis limits.
     pub fn x_range(mut self, from: f64, to: f64) -> Self {
         self.x_range = Some((from, to));
         self
     }
+    /// Sets the y-axis limits.
     pub fn y_range(mut self, from: f64, to: f64) -> Self {
         self.y_range = Some((from, to));
         self
     }
+    /// Sets the lowest value the y axis may start at.
     pub fn y_floor(mut self, floor: f64) -> Self {
         self.y_floor = Some(floor);
         self
@@ -194,11 +218,14 @@ impl Chart {
 /// title is ignored; the x label is drawn under the last panel.
 #[derive(Debug, Clone)]
 pub struct Figure {
+    /// Figure title.
     pub title: String,
+    /// Panels, top to bottom.
     pub panels: Vec<Chart>,
 }
 
 impl Figure {
+    /// A figure of panels.
     pub fn new(title: &str, panels: Vec<Chart>) -> Self {
         Figure {
             title: title.into(),

@@ -38,9 +38,11 @@ pub enum TickFormat {
 /// A resolved figure style.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FigureStyle {
+    /// The preset it started from.
     pub preset: Preset,
     /// Size of the whole figure on the page (mm).
     pub width_mm: f64,
+    /// Height of the whole figure (mm).
     pub height_mm: f64,
     /// Tick labels and annotations (pt).
     pub tick_pt: f64,
@@ -56,6 +58,7 @@ pub struct FigureStyle {
     pub dpi: f64,
     /// Draw the title (captions usually go in the paper instead).
     pub titles: bool,
+    /// Tick label format.
     pub ticks: TickFormat,
 }
 
@@ -66,6 +69,7 @@ impl Default for FigureStyle {
 }
 
 impl FigureStyle {
+    /// The style of a preset.
     pub fn preset(p: Preset) -> Self {
         let (w, h, tick, label, title, line, dpi) = match p {
             Preset::Single => (85.0, 62.0, 7.0, 8.0, 8.5, 0.85, 600.0),

@@ -16,23 +16,35 @@ use crate::report::Tables;
 /// The numbers of `modes.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct ModalSummary {
+    /// Scenario title.
     pub title: String,
+    /// Number of DOFs.
     pub dof_count: usize,
+    /// Number of rail modes.
     pub rail_modes: usize,
+    /// Number of sleepers.
     pub sleepers: usize,
+    /// Number of modes listed.
     pub modes_listed: usize,
+    /// Highest frequency listed (Hz).
     pub max_frequency_hz: f64,
+    /// Every listed mode with its label.
     pub named_modes: Vec<NamedMode>,
     /// Band (Hz) holding the central 80 % of the contact-spring strain
     /// shares, and their share-weighted mean frequency.
     pub contact_band_hz: Option<(f64, f64)>,
+    /// Mean frequency of the contact-dominated modes (Hz).
     pub contact_mean_frequency_hz: Option<f64>,
+    /// Tangent contact stiffness per wheel at the static load (N/m).
     pub contact_tangent_stiffness_n_per_m: Vec<f64>,
+    /// Number of damped roots computed.
     pub damped_roots: usize,
+    /// How many of them are overdamped.
     pub overdamped_roots: usize,
 }
 
 impl ModalSummary {
+    /// The summary of a modal analysis of `sys`.
     pub fn new(sys: &System, title: &str, res: &ModalAnalysis) -> Self {
         let band = contact_band(&res.info, 0.8);
         ModalSummary {

@@ -50,6 +50,7 @@ pub struct NpyRows {
 }
 
 impl NpyRows {
+    /// A writer of rows of `cols` float64 columns into `file`.
     pub fn create(file: File, cols: usize) -> std::io::Result<Self> {
         let mut out = BufWriter::with_capacity(1 << 20, file);
         out.write_all(&preamble(0, cols))?;
@@ -162,7 +163,7 @@ impl Kind {
 
 /// A table of text cells (the rows of a CSV with text columns) as a numpy
 /// structured array of shape `(rows,)`: one named field per column, typed
-/// by [`Kind::of`], so that `np.load(f)["frequency_hz"]` is a float column
+/// by the column kind rule, so that `np.load(f)["frequency_hz"]` is a float column
 /// and `["label"]` a string column. The values are the CSV's (the same
 /// digits). ndarray-npy writes plain arrays only, hence this writer.
 pub fn record_table(header: &[&str], rows: &[Vec<String>]) -> Vec<u8> {

@@ -20,7 +20,9 @@ pub struct WheelInfo {
 /// An excitation as it was resolved.
 #[derive(Debug, Clone, Serialize)]
 pub struct ExcitationInfo {
+    /// Kind of excitation (`dipped_joint`).
     pub kind: String,
+    /// Its parameters in words.
     pub description: String,
     /// Rail position (m) of `position_m` after defaults.
     pub position_m: f64,
@@ -33,31 +35,48 @@ pub struct ExcitationInfo {
 pub struct MonitoredSleeper {
     /// 1-based.
     pub index: usize,
+    /// Its position (m).
     pub position_m: f64,
 }
 
 /// The provenance of an output directory.
 #[derive(Debug, Clone, Serialize)]
 pub struct Provenance {
+    /// Tool name.
     pub tool: &'static str,
+    /// Tool version.
     pub version: &'static str,
     /// The command line, as given.
     pub command: Vec<String>,
+    /// Scenario file, as given.
     pub scenario_file: Option<String>,
+    /// `--set` overrides, in order.
     pub overrides: Vec<String>,
+    /// Scenario title.
     pub title: String,
+    /// Resolved operating values in words.
     pub subtitle: String,
+    /// Speed (m/s).
     pub speed_m_per_s: f64,
+    /// Simulated duration (s).
     pub duration_s: f64,
+    /// Time step (s).
     pub dt_s: f64,
+    /// Number of steps.
     pub steps: usize,
+    /// Modelled track length (m).
     pub track_length_m: f64,
+    /// Number of sleepers.
     pub sleepers: usize,
+    /// Number of rail modes.
     pub rail_modes: usize,
     /// 1-based; the wheels are numbered from the rear.
     pub leading_wheel: usize,
+    /// Each wheel's start position and offset.
     pub wheels: Vec<WheelInfo>,
+    /// Each excitation.
     pub excitations: Vec<ExcitationInfo>,
+    /// The sleeper whose bed the history records.
     pub monitored_sleeper: MonitoredSleeper,
 }
 

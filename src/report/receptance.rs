@@ -14,16 +14,24 @@ use crate::report::Tables;
 /// The numbers of `receptance.json`.
 #[derive(Debug, Serialize)]
 pub struct ReceptanceSummary {
+    /// Scenario title.
     pub title: String,
+    /// Number of frequencies.
     pub frequencies: usize,
+    /// Lowest frequency (Hz).
     pub f_min_hz: f64,
+    /// Highest frequency (Hz).
     pub f_max_hz: f64,
+    /// Pinned-pinned frequency from the Timoshenko formula (Hz).
     pub pinned_pinned_estimate_hz: f64,
     /// Where the track's responses are (`rail_midspan`, `rail_above_sleeper`
     /// and `sleeper_transfer`): the sleeper (1-based) and the two points (m).
     pub sleeper: usize,
+    /// Position of the above-sleeper point (m).
     pub above_sleeper_m: f64,
+    /// Position of the mid-span point (m).
     pub midspan_m: f64,
+    /// Named peaks of each receptance.
     pub peaks: Vec<(String, Vec<Peak>)>,
     /// The EN 15461 track decay rate per one-third-octave band, when the
     /// modelled track holds its grid (see [`TrackDecay`]).

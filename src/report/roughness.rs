@@ -16,14 +16,21 @@ use crate::report::Tables;
 /// The numbers of a generated profile's `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct RoughnessSummary {
+    /// Spectrum in words.
     pub spectrum: String,
+    /// Random seed.
     pub seed: u64,
+    /// Synthesis method.
     pub method: String,
+    /// Whether the amplitudes were random too.
     pub random_amplitudes: bool,
     /// [shortest, longest] wavelength kept (m).
     pub band_m: [f64; 2],
+    /// Profile length (m).
     pub length_m: f64,
+    /// Sample spacing (m).
     pub spacing_m: f64,
+    /// Number of samples.
     pub samples: usize,
     /// rms of the generated profile (m).
     pub rms_m: f64,

@@ -20,14 +20,23 @@ use crate::results::channel::Channel;
 /// The numbers of `spectrum.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct SpectrumSummary<'a> {
+    /// Scenario title.
     pub title: &'a str,
+    /// Resolved operating values in words.
     pub subtitle: &'a str,
+    /// The spectral settings.
     pub settings: &'a crate::analysis::response_spectra::SpectralSettings,
+    /// Sampling rate of the history (Hz).
     pub sampling_rate_hz: f64,
+    /// Frequency resolution (Hz).
     pub frequency_resolution_hz: f64,
+    /// Number of Welch segments averaged.
     pub segments_averaged: usize,
+    /// The natural frequencies the peaks are named from.
     pub references: &'a [Reference],
+    /// Per signal: RMS and levels.
     pub signals: Vec<SignalNumbers>,
+    /// Time domain against the prediction.
     pub comparisons: &'a [SignalComparison],
     /// Wheel positions within a bay the prediction averages over.
     pub prediction_positions: Option<usize>,
@@ -38,16 +47,22 @@ pub struct SpectrumSummary<'a> {
 /// Per signal: its rms over the analysis range and its unit.
 #[derive(Debug, Clone, Serialize)]
 pub struct SignalNumbers {
+    /// Name of the signal.
     pub signal: String,
+    /// Its unit.
     pub unit: String,
+    /// RMS over the settled part (signal units).
     pub rms: f64,
     /// rms from 0 to the Nyquist frequency, and above the analysis range.
     pub rms_total: f64,
+    /// RMS above the reported frequency range (signal units).
     pub rms_above_range: f64,
     /// The largest Welch segment rms over the smallest (`null`: a silent
     /// segment), and whether that makes it a steady state.
     pub segment_rms_ratio: Option<f64>,
+    /// Whether the signal passed the stationarity check.
     pub stationary: bool,
+    /// The dB reference of its band levels.
     pub band_level_reference: String,
 }
 

@@ -8,8 +8,11 @@ use crate::solver::observe::{RailShapes, StepView};
 /// A layer of the track bed at the monitored sleeper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BedLayer {
+    /// The sleeper.
     Sleeper,
+    /// The ballast block.
     Ballast,
+    /// The subballast block.
     Subballast,
 }
 
@@ -21,6 +24,7 @@ impl BedLayer {
     pub fn index(self) -> usize {
         self as usize
     }
+    /// Name of the layer in column names.
     pub fn name(self) -> &'static str {
         match self {
             BedLayer::Sleeper => "sleeper",
@@ -34,9 +38,13 @@ impl BedLayer {
 /// names, and the reference of its band levels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Quantity {
+    /// Time (s).
     Time,
+    /// Force (N).
     Force,
+    /// Displacement (m).
     Displacement,
+    /// Acceleration (m/s²).
     Acceleration,
 }
 
@@ -152,36 +160,82 @@ pub enum Channel {
     /// Time (s).
     Time,
     /// Position of the wheel on the line (m).
-    WheelPosition { wheel: Wheel },
+    WheelPosition {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Wheel–rail contact force (N), Eq. (5).
-    ContactForce { wheel: Wheel },
+    ContactForce {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Wheel displacement, downward (m).
-    WheelDisplacement { wheel: Wheel },
+    WheelDisplacement {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Wheel acceleration, downward (m/s²).
-    WheelAcceleration { wheel: Wheel },
+    WheelAcceleration {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Rail deflection under the wheel, downward (m).
-    RailDisplacement { wheel: Wheel },
+    RailDisplacement {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Acceleration of the rail section under the wheel, downward (m/s²).
-    RailAcceleration { wheel: Wheel },
+    RailAcceleration {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Irregularity under the wheel (m, positive = surface lower).
-    Irregularity { wheel: Wheel },
+    Irregularity {
+        /// The wheel.
+        wheel: Wheel,
+    },
     /// Rail deflection above `sleeper` (a fixed section), m.
-    RailAboveSleeperDisplacement { sleeper: usize },
+    RailAboveSleeperDisplacement {
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Rail acceleration above `sleeper`, m/s².
-    RailAboveSleeperAcceleration { sleeper: usize },
+    RailAboveSleeperAcceleration {
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Displacement of a bed layer at `sleeper`, downward (m).
-    BedDisplacement { layer: BedLayer, sleeper: usize },
+    BedDisplacement {
+        /// The layer.
+        layer: BedLayer,
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Acceleration of a bed layer at `sleeper`, downward (m/s²).
-    BedAcceleration { layer: BedLayer, sleeper: usize },
+    BedAcceleration {
+        /// The layer.
+        layer: BedLayer,
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Rail-seat force at `sleeper`: pad and fastener, Eq. (4),
     /// compression positive (N).
-    PadForce { sleeper: usize },
+    PadForce {
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Force in the element below `sleeper` (sleeper element and ballast in
     /// series, Eq. 12; the support of a two-layer track), compression
     /// positive (N).
-    SleeperSupportForce { sleeper: usize },
+    SleeperSupportForce {
+        /// The sleeper (0-based).
+        sleeper: usize,
+    },
     /// Force in a suspension element (N, compression positive).
-    SuspensionForce { name: &'static str },
+    SuspensionForce {
+        /// Name of the element (`primary 1`).
+        name: &'static str,
+    },
 }
 
 impl Channel {

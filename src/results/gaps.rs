@@ -20,9 +20,11 @@ pub struct Closure {
     /// Time of the first step with it open again (s); `None`: closed at
     /// the end of the run.
     pub end_s: Option<f64>,
+    /// How long it stayed closed (s).
     pub duration_s: f64,
     /// Largest force during the closure (N) and its time (s).
     pub peak_force_n: f64,
+    /// Time of that force (s).
     pub time_of_peak_s: f64,
 }
 
@@ -31,6 +33,7 @@ pub struct Closure {
 pub struct GapClosures {
     /// The sleeper (1-based, as in the scenario).
     pub sleeper: usize,
+    /// The gap (m).
     pub gap_m: f64,
     /// Closed in the initial static state (under the self-weight and the
     /// wagon).
@@ -41,6 +44,7 @@ pub struct GapClosures {
     pub closed_s: f64,
     /// Largest force of the run (N) and its time (s).
     pub peak_force_n: f64,
+    /// Time of that force (s).
     pub time_of_peak_s: f64,
     /// The first [`MAX_LISTED_CLOSURES`] closures.
     pub list: Vec<Closure>,
@@ -55,6 +59,7 @@ pub struct GapRecorder {
 }
 
 impl GapRecorder {
+    /// A recorder of the gaps `gaps`.
     pub fn new(gaps: &[Gap]) -> Self {
         GapRecorder {
             out: gaps

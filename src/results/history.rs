@@ -9,6 +9,7 @@ use crate::solver::observe::{Control, Observer, StepView};
 /// A table of time histories.
 #[derive(Debug, Clone)]
 pub struct History {
+    /// The recorded channels, in column order.
     pub channels: Vec<Channel>,
     /// Time between two rows (s).
     pub sample_interval_s: f64,
@@ -35,6 +36,7 @@ impl History {
     pub fn len(&self) -> usize {
         self.data.nrows()
     }
+    /// True when no row was recorded.
     pub fn is_empty(&self) -> bool {
         self.data.nrows() == 0
     }
@@ -129,6 +131,7 @@ impl<'s> HistoryRecorder<'s> {
         self.every *= 2;
     }
 
+    /// The recorded history.
     pub fn finish(self) -> History {
         let ncol = self.channels.len();
         let nrow = self.rows.len().checked_div(ncol).unwrap_or(0);

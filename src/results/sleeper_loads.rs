@@ -56,8 +56,11 @@ pub struct LoadStatistics {
     /// Mean, standard deviation, 95th percentile and largest value over
     /// the sleepers (N or cycles).
     pub mean: f64,
+    /// Standard deviation.
     pub std: f64,
+    /// 95th percentile.
     pub p95: f64,
+    /// Largest value.
     pub max: f64,
 }
 
@@ -71,13 +74,17 @@ pub struct SleeperLoads {
     /// Line sleepers recorded (1-based, counted from x = 0) and their
     /// positions (m).
     pub sleeper: Vec<usize>,
+    /// Position of each recorded sleeper (m).
     pub position_m: Vec<f64>,
     /// Wheels that passed over each sleeper during the run.
     pub axles_passed: Vec<usize>,
+    /// Largest rail-seat force of each sleeper (N).
     pub max_rail_seat_force_n: Vec<f64>,
+    /// Its time (s).
     pub time_of_max_rail_seat_force_s: Vec<f64>,
     /// Most negative is the largest pull on the fastening (N).
     pub min_rail_seat_force_n: Vec<f64>,
+    /// Largest force of each sleeper on its support (N).
     pub max_support_force_n: Vec<f64>,
     /// Rainflow cycles of the rail-seat force with a range above the
     /// threshold (half cycles count ½).
@@ -85,12 +92,16 @@ pub struct SleeperLoads {
     /// The sleepers every axle passed, and over them: the largest
     /// rail-seat force, the largest support force and the cycle count.
     pub passed_by_all_axles: usize,
+    /// Statistics of the largest rail-seat force (N).
     pub rail_seat_statistics_n: Option<LoadStatistics>,
+    /// Statistics of the largest support force (N).
     pub support_statistics_n: Option<LoadStatistics>,
+    /// Statistics of the cycle count.
     pub cycle_statistics: Option<LoadStatistics>,
     /// Rainflow cycles of all those sleepers by range: bin `k` holds the
     /// ranges in `[k w, (k+1) w)` (w = `range_bin_width_n`).
     pub range_bin_width_n: f64,
+    /// Cycles per bin.
     pub range_histogram: Vec<f64>,
 }
 

@@ -16,9 +16,13 @@ pub const MAX_SAMPLES: usize = 1 << 20;
 /// Running maxima, minima, means and contact-loss time of each wheel.
 #[derive(Debug, Clone, Serialize)]
 pub struct ContactStats {
+    /// Largest contact force per wheel (N).
     pub max_force_n: Vec<f64>,
+    /// Its time (s).
     pub time_of_max_s: Vec<f64>,
+    /// Smallest contact force per wheel (N).
     pub min_force_n: Vec<f64>,
+    /// Mean contact force per wheel (N).
     pub mean_force_n: Vec<f64>,
     /// Total time with zero contact force (s).
     pub loss_duration_s: Vec<f64>,

@@ -7,6 +7,7 @@ pub const DT_S: f64 = crate::solver::newmark::DEFAULT_DT_S;
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
 /// Newmark average acceleration: β = 1/4, γ = 1/2 (unconditionally stable).
 pub const NEWMARK_BETA: f64 = 0.25;
+/// Newmark γ (1): ½, the trapezoidal rule (no numerical damping).
 pub const NEWMARK_GAMMA: f64 = 0.5;
 /// Contact force tolerance relative to the largest static wheel load.
 pub const CONTACT_TOLERANCE: f64 = 1e-9;

@@ -29,11 +29,14 @@ pub struct Key {
     pub path: String,
     /// `number`, `integer`, `boolean`, `string`, `"four" | "two"`, …
     pub kind: String,
+    /// Unit of the value, where it has one.
     pub unit: Option<&'static str>,
     /// The default as TOML would write it; `None` for a required key or
     /// one whose default depends on the run (the description says which).
     pub default: Option<String>,
+    /// Whether the key must be given.
     pub required: bool,
+    /// What the key means.
     pub description: String,
 }
 

@@ -17,10 +17,13 @@ pub struct Scenario {
     /// reports (see [`Scenario::subtitle`]).
     #[serde(default)]
     pub title: String,
+    /// Speed, duration, time step and the run's options.
     pub run: RunSpec,
     #[serde(flatten)]
+    /// The wagon and track.
     pub model: ModelSpec,
     #[serde(default)]
+    /// What the run writes.
     pub output: OutputSpec,
     /// How P1 and P2 are read (`[impact]`; see
     /// [`crate::analysis::impact`]).

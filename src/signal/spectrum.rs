@@ -98,7 +98,9 @@ pub struct WelchParams {
     pub nperseg: usize,
     /// Samples shared by consecutive segments; default `nperseg / 2`.
     pub noverlap: Option<usize>,
+    /// Detrending of each segment.
     pub detrend: Detrend,
+    /// Density or spectrum scaling.
     pub scaling: Scaling,
 }
 
@@ -152,6 +154,7 @@ pub struct Psd {
     pub segment_rms: Vec<f64>,
     /// Sampling rate (Hz).
     pub fs: f64,
+    /// The parameters it was computed with.
     pub params: WelchParams,
 }
 
@@ -262,6 +265,7 @@ impl std::fmt::Debug for WelchAccumulator {
 }
 
 impl WelchAccumulator {
+    /// An accumulator of Welch segments at sampling rate `fs` (Hz).
     pub fn new(fs: f64, params: WelchParams) -> Result<Self> {
         params.validate("")?;
         if !(fs.is_finite() && fs > 0.0) {
@@ -416,7 +420,9 @@ pub struct Band {
     pub nominal_hz: f64,
     /// Exact centre `1000 · 10^{n/10}` (Hz).
     pub centre_hz: f64,
+    /// Lower band edge (Hz).
     pub lower_hz: f64,
+    /// Upper band edge (Hz).
     pub upper_hz: f64,
     /// PSD integrated over the band (units²).
     pub power: f64,

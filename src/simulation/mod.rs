@@ -25,6 +25,7 @@ pub use summary::{RunSummary, Timing};
 /// How to run a built system.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
+    /// Newmark-β parameters and the contact Newton's limits.
     pub newmark: NewmarkParams,
     /// Number of time steps.
     pub steps: usize,
@@ -51,19 +52,26 @@ pub struct RunSettings {
 /// A system ready to run.
 #[derive(Debug, Clone)]
 pub struct Simulation {
+    /// Title of the run.
     pub title: String,
     /// The resolved operating values in words (for reports).
     pub subtitle: String,
+    /// The assembled system.
     pub system: System,
+    /// The run's settings.
     pub settings: RunSettings,
 }
 
 /// Everything a run produces.
 #[derive(Debug)]
 pub struct RunOutput {
+    /// The recorded history.
     pub history: History,
+    /// The summary (`summary.json`).
     pub summary: RunSummary,
+    /// Wall times.
     pub timing: Timing,
+    /// The state at the end.
     pub final_state: State,
 }
 

@@ -9,21 +9,29 @@ use crate::model::foundation::Derived;
 /// (wheel 1 = rearmost).
 #[derive(Debug, Clone, Serialize)]
 pub struct RunSummary {
+    /// Scenario title.
     pub title: String,
     /// The resolved operating values (speed, excitations) in words.
     pub subtitle: String,
+    /// Static load of each wheel (N).
     pub static_wheel_load_n: Vec<f64>,
     /// Single wheel load over the rail deflection it causes, track alone,
     /// static, at the track centre: at mid-span and above a sleeper (N/m).
     pub track_static_stiffness_n_per_m: f64,
+    /// Above a sleeper (N/m).
     pub track_static_stiffness_above_sleeper_n_per_m: f64,
     /// Sleeper, ballast, subballast and subgrade springs in series (N/m);
     /// the paper quotes 26.9 MN/m (Table 4) and 28.8 MN/m (Tables 5, 6).
     pub foundation_series_stiffness_n_per_m: f64,
+    /// Largest contact force per wheel (N).
     pub max_contact_force_n: Vec<f64>,
+    /// Its time (s).
     pub time_of_max_contact_force_s: Vec<f64>,
+    /// Smallest contact force per wheel (N).
     pub min_contact_force_n: Vec<f64>,
+    /// Mean contact force per wheel (N).
     pub mean_contact_force_n: Vec<f64>,
+    /// Total contact loss per wheel (s).
     pub contact_loss_duration_s: Vec<f64>,
     /// Per wheel: every impact (P1, P2 and their times) and every contact
     /// loss (start, duration) (see [`crate::analysis::impact`]).
@@ -39,27 +47,39 @@ pub struct RunSummary {
     /// velocity given to each wheel there (m/s): `2αV` for a dipped joint,
     /// `V √(2H/r)` for a weld.
     pub table2_impulses: Vec<crate::model::excitation::Impulse>,
+    /// First contact loss per wheel (s).
     pub first_contact_loss_s: Vec<Option<f64>>,
     /// max contact force / static wheel load.
     pub peak_factor: Vec<f64>,
     /// Standard deviation and 99th percentile of each wheel's contact force
     /// over the recorded samples (every `output.record_every`-th step), N.
     pub contact_force_std_n: Vec<f64>,
+    /// 99th percentile (N).
     pub contact_force_p99_n: Vec<f64>,
+    /// Hertz constant C_H (N/m^1.5, Eq. 15).
     pub hertz_constant_n_per_m1_5: f64,
+    /// Number of rail modes.
     pub rail_modes: usize,
     /// Frequency of the bending branch of the highest rail mode kept (Hz).
     pub highest_rail_mode_hz: f64,
+    /// Number of sleepers.
     pub sleepers: usize,
     /// The sleeper whose bed the history records (1-based) and its
     /// position on the track (m).
     pub monitored_sleeper: usize,
+    /// Its position (m).
     pub monitored_sleeper_position_m: f64,
+    /// Modelled track length (m).
     pub track_length_m: f64,
+    /// Number of DOFs.
     pub dof_count: usize,
+    /// Number of time steps.
     pub steps: usize,
+    /// Time step (s).
     pub dt_s: f64,
+    /// Simulated duration (s).
     pub duration_s: f64,
+    /// Speed (m/s).
     pub speed_m_per_s: f64,
     /// The run was stopped by an observer before its planned end.
     pub stopped_early: bool,
@@ -69,6 +89,7 @@ pub struct RunSummary {
     /// Inputs that ran but are probably not what was meant (see
     /// `Scenario::warnings` and the time-step rule).
     pub warnings: Vec<String>,
+    /// Pyramid-model quantities.
     pub derived: Derived,
     /// The support sleeper by sleeper, on a non-uniform track only
     /// (`[[track.variation]]`).
@@ -93,16 +114,23 @@ pub struct AxleSummary {
     /// `v2a4`: vehicle 2 from the front, its axle 4 (each vehicle's axles
     /// numbered as the wagon's wheels, 4 leading).
     pub wheel: String,
+    /// Vehicle number (1 = leading).
     pub vehicle: usize,
+    /// Axle number within the vehicle (4 = its leading axle).
     pub axle: usize,
     /// The train's leading axle.
     pub leading: bool,
+    /// Static load (N).
     pub static_load_n: f64,
+    /// Largest contact force (N).
     pub max_contact_force_n: f64,
+    /// Largest over static force (1).
     pub peak_factor: f64,
+    /// Smallest contact force (N).
     pub min_contact_force_n: f64,
     /// The largest P1 and P2 of its impacts (N); None without impacts.
     pub p1_n: Option<f64>,
+    /// Largest P2 (N).
     pub p2_n: Option<f64>,
 }
 
@@ -154,13 +182,16 @@ fn parse_label(label: &str) -> Option<(usize, usize)> {
 /// different on every run.
 #[derive(Debug, Clone, Serialize)]
 pub struct Timing {
+    /// Wall time of the whole run (s).
     pub wall_time_s: f64,
     /// Static equilibrium and factorisation (s).
     pub setup_s: f64,
     /// Time loop with its observers (s).
     pub integration_s: f64,
+    /// Time steps per wall-clock second.
     pub steps_per_s: f64,
     /// Simulated seconds per wall-clock second.
     pub real_time_factor: f64,
+    /// Threads used.
     pub threads: usize,
 }

@@ -13,7 +13,9 @@ use crate::model::system::System;
 /// Whether the loop goes on after an observer has looked at a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Control {
+    /// Go on.
     Continue,
+    /// Stop the run after this step.
     Stop,
 }
 
@@ -129,7 +131,9 @@ impl<F: FnMut(&StepView<'_>) -> Control> Observer for F {
 
 /// Calls `report(steps_done)` every `every` steps: a progress bar, a log line.
 pub struct Progress<F: FnMut(usize)> {
+    /// Steps between reports.
     pub every: usize,
+    /// Called with the step number.
     pub report: F,
 }
 
@@ -147,6 +151,7 @@ impl<F: FnMut(usize)> Observer for Progress<F> {
 /// steps cannot add one).
 #[derive(Debug, Clone, Copy)]
 pub struct StopAt {
+    /// Simulated time to stop at (s).
     pub time_s: f64,
 }
 
@@ -166,6 +171,7 @@ impl Observer for StopAt {
 pub struct StopFlag(pub Arc<AtomicBool>);
 
 impl StopFlag {
+    /// Whether the flag was raised.
     pub fn raised(&self) -> bool {
         self.0.load(Ordering::Relaxed)
     }

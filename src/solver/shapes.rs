@@ -20,14 +20,18 @@ use super::modal::{fold_into, unfold_from};
 /// The mode-shape matrix at the sleepers, folded when the layout allows.
 #[derive(Debug, Clone)]
 pub enum ShapeMatrix {
+    /// Folded onto the DST classes: `nc` classes, one row per class and sleeper.
     Folded {
+        /// Number of classes.
         nc: usize,
         /// Fold index (0..N_s) and sign (±1, or 0) of each mode.
         index: Vec<usize>,
+        /// Sign of each mode.
         sign: Vec<f64>,
         /// `C[i, m] = sin((m+1)π(i+½)/N_s)`.
         c: Mat<f64>,
     },
+    /// Dense `N_s × N_modes`.
     Dense(Mat<f64>),
 }
 
@@ -51,6 +55,7 @@ impl ShapeMatrix {
         ShapeMatrix::Folded { nc, index, sign, c }
     }
 
+    /// Whether the matrix is folded.
     pub fn is_folded(&self) -> bool {
         matches!(self, ShapeMatrix::Folded { .. })
     }

@@ -299,7 +299,7 @@ const END_REFERENCE_EXTRA_M: f64 = 20.0;
 /// force spectrum above 200 Hz; wider margins shrink it only slowly (8 N
 /// at 14 m).
 ///
-/// **Correction.** Against a reference track [`END_REFERENCE_EXTRA_M`]
+/// **Correction.** Against a reference track 20 m (`END_REFERENCE_EXTRA_M`)
 /// longer at each end (the same support, spacing and modes per metre) with
 /// the wheels at the same places, the differences of
 /// * the static flexibility at the wheels, `E(s) = G_∞(s) − G_W(s)` (m/N;
@@ -313,7 +313,7 @@ const END_REFERENCE_EXTRA_M: f64 = 20.0;
 /// continuous across a shift (the shift itself puts the track into the new
 /// window's quasi-static equilibrium, see [`Window::shift`]). Both are
 /// tabulated against the leading wheel's local position `s` at
-/// [`END_NODES_PER_BAY`] points per bay over the positions a run visits and
+/// `END_NODES_PER_BAY` (16) points per bay over the positions a run visits and
 /// interpolated by cubic (Catmull–Rom) splines. Displacements of rail
 /// sections and sleepers are reported with the long track's gravity state
 /// in place of the window's ([`EndCorrection::rail_offset`],
@@ -514,6 +514,7 @@ impl EndCorrection {
     pub fn far_rail(&self) -> f64 {
         self.far_rail
     }
+    /// Static gravity deflection of bed layer `l` (m).
     pub fn far_bed(&self, l: usize) -> f64 {
         self.far_bed.get(l).copied().unwrap_or(0.0)
     }

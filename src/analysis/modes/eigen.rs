@@ -19,6 +19,7 @@ pub struct UndampedModes {
 }
 
 impl UndampedModes {
+    /// Natural frequency of mode `i` (Hz), `ω_i / 2π`.
     pub fn frequency_hz(&self, i: usize) -> f64 {
         self.omega2[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
     }
@@ -62,6 +63,7 @@ pub struct DampedRoot {
     pub damping_ratio: f64,
     /// Damped frequency Im λ / 2π (Hz).
     pub damped_frequency_hz: f64,
+    /// True for a real (non-oscillating) root.
     pub overdamped: bool,
     /// Kinetic-energy shares of the displacement part (|φ_i|² m_i), by group.
     pub kinetic: Vec<f64>,

@@ -13,18 +13,24 @@ use crate::numeric::dot;
 /// One labelled mode.
 #[derive(Debug, Clone, Serialize)]
 pub struct ModeInfo {
+    /// Index of the mode in ascending frequency (0-based).
     pub mode: usize,
+    /// Undamped natural frequency (Hz).
     pub frequency_hz: f64,
     /// Modal (diagonal) damping ratio `φᵀCφ / (2ω)`; the state-space roots
     /// are reported separately.
     pub damping_ratio: f64,
+    /// The kind the labelling criteria assign.
     pub kind: ModeKind,
+    /// Readable label, e.g. `pinned-pinned` or `car body bounce (v1)`.
     pub label: String,
     /// Kinetic-energy share per [`KINETIC_GROUPS`] entry.
     pub kinetic: Vec<f64>,
     /// Strain-energy share per [`STRAIN_GROUPS`] entry.
     pub strain: Vec<f64>,
+    /// Share of the mode's kinetic energy at the contacts (1).
     pub contact_share: f64,
+    /// Rail deflection above sleepers over that at mid-span (1): near 0 for a pinned-pinned mode.
     pub sleeper_node_ratio: f64,
     /// A train's vehicles that hold the mode's vehicle kinetic energy:
     /// each with at least `VEHICLE_SHARE_SHOWN` (20 %) of it, with its
@@ -62,20 +68,33 @@ pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModeKind {
+    /// Car bodies in phase, vertical.
     CarBodyBounce,
+    /// Car body rotation about the lateral axis.
     CarBodyPitch,
+    /// Bogie frames vertical on the primary suspension.
     BogieBounce,
+    /// Bogie frame rotation about the lateral axis.
     BogiePitch,
     /// The unsprung mass on the track stiffness.
     P2,
+    /// Wheelsets bouncing on the primary suspension (wheels and track moving little).
     WheelsetsOnPrimary,
+    /// Rail wavelength of twice the sleeper spacing, nodes at the sleepers.
     PinnedPinned,
+    /// Rail mass on the pads over nearly still sleepers.
     RailOnPads,
+    /// Timoshenko shear-dominated rail mode.
     RailShear,
+    /// Rail bending between supports.
     RailBending,
+    /// Sleepers moving on the ballast.
     SleepersOnBallast,
+    /// Ballast blocks moving.
     Ballast,
+    /// Subballast blocks moving.
     Subballast,
+    /// Rail and sleepers in phase on the ballast (the P2 mode's family).
     RailAndSleepers,
     /// The two largest bed layers (kinetic group indices).
     TrackBed(usize, usize),
@@ -88,19 +107,25 @@ pub enum ModeKind {
 /// The families a chart groups modes into.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModeFamily {
+    /// Car body and bogie modes.
     Wagon,
+    /// Wheelset modes.
     Wheelsets,
+    /// Rail modes.
     Rail,
+    /// Sleeper, ballast and subballast modes.
     Bed,
 }
 
 impl ModeFamily {
+    /// Every family, in the order tables list them.
     pub const ALL: [ModeFamily; 4] = [
         ModeFamily::Wagon,
         ModeFamily::Wheelsets,
         ModeFamily::Rail,
         ModeFamily::Bed,
     ];
+    /// The family's name as written in tables and figures.
     pub fn name(self) -> &'static str {
         match self {
             ModeFamily::Wagon => "wagon body and bogies",
@@ -467,8 +492,12 @@ pub fn contact_band(modes: &[ModeInfo], fraction: f64) -> Option<(f64, f64, f64)
 /// A labelled natural frequency.
 #[derive(Debug, Clone, Serialize)]
 pub struct NamedMode {
+    /// Readable label of the mode.
     pub label: String,
+    /// Index of the mode in ascending frequency (0-based).
     pub mode: usize,
+    /// Undamped natural frequency (Hz).
     pub frequency_hz: f64,
+    /// Modal damping ratio (1), from the complex root where computed.
     pub damping_ratio: f64,
 }

@@ -28,19 +28,23 @@ use crate::model::system::System;
 /// Everything `modes` computes for one system.
 #[derive(Debug, Clone)]
 pub struct ModalAnalysis {
+    /// The undamped modes, ascending in frequency.
     pub modes: UndampedModes,
     /// Labelled undamped modes up to `max_frequency_hz`.
     pub info: Vec<ModeInfo>,
     /// State-space roots up to `max_frequency_hz`, with their kinds.
     pub damped: Option<Vec<(DampedRoot, ModeKind)>>,
+    /// Highest frequency computed (Hz).
     pub max_frequency_hz: f64,
     /// Tangent stiffness of each wheel's contact spring (N/m).
     pub contact_tangent_stiffness_n_per_m: Vec<f64>,
+    /// Number of degrees of freedom of the linearised system.
     pub dof_count: usize,
     /// The diagonal mass matrix (kg, kg m²) the shapes are orthonormal in.
     pub mass: Vec<f64>,
     /// Wall times (s): undamped (linearisation, eigen, labels) and damped.
     pub undamped_time_s: f64,
+    /// Wall time of the damped (complex) eigen-solve (s), where one ran.
     pub damped_time_s: Option<f64>,
 }
 

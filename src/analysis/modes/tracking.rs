@@ -44,8 +44,11 @@ pub const FREQUENCY_RATIO: f64 = 2.0;
 /// sleeper.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Layout {
+    /// Names of the vehicle's degrees of freedom.
     pub vehicle: Vec<String>,
+    /// Number of rail modes.
     pub rail_modes: usize,
+    /// Number of bed degrees of freedom (sleepers and blocks).
     pub bed_dofs: usize,
 }
 
@@ -79,12 +82,15 @@ impl Layout {
 /// The modes of one point, as tracking needs them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModeSet {
+    /// Where each part of a shape vector lives.
     pub layout: Layout,
     /// Ascending (Hz).
     pub frequency_hz: Vec<f64>,
+    /// Damping ratio of each mode (1).
     pub damping_ratio: Vec<f64>,
     /// The kind whose criterion holds (no fallback label).
     pub kind: Vec<ModeKind>,
+    /// Rail deflection above sleepers over that at mid-span, per mode (1).
     pub sleeper_node_ratio: Vec<f64>,
     /// Mass-weighted unit shapes, mode after mode (`layout.len()` each).
     pub shapes: Vec<f32>,
@@ -135,10 +141,12 @@ impl ModeSet {
         }
     }
 
+    /// Number of modes.
     pub fn len(&self) -> usize {
         self.frequency_hz.len()
     }
 
+    /// True when the set holds no mode.
     pub fn is_empty(&self) -> bool {
         self.frequency_hz.is_empty()
     }
@@ -234,8 +242,11 @@ pub fn match_modes(a: &ModeSet, b: &ModeSet) -> Vec<(usize, usize, f64)> {
 /// where the track starts).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tracks {
+    /// `track[p][k]`: the track of mode `k` of point `p`.
     pub track: Vec<Vec<usize>>,
+    /// `mac[p][k]`: MAC of mode `k` of point `p` with its predecessor on its track (None where the track starts).
     pub mac: Vec<Vec<Option<f64>>>,
+    /// Number of tracks.
     pub count: usize,
 }
 
@@ -276,7 +287,9 @@ pub fn track(sets: &[&ModeSet], parent: &[Option<usize>]) -> Tracks {
 /// its words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Family {
+    /// Column name of the family in sweep tables.
     pub name: &'static str,
+    /// The mode kind whose criterion names the family.
     pub kind: ModeKind,
 }
 
@@ -318,7 +331,9 @@ pub const FAMILIES: [Family; 7] = [
 pub struct Member {
     /// 1-based mode number at the point.
     pub mode: usize,
+    /// Frequency at this point (Hz).
     pub frequency_hz: f64,
+    /// Damping ratio at this point (1).
     pub damping_ratio: f64,
     /// MAC with the member at the point it was tracked from (None at the
     /// track's first point).

@@ -23,8 +23,11 @@ pub fn cosine_dip(u: f64, length: f64, depth: f64) -> f64 {
 /// starting at rail position `start`; every wheel meets it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RailIndentation {
+    /// Start of the indentation along the rail (m).
     pub start: f64,
+    /// Its length (m).
     pub length: f64,
+    /// Its depth (m).
     pub depth: f64,
 }
 
@@ -43,10 +46,15 @@ impl Excitation for RailIndentation {
 /// revolution in progress at t = 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelFlat {
+    /// Wheel (0-based) the flat is on.
     pub wheel: usize,
+    /// Rail position of the flat's first contact (m).
     pub first_contact: f64,
+    /// Flat length (m).
     pub length: f64,
+    /// Flat depth (m).
     pub depth: f64,
+    /// Wheel circumference 2πR (m): the flat repeats at this distance.
     pub circumference: f64,
 }
 
@@ -82,9 +90,13 @@ impl Excitation for WheelFlat {
 /// `position` (depth `angle_in × ramp_length`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DippedJoint {
+    /// Position of the joint (m).
     pub position: f64,
+    /// Dip angle on the approach side (rad).
     pub angle_in: f64,
+    /// Dip angle on the departure side (rad).
     pub angle_out: f64,
+    /// Length of each ramp (m).
     pub ramp_length: f64,
 }
 
@@ -122,8 +134,11 @@ impl Excitation for DippedJoint {
 /// starting at `start` (negative depth).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WeldRaise {
+    /// Start of the raise (m).
     pub start: f64,
+    /// Its length (m).
     pub length: f64,
+    /// Its height (m).
     pub height: f64,
 }
 
@@ -140,7 +155,9 @@ impl Excitation for WeldRaise {
 /// Dipped joint: `V0 = (α1 + α2) V`; raised weld of height H: `V0 = V sqrt(2H/r)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImpactVelocity {
+    /// Position where the velocity is imposed (m).
     pub position: f64,
+    /// Downward impact velocity (m/s).
     pub velocity: f64,
     /// Total angle 2α (rad) when the impulse models a dipped joint.
     pub joint_angle: Option<f64>,

@@ -82,6 +82,7 @@ pub enum Anchor {
 }
 
 impl Anchor {
+    /// True when the anchor is the start of the defect.
     pub fn is_start(&self) -> bool {
         *self == Anchor::Start
     }
@@ -101,6 +102,7 @@ pub enum DefectModel {
 }
 
 impl DefectModel {
+    /// Name of the model as the scenario writes it.
     pub fn name(self) -> &'static str {
         match self {
             DefectModel::Impulse => "impulse",

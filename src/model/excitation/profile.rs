@@ -40,8 +40,11 @@ pub const MAX_PROFILE_SAMPLES: usize = 20_000_000;
 /// Irregularity samples `depth[k]` at `start + k·spacing` (m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledProfile {
+    /// Position of the first sample (m).
     pub start: f64,
+    /// Sample spacing (m).
     pub spacing: f64,
+    /// Irregularity at each sample (m, positive down into the rail).
     pub depth: Vec<f64>,
 }
 
@@ -277,21 +280,27 @@ pub enum Method {
 /// What to generate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generation {
+    /// The roughness spectrum.
     pub spectrum: Spectrum,
     /// Wavelength band kept (m).
     pub min_wavelength_m: f64,
+    /// Longest wavelength generated (m).
     pub max_wavelength_m: f64,
     /// Sample spacing Δx (m).
     pub spacing_m: f64,
     /// Length covered (m), from `start_m`.
     pub length_m: f64,
+    /// Start of the profile along the track (m).
     pub start_m: f64,
+    /// Random seed.
     pub seed: u64,
     /// Stream index within the seed (excitation index, wheel …).
     pub stream: u64,
+    /// How the profile is synthesised.
     pub method: Method,
     /// Number of cosines of [`Method::Cosines`].
     pub cosines: usize,
+    /// Draw random amplitudes (Rayleigh) as well as random phases.
     pub random_amplitudes: bool,
 }
 
@@ -668,6 +677,7 @@ pub struct WheelProfile {
     /// 0-based wheels carrying a profile, with their rail position at the
     /// profile's sample 0 and its periodic spline.
     pub wheels: Vec<(usize, f64, SplineProfile)>,
+    /// Wheel circumference 2πR (m): the profile repeats at this distance.
     pub circumference: f64,
 }
 

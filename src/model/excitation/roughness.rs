@@ -5,7 +5,7 @@
 //! *one-sided* PSD `S(Ω)` in m²/(rad/m) of the vertical irregularity, over
 //! the wavenumber `Ω = 2π/λ` (rad/m), so that the variance is
 //! `σ² = ∫₀^∞ S(Ω) dΩ` (m²). Other forms are converted once, at the
-//! boundary ([`Units`]):
+//! boundary (the abscissa and ordinate of a table, [`Abscissa`] and [`Ordinate`]):
 //!
 //! | form | relation |
 //! |---|---|
@@ -46,8 +46,11 @@ pub const FRA_BAND_M: (f64, f64) = (1.524, 304.8);
 /// Ω_c = 0.8246 rad/m, Ω_r = 0.0206 rad/m, A_v = 4.032e-7 (low) or
 /// 1.080e-6 (high) m·rad. Stated for wavelengths 1–80 m (commonly 0.5–80 m).
 pub const GERMAN_AV_LOW: f64 = 4.032e-7;
+/// A_v of the high-disturbance German spectrum (m·rad).
 pub const GERMAN_AV_HIGH: f64 = 1.080e-6;
+/// Ω_c of the German spectra (rad/m).
 pub const GERMAN_OMEGA_C: f64 = 0.8246;
+/// Ω_r of the German spectra (rad/m).
 pub const GERMAN_OMEGA_R: f64 = 0.0206;
 /// Wavelength range (m) the German spectra are used over.
 pub const GERMAN_BAND_M: (f64, f64) = (0.5, 80.0);
@@ -60,6 +63,7 @@ pub const ISO3095_WAVELENGTH_CM: [f64; 22] = [
     40.0, 31.5, 25.0, 20.0, 16.0, 12.5, 10.0, 8.0, 6.3, 5.0, 4.0, 3.15, 2.5, 2.0, 1.6, 1.25, 1.0,
     0.8, 0.63, 0.5, 0.4, 0.315,
 ];
+/// Limit band levels (dB re 1 µm) at [`ISO3095_WAVELENGTH_CM`].
 pub const ISO3095_LIMIT_DB: [f64; 22] = [
     17.1, 15.0, 13.0, 11.0, 9.0, 7.0, 4.9, 2.9, 0.9, -1.1, -3.2, -5.0, -5.6, -6.2, -6.8, -7.4,
     -8.0, -8.6, -9.2, -9.8, -10.4, -11.0,
@@ -69,7 +73,9 @@ pub const ISO3095_LIMIT_DB: [f64; 22] = [
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Disturbance {
+    /// Low disturbance.
     Low,
+    /// High disturbance.
     High,
 }
 
@@ -103,7 +109,9 @@ pub enum Ordinate {
 /// outside their range (points: Ω in rad/m ascending, S one-sided m²/(rad/m)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct TablePsd {
+    /// Wavenumbers Ω (rad/m), ascending.
     pub omega: Vec<f64>,
+    /// One-sided PSD S(Ω) at each (m²/(rad/m)).
     pub psd: Vec<f64>,
 }
 
@@ -112,9 +120,15 @@ pub struct TablePsd {
 #[serde(rename_all = "snake_case")]
 pub enum Spectrum {
     /// US FRA class 1–6, vertical profile.
-    Fra { class: u8 },
+    Fra {
+        /// FRA class (1–6).
+        class: u8,
+    },
     /// German high-speed spectra, vertical profile.
-    German { disturbance: Disturbance },
+    German {
+        /// Disturbance level.
+        disturbance: Disturbance,
+    },
     /// EN ISO 3095:2013 rail roughness limit (band levels, converted).
     Iso3095,
     /// A table of points.
@@ -123,8 +137,11 @@ pub enum Spectrum {
     Sum(Vec<Spectrum>),
     /// A spectrum kept only between two wavelengths (m).
     Band {
+        /// The spectrum kept.
         spectrum: Box<Spectrum>,
+        /// Shortest wavelength kept (m).
         min_wavelength_m: f64,
+        /// Longest wavelength kept (m).
         max_wavelength_m: f64,
     },
 }

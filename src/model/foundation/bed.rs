@@ -7,9 +7,13 @@ use super::pyramid::series;
 /// and fixed ground when `b` is `None`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BedElement {
+    /// Upper bed DOF of the element (index into the bed).
     pub a: usize,
+    /// Lower bed DOF; `None`: ground.
     pub b: Option<usize>,
+    /// Stiffness (N/m).
     pub stiffness: f64,
+    /// Damping (N·s/m).
     pub damping: f64,
 }
 
@@ -22,6 +26,7 @@ pub struct SupportProperties {
     pub pad_damping: f64,
     /// Sleeper mass (kg), per rail seat.
     pub sleeper_mass: f64,
+    /// The layers below the sleeper.
     pub layers: LayerProperties,
 }
 
@@ -148,27 +153,39 @@ impl SupportProperties {
 /// Below-sleeper properties of one support.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LayerProperties {
+    /// Two layers: the sleeper on one spring–damper to ground (Example 1).
     Two {
         /// Stiffness of sleeper element and ballast spring in series (N/m).
         stiffness: f64,
         /// Damping of sleeper element and ballast damper in series (N·s/m).
         damping: f64,
     },
+    /// Four layers: sleeper, ballast, subballast blocks and subgrade (Eqs. 8–13).
     Four {
         /// Sleeper element K_s (N/m) and C_s (N·s/m).
         sleeper_stiffness: f64,
+        /// Sleeper element damping C_s (N·s/m).
         sleeper_damping: f64,
+        /// Ballast block mass M_b (kg, Eq. 9).
         ballast_mass: f64,
+        /// Ballast stiffness K_b (N/m, Eq. 10).
         ballast_stiffness: f64,
+        /// Ballast damping C_b (N·s/m).
         ballast_damping: f64,
+        /// Subballast block mass M_sb (kg).
         subballast_mass: f64,
+        /// Subballast stiffness K_sb (N/m).
         subballast_stiffness: f64,
+        /// Subballast damping C_sb (N·s/m).
         subballast_damping: f64,
+        /// Subgrade stiffness K_f (N/m, Eq. 13).
         subgrade_stiffness: f64,
+        /// Subgrade damping C_f (N·s/m).
         subgrade_damping: f64,
         /// Ratio of the longitudinal shear coupling to the vertical values (0.3),
         /// for the ballast and for the subballast layer.
         shear_factor: f64,
+        /// Shear factor of the subballast layer (1).
         subballast_shear_factor: f64,
     },
 }
@@ -176,10 +193,13 @@ pub enum LayerProperties {
 /// The discrete track bed: masses and massless elements on layer DOFs.
 #[derive(Debug, Clone)]
 pub struct TrackBed {
+    /// Number of sleepers.
     pub n_sleepers: usize,
+    /// DOFs per sleeper column (1 for two layers, 3 for four).
     pub layers: usize,
     /// Lumped mass of each bed DOF (kg).
     pub mass: Vec<f64>,
+    /// Every spring–damper of the bed.
     pub elements: Vec<BedElement>,
     /// The nominal support: that of every sleeper on a uniform track, the
     /// one the variations were applied to on a non-uniform one.
@@ -288,6 +308,7 @@ impl TrackBed {
         }
     }
 
+    /// Number of bed DOFs.
     pub fn n_dofs(&self) -> usize {
         self.mass.len()
     }

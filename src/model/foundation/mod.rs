@@ -168,25 +168,37 @@ pub struct SupportSpec {
     /// Fastener, in parallel with the pad (Eq. 4).
     #[serde(default)]
     pub fastener: ElementSpec,
+    /// Sleeper (mass and, for two layers, its support).
     pub sleeper: SleeperSpec,
+    /// Ballast pyramid (four layers, Eqs. 9–10).
     pub ballast: Option<BallastSpec>,
+    /// Subballast pyramid (four layers).
     pub subballast: Option<SubballastSpec>,
+    /// Subgrade (four layers, Eq. 13).
     pub subgrade: Option<SubgradeSpec>,
     /// Two layers only: the spring-damper from sleeper to ground.
     pub ballast_support: Option<ElementSpec>,
     #[serde(default)]
+    /// Rail seat geometry (seat width for the load spread).
     pub rail_seat: RailSeatSpec,
 }
 
 /// Quantities derived from the support specification (pyramid model), SI.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Derived {
+    /// Ballast stiffness K_b from the pyramid (N/m, Eq. 10).
     pub ballast_stiffness_n_per_m: Option<f64>,
+    /// Ballast block mass M_b (kg, Eq. 9).
     pub ballast_mass_kg: Option<f64>,
+    /// Ballast damping (N·s/m).
     pub ballast_damping_n_s_per_m: Option<f64>,
+    /// Subballast stiffness (N/m).
     pub subballast_stiffness_n_per_m: Option<f64>,
+    /// Subballast block mass (kg).
     pub subballast_mass_kg: Option<f64>,
+    /// Subballast damping (N·s/m).
     pub subballast_damping_n_s_per_m: Option<f64>,
+    /// Subgrade stiffness K_f (N/m, Eq. 13).
     pub subgrade_stiffness_n_per_m: Option<f64>,
     /// Sleeper, ballast, subballast and subgrade springs in series (N/m).
     pub foundation_series_stiffness_n_per_m: f64,

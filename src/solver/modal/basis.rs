@@ -4,7 +4,9 @@
 /// The fold of the rail modes onto the DST classes and the bed basis.
 #[derive(Debug, Clone)]
 pub struct TrackBasis {
+    /// Number of DST classes (mode folds).
     pub nc: usize,
+    /// Number of sleepers.
     pub ns: usize,
     /// Bed DOFs per sleeper (3 four-layer, 1 two-layer).
     pub layers: usize,

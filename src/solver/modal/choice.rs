@@ -14,7 +14,9 @@ pub enum SolverForm {
     /// corrections reach a quarter of the sleepers (measured: it is then
     /// faster; README, "A non-uniform track").
     Auto,
+    /// The general operator (any number of corrections).
     Reference,
+    /// The operator specialised to pads only.
     Pads,
 }
 
@@ -33,8 +35,20 @@ impl SolverForm {
 /// A factorised step operator and its scratch.
 #[derive(Debug, Clone)]
 pub enum TrackSolver {
-    Reference { op: ModalOperator, sc: Scratch },
-    Pads { op: PadOperator, sc: PadScratch },
+    /// The general operator (any number of corrections).
+    Reference {
+        /// The operator.
+        op: ModalOperator,
+        /// Its scratch.
+        sc: Scratch,
+    },
+    /// The operator specialised to pads only.
+    Pads {
+        /// The operator.
+        op: PadOperator,
+        /// Its scratch.
+        sc: PadScratch,
+    },
 }
 
 impl TrackSolver {

@@ -49,8 +49,11 @@ pub use track::{Correction, CorrectionKind, Local, ModalTrack};
 /// Coefficients of `A = c_m M + c_c C + c_k K`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Combination {
+    /// Mass coefficient (1/s²) of the effective matrix.
     pub mass: f64,
+    /// Damping coefficient (1/s).
     pub damping: f64,
+    /// Stiffness coefficient (1).
     pub stiffness: f64,
 }
 

@@ -115,6 +115,7 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// Scratch sized for `basis`.
     pub fn new(basis: &TrackBasis) -> Self {
         Scratch {
             class: vec![0.0; basis.ns],
@@ -630,14 +631,20 @@ fn pad9(v: &[f64]) -> [f64; 9] {
 /// with many corrections, `H w`.
 #[derive(Debug, Clone)]
 pub struct WheelLoad {
+    /// `a_h s_h` per rail mode.
     pub as_: Vec<f64>,
+    /// Class sums `t_m`.
     pub t: Vec<f64>,
+    /// Pad amplitudes `u_m`.
     pub u: Vec<f64>,
+    /// `w = Vᵀ A_d⁻¹ b` (one per correction).
     pub w: Vec<f64>,
+    /// `H w`, with many corrections.
     pub hw: Vec<f64>,
 }
 
 impl WheelLoad {
+    /// Zeroed buffers for `nc` classes and `ns` sleepers.
     pub fn new(nc: usize, ns: usize) -> Self {
         WheelLoad {
             as_: vec![0.0; nc],

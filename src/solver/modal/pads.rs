@@ -69,6 +69,7 @@ pub struct PadScratch {
 }
 
 impl PadScratch {
+    /// Scratch sized for `basis`.
     pub fn new(basis: &TrackBasis) -> Self {
         PadScratch {
             class: vec![0.0; basis.ns],

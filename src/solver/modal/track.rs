@@ -14,7 +14,12 @@ pub enum Local {
     /// The rail's deflection above sleeper i (`Σ_h sin(k_h x_i) W_h`).
     Rail(usize),
     /// Bed layer `layer` of sleeper `sleeper` (0 the sleeper).
-    Bed { sleeper: usize, layer: usize },
+    Bed {
+        /// The sleeper (0-based).
+        sleeper: usize,
+        /// The layer (0 the sleeper).
+        layer: usize,
+    },
 }
 
 /// What a correction stands for (for messages and counts).
@@ -35,10 +40,15 @@ pub enum CorrectionKind {
 /// Stiffness in N/m, damping in N·s/m, mass in kg.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Correction {
+    /// What the correction stands for.
     pub kind: CorrectionKind,
+    /// The functional `u` as terms `(point, coefficient)`.
     pub terms: Vec<(Local, f64)>,
+    /// Δk (N/m).
     pub stiffness: f64,
+    /// Δc (N·s/m).
     pub damping: f64,
+    /// Δm (kg).
     pub mass: f64,
 }
 
@@ -56,9 +66,13 @@ pub struct Correction {
 /// cost of a solve grows linearly in `k` (see [`super::ModalOperator`]).
 #[derive(Debug, Clone)]
 pub struct ModalTrack {
+    /// The DST basis.
     pub basis: TrackBasis,
+    /// Modal mass of the deflection coordinates (kg).
     pub mass_w: f64,
+    /// Modal mass of the rotation coordinates (kg·m²).
     pub mass_u: f64,
+    /// Per-mode 2×2 rail stiffness blocks.
     pub rail: Vec<ModeStiffness>,
     /// The rail blocks' entries as vectors (for the internal force loop).
     kww: Vec<f64>,
@@ -66,12 +80,14 @@ pub struct ModalTrack {
     kuu: Vec<f64>,
     /// The reference pad.
     pub pad_stiffness: f64,
+    /// The reference pad's damping (N·s/m).
     pub pad_damping: f64,
     /// Mass of each bed layer of the reference (kg).
     pub bed_mass: Vec<f64>,
     /// Per class m: bed stiffness and damping, L×L row-major (cell elements
     /// plus λ_m × the shear of each layer).
     pub bed_k: Vec<Vec<f64>>,
+    /// Per class: bed damping, L×L row-major.
     pub bed_c: Vec<Vec<f64>>,
     /// The ends of the shear chains first, then the variations.
     pub corrections: Vec<Correction>,

@@ -50,10 +50,13 @@ pub const DEFAULT_DT_S: f64 = 2e-5;
 pub struct NewmarkParams {
     /// Time step Δt (s).
     pub dt: f64,
+    /// β (1): ¼, the average-acceleration rule.
     pub beta: f64,
+    /// γ (1): ½.
     pub gamma: f64,
     /// Contact force tolerance relative to the largest static wheel load.
     pub contact_tolerance: f64,
+    /// Most Newton iterations on the contact per step.
     pub max_iterations: usize,
 }
 

@@ -25,7 +25,9 @@ use crate::model::rules::note;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum SpectrumNames {
+    /// One spectrum's name.
     One(String),
+    /// Several names, summed.
     Many(Vec<String>),
 }
 
@@ -256,6 +258,7 @@ pub enum ExcitationSpec {
         #[serde(default)]
         random_amplitudes: bool,
         #[serde(skip)]
+        /// Named tables of points the spectra may refer to.
         tables: Vec<(String, TablePsd)>,
     },
 }
