@@ -200,6 +200,30 @@ enum Command {
         /// The folder (any output directory).
         dir: PathBuf,
     },
+    /// Run the validation suite (the paper's examples, closed forms,
+    /// convergence, spectra, energy, determinism) and write its report:
+    /// report.md with figures and validation.json. Exit status 1 when a
+    /// check fails.
+    Validate {
+        /// Output folder (replaced whole).
+        #[arg(long, default_value = "out/validation")]
+        out: PathBuf,
+        /// The quick suite (shorter runs; under 2 minutes on 2 cores).
+        #[arg(long)]
+        quick: bool,
+        /// Folder holding the paper's scenarios.
+        #[arg(long, default_value = "analyses")]
+        analyses: PathBuf,
+        /// Only this group of checks (paper, "closed forms", convergence,
+        /// roughness, spectra, energy, determinism). Repeatable.
+        #[arg(long, value_name = "GROUP")]
+        only: Vec<String>,
+        /// No progress and no console summary.
+        #[arg(long)]
+        quiet: bool,
+        #[command(flatten)]
+        figure: FigureArgs,
+    },
     /// Time the core on a scenario: time per step, real-time factor, memory.
     Bench {
         /// Scenario file (TOML).
@@ -256,6 +280,14 @@ fn main() -> ExitCode {
         Command::Config { scenario, set } => cli::config(&scenario, &set),
         Command::Schema { json } => cli::schema(json),
         Command::CheckFigures { dir } => cli::check_figures(&dir),
+        Command::Validate {
+            out,
+            quick,
+            analyses,
+            only,
+            quiet,
+            figure,
+        } => cli::validate::main(&analyses, &out, quick, &only, quiet, figure.style()),
         Command::Bench {
             scenario,
             set,

@@ -10,6 +10,7 @@ pub mod roughness;
 pub mod run;
 pub mod spectrum;
 pub mod sweep;
+pub mod validate;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};

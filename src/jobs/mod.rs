@@ -17,11 +17,13 @@ pub mod bench;
 pub mod figures;
 pub mod roughness;
 pub mod spectrum;
+pub mod validate;
 pub use batch::{Merge, MergeResult, MonteCarlo, MonteCarloResult, Shard, Sweep, SweepResult};
 pub use bench::{Bench, BenchResult};
 pub use figures::{Figures, FiguresResult};
 pub use roughness::Roughness;
 pub use spectrum::{Spectrum, SpectrumOptions, SpectrumResult};
+pub use validate::Validate;
 
 use crate::analysis::modes::ModalAnalysis;
 use crate::analysis::receptance::ReceptanceAnalysis;

@@ -11,6 +11,7 @@ pub mod run;
 pub mod spectrum;
 pub mod sweep;
 pub mod tables;
+pub mod validation;
 
 pub use provenance::Provenance;
 pub use tables::Tables;
