@@ -190,6 +190,9 @@ enum Command {
         /// Print the JSON Schema (draft 2020-12) instead of the listing.
         #[arg(long)]
         json: bool,
+        /// Print the user guide's chapter of keys (Markdown tables).
+        #[arg(long, conflicts_with = "json")]
+        markdown: bool,
     },
     /// Run the figure check on every figure of a folder (and its
     /// subfolders): drawing outside a frame, data under a legend,
@@ -278,7 +281,7 @@ fn main() -> ExitCode {
             limits,
         } => cli::figures::main(&analyses, &out, quiet, figure.style(), &limits),
         Command::Config { scenario, set } => cli::config(&scenario, &set),
-        Command::Schema { json } => cli::schema(json),
+        Command::Schema { json, markdown } => cli::schema(json, markdown),
         Command::CheckFigures { dir } => cli::check_figures(&dir),
         Command::Validate {
             out,

@@ -97,8 +97,10 @@ pub fn check_figures(dir: &std::path::Path) -> Result<()> {
 }
 
 /// `trackdyn schema`: every scenario key, or the JSON Schema, on stdout.
-pub fn schema(json: bool) -> Result<()> {
-    if json {
+pub fn schema(json: bool, markdown: bool) -> Result<()> {
+    if markdown {
+        print!("{}", trackdyn::scenario::keys::markdown());
+    } else if json {
         let s = trackdyn::scenario::keys::json_schema();
         say!("{}", serde_json::to_string_pretty(&s)?);
     } else {

@@ -287,11 +287,14 @@ where
     DB::ErrorType: 'static,
 {
     let (w, h) = root.dim_in_pixel();
-    let mut body = root.clone();
+    let body;
     if st.titles && !fig.title.is_empty() {
         let (lines, size) = title_lines(&fig.title, w as f64 - st.px(8.0), st);
         let lh = 1.2 * size / 1.24;
-        let top = st.px(3.0);
+        // The glyphs reach about 0.15 em above the text's top anchor: 3 pt
+        // is enough up to 10 pt titles, larger ones (the slide preset's 20
+        // pt) need 0.3 em.
+        let top = st.px(3.0f64.max(0.3 * st.title_pt));
         for (k, l) in lines.iter().enumerate() {
             root.draw(&Text::new(
                 l.clone(),
@@ -305,6 +308,12 @@ where
         }
         let used = (top + lh * lines.len() as f64 + st.px(1.0)) as u32;
         body = root.split_vertically(used.min(h / 3)).1;
+    } else {
+        // No title above the top panel: room for half its top tick label
+        // (which is centred on the frame's top edge) plus a margin, so that
+        // no ink reaches the canvas's edge (`--no-titles` drew "150" of
+        // an impact chart 0.3 mm from the top).
+        body = root.split_vertically((0.5 * st.px(st.tick_pt)) as u32).1;
     }
     let n = fig.panels.len().max(1);
     let (_, bh) = body.dim_in_pixel();

@@ -295,7 +295,8 @@ where
         .margin_right(right as i32)
         // The rotated y label's glyphs reach about 0.125 em left of its
         // anchor: a fifth of its size keeps their ink 0.5 mm off the edge.
-        .margin_left(st.px(1.0 + 0.2 * st.label_pt) as i32)
+        // (0.3 em for labels above 10 pt, as the slide preset's 18 pt.)
+        .margin_left(st.px((1.0 + 0.2 * st.label_pt).max(0.3 * st.label_pt)) as i32)
         .margin_bottom(st.px(1.0) as i32)
         .x_label_area_size(
             (st.px(st.tick_pt) * 1.6

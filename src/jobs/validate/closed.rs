@@ -247,7 +247,10 @@ pub(super) fn moving_load(ctx: &Ctx) -> Result<Outcome> {
     );
     Ok((
         checks,
-        vec![("moving_load".into(), Figure::new("", vec![chart]))],
+        vec![(
+            "moving_load".into(),
+            Figure::new(&chart.title.clone(), vec![chart]),
+        )],
     ))
 }
 
@@ -371,6 +374,9 @@ pub(super) fn jenkins(ctx: &Ctx) -> Result<Outcome> {
         );
     Ok((
         checks,
-        vec![("jenkins".into(), Figure::new("", vec![chart]))],
+        vec![(
+            "jenkins".into(),
+            Figure::new(&chart.title.clone(), vec![chart]),
+        )],
     ))
 }

@@ -157,7 +157,7 @@ pub(super) fn convergence(ctx: &Ctx) -> Result<Outcome> {
         figures.push((
             "convergence_modes".into(),
             Figure::new(
-                "",
+                "Example 2 impact peak against rail modes per bay",
                 vec![Chart::new(
                     "Example 2 impact peak against rail modes per bay",
                     "rail modes per sleeper bay",
@@ -169,7 +169,7 @@ pub(super) fn convergence(ctx: &Ctx) -> Result<Outcome> {
         figures.push((
             "convergence_dt".into(),
             Figure::new(
-                "",
+                "Example 2 impact peak against the time step",
                 vec![Chart::new(
                     "Example 2 impact peak against the time step",
                     "time step Δt (s)",
@@ -347,7 +347,10 @@ pub(super) fn energy(ctx: &Ctx) -> Result<Outcome> {
     .with("0.02 m/s on the leading wheel, Δt 1e-5 s", &t, &log.values);
     Ok((
         checks,
-        vec![("energy".into(), Figure::new("", vec![chart]))],
+        vec![(
+            "energy".into(),
+            Figure::new(&chart.title.clone(), vec![chart]),
+        )],
     ))
 }
 

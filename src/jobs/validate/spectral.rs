@@ -136,7 +136,10 @@ pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
     .log(true, true);
     Ok((
         checks,
-        vec![("roughness_psd".into(), Figure::new("", vec![chart]))],
+        vec![(
+            "roughness_psd".into(),
+            Figure::new(&chart.title.clone(), vec![chart]),
+        )],
     ))
 }
 
@@ -400,7 +403,10 @@ pub(super) fn bands(ctx: &Ctx) -> Result<Outcome> {
             if let Some((fb, x)) = left_out {
                 chart = chart.annotate(fb, x, "pinned–pinned band, left out");
             }
-            figures.push(("bands_contact_force".into(), Figure::new("", vec![chart])));
+            figures.push((
+                "bands_contact_force".into(),
+                Figure::new(&chart.title.clone(), vec![chart]),
+            ));
         }
     }
     Ok((checks, figures))
