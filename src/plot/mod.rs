@@ -287,8 +287,7 @@ where
     DB::ErrorType: 'static,
 {
     let (w, h) = root.dim_in_pixel();
-    let body;
-    if st.titles && !fig.title.is_empty() {
+    let body = if st.titles && !fig.title.is_empty() {
         let (lines, size) = title_lines(&fig.title, w as f64 - st.px(8.0), st);
         let lh = 1.2 * size / 1.24;
         // The glyphs reach about 0.15 em above the text's top anchor: 3 pt
@@ -307,14 +306,14 @@ where
             .map_err(draw_err)?;
         }
         let used = (top + lh * lines.len() as f64 + st.px(1.0)) as u32;
-        body = root.split_vertically(used.min(h / 3)).1;
+        root.split_vertically(used.min(h / 3)).1
     } else {
         // No title above the top panel: room for half its top tick label
         // (which is centred on the frame's top edge) plus a margin, so that
         // no ink reaches the canvas's edge (`--no-titles` drew "150" of
         // an impact chart 0.3 mm from the top).
-        body = root.split_vertically((0.5 * st.px(st.tick_pt)) as u32).1;
-    }
+        root.split_vertically((0.5 * st.px(st.tick_pt)) as u32).1
+    };
     let n = fig.panels.len().max(1);
     let (_, bh) = body.dim_in_pixel();
     let extra = st.px(st.label_pt) * 1.5;
