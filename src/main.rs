@@ -1,4 +1,4 @@
-//! `trackdyn` command line: a thin layer over the library. See README.md.
+//! `trackdyn` command line: a thin layer over the library. See the user guide (docs/).
 use std::path::PathBuf;
 use std::process::ExitCode;
 

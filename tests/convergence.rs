@@ -1,4 +1,4 @@
-//! Convergence and the accuracy criteria of the defaults (README,
+//! Convergence and the accuracy criteria of the defaults (user guide,
 //! "Convergence and the defaults"): against a fully refined run
 //! (Δt = 2.5e-6 s, 8 rail modes per sleeper bay), the default Δt = 2e-5 s and
 //! 3 modes per bay keep the Example 2 impact peak within 0.5 %, its

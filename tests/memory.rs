@@ -1,6 +1,6 @@
 //! A run ten times longer does ten times the steps and window shifts with
 //! the same memory (heap measured by a counting allocator), apart from what
-//! is recorded. (Wall times are benchmarks: `cargo bench`, README.)
+//! is recorded. (Wall times are benchmarks: `cargo bench`, the user guide.)
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};

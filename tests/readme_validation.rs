@@ -1,4 +1,4 @@
-//! README's validation table, read from `summary.json` as a run writes it
+//! The validation table of the user guide (docs/validation.md), read from `summary.json` as a run writes it
 //! (the summary serialised to JSON, keys as cited in the table), at the
 //! precision the table prints; and each value against its independent
 //! reference where one exists.

@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long)]
     pub settle_s: Option<f64>,
     /// Welch segment length (s), rounded down to a power of two of samples
-    /// [default: see README "Spectra"].
+    /// [default: see the user guide, "Spectra"].
     #[arg(long)]
     pub segment_s: Option<f64>,
     /// Lowest frequency of the analysis range (Hz) [default: max(2 Δf, 0.5)].

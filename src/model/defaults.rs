@@ -1,5 +1,5 @@
 //! Documented defaults of the model parameters that the paper does not give
-//! or that a scenario may leave out (README, "Assumptions"). Each value is
+//! or that a scenario may leave out (user guide, "Assumptions"). Each value is
 //! one named constant; the `fn`s exist because serde's `default = "..."`
 //! needs a function path.
 
@@ -11,7 +11,7 @@ pub const RAIL_SHARE: f64 = 0.5;
 pub const WHEEL_RADIUS_M: f64 = 0.5;
 /// Number of sleepers of the modelled track (the paper's 100).
 pub const SLEEPERS: usize = 100;
-/// Rail modes per sleeper bay: N_c = modes_per_bay × N_s (README, "Convergence").
+/// Rail modes per sleeper bay: N_c = modes_per_bay × N_s (user guide, "Convergence").
 pub const MODES_PER_BAY: f64 = 3.0;
 /// Smallest distance of a wheel from a rail end, in sleeper bays.
 pub const END_MARGIN_BAYS: f64 = 10.0;

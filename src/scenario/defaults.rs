@@ -1,7 +1,7 @@
 //! Defaults of `[run]` and `[output]` (the model's are in
 //! [`crate::model::defaults`]).
 
-/// Time step (s): converged (README, "Convergence and the defaults").
+/// Time step (s): converged (user guide, "Convergence and the defaults").
 pub const DT_S: f64 = crate::solver::newmark::DEFAULT_DT_S;
 /// Gravitational acceleration (m/s²).
 pub const GRAVITY_M_PER_S2: f64 = 9.81;

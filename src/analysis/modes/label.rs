@@ -64,7 +64,7 @@ fn vehicle_of_dofs(sys: &System) -> Option<Vec<usize>> {
 /// Label of the pinned-pinned mode.
 pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
 
-/// What a mode is, from its energy shares (the rules of README, "Labels").
+/// What a mode is, from its energy shares (the rules of the user guide, "Natural frequencies and receptance").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModeKind {

@@ -12,7 +12,7 @@ use crate::model::track::Track;
 pub enum SolverForm {
     /// The cheaper for the track: the pad-coupled form once the varied
     /// corrections reach a quarter of the sleepers (measured: it is then
-    /// faster; README, "A non-uniform track").
+    /// faster; user guide, "A non-uniform track").
     Auto,
     /// The general operator (any number of corrections).
     Reference,

@@ -42,7 +42,7 @@ use crate::numeric::dot;
 pub const MAX_WHEEL_LIFT_M: f64 = 0.05;
 
 /// Default time step (s): the cheapest that meets the accuracy criteria of
-/// README, "Convergence and the defaults".
+/// user guide, "Convergence and the defaults".
 pub const DEFAULT_DT_S: f64 = 2e-5;
 
 /// Integration parameters.
