@@ -10,19 +10,7 @@ use trackdyn::model::excitation::profile::{Generation, Method};
 use trackdyn::model::excitation::roughness::Spectrum;
 
 fn generation(spectrum: &str, band: (f64, f64), length: f64, dx: f64, seed: u64) -> Generation {
-    Generation {
-        spectrum: Spectrum::named(spectrum).unwrap(),
-        min_wavelength_m: band.0,
-        max_wavelength_m: band.1,
-        spacing_m: dx,
-        length_m: length,
-        start_m: 0.0,
-        seed,
-        stream: 0,
-        method: Method::Fft,
-        cosines: 800,
-        random_amplitudes: false,
-    }
+    Generation::new(Spectrum::named(spectrum).unwrap(), band, length, dx, seed)
 }
 
 #[test]

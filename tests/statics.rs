@@ -35,44 +35,8 @@ fn contact_forces_carry_the_vehicle_weight_and_the_state_is_in_equilibrium() {
     }
 }
 
-const BEAM: &str = r#"
-[run]
-speed_kmh = 0.0
-duration_s = 0.001
-[single_wheel]
-wheel_mass_kg = 500.0
-static_wheel_load_n = 100e3
-[track]
-layers = "two"
-sleepers = SLEEPERS
-sleeper_spacing_m = SPACING
-rail_modes = MODES
-end_margin_m = 0.0
-[rail]
-mass_per_length_kg_per_m = 56.0
-area_m2 = 7.17e-3
-youngs_modulus_pa = 2.07e11
-shear_modulus_pa = SHEAR
-second_moment_m4 = 2.35e-5
-shear_coefficient = 0.34
-[pad]
-stiffness_n_per_m = PAD
-[sleeper]
-mass_kg = 50.0
-[ballast_support]
-stiffness_n_per_m = 1e13
-[contact]
-hertz_constant_n_per_m1_5 = 1e11
-"#;
-
 fn beam(sleepers: usize, spacing: f64, modes: usize, shear: f64, pad: f64) -> Scenario {
-    let text = BEAM
-        .replace("SLEEPERS", &sleepers.to_string())
-        .replace("SPACING", &spacing.to_string())
-        .replace("MODES", &modes.to_string())
-        .replace("SHEAR", &format!("{shear:e}"))
-        .replace("PAD", &format!("{pad:e}"));
-    Scenario::from_toml_str(&text, &[], "beam").unwrap()
+    trackdyn::jobs::validate::cases::beam(sleepers, spacing, modes, shear, pad).unwrap()
 }
 
 #[test]

@@ -144,6 +144,32 @@ fn finish<T>(
     warnings: Vec<String>,
 ) -> Result<Finished<T>> {
     write_provenance(&mut dir, sc, &req.scenario, &req.set, &req.command)?;
+    publish(dir, result, warnings)
+}
+
+/// The end of a job without a scenario (`roughness`, `validate`): `run.json`
+/// with the tool, its version, the command line and `extra`'s fields, then
+/// `dir` published.
+fn finish_without_scenario<T>(
+    mut dir: Styled<OutputDir>,
+    command: &[String],
+    extra: serde_json::Value,
+    result: T,
+    warnings: Vec<String>,
+) -> Result<Finished<T>> {
+    let mut run = serde_json::json!({
+        "tool": "trackdyn",
+        "version": env!("CARGO_PKG_VERSION"),
+        "command": command,
+    });
+    if let (Some(r), serde_json::Value::Object(e)) = (run.as_object_mut(), extra) {
+        r.extend(e);
+    }
+    dir.write_json("run.json", &run)?;
+    publish(dir, result, warnings)
+}
+
+fn publish<T>(dir: Styled<OutputDir>, result: T, warnings: Vec<String>) -> Result<Finished<T>> {
     let files = dir.file_count();
     let figure_defects = dir.figure_defects().to_vec();
     let path = dir.files.publish()?;

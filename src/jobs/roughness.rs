@@ -7,7 +7,7 @@ use super::Finished;
 use crate::error::{Error, Result};
 use crate::model::excitation::profile::{Generation, Method};
 use crate::model::excitation::roughness::{parse_table, Spectrum};
-use crate::output::{Files, OutputDir};
+use crate::output::OutputDir;
 use crate::plot::{FigureStyle, Styled};
 use crate::report::roughness::RoughnessSummary;
 use crate::resources::{free_disk_bytes, Estimate, Limits};
@@ -81,24 +81,8 @@ impl Roughness {
         let profile = self.generation.generate();
         let summary =
             crate::report::roughness::write(&self.name, &self.generation, &profile, &mut dir)?;
-        dir.write_json(
-            "run.json",
-            &serde_json::json!({
-                "tool": "trackdyn",
-                "version": env!("CARGO_PKG_VERSION"),
-                "command": self.command,
-            }),
-        )?;
-        let files = dir.file_count();
-        let figure_defects = dir.figure_defects().to_vec();
-        let path = dir.files.publish()?;
-        Ok(Finished {
-            warnings: summary.warnings.clone(),
-            result: summary,
-            path,
-            files,
-            figure_defects,
-        })
+        let warnings = summary.warnings.clone();
+        super::finish_without_scenario(dir, &self.command, serde_json::json!({}), summary, warnings)
     }
 }
 

@@ -38,6 +38,27 @@ pub fn hann(n: usize) -> Vec<f64> {
 /// Frequency (Hz) of the largest spectral peak of `signal` sampled at `fs`
 /// (Hz), above `min_hz`: mean removed, Hann window, zero-padded to 16× the
 /// next power of two, refined by a parabola through the log-magnitudes of the
+/// Least-squares amplitude of a sinusoid of frequency `f` (Hz) in the
+/// samples `y` at times `t` (s), with a mean fitted too: `√(b_s² + b_c²)` of
+/// `y ≈ ȳ + b_s sin 2πft + b_c cos 2πft` (units of `y`).
+pub fn sine_amplitude(t: &[f64], y: &[f64], f: f64) -> f64 {
+    let w = 2.0 * PI * f;
+    let n = t.len() as f64;
+    let mean = y.iter().sum::<f64>() / n;
+    let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (&ti, &yi) in t.iter().zip(y) {
+        let (s, c) = (w * ti).sin_cos();
+        ss += s * s;
+        sc += s * c;
+        cc += c * c;
+        ys += (yi - mean) * s;
+        yc += (yi - mean) * c;
+    }
+    let det = ss * cc - sc * sc;
+    let (bs, bc) = ((ys * cc - yc * sc) / det, (yc * ss - ys * sc) / det);
+    (bs * bs + bc * bc).sqrt()
+}
+
 /// peak bin and its neighbours. Accurate to a small fraction of `fs/len`.
 pub fn dominant_frequency(signal: &[f64], fs: f64, min_hz: f64) -> Option<f64> {
     let n = signal.len();

@@ -76,16 +76,8 @@ pub fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Overrides that remove every damper of the Table 4 scenario.
-pub const UNDAMPED: [&str; 8] = [
-    "pad.damping_n_s_per_m=0",
-    "fastener.damping_n_s_per_m=0",
-    "sleeper.damping_n_s_per_m=0",
-    "ballast.damping_ratio=0",
-    "subballast.damping_ratio=0",
-    "subgrade.damping_n_s_per_m=0",
-    "wagon.secondary_damping_n_s_per_m=0",
-    "wagon.primary_damping_n_s_per_m=0",
-];
+#[allow(unused_imports)]
+pub use trackdyn::jobs::validate::cases::UNDAMPED;
 
 /// Roots λ = ω² of det(K − λ M) = 0 for a 2-DOF system with diagonal M.
 pub fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {

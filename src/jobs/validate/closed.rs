@@ -4,6 +4,7 @@
 
 use std::fmt::Write as _;
 
+use super::cases::beam;
 use super::{Ctx, Outcome};
 use crate::analysis::modes::ModalAnalysis;
 use crate::error::Result;
@@ -49,49 +50,6 @@ pub(super) fn pinned_pinned(ctx: &Ctx) -> Result<Vec<Check>> {
         Tolerance::Relative { of: 0.03 },
     )
     .note("the pads are not rigid pins: the rail above the sleepers moves a little, and the mode sits slightly below the formula")])
-}
-
-const BEAM: &str = r#"
-title = "beam"
-[run]
-speed_kmh = 0.0
-duration_s = 0.001
-[single_wheel]
-wheel_mass_kg = 500.0
-static_wheel_load_n = 100e3
-[track]
-layers = "two"
-sleepers = SLEEPERS
-sleeper_spacing_m = SPACING
-rail_modes = MODES
-end_margin_m = 0.0
-[rail]
-mass_per_length_kg_per_m = 56.0
-area_m2 = 7.17e-3
-youngs_modulus_pa = 2.07e11
-shear_modulus_pa = SHEAR
-second_moment_m4 = 2.35e-5
-shear_coefficient = 0.34
-[pad]
-stiffness_n_per_m = PAD
-damping_n_s_per_m = 0.0
-[sleeper]
-mass_kg = 50.0
-[ballast_support]
-stiffness_n_per_m = 1e13
-damping_n_s_per_m = 0.0
-[contact]
-hertz_constant_n_per_m1_5 = 1e11
-"#;
-
-fn beam(sleepers: usize, spacing: f64, modes: usize, shear: f64, pad: f64) -> Result<Scenario> {
-    let text = BEAM
-        .replace("SLEEPERS", &sleepers.to_string())
-        .replace("SPACING", &spacing.to_string())
-        .replace("MODES", &modes.to_string())
-        .replace("SHEAR", &format!("{shear:e}"))
-        .replace("PAD", &format!("{pad:e}"));
-    Scenario::from_toml_str(&text, &[], "validation beam")
 }
 
 const EI: f64 = 2.07e11 * 2.35e-5;

@@ -21,6 +21,7 @@
 //! cores); the full suite adds the convergence tables and longer
 //! realisations.
 
+pub mod cases;
 mod closed;
 mod numerics;
 mod paper;
@@ -32,7 +33,7 @@ use super::Finished;
 use crate::error::Result;
 use crate::output::{Files, OutputDir};
 use crate::plot::{render_figure, Figure, FigureStyle, Styled};
-use crate::report::validation::{Check, ValidationReport};
+use crate::report::validation::{Check, Spec, ValidationReport};
 use crate::scenario::Scenario;
 use crate::simulation::RunOutput;
 
@@ -58,6 +59,16 @@ impl Ctx {
 }
 
 type Figures = Vec<(String, Figure)>;
+
+/// The description of a check of `group`.
+fn spec<'a>(group: &'a str, name: &'a str, quantity: &'a str, source: &'a str) -> Spec<'a> {
+    Spec {
+        group,
+        name,
+        quantity,
+        source,
+    }
+}
 
 /// What an item computes: its checks and its figures (file stem, figure).
 pub(crate) type Outcome = (Vec<Check>, Figures);
@@ -260,26 +271,8 @@ impl Validate {
         let report = ValidationReport::new(self.quick, checks, listed);
         report.write(&mut dir)?;
         dir.write_json("timing.json", &serde_json::Value::Object(timing))?;
-        dir.write_json(
-            "run.json",
-            &serde_json::json!({
-                "tool": "trackdyn",
-                "version": env!("CARGO_PKG_VERSION"),
-                "command": self.command,
-                "suite": report.suite,
-                "only": self.only,
-            }),
-        )?;
-        let files = dir.file_count();
-        let figure_defects = dir.figure_defects().to_vec();
-        let path = dir.files.publish()?;
-        Ok(Finished {
-            warnings: Vec::new(),
-            result: report,
-            path,
-            files,
-            figure_defects,
-        })
+        let extra = serde_json::json!({"suite": report.suite, "only": self.only});
+        super::finish_without_scenario(dir, &self.command, extra, report, Vec::new())
     }
 }
 

@@ -1,24 +1,14 @@
 //! The numerics behind the defaults: convergence in Δt, rail modes per bay
 //! and window length; energy conservation; determinism across threads.
 
+use super::cases::energy_drift;
+use super::spec;
 use super::{Ctx, Outcome};
 use crate::analysis::impact::first_positive_peak;
 use crate::batch::MonteCarlo;
 use crate::error::{Error, Result};
 use crate::plot::{Chart, Figure};
-use crate::report::validation::{Check, Spec, Tolerance};
-use crate::solver::newmark::Newmark;
-use crate::solver::observe::{Control, Observer, StepView};
-use crate::solver::statics::static_equilibrium;
-
-fn spec<'a>(group: &'a str, name: &'a str, quantity: &'a str, source: &'a str) -> Spec<'a> {
-    Spec {
-        group,
-        name,
-        quantity,
-        source,
-    }
-}
+use crate::report::validation::{Check, Tolerance};
 
 /// The fully refined reference of the accuracy criteria.
 const REFINED: [&str; 2] = ["run.dt_s=2.5e-6", "track.modes_per_bay=8"];
@@ -232,86 +222,15 @@ pub(super) fn window(ctx: &Ctx) -> Result<Vec<Check>> {
     ])
 }
 
-struct EnergyLog {
-    every: usize,
-    values: Vec<f64>,
-    time: Vec<f64>,
-}
-
-impl Observer for EnergyLog {
-    fn observe(&mut self, v: &StepView<'_>) -> Control {
-        if v.step().is_multiple_of(self.every) {
-            let sys = v.system();
-            let nv = sys.vehicle.n_dofs();
-            let s = v.state();
-            self.values
-                .push(sys.energy(s.t, &s.x[..nv], &s.v[..nv], &s.x[nv..], &s.v[nv..]));
-            self.time.push(s.t);
-        }
-        Control::Continue
-    }
-}
-
-const UNDAMPED: [&str; 8] = [
-    "pad.damping_n_s_per_m=0",
-    "fastener.damping_n_s_per_m=0",
-    "sleeper.damping_n_s_per_m=0",
-    "ballast.damping_ratio=0",
-    "subballast.damping_ratio=0",
-    "subgrade.damping_n_s_per_m=0",
-    "wagon.secondary_damping_n_s_per_m=0",
-    "wagon.primary_damping_n_s_per_m=0",
-];
-
-/// Example 2's wagon at rest with every damper zero, an initial velocity
-/// on the leading wheel: the largest change of kinetic + strain + Hertz
-/// energy − work of gravity over the injected kinetic energy, and the
-/// time series.
-fn energy_drift(ctx: &Ctx, wheel_velocity: f64, dt: f64, steps: usize) -> Result<(f64, EnergyLog)> {
-    let mut set: Vec<String> = ["run.speed_kmh=0", "excitation=[]", "track.sleepers=40"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    set.extend(UNDAMPED.iter().map(|s| s.to_string()));
-    set.push(format!("run.dt_s={dt}"));
-    let set: Vec<&str> = set.iter().map(String::as_str).collect();
-    let model = ctx.load("newton-clark-1979", &set)?.build()?;
-    let sys = &model.system;
-    let mut state = static_equilibrium(sys)?;
-    let wd = sys.vehicle.wheel_dofs[3];
-    state.v[wd] += wheel_velocity;
-    let kinetic0 = 0.5 * sys.vehicle.mass[wd] * wheel_velocity * wheel_velocity;
-    let nv = sys.vehicle.n_dofs();
-    let e0 = sys.energy(
-        0.0,
-        &state.x[..nv],
-        &state.v[..nv],
-        &state.x[nv..],
-        &state.v[nv..],
-    );
-    let mut log = EnergyLog {
-        every: 20,
-        values: vec![e0],
-        time: vec![0.0],
-    };
-    let mut nm = Newmark::new(sys.clone(), model.settings.newmark, state)?;
-    nm.run(steps, &mut [&mut log])?;
-    for e in log.values.iter_mut() {
-        *e = (*e - e0) / kinetic0;
-    }
-    let drift = log.values.iter().map(|e| e.abs()).fold(0.0, f64::max);
-    Ok((drift, log))
-}
-
 /// Energy: conserved to round-off with the contact closed (linear parts
 /// conserve exactly under the trapezoidal rule), and the error of the
 /// nonlinear Hertz work falling as Δt² at large amplitude.
 pub(super) fn energy(ctx: &Ctx) -> Result<Outcome> {
     let g = "energy";
     let src = "conservation: Newmark average acceleration conserves the energy of a linear undamped system";
-    let (drift, log) = energy_drift(ctx, 0.02, 1e-5, 2000)?;
-    let (d1, _) = energy_drift(ctx, 0.3, 2e-5, 1000)?;
-    let (d2, _) = energy_drift(ctx, 0.3, 1e-5, 2000)?;
+    let (drift, log) = energy_drift(&ctx.analysis("newton-clark-1979"), 0.02, 1e-5, 2000)?;
+    let (d1, _) = energy_drift(&ctx.analysis("newton-clark-1979"), 0.3, 2e-5, 1000)?;
+    let (d2, _) = energy_drift(&ctx.analysis("newton-clark-1979"), 0.3, 1e-5, 2000)?;
     let checks = vec![
         Check::new(
             spec(

@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 
+use super::spec;
 use super::{Ctx, Outcome};
 use crate::analysis::prediction::transfer;
 use crate::analysis::response_spectra::{complete, SpectralOptions};
@@ -11,42 +12,11 @@ use crate::error::{Error, Result};
 use crate::model::excitation::profile::{Generation, Method};
 use crate::model::excitation::roughness::Spectrum;
 use crate::plot::{Chart, Figure};
-use crate::report::validation::{Check, Spec, Tolerance};
+use crate::report::validation::{Check, Tolerance};
 use crate::results::channel::Channel;
 use crate::results::spectra::SpectrumRecorder;
 use crate::scenario::Scenario;
-use crate::signal::spectrum::{welch, welch_psd, Detrend, Scaling, WelchParams};
-
-fn spec<'a>(group: &'a str, name: &'a str, quantity: &'a str, source: &'a str) -> Spec<'a> {
-    Spec {
-        group,
-        name,
-        quantity,
-        source,
-    }
-}
-
-fn generation(
-    spectrum: &Spectrum,
-    band: (f64, f64),
-    length: f64,
-    dx: f64,
-    seed: u64,
-) -> Generation {
-    Generation {
-        spectrum: spectrum.clone(),
-        min_wavelength_m: band.0,
-        max_wavelength_m: band.1,
-        spacing_m: dx,
-        length_m: length,
-        start_m: 0.0,
-        seed,
-        stream: 0,
-        method: Method::Fft,
-        cosines: 800,
-        random_amplitudes: false,
-    }
-}
+use crate::signal::spectrum::{sine_amplitude, welch, welch_psd, Detrend, Scaling, WelchParams};
 
 /// The rms of generated profiles (over seeds) against `√∫S dΩ` over the
 /// band, for three spectra and both methods; the Welch PSD of a long FRA 4
@@ -63,7 +33,7 @@ pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
         let target = s.variance(band.0, band.1).sqrt();
         let mut mean_sq = 0.0;
         for seed in 0..seeds {
-            let mut g = generation(&s, band, 5000.0, 0.1, seed);
+            let mut g = Generation::new(s.clone(), band, 5000.0, 0.1, seed);
             g.random_amplitudes = amps;
             g.method = method;
             g.validate("validate")?;
@@ -84,7 +54,7 @@ pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
     }
     let s = Spectrum::named("fra4")?;
     let (dx, band) = (0.1, (1.5, 24.0));
-    let mut g = generation(&s, band, 20_000.0, dx, 7);
+    let mut g = Generation::new(s.clone(), band, 20_000.0, dx, 7);
     g.random_amplitudes = true;
     let p = g.generate();
     let (n, gpsd) = welch_psd(&p.depth, 1.0 / dx, 4096);
@@ -204,25 +174,6 @@ pub(super) fn welch_scipy(_ctx: &Ctx) -> Result<Vec<Check>> {
     Ok(checks)
 }
 
-/// Least-squares amplitude of a sinusoid of frequency `f` (plus a mean).
-fn amplitude(t: &[f64], y: &[f64], f: f64) -> f64 {
-    let w = 2.0 * PI * f;
-    let n = t.len() as f64;
-    let mean = y.iter().sum::<f64>() / n;
-    let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (&ti, &yi) in t.iter().zip(y) {
-        let (s, c) = (w * ti).sin_cos();
-        ss += s * s;
-        sc += s * c;
-        cc += c * c;
-        ys += (yi - mean) * s;
-        yc += (yi - mean) * c;
-    }
-    let det = ss * cc - sc * sc;
-    let (bs, bc) = ((ys * cc - yc * sc) / det, (yc * ss - ys * sc) / det);
-    (bs * bs + bc * bc).sqrt()
-}
-
 /// Example 1's wheel on a track of the same support per metre with
 /// sleepers every 0.1 m, on the moving window, over one sine wavelength
 /// (20 µm): the steady contact-force amplitude against `|T(V/λ)|` × the
@@ -230,41 +181,15 @@ fn amplitude(t: &[f64], y: &[f64], f: f64) -> f64 {
 /// contact's nonlinearity and the discrete supports).
 pub(super) fn one_wavelength(ctx: &Ctx) -> Result<Vec<Check>> {
     let dir = ctx.scratch.join("sine");
-    std::fs::create_dir_all(&dir).map_err(|e| Error::write(&dir, e))?;
     let (d, a) = (0.1, 2e-5);
     let mut checks = Vec::new();
     for lambda in [0.6, 0.25] {
-        let file = dir.join(format!("sine-{lambda}.csv"));
-        let mut text = String::from("x_m,z_m\n");
-        let dx = lambda / 40.0;
-        for i in 0..=((140.0 / dx) as usize) {
-            let x = -20.0 + i as f64 * dx;
-            text.push_str(&format!("{x},{}\n", a * (2.0 * PI * x / lambda).sin()));
-        }
-        std::fs::write(&file, text).map_err(|e| Error::write(&file, e))?;
-        let s = d / 0.79;
-        let base = crate::scenario::read_limited(&ctx.analysis("dong-1994"), 1 << 20)?;
-        let scenario = format!(
-            "{base}\n[[excitation]]\nkind = \"profile\"\nfile = {:?}\n",
-            file.display().to_string()
-        );
-        let set: Vec<String> = vec![
-            format!("track.sleeper_spacing_m={d}"),
-            "track.window=true".into(),
-            "track.end_margin_m=8".into(),
-            format!("pad.stiffness_n_per_m={}", 200e6 * s),
-            format!("pad.damping_n_s_per_m={}", 21.8e3 * s),
-            format!("sleeper.mass_kg={}", 50.0 * s),
-            format!("ballast_support.stiffness_n_per_m={}", 31.6e6 * s),
-            format!("ballast_support.damping_n_s_per_m={}", 21.8e3 * s),
-            "run.duration_s=0.6".into(),
-            "output.record_every=1".into(),
-            "run.start_position_m=5".into(),
-        ];
-        let sc = Scenario::from_toml_str(
-            &scenario.replace("sleepers = 100\n", ""),
-            &set,
-            "validation sine",
+        let sc = super::cases::dense_sine_track(
+            &ctx.analysis("dong-1994"),
+            d,
+            lambda,
+            a,
+            &dir.join(format!("sine-{lambda}.csv")),
         )?;
         let sim = sc.build()?;
         let v = sc.speed_m_per_s();
@@ -273,7 +198,7 @@ pub(super) fn one_wavelength(ctx: &Ctx) -> Result<Vec<Check>> {
         let t = out.history.column("time_s").unwrap_or_default();
         let p = out.history.column("contact_force_n_w1").unwrap_or_default();
         let k0 = t.partition_point(|&x| x <= 0.3);
-        let measured = amplitude(&t[k0..], &p[k0..], f);
+        let measured = sine_amplitude(&t[k0..], &p[k0..], f);
         let tr = transfer(&sim.system, v, &[f], 8)?;
         let predicted = tr.contact_force[0][0].sqrt() * a;
         checks.push(Check::new(

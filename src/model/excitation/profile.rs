@@ -305,6 +305,32 @@ pub struct Generation {
 }
 
 impl Generation {
+    /// A profile of `spectrum` kept between the wavelengths `band` (m),
+    /// `length_m` long from x = 0 at a spacing `spacing_m` (m), from `seed`
+    /// (stream 0): by the inverse FFT with random phases; set `method`,
+    /// `cosines` and `random_amplitudes` for the other forms.
+    pub fn new(
+        spectrum: Spectrum,
+        band: (f64, f64),
+        length_m: f64,
+        spacing_m: f64,
+        seed: u64,
+    ) -> Self {
+        Generation {
+            spectrum,
+            min_wavelength_m: band.0,
+            max_wavelength_m: band.1,
+            spacing_m,
+            length_m,
+            start_m: 0.0,
+            seed,
+            stream: 0,
+            method: Method::Fft,
+            cosines: 1000,
+            random_amplitudes: false,
+        }
+    }
+
     /// Check the values (fields named `prefix.<name>`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
