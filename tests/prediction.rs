@@ -4,7 +4,6 @@
 //! contact-force amplitude against `|T(V/λ)|` × the amplitude.
 mod common;
 
-
 use trackdyn::analysis::prediction::transfer;
 use trackdyn::scenario::Scenario;
 use trackdyn::signal::spectrum::sine_amplitude;

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::model::excitation::profile::{Generation, Method};
 use crate::model::excitation::roughness::Spectrum;
 use crate::plot::{Chart, Figure};
-use crate::report::validation::{Check, Tolerance};
+use crate::report::validation::{sig, Check, Tolerance};
 use crate::results::channel::Channel;
 use crate::results::spectra::SpectrumRecorder;
 use crate::scenario::Scenario;
@@ -24,6 +24,39 @@ use crate::signal::spectrum::{sine_amplitude, welch, welch_psd, Detrend, Scaling
 pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
     let seeds = if ctx.quick { 8 } else { 20 };
     let mut checks = Vec::new();
+    // Every named spectrum over its stated band, phases random (the FFT's
+    // amplitudes then give the band's variance up to the discretisation
+    // of the integral): 200 longest wavelengths long, 5 samples to the
+    // shortest.
+    for name in [
+        "fra1",
+        "fra2",
+        "fra3",
+        "fra4",
+        "fra5",
+        "fra6",
+        "german_low",
+        "german_high",
+        "iso3095",
+    ] {
+        let s = Spectrum::named(name)?;
+        let band = s.natural_band_m();
+        let g = Generation::new(s.clone(), band, 200.0 * band.1, band.0 / 5.0, 1);
+        g.validate("validate")?;
+        checks.push(Check::new(
+            spec(
+                "roughness",
+                &format!("{name}: rms of a profile over its stated band"),
+                "rms (m)",
+                SOURCES,
+            ),
+            g.generate().rms(),
+            Some(s.variance(band.0, band.1).sqrt()),
+            format!("√∫S(Ω) dΩ over {}–{} m", sig(band.0), sig(band.1)),
+            Tolerance::Relative { of: 0.01 },
+        ));
+    }
+    // Random amplitudes, and the direct sum of cosines: over seeds.
     for (name, band, amps, method) in [
         ("fra4", (1.524, 30.0), false, Method::Fft),
         ("german_low", (1.0, 80.0), true, Method::Fft),
@@ -44,7 +77,7 @@ pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
                 "roughness",
                 &format!("{name}, {method:?}, random amplitudes {amps}: rms over {seeds} profiles of 5 km"),
                 "rms (m)",
-                "the spectrum's formula (FRA: Hamid & Yang 1981; German: Zhai 2004)",
+                SOURCES,
             ),
             mean_sq.sqrt(),
             Some(target),
@@ -112,6 +145,10 @@ pub(super) fn roughness(ctx: &Ctx) -> Result<Outcome> {
         )],
     ))
 }
+
+/// Where the roughness spectra's formulas come from.
+const SOURCES: &str =
+    "the spectrum's formula (FRA: Hamid & Yang 1981; German: Zhai 2004; EN ISO 3095:2013 Fig. 2)";
 
 const WELCH_FIXTURE: &str = include_str!("../../../tests/fixtures/welch_scipy.json");
 
