@@ -93,6 +93,17 @@ fn kinds() -> Vec<(&'static str, Figure)> {
 
 #[test]
 fn every_chart_kind_passes_in_every_preset() {
+    // The SVG check on every kind, preset and title setting, and the PNG
+    // written and checked at its edges too: the slide preset and
+    // `--no-titles` once put ink within 0.3 mm of the canvas's edge, which
+    // only the PNG check sees.
+    let keep = std::env::var("TRACKDYN_KEEP_FIGURES").ok();
+    let base = keep
+        .clone()
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            std::env::temp_dir().join(format!("trackdyn-kinds-{}", std::process::id()))
+        });
     let mut failures = Vec::new();
     for preset in [Preset::Single, Preset::Double, Preset::Slide] {
         for titles in [true, false] {
@@ -100,24 +111,29 @@ fn every_chart_kind_passes_in_every_preset() {
                 titles,
                 ..FigureStyle::preset(preset)
             };
+            let dir = base.join(format!("{preset:?}-{titles}"));
+            let mut out =
+                trackdyn::plot::Styled::new(trackdyn::output::OutputDir::create(&dir).unwrap(), st);
             for (name, fig) in kinds() {
                 let svg = figure_svg(&fig, &st).unwrap();
-                if let Ok(dir) = std::env::var("TRACKDYN_KEEP_FIGURES") {
-                    let mut out = trackdyn::plot::Styled::new(
-                        trackdyn::output::OutputDir::create(
-                            &std::path::Path::new(&dir).join(format!("{name}-{preset:?}-{titles}")),
-                        )
-                        .unwrap(),
-                        st,
-                    );
-                    trackdyn::plot::render_figure(&fig, name, &mut out).unwrap();
-                    out.files.publish().unwrap();
-                }
                 for d in check_svg(&svg) {
                     failures.push(format!("{name} ({preset:?}, titles {titles}): {d}"));
                 }
+                trackdyn::plot::render_figure(&fig, name, &mut out).unwrap();
+            }
+            out.files.publish().unwrap();
+            let (files, defects) = trackdyn::plot::check::check_dir(&dir).unwrap();
+            assert_eq!(files, 2 * kinds().len());
+            for (f, d) in defects {
+                failures.push(format!(
+                    "{} ({preset:?}, titles {titles}): {d}",
+                    f.display()
+                ));
             }
         }
+    }
+    if keep.is_none() {
+        let _ = std::fs::remove_dir_all(&base);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -243,4 +259,45 @@ fn check_figures_names_the_defect_and_fails() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("1 defect in 2 figure files"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A run's own figures in the slide preset and without titles: the top
+/// tick label of the impact chart once reached the canvas's top edge
+/// without a title, and the slide preset's title and y label its top and
+/// left edges (ink within 0.3 mm, seen only in the PNGs).
+#[test]
+fn a_runs_figures_pass_in_the_slide_preset_and_without_titles() {
+    let base = std::env::temp_dir().join(format!("trackdyn-presets-{}", std::process::id()));
+    for (preset, titles) in [
+        ("slide", true),
+        ("slide", false),
+        ("double", false),
+        ("single", false),
+    ] {
+        let out = base.join(format!("{preset}-{titles}"));
+        let mut args = vec![
+            "run",
+            "analyses/zhai-1996.toml",
+            "--quiet",
+            "--figure",
+            preset,
+            "--out",
+        ];
+        args.push(out.to_str().unwrap());
+        if !titles {
+            args.push("--no-titles");
+        }
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (files, defects) = trackdyn::plot::check::check_dir(&out).unwrap();
+        assert!(files >= 10, "{files}");
+        assert!(defects.is_empty(), "{preset}, titles {titles}: {defects:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("warning: figure"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&base);
 }
