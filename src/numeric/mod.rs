@@ -22,6 +22,16 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
+/// `out[k] = dot(a, b(k))` for `k < out.len()`: one [`dot`] each (measured:
+/// a fused multi-partner loop is slower here, the compiler vectorising it
+/// across the partners with shuffles instead of along the values).
+#[inline(always)]
+pub fn dot_many<'a>(a: &[f64], b: impl Fn(usize) -> &'a [f64], out: &mut [f64]) {
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = dot(a, b(k));
+    }
+}
+
 /// Run `f` with faer's global parallelism sequential, then restore it.
 /// faer's parallel kernels (eigensolvers, factorisations) split their
 /// reductions by the thread count, so their last bits depend on it; results
@@ -44,4 +54,36 @@ pub use sci::{push_sci, sci};
 /// `(k + ½)/2⁵²` is exact in an f64 (53 bits), so it is never 0 or 1.
 pub fn open_unit(bits: u64) -> f64 {
     ((bits >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `dot_many` gives `dot`'s bits for every length around the chunk of
+    /// eight and every partner count.
+    #[test]
+    fn many_dots_are_dot_bit_for_bit() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            open_unit(state) - 0.5
+        };
+        for n in [0usize, 1, 7, 8, 9, 15, 16, 17, 100, 301] {
+            let a: Vec<f64> = (0..n).map(|_| next()).collect();
+            let bs: Vec<Vec<f64>> = (0..7)
+                .map(|_| (0..n).map(|_| next() * 1e3).collect())
+                .collect();
+            for m in 0..=bs.len() {
+                let refs: Vec<&[f64]> = bs[..m].iter().map(|b| b.as_slice()).collect();
+                let mut out = vec![f64::NAN; m];
+                dot_many(&a, |k| refs[k], &mut out);
+                for (o, b) in out.iter().zip(&refs) {
+                    assert_eq!(o.to_bits(), dot(&a, b).to_bits(), "n {n}, {m} partners");
+                }
+            }
+        }
+    }
 }

@@ -170,6 +170,42 @@ pub(crate) fn fold_into(src: &[f64], dst: &mut [f64], ns: usize) {
     }
 }
 
+/// `prod[h] = a[h] s[h]` and its fold into `dst` in one pass: the same
+/// products, added in the same order as [`fold_into`] of `prod`.
+#[inline(always)]
+pub(crate) fn product_fold_into(
+    a: &[f64],
+    s: &[f64],
+    prod: &mut [f64],
+    dst: &mut [f64],
+    ns: usize,
+) {
+    for (start, len, reversed, sign) in chunks(prod.len(), ns) {
+        let range = start..start + len;
+        let (part, a, s) = (&mut prod[range.clone()], &a[range.clone()], &s[range]);
+        if !reversed {
+            for (((o, d), a), s) in part.iter_mut().zip(dst[..len].iter_mut()).zip(a).zip(s) {
+                *o = a * s;
+                *d += sign * *o;
+            }
+        } else {
+            let l = len.min(ns - 1);
+            for (((o, d), a), s) in part[..l]
+                .iter_mut()
+                .zip(dst[ns - 1 - l..ns - 1].iter_mut().rev())
+                .zip(a)
+                .zip(s)
+            {
+                *o = a * s;
+                *d += sign * *o;
+            }
+            for ((o, a), s) in part[l..].iter_mut().zip(&a[l..]).zip(&s[l..]) {
+                *o = a * s;
+            }
+        }
+    }
+}
+
 /// `dst[h] = σ_h src[m(h)]` (the unfold), by contiguous chunks.
 #[inline(always)]
 pub(crate) fn unfold_from(src: &[f64], dst: &mut [f64], ns: usize) {

@@ -190,6 +190,30 @@ impl TrackSolver {
         }
     }
 
+    /// `bᵀ A⁻¹ b'` of `a` with each of `rest`, from the direct parts.
+    #[inline(always)]
+    pub fn flexibility_row(
+        &self,
+        direct: &[f64],
+        a: &WheelLoad,
+        rest: &[WheelLoad],
+        out: &mut [f64],
+    ) {
+        match self {
+            TrackSolver::Reference { op, .. } => op.flexibility_row(direct, a, rest, out),
+            TrackSolver::Pads { op, .. } => op.flexibility_row(direct, a, rest, out),
+        }
+    }
+
+    /// `s·(A⁻¹ r)_W` from its direct part `s·z_d`.
+    #[inline(always)]
+    pub fn rail_response_from(&self, direct: f64, load: &WheelLoad, zc: &[f64]) -> f64 {
+        match self {
+            TrackSolver::Reference { op, .. } => op.rail_response_from(direct, load, zc),
+            TrackSolver::Pads { op, .. } => op.rail_response_from(direct, load, zc),
+        }
+    }
+
     /// `s·(A⁻¹ r)_W` from `z_d = A_d⁻¹ r` and its amplitudes.
     #[inline(always)]
     pub fn rail_response(&self, s: &[f64], load: &WheelLoad, z_d: &[f64], zc: &[f64]) -> f64 {

@@ -24,7 +24,7 @@ use faer::{Mat, Side};
 
 use crate::error::{Error, Result};
 use crate::model::rail::ModeStiffness;
-use crate::numeric::dot;
+use crate::numeric::{dot, dot_many};
 
 use super::{Combination, Local, ModalTrack, TrackBasis};
 
@@ -423,15 +423,15 @@ impl ModalOperator {
                 let mut s = 0.0;
                 match t {
                     Local::Bed { sleeper, layer } => {
-                        let row = b.row(sleeper);
-                        for m in 0..ns {
-                            s += row[m] * x[off + m * nl + layer];
+                        let bed = x[off + layer..].iter().step_by(nl);
+                        for (r, xb) in b.row(sleeper).iter().zip(bed).take(ns) {
+                            s += r * xb;
                         }
                     }
                     Local::Rail(i) => {
-                        let row = b.row(i);
-                        for m in 0..ns {
-                            s += row[m] * (b.sqrt_c[m] * folded[m]);
+                        let rail = b.sqrt_c.iter().zip(folded.iter());
+                        for (r, (c, f)) in b.row(i).iter().zip(rail).take(ns) {
+                            s += r * (c * f);
                         }
                     }
                 }
@@ -500,11 +500,8 @@ impl ModalOperator {
     pub fn wheel_load(&self, s: &[f64], out: &mut WheelLoad) {
         let b = &self.basis;
         let (nc, ns) = (b.nc, b.ns);
-        for ((o, a), sh) in out.as_.iter_mut().zip(&self.ra).zip(&s[..nc]) {
-            *o = a * sh;
-        }
         out.t.iter_mut().for_each(|v| *v = 0.0);
-        b.fold(&out.as_, &mut out.t);
+        super::basis::product_fold_into(&self.ra, &s[..nc], &mut out.as_, &mut out.t, ns);
         for m in 0..ns {
             out.t[m] *= b.sqrt_c[m];
             out.u[m] = out.t[m] * self.denom_inv[m];
@@ -514,9 +511,8 @@ impl ModalOperator {
         if out.w.len() != r {
             out.w.resize(r, 0.0);
         }
-        for (k, ve) in self.ve.iter().enumerate() {
-            out.w[k] = dot(ve, &out.u);
-        }
+        let u = &out.u;
+        dot_many(u, |k| &self.ve[k], &mut out.w);
         if r > FEW_CORRECTIONS {
             out.hw.resize(r, 0.0);
             self.correction_amplitudes(&out.w, &mut out.hw);
@@ -527,7 +523,29 @@ impl ModalOperator {
     #[inline(always)]
     pub fn flexibility(&self, s: &[f64], a: &WheelLoad, bl: &WheelLoad) -> f64 {
         let direct = dot(&s[..self.basis.nc], &bl.as_);
-        let pad = dot(&a.t, &bl.u);
+        self.pair_flexibility(direct, dot(&a.t, &bl.u), a, bl)
+    }
+
+    /// [`Self::flexibility`] of `a` with each load of `rest` into `out`,
+    /// from the direct parts `direct[k] = s·(a∘s')` (computed beside other
+    /// products of `s` in one pass): the same bits.
+    #[inline(always)]
+    pub fn flexibility_row(
+        &self,
+        direct: &[f64],
+        a: &WheelLoad,
+        rest: &[WheelLoad],
+        out: &mut [f64],
+    ) {
+        dot_many(&a.t, |k| &rest[k].u, out);
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.pair_flexibility(direct[k], *o, a, &rest[k]);
+        }
+    }
+
+    /// `bᵀ A⁻¹ b'` from its direct part `s·(a∘s')` and pad part `t·u'`.
+    #[inline(always)]
+    fn pair_flexibility(&self, direct: f64, pad: f64, a: &WheelLoad, bl: &WheelLoad) -> f64 {
         let r = self.terms.len();
         let mut corr = 0.0;
         if r > FEW_CORRECTIONS {
@@ -546,7 +564,14 @@ impl ModalOperator {
     /// the correction enters through `Yᵀb = Vᵀ A_d⁻¹ b = w` of the load.
     #[inline(always)]
     pub fn rail_response(&self, s: &[f64], load: &WheelLoad, z_d: &[f64], zc: &[f64]) -> f64 {
-        let mut v = dot(&s[..self.basis.nc], &z_d[..self.basis.nc]);
+        let direct = dot(&s[..self.basis.nc], &z_d[..self.basis.nc]);
+        self.rail_response_from(direct, load, zc)
+    }
+
+    /// [`Self::rail_response`] from its direct part `s·z_d` (rail part).
+    #[inline(always)]
+    pub fn rail_response_from(&self, direct: f64, load: &WheelLoad, zc: &[f64]) -> f64 {
+        let mut v = direct;
         for p in 0..self.terms.len() {
             v += load.w[p] * zc[p];
         }
@@ -568,15 +593,10 @@ impl ModalOperator {
         let b = &self.basis;
         let (nc, ns, nl) = (b.nc, b.ns, b.layers);
         let off = b.bed_offset();
-        let sum = &mut sc.modes;
-        sum.iter_mut().for_each(|v| *v = 0.0);
         let cl = &mut sc.class;
         cl.iter_mut().for_each(|v| *v = 0.0);
         w.iter_mut().for_each(|v| *v = 0.0);
         for (k, pk) in p.iter().enumerate() {
-            for (sv, sh) in sum.iter_mut().zip(&shapes[k]) {
-                *sv += pk * sh;
-            }
             for (c, u) in cl.iter_mut().zip(&loads[k].u) {
                 *c += pk * u;
             }
@@ -591,20 +611,40 @@ impl ModalOperator {
             }
             cl[m] *= b.sqrt_c[m];
         }
-        // Rail: W_h += a_h (S_h − σ_h √c_m U_m), U_h += b_h (...).
+        // Rail: W_h += a_h (S_h − σ_h √c_m U_m), U_h += b_h (...), with
+        // S_h = Σ_k p_k s_kh summed block by block in registers (wheel by
+        // wheel from zero, as a running sum would: the same bits).
         let g = &mut sc.unfolded;
         b.unfold(cl, g);
         let (wpart, rest) = out.split_at_mut(nc);
         let upart = &mut rest[..nc];
-        for ((wp, up), ((sv, gv), (a, bb))) in wpart.iter_mut().zip(upart.iter_mut()).zip(
-            sum[..nc]
-                .iter()
-                .zip(&g[..nc])
-                .zip(self.ra.iter().zip(&self.rb)),
-        ) {
-            let f = sv - gv;
-            *wp += a * f;
-            *up += bb * f;
+        const B: usize = 16;
+        let mut start = 0;
+        while start < nc {
+            let len = B.min(nc - start);
+            let mut sv = [0.0f64; B];
+            for (k, pk) in p.iter().enumerate() {
+                let sh = &shapes[k][start..start + len];
+                for (v, s) in sv[..len].iter_mut().zip(sh) {
+                    *v += pk * s;
+                }
+            }
+            let range = start..start + len;
+            for ((wp, up), ((sv, gv), (a, bb))) in wpart[range.clone()]
+                .iter_mut()
+                .zip(upart[range.clone()].iter_mut())
+                .zip(
+                    sv[..len]
+                        .iter()
+                        .zip(&g[range.clone()])
+                        .zip(self.ra[range.clone()].iter().zip(&self.rb[range])),
+                )
+            {
+                let f = sv - gv;
+                *wp += a * f;
+                *up += bb * f;
+            }
+            start += len;
         }
     }
 

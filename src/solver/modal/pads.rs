@@ -35,7 +35,7 @@ use faer::Mat;
 
 use crate::error::{Error, Result};
 use crate::model::track::Track;
-use crate::numeric::dot;
+use crate::numeric::{dot, dot_many};
 
 use super::{Combination, TrackBasis, WheelLoad};
 
@@ -303,10 +303,33 @@ impl PadOperator {
         dot(&s[..self.basis.nc], &bl.as_) + dot(&a.w, &bl.hw)
     }
 
+    /// [`Self::flexibility`] of `a` with each load of `rest` into `out`,
+    /// from the direct parts `direct[k] = s·(a∘s')`: the same bits.
+    #[inline(always)]
+    pub fn flexibility_row(
+        &self,
+        direct: &[f64],
+        a: &WheelLoad,
+        rest: &[WheelLoad],
+        out: &mut [f64],
+    ) {
+        dot_many(&a.w, |k| &rest[k].hw, out);
+        for (o, d) in out.iter_mut().zip(direct) {
+            *o += d; // d + o: addition commutes bit for bit
+        }
+    }
+
     /// `s·(A⁻¹ r)_W` from `z_d = A₀⁻¹ r` and its amplitudes `zc`.
     #[inline(always)]
     pub fn rail_response(&self, s: &[f64], load: &WheelLoad, z_d: &[f64], zc: &[f64]) -> f64 {
-        dot(&s[..self.basis.nc], &z_d[..self.basis.nc]) + dot(&load.w, zc)
+        let direct = dot(&s[..self.basis.nc], &z_d[..self.basis.nc]);
+        self.rail_response_from(direct, load, zc)
+    }
+
+    /// [`Self::rail_response`] from its direct part `s·z_d` (rail part).
+    #[inline(always)]
+    pub fn rail_response_from(&self, direct: f64, load: &WheelLoad, zc: &[f64]) -> f64 {
+        direct + dot(&load.w, zc)
     }
 
     /// `out += A₀⁻¹ Σ_k p_k b_k`; its weights `Σ_k p_k w_k` into `w`.

@@ -95,6 +95,9 @@ pub struct ModalTrack {
     /// points), and its rail terms as a class vector (`coef √c_m Ĉ[i,m]`).
     bed_rows: Vec<Vec<f64>>,
     rail_rows: Vec<Option<Vec<f64>>>,
+    /// `bed_k[m]` then `bed_c[m]` for every class, one contiguous array
+    /// (2 L² per class) for the internal force.
+    bed_kc: Vec<f64>,
     /// Gravity load in solver coordinates.
     pub gravity: Vec<f64>,
 }
@@ -323,6 +326,11 @@ impl ModalTrack {
             .iter()
             .map(|c| functional_rows(&basis, &c.terms))
             .unzip();
+        let bed_kc = bed_k
+            .iter()
+            .zip(&bed_c)
+            .flat_map(|(k, c)| k.iter().chain(c).copied())
+            .collect();
         Ok(ModalTrack {
             mass_w: track.rail.mass_w,
             mass_u: track.rail.mass_u,
@@ -338,6 +346,7 @@ impl ModalTrack {
             corrections,
             bed_rows,
             rail_rows,
+            bed_kc,
             gravity,
             basis,
         })
@@ -379,12 +388,12 @@ impl ModalTrack {
     /// Bed blocks of the internal force, L fixed.
     #[inline(always)]
     fn bed_force<const L: usize>(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
-        for (m, (o, (xm, vm))) in out
-            .chunks_exact_mut(L)
-            .zip(x.chunks_exact(L).zip(v.chunks_exact(L)))
-            .enumerate()
-        {
-            let (k, c) = (&self.bed_k[m], &self.bed_c[m]);
+        for (o, ((xm, vm), kc)) in out.chunks_exact_mut(L).zip(
+            x.chunks_exact(L)
+                .zip(v.chunks_exact(L))
+                .zip(self.bed_kc.chunks_exact(2 * L * L)),
+        ) {
+            let (k, c) = kc.split_at(L * L);
             for p in 0..L {
                 let mut f = 0.0;
                 for q in 0..L {

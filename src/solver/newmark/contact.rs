@@ -7,11 +7,15 @@ use crate::error::{Error, Result};
 use crate::model::contact::Hertz;
 
 /// Scratch of the contact solve for n_w wheels: the Jacobian (row-major),
-/// the residual and the Newton step.
+/// the residual, the Newton step, the compressions and their forces and
+/// tangents (no allocation per iteration).
 pub(super) struct Scratch {
     jac: Vec<f64>,
     res: Vec<f64>,
     step: Vec<f64>,
+    d: Vec<f64>,
+    force: Vec<f64>,
+    tang: Vec<f64>,
 }
 
 impl Scratch {
@@ -20,6 +24,9 @@ impl Scratch {
             jac: vec![0.0; nw * nw],
             res: vec![0.0; nw],
             step: vec![0.0; nw],
+            d: vec![0.0; nw],
+            force: vec![0.0; nw],
+            tang: vec![0.0; nw],
         }
     }
 }
@@ -39,13 +46,22 @@ pub(super) fn solve(
     sc: &mut Scratch,
 ) -> Result<Vec<f64>> {
     let nw = c.len();
-    let mut d: Vec<f64> = c.to_vec();
     let tol = p.contact_tolerance * force_scale;
     let iterations = p.max_iterations.max(1);
-    let Scratch { jac, res, step } = sc;
+    let Scratch {
+        jac,
+        res,
+        step,
+        d,
+        force,
+        tang,
+    } = sc;
+    d.copy_from_slice(c);
     for it in 0..iterations {
-        let force: Vec<f64> = d.iter().map(|&x| h.force(x)).collect();
-        let tang: Vec<f64> = d.iter().map(|&x| h.tangent(x)).collect();
+        for ((fo, ta), &x) in force.iter_mut().zip(tang.iter_mut()).zip(d.iter()) {
+            *fo = h.force(x);
+            *ta = h.tangent(x);
+        }
         for j in 0..nw {
             res[j] = d[j] - c[j];
             for k in 0..nw {
@@ -96,9 +112,16 @@ pub(super) fn solve(
 #[inline(always)]
 pub(super) fn solve_small(a: &mut [f64], b: &mut [f64], x: &mut [f64], n: usize) {
     for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .unwrap_or(col);
+        // The largest |a| in the column, the last of equals (as `max_by`).
+        let mut piv = col;
+        let mut best = a[col * n + col].abs();
+        for i in col + 1..n {
+            let v = a[i * n + col].abs();
+            if v.total_cmp(&best) != std::cmp::Ordering::Less {
+                piv = i;
+                best = v;
+            }
+        }
         if piv != col {
             for k in 0..n {
                 a.swap(col * n + k, piv * n + k);

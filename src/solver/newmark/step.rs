@@ -12,7 +12,7 @@ use super::{contact, NewmarkParams, SolverState, MAX_WHEEL_LIFT_M};
 pub const MAX_WHEELS: usize = 256;
 use crate::error::{Error, Result};
 use crate::model::system::System;
-use crate::numeric::dot;
+use crate::numeric::{dot, dot_many};
 use crate::solver::modal::{Combination, ModalTrack, SolverForm, TrackSolver, WheelLoad};
 use crate::solver::window::EndCorrection;
 use crate::solver::State;
@@ -55,6 +55,8 @@ pub(crate) struct Work {
     fmat: Vec<f64>,
     flex: Vec<f64>,
     rail_acc: Vec<f64>,
+    /// The products of one wheel's shapes in one pass (n_w + 2).
+    direct: Vec<f64>,
     end_e: Vec<f64>,
     end_g: Vec<f64>,
     contact: contact::Scratch,
@@ -204,6 +206,7 @@ impl Work {
             fmat: vec![0.0; nw * nw],
             flex: vec![0.0; nw * nw],
             rail_acc: vec![0.0; nw],
+            direct: vec![0.0; nw + 2],
             end_e: vec![0.0; nw * nw],
             end_g: vec![0.0; nw],
             contact: contact::Scratch::new(nw),
@@ -390,14 +393,27 @@ fn advance_any(
     for j in 0..nw {
         let wd = veh.wheel_dofs[j];
         let sh = &w.shapes[j];
-        rail[j] = dot(sh, &s.x[nv..nv + nc]);
-        rail_acc[j] = w.op.rail_response(sh, &w.loads[j], &w.z, &w.zc);
+        // One pass over s_j: the rail s_j·x_W, the rail response s_j·z_W
+        // and the direct parts s_j·(a∘s_k) of b_jᵀ A⁻¹ b_k, k ≥ j.
+        let (x_rail, z_rail, loads) = (&s.x[nv..nv + nc], &w.z[..nc], &w.loads);
+        let direct = &mut w.direct[..2 + nw - j];
+        dot_many(
+            sh,
+            |k| match k {
+                0 => x_rail,
+                1 => z_rail,
+                _ => &loads[j + k - 2].as_,
+            },
+            direct,
+        );
+        rail[j] = direct[0];
+        rail_acc[j] = w.op.rail_response_from(direct[1], &w.loads[j], &w.zc);
         cvec[j] = s.x[wd] - rail[j] - depth[j] + bdt2 * (av0[wd] - rail_acc[j]);
-        for k in j..nw {
-            // b_jᵀ A⁻¹ b_k (symmetric in j, k).
-            let f = w.op.flexibility(sh, &w.loads[j], &w.loads[k]);
-            flex[j * nw + k] = f;
-            flex[k * nw + j] = f;
+        // b_jᵀ A⁻¹ b_k (symmetric in j, k).
+        let row = &mut flex[j * nw + j..(j + 1) * nw];
+        w.op.flexibility_row(&direct[2..], &w.loads[j], &w.loads[j..], row);
+        for k in j + 1..nw {
+            flex[k * nw + j] = flex[j * nw + k];
         }
     }
     // The rail under each wheel moves by βΔt² s_j·a_W, and
