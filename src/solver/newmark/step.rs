@@ -261,9 +261,10 @@ impl Work {
 /// at t1.
 ///
 /// On an x86-64 processor with AVX2 the step runs as compiled for it (the
-/// kernels it calls are inlined into that copy): about 1.2 × faster, and
-/// the same bytes, since the compiler neither reassociates floating-point
-/// sums nor fuses a multiply and an add unasked (user guide, "Performance").
+/// kernels it calls are inlined into that copy): 1.05–1.2 × faster by the
+/// processor, and the same bytes, since the compiler neither reassociates
+/// floating-point sums nor fuses a multiply and an add unasked (user guide,
+/// "Performance").
 #[allow(clippy::too_many_arguments)]
 pub(super) fn advance(
     sys: &System,
