@@ -7,6 +7,7 @@
 mod common;
 
 use trackdyn::analysis::impact::first_positive_peak;
+use trackdyn::jobs::validate::cases::rms_after;
 
 const REFINED: [&str; 2] = ["run.dt_s=2.5e-6", "track.modes_per_bay=8"];
 
@@ -32,17 +33,8 @@ fn rough_rms(set: &[&str]) -> f64 {
     all.extend_from_slice(set);
     let out = common::run("rough-track-fra4", &all);
     let t = out.history.column("time_s").unwrap();
-    let p: Vec<f64> = out
-        .history
-        .column("contact_force_n_w4")
-        .unwrap()
-        .into_iter()
-        .zip(&t)
-        .filter(|(_, &t)| t > 0.3)
-        .map(|(p, _)| p)
-        .collect();
-    let m = p.iter().sum::<f64>() / p.len() as f64;
-    (p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / p.len() as f64).sqrt()
+    let p = out.history.column("contact_force_n_w4").unwrap();
+    rms_after(&t, &p, 0.3)
 }
 
 #[test]

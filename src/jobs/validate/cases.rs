@@ -194,3 +194,44 @@ pub fn dense_sine_track(
         "dense track",
     )
 }
+
+/// The rms about its mean of `x` over the samples with `t > t0`: the
+/// rough-track convergence measure (the contact force once the run has
+/// settled). NaN when no sample is left.
+pub fn rms_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
+    let p: Vec<f64> = x
+        .iter()
+        .zip(t)
+        .filter(|(_, &t)| t > t0)
+        .map(|(p, _)| *p)
+        .collect();
+    let m = p.iter().sum::<f64>() / p.len() as f64;
+    (p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / p.len() as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sine of amplitude 2 over whole periods has rms √2; the samples up
+    /// to `t0` (here a spike) are left out.
+    #[test]
+    fn rms_after_is_the_rms_of_the_settled_part() {
+        // 3000 samples after t0 = 1 s: 30 whole periods at 100 a period.
+        let n = 4001;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / 1000.0).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t <= 1.0 {
+                    1e6
+                } else {
+                    5.0 + 2.0 * (2.0 * std::f64::consts::PI * 10.0 * t).sin()
+                }
+            })
+            .collect();
+        let r = rms_after(&t, &x, 1.0);
+        assert!((r - 2f64.sqrt()).abs() < 1e-9, "{r}");
+        assert!(rms_after(&t, &x, 10.0).is_nan());
+    }
+}

@@ -1,7 +1,7 @@
 //! The numerics behind the defaults: convergence in Δt, rail modes per bay
 //! and window length; energy conservation; determinism across threads.
 
-use super::cases::energy_drift;
+use super::cases::{energy_drift, rms_after};
 use super::spec;
 use super::{Ctx, Outcome};
 use crate::analysis::impact::first_positive_peak;
@@ -51,17 +51,8 @@ pub(super) fn convergence(ctx: &Ctx) -> Result<Outcome> {
         all.extend_from_slice(set);
         let out = ctx.run("rough-track-fra4", &all)?;
         let t = out.history.column("time_s").unwrap_or_default();
-        let p: Vec<f64> = out
-            .history
-            .column("contact_force_n_w4")
-            .unwrap_or_default()
-            .into_iter()
-            .zip(&t)
-            .filter(|(_, &t)| t > 0.3)
-            .map(|(p, _)| p)
-            .collect();
-        let m = p.iter().sum::<f64>() / p.len() as f64;
-        Ok((p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / p.len() as f64).sqrt())
+        let p = out.history.column("contact_force_n_w4").unwrap_or_default();
+        Ok(rms_after(&t, &p, 0.3))
     };
     let mut checks = vec![
         Check::new(
