@@ -181,15 +181,6 @@ impl TrackSolver {
         }
     }
 
-    /// `bᵀ A⁻¹ b'`.
-    #[inline(always)]
-    pub fn flexibility(&self, s: &[f64], a: &WheelLoad, b: &WheelLoad) -> f64 {
-        match self {
-            TrackSolver::Reference { op, .. } => op.flexibility(s, a, b),
-            TrackSolver::Pads { op, .. } => op.flexibility(s, a, b),
-        }
-    }
-
     /// `bᵀ A⁻¹ b'` of `a` with each of `rest`, from the direct parts.
     #[inline(always)]
     pub fn flexibility_row(
@@ -211,15 +202,6 @@ impl TrackSolver {
         match self {
             TrackSolver::Reference { op, .. } => op.rail_response_from(direct, load, zc),
             TrackSolver::Pads { op, .. } => op.rail_response_from(direct, load, zc),
-        }
-    }
-
-    /// `s·(A⁻¹ r)_W` from `z_d = A_d⁻¹ r` and its amplitudes.
-    #[inline(always)]
-    pub fn rail_response(&self, s: &[f64], load: &WheelLoad, z_d: &[f64], zc: &[f64]) -> f64 {
-        match self {
-            TrackSolver::Reference { op, .. } => op.rail_response(s, load, z_d, zc),
-            TrackSolver::Pads { op, .. } => op.rail_response(s, load, z_d, zc),
         }
     }
 
