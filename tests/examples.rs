@@ -40,12 +40,20 @@ fn example1_dong_sleeper_passing_period_and_mean_force() {
         hertz * 1e3
     );
     assert!(common::rel(diff, hertz) < 0.01);
-    // summary.json's statistics (statrs) against a direct computation.
+    // summary.json's statistics against a direct computation: the sample
+    // standard deviation, and the 99th percentile as numpy.percentile takes
+    // it (linear between the order statistics at (n − 1) 0.99).
     let n = p.len() as f64;
     let m = p.iter().sum::<f64>() / n;
     let sd = (p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt();
     assert!(common::rel(out.summary.contact_force_std_n[0], sd) < 1e-9);
     let p99 = out.summary.contact_force_p99_n[0];
+    let mut sorted = p.clone();
+    sorted.sort_by(f64::total_cmp);
+    let h = (n - 1.0) * 0.99;
+    let lo = sorted[h.floor() as usize];
+    let numpy = lo + (h - h.floor()) * (sorted[h.floor() as usize + 1] - lo);
+    assert!(common::rel(p99, numpy) < 1e-12, "{p99} against {numpy}");
     let below = p.iter().filter(|&&x| x <= p99).count() as f64 / n;
     assert!((0.985..=0.995).contains(&below), "{below}");
     // The force does fluctuate with the sleeper passing (not a flat line).

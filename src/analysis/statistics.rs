@@ -57,20 +57,7 @@ pub struct Summary {
     pub gumbel: Option<Fit>,
 }
 
-/// Percentile `p` (%) of sorted `x`, linear between order statistics.
-pub fn percentile(sorted: &[f64], p: f64) -> f64 {
-    let n = sorted.len();
-    if n == 1 {
-        return sorted[0];
-    }
-    let h = (n - 1) as f64 * p / 100.0;
-    let (i, f) = (h.floor() as usize, h - h.floor());
-    if i + 1 >= n {
-        sorted[n - 1]
-    } else {
-        sorted[i] + f * (sorted[i + 1] - sorted[i])
-    }
-}
+pub use crate::signal::order::percentile;
 
 /// Maximum-likelihood Gumbel (largest value) fit: the scale solves
 /// `β = x̄ − Σ x e^{−x/β} / Σ e^{−x/β}` (Newton from the moment estimate

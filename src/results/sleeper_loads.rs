@@ -199,8 +199,8 @@ impl SleeperLoadRecorder {
     }
 }
 
-/// Mean, sample standard deviation, 95th percentile (linear between order
-/// statistics) and maximum; None for no values.
+/// Mean, sample standard deviation, 95th percentile
+/// ([`crate::signal::order::percentile`]) and maximum; None for no values.
 fn statistics(x: &[f64]) -> Option<LoadStatistics> {
     if x.is_empty() {
         return None;
@@ -214,13 +214,7 @@ fn statistics(x: &[f64]) -> Option<LoadStatistics> {
     };
     let mut s = x.to_vec();
     s.sort_by(f64::total_cmp);
-    let h = (n - 1.0) * 0.95;
-    let (i, f) = (h.floor() as usize, h - h.floor());
-    let p95 = if i + 1 < s.len() {
-        s[i] + f * (s[i + 1] - s[i])
-    } else {
-        s[s.len() - 1]
-    };
+    let p95 = crate::signal::order::percentile(&s, 95.0);
     Some(LoadStatistics {
         mean,
         std,

@@ -74,9 +74,9 @@ impl ContactStats {
     }
 
     /// Sample standard deviation (n − 1) of every recorded sample and 99th
-    /// percentile (statrs) of the kept ones, of each wheel's contact force, N.
+    /// percentile ([`crate::signal::order::percentile`], numpy's convention)
+    /// of the kept ones, of each wheel's contact force, N.
     pub fn std_and_p99(&self) -> (Vec<f64>, Vec<f64>) {
-        use statrs::statistics::{Data, OrderStatistics};
         self.recorded
             .iter()
             .zip(&self.welford)
@@ -86,7 +86,7 @@ impl ContactStats {
                 } else {
                     0.0
                 };
-                let p99 = Data::new(p.clone()).percentile(99);
+                let p99 = crate::signal::order::percentile_of(p, 99.0);
                 (if std.is_finite() { std } else { 0.0 }, p99)
             })
             .unzip()
