@@ -260,9 +260,9 @@ impl Newmark {
                 next_modal.as_ref(),
             )?;
             self.sys.track_origin += w.bay();
-            if let Some(t) = next {
+            if let (Some(t), Some(modal)) = (next, next_modal) {
                 self.sys.track = t;
-                self.work = self.work.rebuilt(&self.sys, &self.p)?;
+                self.work = self.work.rebuilt(&self.sys, &self.p, modal)?;
             }
             let basis = &self.work.track.basis;
             if self.work.physical_bed() {

@@ -75,11 +75,17 @@ impl Work {
         self.op.physical_bed()
     }
 
-    /// The work of the same run on `sys`'s (new) track: the factorisations
-    /// made again, the run's end correction, pending impulses and step
-    /// count kept.
-    pub(super) fn rebuilt(&mut self, sys: &System, p: &NewmarkParams) -> Result<Work> {
-        let mut w = Work::new(sys, p)?;
+    /// The work of the same run on `sys`'s (new) track, whose modal form
+    /// `track` the caller has built already (the window's shift needs it
+    /// first): the factorisations made again, the run's end correction,
+    /// pending impulses and step count kept.
+    pub(super) fn rebuilt(
+        &mut self,
+        sys: &System,
+        p: &NewmarkParams,
+        track: ModalTrack,
+    ) -> Result<Work> {
+        let mut w = Work::with_track(sys, p, track)?;
         w.end = self.end.take();
         w.pending_impulses = std::mem::take(&mut self.pending_impulses);
         w.steps_done = self.steps_done;
@@ -136,12 +142,16 @@ impl Work {
     }
 
     pub(super) fn new(sys: &System, p: &NewmarkParams) -> Result<Self> {
+        Self::with_track(sys, p, ModalTrack::new(&sys.track)?)
+    }
+
+    /// [`Work::new`] with `sys.track`'s modal form given.
+    fn with_track(sys: &System, p: &NewmarkParams, track: ModalTrack) -> Result<Self> {
         let c = Combination {
             mass: 1.0,
             damping: p.gamma * p.dt,
             stiffness: p.beta * p.dt * p.dt,
         };
-        let track = ModalTrack::new(&sys.track)?;
         let mut op = TrackSolver::new(&sys.track, &track, c, SolverForm::from_env())?;
         let gaps = GapWork::new(&sys.track, &track.basis, &mut op)?;
         let veh = &sys.vehicle;
