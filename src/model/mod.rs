@@ -30,6 +30,7 @@ pub mod system;
 pub mod track;
 pub mod train;
 pub mod variation;
+pub mod vehicle;
 pub mod wagon;
 
 use std::sync::Arc;
@@ -44,7 +45,8 @@ use rail::{ModalRail, RailSpec};
 use rules::{finite, non_negative, note};
 use system::System;
 use track::{Track, TrackSpec};
-use wagon::{SingleWheelSpec, VehicleSpec, WagonSpec};
+use vehicle::VehicleSpec;
+use wagon::{SingleWheelSpec, WagonSpec};
 
 /// Every physical parameter of a wagon–track model. Exactly one of
 /// `wagon` and `single_wheel` is given; the bed tables of `support` match

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::wagon::{intern, Suspension, Vehicle, VehicleSpec, WagonSpec};
+use super::wagon::{intern, Suspension, Vehicle, WagonSpec};
 use crate::error::{Error, Result};
 
 /// One vehicle of a train (`[[train]]`, the leading vehicle first): a
@@ -68,60 +68,6 @@ impl CouplerSpec {
             }
         }
         Ok(())
-    }
-}
-
-impl VehicleSpec {
-    /// The train of `train` from the `types` (field names
-    /// `train[k].…`): each vehicle's type with its `set` values applied.
-    pub fn train(
-        train: &[TrainVehicleSpec],
-        types: &BTreeMap<String, WagonSpec>,
-    ) -> Result<VehicleSpec> {
-        let mut out = Vec::with_capacity(train.len());
-        for (k, t) in train.iter().enumerate() {
-            let prefix = format!("train[{k}]");
-            let base = types.get(&t.kind).ok_or_else(|| {
-                Error::invalid(
-                    format!("{prefix}.type"),
-                    &t.kind,
-                    format!(
-                        "must name a table of [vehicle_types] (given: {})",
-                        types.keys().cloned().collect::<Vec<_>>().join(", ")
-                    ),
-                )
-            })?;
-            let mut value = serde_json::to_value(base)
-                .map_err(|e| Error::invalid(&prefix, &t.kind, e.to_string()))?;
-            for (key, v) in &t.set {
-                let obj = value.as_object_mut().expect("a wagon table is an object");
-                if !obj.contains_key(key) && !WAGON_OPTIONAL_KEYS.contains(&key.as_str()) {
-                    return Err(Error::invalid(
-                        format!("{prefix}.set"),
-                        key,
-                        format!(
-                            "is not a [wagon] key; one of: {}",
-                            obj.keys().cloned().collect::<Vec<_>>().join(", ")
-                        ),
-                    ));
-                }
-                obj.insert(key.clone(), serde_json::json!(v));
-            }
-            let w: WagonSpec = serde_json::from_value(value)
-                .map_err(|e| Error::invalid(format!("{prefix}.set"), "-", e.to_string()))?;
-            if let Some(c) = &t.coupler {
-                if k == 0 {
-                    return Err(Error::invalid(
-                        format!("{prefix}.coupler"),
-                        "a coupler",
-                        "the leading vehicle has none ahead: give a coupler on a trailing vehicle (it couples it to the one before it)",
-                    ));
-                }
-                c.validate(&format!("{prefix}.coupler"))?;
-            }
-            out.push((w, t.length_m, t.coupler));
-        }
-        Ok(VehicleSpec::Train(out))
     }
 }
 
@@ -256,10 +202,6 @@ impl Vehicle {
         self
     }
 }
-
-/// `[wagon]` keys that may be absent from a type's table (defaults apply)
-/// and can still be set per vehicle.
-const WAGON_OPTIONAL_KEYS: [&str; 1] = ["static_wheel_load_n"];
 
 /// The name without a train's vehicle tag (`v2.body_bounce` →
 /// `body_bounce`).

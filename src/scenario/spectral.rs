@@ -10,7 +10,7 @@ use crate::analysis::spectrum::dominant_frequency;
 use crate::error::Result;
 use crate::model::excitation::roughness::Spectrum;
 use crate::model::excitation::ExcitationSpec;
-use crate::model::wagon::VehicleSpec;
+use crate::model::vehicle::VehicleSpec;
 
 impl Scenario {
     /// The spectral inputs of this scenario.
