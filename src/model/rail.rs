@@ -206,6 +206,14 @@ impl ModalRail {
         self.stiffness[h]
     }
 
+    /// [`Self::deflection_shapes`] at `x` (m) in a new vector of the N_c
+    /// mode shapes.
+    pub fn shapes_at(&self, x: f64) -> Vec<f64> {
+        let mut s = vec![0.0; self.n_modes()];
+        self.deflection_shapes(x, &mut s);
+        s
+    }
+
     /// Deflection mode shapes `sin(k_h x)` for all h, written into `out`.
     /// The first eight come from the Chebyshev recurrence
     /// `sin((h+1)θ) = 2cosθ sin(hθ) − sin((h−1)θ)`; each further block of

@@ -567,14 +567,7 @@ impl StaticTrack {
     fn flexibility(&self, x: &[f64], g: &mut [f64]) {
         let n = x.len();
         let nc = self.rail.n_modes();
-        let shapes: Vec<Vec<f64>> = x
-            .iter()
-            .map(|&xi| {
-                let mut s = vec![0.0; nc];
-                self.rail.deflection_shapes(xi, &mut s);
-                s
-            })
-            .collect();
+        let shapes: Vec<Vec<f64>> = x.iter().map(|&xi| self.rail.shapes_at(xi)).collect();
         let mut r = vec![0.0; self.modal.n_dofs()];
         let mut sc = Scratch::new(&self.modal.basis);
         for k in 0..n {
@@ -588,9 +581,7 @@ impl StaticTrack {
     /// Gravity deflection of the rail at `x` (m).
     fn rail_gravity(&self, x: f64) -> f64 {
         let nc = self.rail.n_modes();
-        let mut s = vec![0.0; nc];
-        self.rail.deflection_shapes(x, &mut s);
-        crate::numeric::dot(&s, &self.gravity[..nc])
+        crate::numeric::dot(&self.rail.shapes_at(x), &self.gravity[..nc])
     }
 
     /// Gravity displacement of bed layer `l` of cell `i` (m).

@@ -234,8 +234,7 @@ pub fn track_receptance(track: &Track, points: &[TrackPoint], freqs: &[f64]) -> 
                     let x = op.solve_rail_load(&sh);
                     match p.response {
                         Response::Rail(xr) => {
-                            let mut s = vec![0.0; nc];
-                            track.rail.deflection_shapes(xr, &mut s);
+                            let s = track.rail.shapes_at(xr);
                             (0..nc).map(|h| x[h] * s[h]).sum()
                         }
                         Response::Sleeper(i) => x[track.sleeper_index(i)],
@@ -260,16 +259,8 @@ pub fn track_transfer(
 ) -> Vec<Vec<C64>> {
     let nc = track.n_modes();
     let shapes = sleeper_shapes(track);
-    let at_responses: Vec<Vec<f64>> = responses
-        .iter()
-        .map(|&x| {
-            let mut s = vec![0.0; nc];
-            track.rail.deflection_shapes(x, &mut s);
-            s
-        })
-        .collect();
-    let mut load = vec![0.0; nc];
-    track.rail.deflection_shapes(force_at, &mut load);
+    let at_responses: Vec<Vec<f64>> = responses.iter().map(|&x| track.rail.shapes_at(x)).collect();
+    let load = track.rail.shapes_at(force_at);
     let per_freq: Vec<Vec<C64>> = freqs
         .par_iter()
         .map(|&f| {
