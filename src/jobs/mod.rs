@@ -455,20 +455,19 @@ impl Receptance {
             .estimate_receptance(self.points + 24 * crate::analysis::decay::BAND_SAMPLES)
     }
 
-    /// The EN 15461 decay rate in the bands from
+    /// The EN 15461 decay rate of `track` (gaps fixed in their static
+    /// state) in the bands from
     /// [`DECAY_F_MIN_HZ`] (or the grid's f_min) to the grid's f_max or the
     /// resolved frequency, whichever is lower. Without `decay_from_m`, a
     /// track too short for it is a warning, not an error.
     fn decay_rate(
         &self,
-        sim: &Simulation,
+        track: &crate::model::track::Track,
         grid: (f64, f64, usize),
         resolved: f64,
         warnings: &mut Vec<String>,
     ) -> Result<Option<crate::analysis::decay::TrackDecay>> {
         use crate::analysis::decay::{TrackDecay, EN15461_SPANS};
-        let settled = crate::analysis::settled::about_statics(&sim.system)?;
-        let track = &settled.track;
         let at = self
             .decay_from_m
             .unwrap_or_else(|| TrackDecay::default_excitation(track));
@@ -535,8 +534,11 @@ impl Receptance {
                 sim.system.track.rail.highest_bending_frequency_hz()
             ));
         }
-        let res = ReceptanceAnalysis::compute_at(&sim.system, grid, self.at_m)?;
-        let decay = self.decay_rate(&sim, grid, resolved, &mut warnings)?;
+        // Over gaps, the linear system about the static state: its static
+        // solve done once for both analyses.
+        let settled = crate::analysis::settled::about_statics(&sim.system)?;
+        let res = ReceptanceAnalysis::compute_at(&settled, grid, self.at_m)?;
+        let decay = self.decay_rate(&settled.track, grid, resolved, &mut warnings)?;
         let summary = report::receptance::write(
             &report::heading(&sim.title, &sim.subtitle),
             &res,
