@@ -248,6 +248,68 @@ fn a_consist_of_loaded_and_empty_wagons_has_each_vehicle_s_static_loads() {
     }
 }
 
+/// The named modes of a loaded and an empty wagon name each vehicle's own
+/// (the lowest mode of a kind per set of vehicles): the body bounce of
+/// each, at the frequency of that wagon alone on the same track (the
+/// vehicles 15 m apart share only the track's quasi-static deflection at a
+/// few Hz), the empty one's higher (its body 26 % of the loaded one's mass
+/// on the same suspension).
+#[test]
+fn a_loaded_and_an_empty_wagon_each_have_their_named_body_modes() {
+    let text = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
+    );
+    let set = vec!["track.sleepers=140".to_string()];
+    let train = trackdyn::scenario::Scenario::from_toml_str(&text, &set, "consist")
+        .unwrap()
+        .build()
+        .unwrap();
+    let named = |sys: &trackdyn::model::system::System| {
+        trackdyn::analysis::modes::ModalAnalysis::compute(sys, 20.0, false)
+            .unwrap()
+            .named()
+    };
+    let modes = named(&train.system);
+    let find = |label: &str| {
+        modes
+            .iter()
+            .find(|m| m.label == label)
+            .unwrap_or_else(|| panic!("{label} not named: {modes:?}"))
+            .frequency_hz
+    };
+    for (label, wheel_load) in [
+        ("car body bounce (v1)", "82000"),
+        ("car body bounce (v2)", "40000"),
+        ("car body pitch (v1)", "82000"),
+        ("car body pitch (v2)", "40000"),
+    ] {
+        let alone = common::load(
+            "newton-clark-1979",
+            &[
+                "track.sleepers=140",
+                &format!("wagon.static_wheel_load_n={wheel_load}"),
+            ],
+        )
+        .build()
+        .unwrap();
+        let base = label.split(" (").next().unwrap();
+        let f_alone = named(&alone.system)
+            .iter()
+            .find(|m| m.label == base)
+            .unwrap()
+            .frequency_hz;
+        let f = find(label);
+        eprintln!("{label}: {f:.4} Hz in the train, {f_alone:.4} Hz alone");
+        assert!((f / f_alone - 1.0).abs() < 1e-3, "{label}: {f} {f_alone}");
+    }
+    assert!(find("car body bounce (v2)") > 1.5 * find("car body bounce (v1)"));
+    // One of each kind per vehicle set: no label twice.
+    for (k, m) in modes.iter().enumerate() {
+        assert!(modes[..k].iter().all(|o| o.label != m.label), "{modes:?}");
+    }
+}
+
 /// Zhai's wagon (Example 4's dipped joint) leading a second, identical
 /// wagon whose body centre is 14 m behind (its leading wheel 2.1 m behind
 /// the leading wagon's rear wheel) against the same wagon alone: the
@@ -303,6 +365,20 @@ fn the_leading_vehicle_on_a_dipped_joint_runs_as_the_wagon_alone() {
     assert_eq!(row.p1_n, Some(p1b));
     assert_eq!(b.summary.axles.len(), 8);
     assert!(a.summary.axles.is_empty());
+    // The console names the axles as the table does, leading first; one
+    // vehicle keeps `wheel 1` (the rearmost) to `wheel 4`.
+    let lines = trackdyn::report::run::wheel_lines(&b);
+    let names: Vec<&str> = lines.iter().map(|l| l.split(':').next().unwrap()).collect();
+    let table: Vec<String> = b.summary.axles.iter().map(|r| r.wheel.clone()).collect();
+    assert_eq!(names[0], "v1a4 (leading)");
+    assert_eq!(names[1..], table[1..]);
+    assert!(lines[0].contains(&format!(
+        "max {:.1} kN",
+        b.summary.axles[0].max_contact_force_n / 1e3
+    )));
+    let alone = trackdyn::report::run::wheel_lines(&a);
+    assert_eq!(alone[0].split(':').next(), Some("wheel 1"));
+    assert_eq!(alone.len(), 4);
 }
 
 /// The sleeper-load recorder's forces are the channels' at every sleeper:

@@ -26,16 +26,8 @@ pub fn main(c: &Common) -> Result<()> {
             s.dt_s,
             out.timing.wall_time_s
         );
-        for j in 0..s.static_wheel_load_n.len() {
-            say!(
-                "  wheel {}: static {:.1} kN, max {:.1} kN ({:.3} x static), min {:.1} kN, contact lost {:.2} ms",
-                j + 1,
-                s.static_wheel_load_n[j] / 1e3,
-                s.max_contact_force_n[j] / 1e3,
-                s.peak_factor[j],
-                s.min_contact_force_n[j] / 1e3,
-                s.contact_loss_duration_s[j] * 1e3
-            );
+        for line in report::run::wheel_lines(out) {
+            say!("  {line}");
         }
         say!(
             "  track static stiffness {:.1} MN/m (mid-span), foundation in series {:.1} MN/m",

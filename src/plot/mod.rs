@@ -276,8 +276,19 @@ fn title_lines(title: &str, width: f64, st: &FigureStyle) -> (Vec<String>, f64) 
     }
 }
 
-/// Split the canvas: the title's lines on top, then the panels (the last
-/// taller by its x label).
+/// Whether panel `k` of `fig` draws its x label: the last panel does, and
+/// so does any panel whose x axis is not the next one's (the sleeper-load
+/// figure's positions above a histogram of force ranges); stacked panels
+/// over one axis share the bottom label.
+fn shows_x_label(fig: &Figure, k: usize) -> bool {
+    match fig.panels.get(k + 1) {
+        None => true,
+        Some(next) => next.x_label != fig.panels[k].x_label,
+    }
+}
+
+/// Split the canvas: the title's lines on top, then the panels (each that
+/// draws its x label, [`shows_x_label`], taller by it).
 fn split<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
@@ -317,14 +328,22 @@ where
     let n = fig.panels.len().max(1);
     let (_, bh) = body.dim_in_pixel();
     let extra = st.px(st.label_pt) * 1.5;
-    let unit = (bh as f64 - extra) / n as f64;
+    let labelled = (0..n).filter(|&k| shows_x_label(fig, k)).count().max(1);
+    let unit = (bh as f64 - labelled as f64 * extra) / n as f64;
     let mut areas = Vec::new();
     let mut rest = body;
     for k in 0..n {
         if k + 1 == n {
             areas.push(rest.clone());
         } else {
-            let (a, b) = rest.split_vertically(unit as u32);
+            // The same pixels as before for panels sharing the bottom
+            // label (`unit` truncated); a labelled one gains `extra`.
+            let height = if shows_x_label(fig, k) {
+                (unit + extra) as u32
+            } else {
+                unit as u32
+            };
+            let (a, b) = rest.split_vertically(height);
             areas.push(a);
             rest = b;
         }
@@ -342,7 +361,6 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
         let measured: Vec<Measured> = {
             let root = SVGBackend::with_string(&mut scratch, size).into_drawing_area();
             let areas = split(&root, fig, st)?;
-            let n = fig.panels.len();
             fig.panels
                 .iter()
                 .zip(&areas)
@@ -354,7 +372,7 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                         y_area: p.y_area,
                         ..Plan::default()
                     };
-                    draw_panel(&root, a, c, st, Some(&probe), k + 1 == n, true)
+                    draw_panel(&root, a, c, st, Some(&probe), shows_x_label(fig, k), true)
                 })
                 .collect::<DrawResult<_>>()?
         };
@@ -432,9 +450,8 @@ where
 {
     root.fill(&WHITE).map_err(draw_err)?;
     let areas = split(&root, fig, st)?;
-    let n = fig.panels.len();
     for (k, ((c, a), p)) in fig.panels.iter().zip(&areas).zip(plans).enumerate() {
-        draw_panel(&root, a, c, st, Some(p), k + 1 == n, vector)?;
+        draw_panel(&root, a, c, st, Some(p), shows_x_label(fig, k), vector)?;
     }
     root.present().map_err(draw_err)?;
     Ok(())

@@ -240,15 +240,19 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
             chart = chart.with_points(family.name(), &x, &y);
         }
     }
+    // One label per kind (a train's vehicles each have their own named
+    // modes, listed in modes.json; labelled all, the chart's low corner
+    // would be text over text): the lowest, with its vehicles.
+    let mut kinds = Vec::new();
     for m in named_modes(&res.info) {
+        if kinds.contains(&m.kind) && m.label.split_once(", localised at ").is_none() {
+            continue;
+        }
+        kinds.push(m.kind);
         chart = chart.annotate(
             m.mode as f64,
             m.frequency_hz,
-            &format!(
-                "{} {:.1} Hz",
-                m.label.split(" (").next().unwrap_or(&m.label),
-                m.frequency_hz
-            ),
+            &format!("{} {:.1} Hz", short_label(&m.label), m.frequency_hz),
         );
     }
     out.push(("mode_frequencies".to_string(), chart));
@@ -284,6 +288,21 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
         out.push((format!("mode_{:04}", k + 1), shape_chart(sys, res, k)));
     }
     out
+}
+
+/// A named mode's label in the frequency chart: without a parenthesised
+/// description (`pinned-pinned`), with a train's vehicles (`car body
+/// bounce (v2)`: a loaded and an empty wagon's would read alike).
+fn short_label(label: &str) -> &str {
+    match label.split_once(" (") {
+        Some((_, tag))
+            if tag.starts_with('v') && tag[1..].starts_with(|c: char| c.is_ascii_digit()) =>
+        {
+            label
+        }
+        Some((base, _)) => base,
+        None => label,
+    }
 }
 
 /// Mode shape along the track: rail deflection, bed layers at the sleepers,
@@ -438,4 +457,23 @@ fn shape_chart(sys: &System, res: &ModalAnalysis, k: usize) -> Chart {
         c = c.with(&name, &x, &y.iter().map(|v| v * s).collect::<Vec<_>>());
     }
     c.with_points("wheels", &wx, &wy.iter().map(|v| v * s).collect::<Vec<_>>())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_label;
+
+    #[test]
+    fn chart_labels_keep_vehicles_and_drop_descriptions() {
+        assert_eq!(
+            short_label("pinned-pinned (rail, nodes at sleepers)"),
+            "pinned-pinned"
+        );
+        assert_eq!(short_label("car body bounce (v2)"), "car body bounce (v2)");
+        assert_eq!(
+            short_label("P2: wheelset on track (v1 + v2)"),
+            "P2: wheelset on track (v1 + v2)"
+        );
+        assert_eq!(short_label("car body bounce"), "car body bounce");
+    }
 }

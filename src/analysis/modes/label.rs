@@ -435,12 +435,25 @@ pub fn describe(
 }
 
 /// The named modes a railway engineer looks for: the lowest mode of each
-/// named label (body, bogie, P2, rail on pads, pinned-pinned).
+/// named label (body, bogie, P2, rail on pads, pinned-pinned). In a train
+/// the vehicle kinds (body, bogie, P2) are named once per set of vehicles
+/// that hold them (`car body bounce (v1)` and `(v2)`: a loaded and an
+/// empty wagon have their own), in kind order and each kind by frequency;
+/// the track's kinds once.
 pub fn named_modes(modes: &[ModeInfo]) -> Vec<&ModeInfo> {
-    let mut out: Vec<&ModeInfo> = NAMED
-        .iter()
-        .filter_map(|k| modes.iter().find(|m| m.kind == *k))
-        .collect();
+    let mut out: Vec<&ModeInfo> = Vec::new();
+    for k in NAMED {
+        let per_vehicle = !matches!(k, ModeKind::RailOnPads | ModeKind::PinnedPinned);
+        let mut sets: Vec<Vec<usize>> = Vec::new();
+        for m in modes.iter().filter(|m| m.kind == k) {
+            let set: Vec<usize> = m.vehicles.iter().map(|v| v.0).collect();
+            if sets.contains(&set) || (!per_vehicle && !sets.is_empty()) {
+                continue;
+            }
+            sets.push(set);
+            out.push(m);
+        }
+    }
     // And the lowest mode localised at each hanging sleeper.
     let mut seen: Vec<&str> = Vec::new();
     for m in modes {

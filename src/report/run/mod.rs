@@ -46,6 +46,49 @@ pub fn write_results(
     Ok(())
 }
 
+/// The per-wheel lines of a run's console report: static and extreme
+/// contact forces and the contact loss of each wheel. One vehicle: `wheel
+/// 1` (the rearmost) to the leading wheel, as the per-wheel vectors of
+/// `summary.json`. A train: its axles by name, the leading vehicle first
+/// and each vehicle's leading axle first, as `summary.json` `axles`
+/// (`v1a4 (leading)`, …), so that the console and the legends agree.
+pub fn wheel_lines(out: &RunOutput) -> Vec<String> {
+    let s = &out.summary;
+    let nw = s.static_wheel_load_n.len();
+    let label = |j: usize| {
+        out.history.channels.iter().find_map(|c| match c {
+            Channel::ContactForce { wheel } if wheel.index == j => Some(wheel.label),
+            _ => None,
+        })
+    };
+    let train = !s.axles.is_empty();
+    let order: Vec<usize> = if train {
+        (0..nw).rev().collect()
+    } else {
+        (0..nw).collect()
+    };
+    order
+        .into_iter()
+        .map(|j| {
+            let name = match label(j) {
+                Some(l) if train => {
+                    let lead = if j + 1 == nw { " (leading)" } else { "" };
+                    format!("{l}{lead}")
+                }
+                _ => format!("wheel {}", j + 1),
+            };
+            format!(
+                "{name}: static {:.1} kN, max {:.1} kN ({:.3} x static), min {:.1} kN, contact lost {:.2} ms",
+                s.static_wheel_load_n[j] / 1e3,
+                s.max_contact_force_n[j] / 1e3,
+                s.peak_factor[j],
+                s.min_contact_force_n[j] / 1e3,
+                s.contact_loss_duration_s[j] * 1e3
+            )
+        })
+        .collect()
+}
+
 /// Streams `history.csv` while the run goes: the standard channels every
 /// `output.record_every` steps, so that a long run never holds its full
 /// history in memory. An I/O error stops the run and is returned by
