@@ -197,8 +197,8 @@ enum Command {
     /// Run the figure check on every figure of a folder (and its
     /// subfolders): drawing outside a frame, data under a legend,
     /// overlapping text, text off or at the canvas's edge, three-line
-    /// titles, markers on a frame, leader lines through text, ink at the
-    /// PNG's edges. Exit status 1 when a defect is found.
+    /// titles, markers on a frame, labels over markers, leader lines
+    /// through text, ink at the PNG's edges. Exit status 1 when a defect is found.
     CheckFigures {
         /// The folder (any output directory).
         dir: PathBuf,

@@ -304,7 +304,17 @@ fn a_loaded_and_an_empty_wagon_each_have_their_named_body_modes() {
         assert!((f / f_alone - 1.0).abs() < 1e-3, "{label}: {f} {f_alone}");
     }
     assert!(find("car body bounce (v2)") > 1.5 * find("car body bounce (v1)"));
-    // One of each kind per vehicle set: no label twice.
+    // One of each vehicle kind per class of vehicles (here two), and no
+    // label twice.
+    for kind in [
+        "car body bounce",
+        "car body pitch",
+        "bogie bounce",
+        "bogie pitch",
+    ] {
+        let n = modes.iter().filter(|m| m.label.starts_with(kind)).count();
+        assert_eq!(n, 2, "{kind}: {modes:?}");
+    }
     for (k, m) in modes.iter().enumerate() {
         assert!(modes[..k].iter().all(|o| o.label != m.label), "{modes:?}");
     }

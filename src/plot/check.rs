@@ -323,6 +323,25 @@ pub fn check_svg(svg: &str) -> Vec<Defect> {
             )));
         }
     }
+    // An annotation over a data marker: a text inside a frame (not a
+    // legend's) whose box holds a marker's centre hides the point it may
+    // be naming (the box is estimated from the font size: its edge
+    // touching a disc's rim is not yet ink over it).
+    for (a, ta) in &texts {
+        let inside = frames.iter().any(|f| f.holds(a, 0.0));
+        let in_legend = legends.iter().any(|(_, r)| r.holds(a, 0.0));
+        if !inside || in_legend {
+            continue;
+        }
+        if let Some(d) = data.iter().find(|d| {
+            d.points.len() == 1 && d.what.ends_with("marker") && a.grown(-1.0).contains(d.points[0])
+        }) {
+            out.push(Defect(format!(
+                "text '{ta}' covers {} at ({:.0}, {:.0})",
+                d.what, d.points[0].0, d.points[0].1
+            )));
+        }
+    }
     let edge = EDGE_MARGIN_MM * per_mm;
     for (i, (a, ta)) in texts.iter().enumerate() {
         if !canvas.holds(a, 1.0) {
@@ -480,6 +499,22 @@ mod tests {
         assert!(d[2].contains("leader line from (310, 40) crosses a legend"));
         assert!(d[3].contains("'Time (s)' and 'Force' overlap"));
         assert!(d[4].contains("'edge' lies on a frame's border"));
+        // A label over a marker inside the frame; one beside it passes.
+        let marker = r##"<circle cx="200" cy="150" r="5" fill="#D55E00" stroke="none"/>"##;
+        for (x, defects) in [(200, 1), (260, 0)] {
+            let planted = svg.replace(
+                "</svg>",
+                &format!(
+                    "{marker}\n<text x=\"{x}\" y=\"145\" dy=\"0.76em\" text-anchor=\"middle\" font-size=\"12\">P2 34.2 Hz</text>\n</svg>"
+                ),
+            );
+            let e: Vec<String> = check_svg(&planted).into_iter().map(|d| d.0).collect();
+            let over: Vec<&String> = e.iter().filter(|d| d.contains("covers")).collect();
+            assert_eq!(over.len(), defects, "{e:#?}");
+            if defects > 0 {
+                assert!(over[0].contains("'P2 34.2 Hz' covers a #D55E00 marker at (200, 150)"));
+            }
+        }
     }
 
     /// The new kinds: a marker on the frame's top line, a title of three

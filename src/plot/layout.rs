@@ -163,20 +163,27 @@ pub fn leader(anchor: &Rect, r: &Rect) -> ((f64, f64), (f64, f64)) {
 /// `taken` and is crossed by none of the leader `lines`, preferring those
 /// that cover none of `points`. Failing that, the free position inside the
 /// frame nearest to the anchor whose leader line crosses none of `taken`.
+/// The boxes of `avoid` (the data markers' discs) are kept clear as
+/// `taken` is, but leader lines may cross them: text over a marker hides
+/// the point, a thin line across it does not.
+#[allow(clippy::too_many_arguments)]
 pub fn place_label(
     anchor: Rect,
     size: (f64, f64),
     gap: f64,
     frame: &Rect,
     taken: &[Rect],
+    avoid: &[Rect],
     lines: &[Segment],
     points: &[(f64, f64)],
 ) -> Rect {
     let (w, h) = size;
     let p = (anchor.x0, anchor.y0);
-    // Another label's box, or another label's leader line through it.
+    // Another label's box, a marker, or another label's leader line
+    // through it.
     let clashes = |r: &Rect| {
         taken.iter().filter(|t| t.overlaps(r)).count()
+            + avoid.iter().filter(|t| t.overlaps(r)).count()
             + lines
                 .iter()
                 .filter(|(a, b)| segment_crosses(*a, *b, &r.grown(-1.0)))
@@ -304,6 +311,7 @@ mod tests {
             &[],
             &[],
             &[],
+            &[],
         );
         assert!(frame.holds(&a, 0.0));
         let b = place_label(
@@ -314,8 +322,27 @@ mod tests {
             &[a],
             &[],
             &[],
+            &[],
         );
         assert!(frame.holds(&b, 0.0) && !a.overlaps(&b), "{a:?} {b:?}");
+    }
+
+    /// A label whose first choices would cover a data marker goes where
+    /// it covers none, though a thin line may cross the marker.
+    #[test]
+    fn labels_keep_off_markers() {
+        let frame = Rect::new(0.0, 0.0, 100.0, 100.0);
+        let anchor = Rect::new(50.0, 50.0, 0.0, 0.0);
+        // Markers right-above, right-below, left-above and left-below.
+        let markers: Vec<Rect> = [(60.0, 46.0), (60.0, 54.0), (40.0, 46.0), (40.0, 54.0)]
+            .iter()
+            .map(|&(x, y)| Rect::new(x - 1.5, y - 1.5, 3.0, 3.0))
+            .collect();
+        let free = place_label(anchor, (20.0, 6.0), 1.0, &frame, &[], &[], &[], &[]);
+        assert!(markers.iter().any(|m| m.overlaps(&free)), "{free:?}");
+        let r = place_label(anchor, (20.0, 6.0), 1.0, &frame, &[], &markers, &[], &[]);
+        assert!(frame.holds(&r, 0.0), "{r:?}");
+        assert!(!markers.iter().any(|m| m.overlaps(&r)), "{r:?}");
     }
 
     /// Through the box, along its edge, and short of it.
@@ -337,7 +364,7 @@ mod tests {
         let frame = Rect::new(0.0, 0.0, 100.0, 100.0);
         let legend = Rect::new(40.0, 0.0, 60.0, 30.0);
         let band = Rect::new(50.0, 0.0, 0.0, 100.0);
-        let r = place_label(band, (20.0, 6.0), 1.0, &frame, &[legend], &[], &[]);
+        let r = place_label(band, (20.0, 6.0), 1.0, &frame, &[legend], &[], &[], &[]);
         assert!(!r.overlaps(&legend) && r.y0 >= 30.0, "{r:?}");
         let (a, b) = leader(&band, &r);
         assert!(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt() <= 1.0 + 1e-9);
@@ -347,6 +374,7 @@ mod tests {
             (20.0, 6.0),
             1.0,
             &frame,
+            &[],
             &[],
             &[line],
             &[],

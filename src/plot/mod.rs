@@ -416,13 +416,14 @@ fn plan(fig: &Figure, st: &FigureStyle) -> DrawResult<Vec<Plan>> {
                         st.px(2.0),
                         &m.frame.grown(-st.px(2.0)),
                         &taken,
+                        &m.markers,
                         &lines,
                         &m.points,
                     );
-                    // No place clear of the legend and the other labels:
-                    // the label is left out (fewer labels rather than
+                    // No place clear of the legend, the other labels and
+                    // the markers: the label is left out (fewer labels rather than
                     // text over text; the numbers are in the tables).
-                    if taken.iter().any(|t| t.overlaps(&r)) {
+                    if taken.iter().chain(&m.markers).any(|t| t.overlaps(&r)) {
                         return None;
                     }
                     taken.push(r);

@@ -80,6 +80,8 @@ pub(super) struct Measured {
     pub(super) frame: Rect,
     /// Data points and points along the drawn lines (device units).
     pub(super) points: Vec<(f64, f64)>,
+    /// The data markers' discs (device units): annotations keep off them.
+    pub(super) markers: Vec<Rect>,
     /// Annotation anchors (device units, y down), in order: a point (an
     /// empty box), or a band.
     pub(super) anchors: Vec<Rect>,
@@ -366,6 +368,7 @@ where
                 .map_err(draw_err)?;
             }
             let mut points = Vec::new();
+            let mut markers = Vec::new();
             let dev = |ctx: &ChartContext<DB, _>, p: (f64, f64)| {
                 let (u, v) = ctx.backend_coord(&p);
                 (u as f64, v as f64)
@@ -380,6 +383,13 @@ where
                         .filter(|(x, y)| *x >= lo_x && *x <= hi_x && *y >= lo_y && *y <= hi_y)
                         .collect();
                     points.extend(pts.iter().map(|p| dev(&ctx, *p)));
+                    // The disc and a quarter point of clearance (within the
+                    // 2 pt gap a label keeps from its own anchor).
+                    let half = r as f64 + st.px(0.25);
+                    markers.extend(pts.iter().map(|p| {
+                        let (u, v) = dev(&ctx, *p);
+                        Rect::new(u - half, v - half, 2.0 * half, 2.0 * half)
+                    }));
                     ctx.draw_series(pts.into_iter().map(|p| Circle::new(p, r, color.filled())))
                         .map_err(draw_err)?;
                 }
@@ -455,6 +465,7 @@ where
             measured = Some(Measured {
                 frame,
                 points,
+                markers,
                 anchors,
                 y_area: if seen.get() > 0.0 { seen.get() } else { widest } + desc,
             });

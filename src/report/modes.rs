@@ -291,17 +291,24 @@ fn charts(sys: &System, title: &str, res: &ModalAnalysis) -> Vec<(String, Chart)
 }
 
 /// A named mode's label in the frequency chart: without a parenthesised
-/// description (`pinned-pinned`), with a train's vehicles (`car body
-/// bounce (v2)`: a loaded and an empty wagon's would read alike).
-fn short_label(label: &str) -> &str {
+/// description (`pinned-pinned`), the P2 mode as `P2` (the chart's space
+/// above the track modes is narrow: "P2: wheelset on track" found no
+/// place clear of the markers in Example 2's), with a train's vehicles
+/// (`car body bounce (v2)`: a loaded and an empty wagon's would read
+/// alike).
+fn short_label(label: &str) -> String {
+    let label = match label.strip_prefix("P2: wheelset on track") {
+        Some(rest) => format!("P2{rest}"),
+        None => label.to_string(),
+    };
     match label.split_once(" (") {
         Some((_, tag))
             if tag.starts_with('v') && tag[1..].starts_with(|c: char| c.is_ascii_digit()) =>
         {
-            label
+            label.clone()
         }
-        Some((base, _)) => base,
-        None => label,
+        Some((base, _)) => base.to_string(),
+        None => label.clone(),
     }
 }
 
@@ -472,8 +479,9 @@ mod tests {
         assert_eq!(short_label("car body bounce (v2)"), "car body bounce (v2)");
         assert_eq!(
             short_label("P2: wheelset on track (v1 + v2)"),
-            "P2: wheelset on track (v1 + v2)"
+            "P2 (v1 + v2)"
         );
+        assert_eq!(short_label("P2: wheelset on track"), "P2");
         assert_eq!(short_label("car body bounce"), "car body bounce");
     }
 }

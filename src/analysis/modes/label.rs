@@ -38,6 +38,12 @@ pub struct ModeInfo {
     /// without vehicle motion.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub vehicles: Vec<(usize, f64)>,
+    /// The class of the vehicle holding most of that energy: vehicles of
+    /// one class have the same masses, stiffnesses and dampings (two
+    /// loaded wagons of one type); None for one vehicle or a mode without
+    /// vehicle motion.
+    #[serde(skip)]
+    pub vehicle_class: Option<usize>,
 }
 
 /// Share of a mode's vehicle kinetic energy a vehicle must hold to be
@@ -58,6 +64,31 @@ fn vehicle_of_dofs(sys: &System) -> Option<Vec<usize>> {
         .dof_names
         .iter()
         .map(|n| n.strip_prefix('v')?.split_once('.')?.0.parse().ok())
+        .collect()
+}
+
+/// The class of each vehicle of a train (indexed by vehicle number − 1):
+/// the index of the first vehicle with the same mass vector and the same
+/// stiffness and damping blocks, bit for bit (a vertical coupler's terms
+/// make its vehicles their own).
+fn vehicle_classes(sys: &System, of: &[usize]) -> Vec<usize> {
+    let v = &sys.vehicle;
+    let count = of.iter().copied().max().unwrap_or(0);
+    let dofs: Vec<Vec<usize>> = (1..=count)
+        .map(|k| (0..of.len()).filter(|&d| of[d] == k).collect())
+        .collect();
+    let same = |a: &[usize], b: &[usize]| {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(&i, &j)| v.mass[i] == v.mass[j])
+            && a.iter().zip(b).all(|(&i, &j)| {
+                a.iter().zip(b).all(|(&p, &q)| {
+                    v.stiffness[(i, p)] == v.stiffness[(j, q)]
+                        && v.damping[(i, p)] == v.damping[(j, q)]
+                })
+            })
+    };
+    (0..count)
+        .map(|k| (0..=k).find(|&c| same(&dofs[c], &dofs[k])).unwrap_or(k))
         .collect()
 }
 
@@ -310,6 +341,7 @@ pub fn describe(
     // The global DOF of each hanging sleeper (a non-uniform track).
     let nv = sys.vehicle.n_dofs();
     let vehicle_of = vehicle_of_dofs(sys);
+    let classes = vehicle_of.as_deref().map(|of| vehicle_classes(sys, of));
     let hanging: Vec<(usize, usize)> = (0..sys.track.n_sleepers())
         .filter(|&i| sys.track.bed.supports[i].is_hanging())
         .map(|i| (i, nv + sys.track.sleeper_index(i)))
@@ -383,8 +415,17 @@ pub fn describe(
                 }
             }
         }
+        // The class of the vehicle holding the most (the first among equals).
+        let vehicle_class = vehicles
+            .iter()
+            .fold(None::<(usize, f64)>, |best, &(v, x)| match best {
+                Some((_, b)) if b >= x => best,
+                _ => Some((v, x)),
+            })
+            .and_then(|(v, _)| classes.as_ref().map(|c| c[v - 1]));
         out.push(ModeInfo {
             vehicles,
+            vehicle_class,
             mode: k + 1,
             frequency_hz: f,
             damping_ratio: if omega > 0.0 {
@@ -436,21 +477,23 @@ pub fn describe(
 
 /// The named modes a railway engineer looks for: the lowest mode of each
 /// named label (body, bogie, P2, rail on pads, pinned-pinned). In a train
-/// the vehicle kinds (body, bogie, P2) are named once per set of vehicles
-/// that hold them (`car body bounce (v1)` and `(v2)`: a loaded and an
-/// empty wagon have their own), in kind order and each kind by frequency;
-/// the track's kinds once.
+/// the vehicle kinds (body, bogie, P2) are named once per class of
+/// vehicles (identical vehicles, [`ModeInfo::vehicle_class`], of the one
+/// holding most of the mode): a locomotive, a loaded and an empty wagon
+/// each have their own `car body bounce (v…)`, two loaded wagons of one
+/// type one between them; in kind order and each kind by frequency. The
+/// track's kinds once.
 pub fn named_modes(modes: &[ModeInfo]) -> Vec<&ModeInfo> {
     let mut out: Vec<&ModeInfo> = Vec::new();
     for k in NAMED {
         let per_vehicle = !matches!(k, ModeKind::RailOnPads | ModeKind::PinnedPinned);
-        let mut sets: Vec<Vec<usize>> = Vec::new();
+        let mut seen: Vec<Option<usize>> = Vec::new();
         for m in modes.iter().filter(|m| m.kind == k) {
-            let set: Vec<usize> = m.vehicles.iter().map(|v| v.0).collect();
-            if sets.contains(&set) || (!per_vehicle && !sets.is_empty()) {
+            let class = if per_vehicle { m.vehicle_class } else { None };
+            if seen.contains(&class) {
                 continue;
             }
-            sets.push(set);
+            seen.push(class);
             out.push(m);
         }
     }
