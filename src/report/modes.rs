@@ -302,13 +302,12 @@ fn short_label(label: &str) -> String {
         None => label.to_string(),
     };
     match label.split_once(" (") {
-        Some((_, tag))
-            if tag.starts_with('v') && tag[1..].starts_with(|c: char| c.is_ascii_digit()) =>
+        Some((base, tag))
+            if !(tag.starts_with('v') && tag[1..].starts_with(|c: char| c.is_ascii_digit())) =>
         {
-            label.clone()
+            base.to_string()
         }
-        Some((base, _)) => base.to_string(),
-        None => label.clone(),
+        _ => label,
     }
 }
 

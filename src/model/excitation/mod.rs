@@ -150,6 +150,31 @@ pub fn irregularity(items: &[Arc<dyn Excitation>], wheel: usize, x: f64) -> f64 
     items.iter().map(|e| e.irregularity(wheel, x)).sum()
 }
 
+/// The rows of a two-column numeric CSV table after its header, as
+/// `(first, second)`; at most `max_rows` rows. `err` makes the parse error
+/// (see [`csv_input`]); a cell that is not a number names its row (the
+/// header is row 1) and column.
+pub(crate) fn two_column_rows(
+    rdr: &mut csv::Reader<&[u8]>,
+    err: &impl Fn(String) -> crate::error::Error,
+    max_rows: usize,
+) -> crate::error::Result<Vec<(f64, f64)>> {
+    let mut pts = Vec::new();
+    for (k, rec) in rdr.records().enumerate() {
+        let rec = rec.map_err(|e| err(e.to_string()))?;
+        let num = |i: usize| -> crate::error::Result<f64> {
+            rec.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .ok_or_else(|| err(format!("row {}: column {} is not a number", k + 2, i + 1)))
+        };
+        pts.push((num(0)?, num(1)?));
+        if pts.len() > max_rows {
+            return Err(err(format!("more than {max_rows} rows")));
+        }
+    }
+    Ok(pts)
+}
+
 /// A CSV reader of scenario input text (fields trimmed, `#` comments) and
 /// the parse error naming `origin`, for profiles and spectrum tables.
 pub(crate) fn csv_input<'a>(

@@ -488,19 +488,7 @@ pub fn parse_table(text: &str, origin: &str) -> Result<TablePsd> {
             )))
         }
     };
-    let mut pts = Vec::new();
-    for (k, rec) in rdr.records().enumerate() {
-        let rec = rec.map_err(|e| err(e.to_string()))?;
-        let num = |i: usize| -> Result<f64> {
-            rec.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .ok_or_else(|| err(format!("row {}: column {} is not a number", k + 2, i + 1)))
-        };
-        pts.push((num(0)?, num(1)?));
-        if pts.len() > 100_000 {
-            return Err(err("more than 100000 rows".into()));
-        }
-    }
+    let pts = super::two_column_rows(&mut rdr, &err, 100_000)?;
     TablePsd::from_points(&pts, abscissa, ordinate)
 }
 

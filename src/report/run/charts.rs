@@ -41,12 +41,7 @@ pub fn charts(out: &RunOutput, impact_window: Option<[f64; 2]>) -> Vec<(&'static
     };
     // Wheels are numbered from the rear: the highest number leads. A
     // train's wheels carry their vehicle and axle (`v2a4`).
-    let label = |j: usize| -> Option<&'static str> {
-        h.channels.iter().find_map(|c| match c {
-            Channel::ContactForce { wheel } if wheel.index + 1 == j => Some(wheel.label),
-            _ => None,
-        })
-    };
+    let label = |j: usize| super::wheel_label(h, j - 1);
     let train = label(1).is_some_and(|l| l.starts_with('v'));
     let name = |j: usize| {
         let base = match label(j) {

@@ -46,6 +46,15 @@ pub fn write_results(
     Ok(())
 }
 
+/// The name of wheel `index` (0-based, rear first) in the history's
+/// contact-force column: `w4`, or `v2a4` in a train.
+fn wheel_label(h: &crate::results::History, index: usize) -> Option<&'static str> {
+    h.channels.iter().find_map(|c| match c {
+        Channel::ContactForce { wheel } if wheel.index == index => Some(wheel.label),
+        _ => None,
+    })
+}
+
 /// The per-wheel lines of a run's console report: static and extreme
 /// contact forces and the contact loss of each wheel. One vehicle: `wheel
 /// 1` (the rearmost) to the leading wheel, as the per-wheel vectors of
@@ -55,12 +64,7 @@ pub fn write_results(
 pub fn wheel_lines(out: &RunOutput) -> Vec<String> {
     let s = &out.summary;
     let nw = s.static_wheel_load_n.len();
-    let label = |j: usize| {
-        out.history.channels.iter().find_map(|c| match c {
-            Channel::ContactForce { wheel } if wheel.index == j => Some(wheel.label),
-            _ => None,
-        })
-    };
+    let label = |j: usize| wheel_label(&out.history, j);
     let train = !s.axles.is_empty();
     let order: Vec<usize> = if train {
         (0..nw).rev().collect()

@@ -514,20 +514,8 @@ pub fn parse_profile(text: &str, origin: &str) -> Result<Vec<(f64, f64)>> {
                     .into(),
             )),
         };
-    let mut pts = Vec::new();
-    for (k, rec) in rdr.records().enumerate() {
-        let rec = rec.map_err(|e| err(e.to_string()))?;
-        let num = |i: usize| -> Result<f64> {
-            rec.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .ok_or_else(|| err(format!("row {}: column {} is not a number", k + 2, i + 1)))
-        };
-        pts.push((num(0)?, sign * num(1)?));
-        if pts.len() > MAX_PROFILE_SAMPLES {
-            return Err(err(format!("more than {MAX_PROFILE_SAMPLES} rows")));
-        }
-    }
-    Ok(pts)
+    let pts = super::two_column_rows(&mut rdr, &err, MAX_PROFILE_SAMPLES)?;
+    Ok(pts.into_iter().map(|(x, z)| (x, sign * z)).collect())
 }
 
 /// Wheel roughness: a profile around the wheel's circumference, periodic;
