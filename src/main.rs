@@ -198,7 +198,8 @@ enum Command {
     /// subfolders): drawing outside a frame, data under a legend,
     /// overlapping text, text off or at the canvas's edge, three-line
     /// titles, markers on a frame, labels over markers, leader lines
-    /// through text, ink at the PNG's edges. Exit status 1 when a defect is found.
+    /// through text, ink at the PNG's edges; and every Markdown report's
+    /// images that are not there. Exit status 1 when a defect is found.
     CheckFigures {
         /// The folder (any output directory).
         dir: PathBuf,

@@ -527,3 +527,55 @@ fn a_coupler_moves_load_between_vehicles_in_equilibrium() {
         .to_string();
     assert!(e.contains("train[0].coupler"), "{e}");
 }
+
+/// A train's spectral report with the prediction: every figure report.md
+/// shows is written (the prediction figures of a train's wheels, named
+/// `v1a4`, were left out while report.md linked them), and the compared
+/// signals are the leading wheel's.
+#[test]
+fn a_train_s_spectral_report_writes_every_figure_it_shows() {
+    let text = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 16.0\nset = { static_wheel_load_n = 40000.0 }\n",
+    )
+    .replace("sleepers = 100 ", "window = true #")
+    .replace("duration_s = 0.45 ", "distance_m = 30.0 #")
+    .replace("record_every = 5", "record_every = 1")
+    .replace(
+        "kind = \"rail_indentation\"",
+        "kind = \"roughness\"\nspectrum = \"fra4\"\nband_m = [1.5, 30.0]\nseed = 2",
+    )
+    .replace("length_m = 0.150\n", "")
+    .replace("depth_m = 2.15e-3\n", "");
+    let base = std::env::temp_dir().join(format!("trackdyn-train-spectrum-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let scenario = base.join("train.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = base.join("spectrum");
+    common::trackdyn(&[
+        "spectrum",
+        scenario.to_str().unwrap(),
+        "--predict",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let links: Vec<&str> = report
+        .split("](")
+        .skip(1)
+        .filter_map(|s| s.split_once(')').map(|(l, _)| l))
+        .filter(|l| l.ends_with(".png"))
+        .collect();
+    assert!(
+        links.contains(&"prediction_contact_force_v1a4.png"),
+        "{links:?}"
+    );
+    // Four PSDs of the leading wheel, three of them compared.
+    assert_eq!(links.len(), 7, "{links:?}");
+    for l in &links {
+        assert!(out.join(l).is_file(), "report.md shows {l}, not written");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -408,10 +408,25 @@ pub fn check_png_edges(
     Ok(out)
 }
 
+/// The images a Markdown text shows (`![caption](file)`, relative to
+/// `folder`; web addresses left alone) that are not there: a report that
+/// links a figure it did not write.
+pub fn missing_images(markdown: &str, folder: &std::path::Path) -> Vec<Defect> {
+    markdown
+        .split("![")
+        .skip(1)
+        .filter_map(|s| s.split_once("](")?.1.split_once(')').map(|(t, _)| t))
+        .filter(|t| !t.contains("://"))
+        .filter(|t| !folder.join(t).is_file())
+        .map(|t| Defect(format!("shows the image {t}, which is not there")))
+        .collect()
+}
+
 /// Every figure file below `dir` checked: each SVG by [`check_svg`], each
 /// PNG by [`check_png_edges`] at the resolution its SVG twin gives (its
-/// width in mm; 600 dpi without one). Returns the number of figure files
-/// and each defect with its file, in path order.
+/// width in mm; 600 dpi without one); and every Markdown file's images by
+/// [`missing_images`]. Returns the number of figure files and each defect
+/// with its file, in path order.
 pub fn check_dir(
     dir: &std::path::Path,
 ) -> crate::Result<(usize, Vec<(std::path::PathBuf, Defect)>)> {
@@ -422,6 +437,7 @@ pub fn check_dir(
         })
     };
     let mut files = Vec::new();
+    let mut reports = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in read_dir(&d)? {
@@ -435,11 +451,26 @@ pub fn check_dir(
                 stack.push(p);
             } else if p.extension().is_some_and(|x| x == "svg" || x == "png") {
                 files.push(p);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                reports.push(p);
             }
         }
     }
     files.sort();
+    reports.sort();
     let mut out = Vec::new();
+    for p in &reports {
+        let text = std::fs::read_to_string(p).map_err(|e| crate::Error::Read {
+            path: p.display().to_string(),
+            cause: e,
+        })?;
+        let folder = p.parent().unwrap_or(dir);
+        out.extend(
+            missing_images(&text, folder)
+                .into_iter()
+                .map(|d| (p.clone(), d)),
+        );
+    }
     for p in &files {
         let svg_of = |p: &std::path::Path| {
             std::fs::read_to_string(p).map_err(|e| crate::Error::Read {
@@ -464,12 +495,28 @@ pub fn check_dir(
                 .map(|d| (p.clone(), d)),
         );
     }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
     Ok((files.len(), out))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A report's image that is not in its folder is reported; one that
+    /// is, and a web address, are not.
+    #[test]
+    fn finds_an_image_a_report_shows_but_lacks() {
+        let dir = std::env::temp_dir().join(format!("trackdyn-md-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("here.png"), b"x").unwrap();
+        let md = "# R\n\n![a](here.png)\n\ntext ![b](gone.png) and \
+                  ![c](https://example.org/x.png)\n[not an image](gone2.png)\n";
+        let d = missing_images(md, &dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert_eq!(d[0].0, "shows the image gone.png, which is not there");
+    }
 
     /// A line leaving the frame, a marker under the legend, a leader line
     /// through the legend, two texts on top of each other and a text on

@@ -416,12 +416,12 @@ pub fn write(
             ],
             &rows,
         )?;
-        for x in s {
-            // Only wheel channels are predicted: the sleeper is not needed.
-            let Some(c) = Channel::parse_name(&x.signal, 0) else {
+        // One figure per compared signal: the ones report.md shows.
+        for c in &spectra.comparisons {
+            let Some(x) = s.iter().find(|x| x.signal == c.signal) else {
                 continue;
             };
-            let Some(pred) = predicted_for(p, &c) else {
+            let Some(pred) = predicted_for(p, &x.channel) else {
                 continue;
             };
             let xs: Vec<f64> = ks.iter().map(|&k| f[k]).collect();

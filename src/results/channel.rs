@@ -318,36 +318,6 @@ impl Channel {
             .find(|c| c.name() == name)
     }
 
-    /// The channel whose column is `name`, the track's at `sleeper`, for
-    /// every channel but the suspension forces (whose names belong to a
-    /// vehicle: see [`Channel::parse`]).
-    pub fn parse_name(name: &str, sleeper: usize) -> Option<Channel> {
-        let fixed = [
-            Channel::Time,
-            Channel::RailAboveSleeperDisplacement { sleeper },
-            Channel::RailAboveSleeperAcceleration { sleeper },
-            Channel::PadForce { sleeper },
-            Channel::SleeperSupportForce { sleeper },
-        ];
-        let beds = BedLayer::ALL.iter().flat_map(|&layer| {
-            [
-                Channel::BedDisplacement { layer, sleeper },
-                Channel::BedAcceleration { layer, sleeper },
-            ]
-        });
-        let wheel: usize = name
-            .rsplit_once("_w")
-            .and_then(|(_, w)| w.parse::<usize>().ok())
-            .filter(|w| *w >= 1)
-            .map_or(0, |w| w - 1);
-        let wheeled = Channel::of_wheel(wheel.into());
-        fixed
-            .into_iter()
-            .chain(beds)
-            .chain(wheeled)
-            .find(|c| c.name() == name)
-    }
-
     /// The wheel this channel belongs to, if any (0-based).
     pub fn wheel(&self) -> Option<usize> {
         self.wheel_of().map(|w| w.index)

@@ -155,6 +155,7 @@ pub fn analyse(
         }
         signals.push(SignalSpectrum {
             signal: c.name(),
+            channel: c,
             psd_name: c.psd_name(),
             unit: q.unit().into(),
             psd_unit: q.psd_unit().into(),

@@ -200,6 +200,10 @@ pub struct NamedPeak {
 pub struct SignalSpectrum {
     /// Column name of the signal.
     pub signal: String,
+    /// The channel it was recorded from (a train's wheels by their names,
+    /// which a column name alone does not give back without the consist).
+    #[serde(skip)]
+    pub channel: Channel,
     /// Column name of its PSD.
     pub psd_name: String,
     /// Unit of the signal (`N`, `m/s²`).
