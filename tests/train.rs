@@ -579,3 +579,109 @@ fn a_train_s_spectral_report_writes_every_figure_it_shows() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A modes sweep of a train tracks each vehicle kind once per class of
+/// vehicles: varying the second wagon's load moves its body modes
+/// (`car_body_bounce_v2`) and leaves the leading wagon's
+/// (`car_body_bounce_v1`); each equals that wagon alone on the same track
+/// within 1e-3 (the track-mediated coupling). A sweep that named the
+/// lowest mode of each kind followed one vehicle and lost the other.
+#[test]
+fn a_train_s_modes_sweep_tracks_each_vehicle_s_modes() {
+    let text = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
+    )
+    .replace("sleepers = 100 ", "sleepers = 140 #");
+    let base = std::env::temp_dir().join(format!("trackdyn-train-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let scenario = base.join("train.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = base.join("sweep");
+    let loads = [30000.0, 40000.0, 60000.0];
+    common::trackdyn(&[
+        "sweep",
+        scenario.to_str().unwrap(),
+        "--analysis",
+        "modes",
+        "--vary",
+        "train.1.set.static_wheel_load_n=30000,40000,60000",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let mut rdr = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = rdr
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
+        .collect();
+    let col = |name: &str| -> Vec<f64> {
+        let k = header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}: {header:?}"));
+        rows.iter().map(|r| r[k].parse().unwrap()).collect()
+    };
+    assert!(
+        !header.contains(&"car_body_bounce_hz".to_string()),
+        "{header:?}"
+    );
+    for fam in ["car_body_pitch", "bogie_bounce", "bogie_pitch", "p2"] {
+        assert!(
+            header.contains(&format!("{fam}_v1_hz")),
+            "{fam}: {header:?}"
+        );
+        assert!(
+            header.contains(&format!("{fam}_v2_hz")),
+            "{fam}: {header:?}"
+        );
+    }
+    assert!(header.contains(&"rail_on_pads_hz".to_string()));
+    let alone = |load: f64, label: &str| {
+        let sim = common::load(
+            "newton-clark-1979",
+            &[
+                "track.sleepers=140",
+                &format!("wagon.static_wheel_load_n={load}"),
+            ],
+        )
+        .build()
+        .unwrap();
+        trackdyn::analysis::modes::ModalAnalysis::compute(&sim.system, 20.0, false)
+            .unwrap()
+            .named()
+            .iter()
+            .find(|m| m.label == label)
+            .unwrap()
+            .frequency_hz
+    };
+    for (name, label) in [
+        ("car_body_bounce", "car body bounce"),
+        ("car_body_pitch", "car body pitch"),
+    ] {
+        let (v1, v2) = (col(&format!("{name}_v1_hz")), col(&format!("{name}_v2_hz")));
+        let lead = alone(82000.0, label);
+        for (k, &load) in loads.iter().enumerate() {
+            let second = alone(load, label);
+            eprintln!(
+                "{label} at {load} N: v1 {:.4} (alone {lead:.4}), v2 {:.4} (alone {second:.4}) Hz",
+                v1[k], v2[k]
+            );
+            assert!(
+                (v1[k] / lead - 1.0).abs() < 1e-3,
+                "{name} v1: {v1:?} {lead}"
+            );
+            assert!(
+                (v2[k] / second - 1.0).abs() < 1e-3,
+                "{name} v2: {v2:?} {second}"
+            );
+        }
+        assert!(
+            v2[0] > v2[1] && v2[1] > v2[2],
+            "{name}: heavier is lower: {v2:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -10,7 +10,7 @@
 //! the track alone's peaks by their own labels ([`TRACK_PEAKS`]).
 
 use super::{ModeRow, PeakRow, Point, Vary};
-use crate::analysis::modes::tracking::{self, ModeSet, FAMILIES};
+use crate::analysis::modes::tracking::{self, ModeSet, Tracked, FAMILIES};
 
 /// Whether a response is the track alone's (rail at mid-span, rail above
 /// a sleeper), not the coupled system's (wheel, rail under the wheel).
@@ -26,15 +26,29 @@ pub const TRACK_PEAKS: [(&str, &str); 3] = [
     ("pinned_pinned", "pinned-pinned"),
 ];
 
+/// The families the points' sweep tracks ([`tracking::family_list`] of
+/// the first point's modes; [`FAMILIES`] for a sweep without modes).
+pub fn family_list(points: &[Point]) -> Vec<Tracked> {
+    points.iter().find_map(|p| p.mode_set.as_ref()).map_or_else(
+        || {
+            FAMILIES
+                .iter()
+                .map(|&base| Tracked { base, class: None })
+                .collect()
+        },
+        tracking::family_list,
+    )
+}
+
 /// The named peaks a response reports: the track alone's responses their
 /// own ([`TRACK_PEAKS`]: the track has no wagon, so the coupled families
 /// do not apply); the coupled responses (wheel, rail under the wheel)
-/// every tracked family.
-pub fn families_of_response(response: &str) -> Vec<&'static str> {
+/// every tracked family of `fams`.
+pub fn families_of_response(response: &str, fams: &[Tracked]) -> Vec<String> {
     if track_alone(response) {
-        TRACK_PEAKS.iter().map(|t| t.0).collect()
+        TRACK_PEAKS.iter().map(|t| t.0.to_string()).collect()
     } else {
-        FAMILIES.iter().map(|f| f.name).collect()
+        fams.iter().map(Tracked::name).collect()
     }
 }
 
@@ -63,10 +77,12 @@ pub fn track(vary: &[Vary], points: &mut [Point]) -> Vec<String> {
         .map(|&i| points[i].mode_set.as_ref().expect("checked above"))
         .collect();
     let tracks = tracking::track(&sets, &parent);
-    let fams = tracking::families(&sets, &tracks);
+    let list = family_list(points);
+    let fams = tracking::families(&list, &sets, &tracks);
     let n = points.len();
     let mut warnings = Vec::new();
-    for (f, members) in FAMILIES.iter().zip(&fams) {
+    for (f, members) in list.iter().zip(&fams) {
+        let name = f.name();
         let found = members.iter().filter(|m| m.is_some()).count();
         let holds = members
             .iter()
@@ -77,24 +93,22 @@ pub fn track(vary: &[Vary], points: &mut [Point]) -> Vec<String> {
         }
         if found < n {
             warnings.push(format!(
-                "mode family {}: tracked at {found} of {n} points (its shape changes beyond a MAC of {} between neighbours, or leaves the frequency range); the other cells are empty",
-                f.name,
+                "mode family {name}: tracked at {found} of {n} points (its shape changes beyond a MAC of {} between neighbours, or leaves the frequency range); the other cells are empty",
                 tracking::MAC_MIN
             ));
         }
         if holds < found {
             warnings.push(format!(
-                "mode family {}: its label criterion holds at {holds} of the {found} points it is tracked at (column {}_criterion)",
-                f.name, f.name
+                "mode family {name}: its label criterion holds at {holds} of the {found} points it is tracked at (column {name}_criterion)"
             ));
         }
     }
     let mut rows: Vec<Vec<ModeRow>> = vec![Vec::new(); n];
-    for (f, members) in FAMILIES.iter().zip(&fams) {
+    for (f, members) in list.iter().zip(&fams) {
         for (pos, m) in members.iter().enumerate() {
             if let Some(m) = m {
                 rows[order[pos]].push(ModeRow {
-                    family: f.name.to_string(),
+                    family: f.name(),
                     mode: m.mode,
                     frequency_hz: m.frequency_hz,
                     damping_ratio: m.damping_ratio,
@@ -105,7 +119,7 @@ pub fn track(vary: &[Vary], points: &mut [Point]) -> Vec<String> {
         }
     }
     for (p, modes) in points.iter_mut().zip(rows) {
-        p.peaks = family_peaks(&modes, &p.all_peaks);
+        p.peaks = family_peaks(&modes, &p.all_peaks, &list);
         p.modes = modes;
     }
     warnings
@@ -113,7 +127,7 @@ pub fn track(vary: &[Vary], points: &mut [Point]) -> Vec<String> {
 
 /// Per response and family, the refined peak nearest the family's modal
 /// frequency within the window.
-fn family_peaks(modes: &[ModeRow], all: &[PeakRow]) -> Vec<PeakRow> {
+fn family_peaks(modes: &[ModeRow], all: &[PeakRow], fams: &[Tracked]) -> Vec<PeakRow> {
     let mut responses: Vec<&str> = Vec::new();
     for p in all {
         if !responses.contains(&p.response.as_str()) {
@@ -137,7 +151,7 @@ fn family_peaks(modes: &[ModeRow], all: &[PeakRow]) -> Vec<PeakRow> {
             }
             continue;
         }
-        for fam in families_of_response(r) {
+        for fam in families_of_response(r, fams) {
             let Some(m) = modes.iter().find(|m| m.family == fam) else {
                 continue;
             };

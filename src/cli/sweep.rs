@@ -26,7 +26,9 @@ pub struct Args {
     pub analysis: Analysis,
     /// Mode families drawn in sweep_frequencies (modes and receptance
     /// sweeps), comma-separated: car_body_bounce, car_body_pitch,
-    /// bogie_bounce, bogie_pitch, p2, rail_on_pads, pinned_pinned. Default:
+    /// bogie_bounce, bogie_pitch, p2, rail_on_pads, pinned_pinned (in a
+    /// train of several vehicle kinds the vehicle families per class of
+    /// vehicles: car_body_bounce_v1, car_body_bounce_v2_v3, …). Default:
     /// up to four of those whose frequency changes by more than 1 %.
     /// sweep.csv has every family.
     #[arg(long, value_name = "FAMILIES", value_delimiter = ',')]

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::analysis::modes::tracking::FAMILIES;
-use crate::batch::tracked::families_of_response;
+use crate::batch::tracked::{families_of_response, family_list};
 use crate::batch::{Analysis, Point, Sweep};
 use crate::plot::FigureFiles;
 use crate::plot::{render, render_figure, Chart, Figure};
@@ -40,7 +40,7 @@ struct TrackingJson {
     method: &'static str,
     mac_min: f64,
     frequency_ratio_max: f64,
-    families: Vec<&'static str>,
+    families: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     peak_resolution_relative: Option<f64>,
 }
@@ -61,6 +61,8 @@ pub fn write(
     let mut header: Vec<String> = keys.clone();
     let mut rows: Vec<Vec<String>> = Vec::new();
     let responses = crate::batch::tracked::responses(points);
+    let list = family_list(points);
+    let names: Vec<String> = list.iter().map(|f| f.name()).collect();
     match sweep.analysis {
         Analysis::Run => header.extend(
             [
@@ -78,18 +80,18 @@ pub fn write(
             .map(String::from),
         ),
         Analysis::Modes => {
-            for f in FAMILIES {
+            for f in &names {
                 for c in ["hz", "damping_ratio", "mac", "criterion"] {
-                    header.push(format!("{}_{c}", f.name));
+                    header.push(format!("{f}_{c}"));
                 }
             }
         }
         Analysis::Receptance => {
-            for f in FAMILIES {
-                header.push(format!("{}_mode_hz", f.name));
+            for f in &names {
+                header.push(format!("{f}_mode_hz"));
             }
             for r in &responses {
-                for f in families_of_response(r) {
+                for f in families_of_response(r, &list) {
                     header.push(format!("{r}_{f}_hz"));
                     header.push(format!("{r}_{f}_m_per_n"));
                 }
@@ -116,8 +118,8 @@ pub fn write(
         match sweep.analysis {
             Analysis::Run => {}
             Analysis::Modes => {
-                for f in FAMILIES {
-                    let m = member(f.name);
+                for f in &names {
+                    let m = member(f);
                     row.push(opt(m.map(|m| m.frequency_hz)));
                     row.push(opt(m.map(|m| m.damping_ratio)));
                     row.push(opt(m.and_then(|m| m.mac)));
@@ -125,11 +127,11 @@ pub fn write(
                 }
             }
             Analysis::Receptance => {
-                for f in FAMILIES {
-                    row.push(opt(member(f.name).map(|m| m.frequency_hz)));
+                for f in &names {
+                    row.push(opt(member(f).map(|m| m.frequency_hz)));
                 }
                 for r in &responses {
-                    for f in families_of_response(r) {
+                    for f in families_of_response(r, &list) {
                         let k = p.peaks.iter().find(|k| &k.response == r && k.label == f);
                         row.push(opt(k.map(|k| k.frequency_hz)));
                         row.push(opt(k.map(|k| k.magnitude_m_per_n)));
@@ -153,7 +155,7 @@ pub fn write(
                 method: "greedy MAC matching (mass-weighted, common DOFs) between neighbouring grid points, each key ascending",
                 mac_min: crate::analysis::modes::tracking::MAC_MIN,
                 frequency_ratio_max: crate::analysis::modes::tracking::FREQUENCY_RATIO,
-                families: FAMILIES.iter().map(|f| f.name).collect(),
+                families: names.clone(),
                 peak_resolution_relative: (sweep.analysis == Analysis::Receptance)
                     .then_some(crate::analysis::receptance::PEAK_RESOLUTION),
             }),
@@ -302,13 +304,14 @@ pub const CHANGING: f64 = 0.01;
 pub const DEFAULT_PANELS: usize = 4;
 
 /// The relative change of each tracked family's frequency over the points.
-fn changes(points: &[Point]) -> Vec<(&'static str, f64)> {
-    FAMILIES
+fn changes(points: &[Point]) -> Vec<(String, f64)> {
+    family_list(points)
         .iter()
         .filter_map(|f| {
+            let name = f.name();
             let v: Vec<f64> = points
                 .iter()
-                .filter_map(|p| p.modes.iter().find(|m| m.family == f.name))
+                .filter_map(|p| p.modes.iter().find(|m| m.family == name))
                 .map(|m| m.frequency_hz)
                 .collect();
             if v.is_empty() {
@@ -317,7 +320,7 @@ fn changes(points: &[Point]) -> Vec<(&'static str, f64)> {
             let (lo, hi) = v
                 .iter()
                 .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
-            Some((f.name, (hi - lo) / lo))
+            Some((name, (hi - lo) / lo))
         })
         .collect()
 }
@@ -325,55 +328,61 @@ fn changes(points: &[Point]) -> Vec<(&'static str, f64)> {
 /// The families to draw: those named (each must be a family tracked at
 /// some point), or by default up to [`DEFAULT_PANELS`] of those that
 /// change by more than [`CHANGING`], the largest changes first, in
-/// [`FAMILIES`] order (the two that change most when none does).
-pub fn plotted_families(points: &[Point], named: &[String]) -> Result<Vec<&'static str>> {
+/// the order of the sweep's families (the two that change most when none does).
+pub fn plotted_families(points: &[Point], named: &[String]) -> Result<Vec<String>> {
     let ch = changes(points);
+    let all: Vec<String> = family_list(points).iter().map(|f| f.name()).collect();
     if !named.is_empty() {
         return named
             .iter()
-            .map(|n| match FAMILIES.iter().find(|f| f.name == n) {
-                None => Err(crate::Error::invalid(
-                    "--modes",
-                    n,
-                    format!(
-                        "is not a mode family; the families are {}",
-                        FAMILIES
-                            .iter()
-                            .map(|f| f.name)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )),
-                Some(f) if !ch.iter().any(|c| c.0 == f.name) => Err(crate::Error::invalid(
-                    "--modes",
-                    n,
-                    "is tracked at no point of this sweep (no mode meets its label criterion)",
-                )),
-                Some(f) => Ok(f.name),
+            .map(|n| {
+                if !all.contains(n) {
+                    Err(crate::Error::invalid(
+                        "--modes",
+                        n,
+                        format!("is not a mode family; the families are {}", all.join(", ")),
+                    ))
+                } else if !ch.iter().any(|c| &c.0 == n) {
+                    Err(crate::Error::invalid(
+                        "--modes",
+                        n,
+                        "is tracked at no point of this sweep (no mode meets its label criterion)",
+                    ))
+                } else {
+                    Ok(n.clone())
+                }
             })
             .collect();
     }
-    let mut by: Vec<(&'static str, f64)> = ch.clone();
+    let mut by: Vec<(String, f64)> = ch.clone();
     by.sort_by(|a, b| b.1.total_cmp(&a.1));
     let mut keep: Vec<&str> = by
         .iter()
         .filter(|c| c.1 > CHANGING)
         .take(DEFAULT_PANELS)
-        .map(|c| c.0)
+        .map(|c| c.0.as_str())
         .collect();
     if keep.is_empty() {
-        keep = by.iter().take(2).map(|c| c.0).collect();
+        keep = by.iter().take(2).map(|c| c.0.as_str()).collect();
     }
-    Ok(FAMILIES
+    Ok(all
         .iter()
-        .map(|f| f.name)
-        .filter(|n| keep.contains(n))
+        .filter(|n| keep.contains(&n.as_str()))
+        .cloned()
         .collect())
 }
 
-/// A family's name in words for titles and legends.
-pub fn family_words(name: &str) -> &'static str {
-    match name {
+/// A family's name in words for titles and legends; a train's class
+/// family with its vehicles (`car_body_bounce_v2_v3`: car body bounce
+/// (v2 + v3)).
+pub fn family_words(name: &str) -> String {
+    let base = FAMILIES
+        .iter()
+        .map(|f| f.name)
+        .chain(["track_on_ballast"])
+        .filter(|b| name.starts_with(b))
+        .max_by_key(|b| b.len());
+    let words = |b: &str| match b {
         "car_body_bounce" => "car body bounce",
         "car_body_pitch" => "car body pitch",
         "bogie_bounce" => "bogie bounce",
@@ -383,6 +392,14 @@ pub fn family_words(name: &str) -> &'static str {
         "pinned_pinned" => "pinned-pinned",
         "track_on_ballast" => "track on ballast",
         _ => "mode",
+    };
+    match base {
+        None => "mode".into(),
+        Some(b) if b.len() == name.len() => words(b).into(),
+        Some(b) => {
+            let vehicles: Vec<&str> = name[b.len()..].trim_start_matches('_').split('_').collect();
+            format!("{} ({})", words(b), vehicles.join(" + "))
+        }
     }
 }
 
@@ -395,7 +412,7 @@ fn frequency_panels(
     sweep: &Sweep,
     points: &[Point],
     title: &str,
-    fams: &[&'static str],
+    fams: &[String],
     groups: &BTreeMap<String, Vec<&Point>>,
     dir: &mut dyn FigureFiles,
 ) -> Result<()> {
@@ -497,7 +514,7 @@ fn receptance_map(
     points: &[Point],
     title: &str,
     response: &str,
-    fams: &[&'static str],
+    fams: &[String],
     dir: &mut dyn FigureFiles,
 ) -> Result<()> {
     let key = &sweep.vary[0].key;
@@ -506,7 +523,7 @@ fn receptance_map(
     idx.sort_by(|&a, &b| points[a].values[0].total_cmp(&points[b].values[0]));
     let top = points
         .iter()
-        .flat_map(|p| p.modes.iter().filter(|m| fams.contains(&m.family.as_str())))
+        .flat_map(|p| p.modes.iter().filter(|m| fams.contains(&m.family)))
         .map(|m| m.frequency_hz)
         .fold(0.0, f64::max)
         * 1.2;
@@ -538,9 +555,10 @@ fn receptance_map(
         })
         .collect();
     // The coupled responses' drawn families; the track alone's own peaks.
-    let own = families_of_response(response);
-    let drawn: Vec<&str> = if own.iter().all(|f| FAMILIES.iter().any(|g| g.name == *f)) {
-        fams.iter().copied().filter(|f| own.contains(f)).collect()
+    let list = family_list(points);
+    let own = families_of_response(response, &list);
+    let drawn: Vec<String> = if own.iter().all(|f| list.iter().any(|g| g.name() == *f)) {
+        fams.iter().filter(|f| own.contains(f)).cloned().collect()
     } else {
         own
     };
@@ -557,7 +575,7 @@ fn receptance_map(
                         .map(|k| (points[i].values[0] * scale, k.frequency_hz))
                 })
                 .collect();
-            (family_words(f).to_string(), pts)
+            (family_words(f), pts)
         })
         .filter(|o| !o.1.is_empty())
         .collect();

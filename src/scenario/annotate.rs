@@ -102,6 +102,22 @@ fn labelled(key: &str, unit: Option<&str>) -> String {
 /// in the impacts' causes) (`pad.stiffness_n_per_m` → "pad stiffness",
 /// `excitation.0.depth_m` → "excitation 1 depth").
 pub fn key_words(key: &str) -> String {
+    // A vehicle type's key and a train vehicle's override name the vehicle
+    // first: `vehicle_types.wagon.secondary_stiffness_n_per_m` → "wagon:
+    // secondary stiffness", `train.1.set.…` → "vehicle 2: …".
+    if let Some((name, rest)) = key
+        .strip_prefix("vehicle_types.")
+        .and_then(|r| r.split_once('.'))
+    {
+        return format!("{}: {}", name.replace('_', " "), key_words(rest));
+    }
+    if let Some((i, rest)) = key
+        .strip_prefix("train.")
+        .and_then(|r| r.split_once(".set."))
+        .and_then(|(i, rest)| Some((i.parse::<usize>().ok()?, rest)))
+    {
+        return format!("vehicle {}: {}", i + 1, key_words(rest));
+    }
     let stem = unit_suffix(key).map_or(key, |(suffix, _)| &key[..key.len() - suffix.len()]);
     let words = stem
         .split('.')
@@ -123,6 +139,21 @@ pub fn key_words(key: &str) -> String {
 #[cfg(test)]
 mod display_tests {
     use super::*;
+
+    #[test]
+    fn a_vehicle_s_key_names_the_vehicle_first() {
+        assert_eq!(
+            axis_label_in(
+                "vehicle_types.wagon.secondary_stiffness_n_per_m",
+                &[1e6, 4e6]
+            ),
+            (1e-6, "Wagon: secondary stiffness (MN/m)".to_string())
+        );
+        assert_eq!(
+            key_words("train.1.set.static_wheel_load_n"),
+            "vehicle 2: static wheel load"
+        );
+    }
 
     #[test]
     fn forces_and_stiffnesses_take_an_si_prefix() {

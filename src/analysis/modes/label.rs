@@ -92,6 +92,20 @@ fn vehicle_classes(sys: &System, of: &[usize]) -> Vec<usize> {
         .collect()
 }
 
+/// The class of each vehicle of a train, by vehicle number − 1 (the
+/// 0-based index of the first vehicle identical to it, as
+/// [`ModeInfo::vehicle_class`]); None for one vehicle.
+pub fn train_classes(sys: &System) -> Option<Vec<usize>> {
+    let of = vehicle_of_dofs(sys)?;
+    Some(vehicle_classes(sys, &of))
+}
+
+/// Whether a mode kind belongs to a vehicle (named once per class of
+/// vehicles in a train) rather than to the track.
+pub fn per_vehicle(kind: ModeKind) -> bool {
+    !matches!(kind, ModeKind::RailOnPads | ModeKind::PinnedPinned)
+}
+
 /// Label of the pinned-pinned mode.
 pub const PINNED_PINNED: &str = "pinned-pinned (rail, nodes at sleepers)";
 
@@ -486,10 +500,13 @@ pub fn describe(
 pub fn named_modes(modes: &[ModeInfo]) -> Vec<&ModeInfo> {
     let mut out: Vec<&ModeInfo> = Vec::new();
     for k in NAMED {
-        let per_vehicle = !matches!(k, ModeKind::RailOnPads | ModeKind::PinnedPinned);
         let mut seen: Vec<Option<usize>> = Vec::new();
         for m in modes.iter().filter(|m| m.kind == k) {
-            let class = if per_vehicle { m.vehicle_class } else { None };
+            let class = if per_vehicle(k) {
+                m.vehicle_class
+            } else {
+                None
+            };
             if seen.contains(&class) {
                 continue;
             }

@@ -27,7 +27,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::label::{ModeInfo, ModeKind};
+use super::label::{per_vehicle, train_classes, ModeInfo, ModeKind};
 use crate::model::system::System;
 
 /// Smallest MAC that continues a track.
@@ -99,6 +99,14 @@ pub struct ModeSet {
     /// stiff pads.
     #[serde(default)]
     pub pinned_pinned_formula_hz: f64,
+    /// The vehicle class of each mode ([`ModeInfo::vehicle_class`]); empty
+    /// for one vehicle.
+    #[serde(default)]
+    pub vehicle_class: Vec<Option<usize>>,
+    /// A train's class of each vehicle ([`train_classes`]); empty for one
+    /// vehicle.
+    #[serde(default)]
+    pub classes: Vec<usize>,
 }
 
 impl ModeSet {
@@ -138,7 +146,18 @@ impl ModeSet {
                 sys.track.rail.section,
                 sys.track.sleeper_positions[1] - sys.track.sleeper_positions[0],
             ),
+            vehicle_class: if sys.vehicle.is_train() {
+                info.iter().map(|m| m.vehicle_class).collect()
+            } else {
+                Vec::new()
+            },
+            classes: train_classes(sys).unwrap_or_default(),
         }
+    }
+
+    /// The vehicle class of mode `k` (0-based), if it has one.
+    fn class_of(&self, k: usize) -> Option<usize> {
+        self.vehicle_class.get(k).copied().flatten()
     }
 
     /// Number of modes.
@@ -326,6 +345,74 @@ pub const FAMILIES: [Family; 7] = [
     },
 ];
 
+/// A family a sweep tracks: one of [`FAMILIES`] and, in a train whose
+/// vehicles are of several classes (a locomotive, loaded and empty
+/// wagons), for the vehicle kinds the class of vehicles whose mode it is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Tracked {
+    /// The family.
+    pub base: Family,
+    /// The class (the 0-based index of its first vehicle, as
+    /// [`ModeInfo::vehicle_class`]) and its vehicles' numbers (1 =
+    /// leading); None: whatever the vehicle (one vehicle, a train of
+    /// identical vehicles, the track's families).
+    pub class: Option<(usize, Vec<usize>)>,
+}
+
+impl Tracked {
+    /// Column name: the family's, with the class's vehicles
+    /// (`car_body_bounce_v2_v3`).
+    pub fn name(&self) -> String {
+        match &self.class {
+            None => self.base.name.to_string(),
+            Some((_, vs)) => {
+                let tags: Vec<String> = vs.iter().map(|v| format!("v{v}")).collect();
+                format!("{}_{}", self.base.name, tags.join("_"))
+            }
+        }
+    }
+
+    /// Whether mode `k` of `s` is of this family by its criterion (and, in
+    /// a class's family, of that class).
+    fn holds(&self, s: &ModeSet, k: usize) -> bool {
+        s.kind[k] == self.base.kind
+            && self
+                .class
+                .as_ref()
+                .is_none_or(|(c, _)| s.class_of(k) == Some(*c))
+    }
+}
+
+/// The families a sweep over systems like `set`'s tracks: [`FAMILIES`];
+/// in a train of several classes of vehicles, each vehicle kind once per
+/// class, in the order of the classes' first vehicles.
+pub fn family_list(set: &ModeSet) -> Vec<Tracked> {
+    let mut distinct = set.classes.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    FAMILIES
+        .iter()
+        .flat_map(|&base| {
+            if distinct.len() < 2 || !per_vehicle(base.kind) {
+                return vec![Tracked { base, class: None }];
+            }
+            distinct
+                .iter()
+                .map(|&c| {
+                    let vs = (0..set.classes.len())
+                        .filter(|&k| set.classes[k] == c)
+                        .map(|k| k + 1)
+                        .collect();
+                    Tracked {
+                        base,
+                        class: Some((c, vs)),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// A family's member at one point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Member {
@@ -342,11 +429,11 @@ pub struct Member {
     pub criterion_holds: bool,
 }
 
-/// Each family's member at each point (`out[f][p]`, None where the
-/// family's track does not reach the point or no track carries its label).
-pub fn families(sets: &[&ModeSet], tracks: &Tracks) -> Vec<Vec<Option<Member>>> {
-    FAMILIES
-        .iter()
+/// Each family's member at each point (`out[f][p]` for `fams[f]`, None
+/// where the family's track does not reach the point or no track carries
+/// its label).
+pub fn families(fams: &[Tracked], sets: &[&ModeSet], tracks: &Tracks) -> Vec<Vec<Option<Member>>> {
+    fams.iter()
         .map(|fam| {
             // At each point the family's own mode is the lowest mode whose
             // criterion holds (the pinned-pinned: the one with the cleanest
@@ -355,15 +442,13 @@ pub fn families(sets: &[&ModeSet], tracks: &Tracks) -> Vec<Vec<Option<Member>>> 
             // track id, i.e. the one that starts first).
             let mut score = vec![0usize; tracks.count];
             for (p, s) in sets.iter().enumerate() {
-                let own = (0..s.len())
-                    .filter(|&k| s.kind[k] == fam.kind)
-                    .min_by(|&a, &b| {
-                        if fam.kind == ModeKind::PinnedPinned {
-                            s.sleeper_node_ratio[a].total_cmp(&s.sleeper_node_ratio[b])
-                        } else {
-                            s.frequency_hz[a].total_cmp(&s.frequency_hz[b])
-                        }
-                    });
+                let own = (0..s.len()).filter(|&k| fam.holds(s, k)).min_by(|&a, &b| {
+                    if fam.base.kind == ModeKind::PinnedPinned {
+                        s.sleeper_node_ratio[a].total_cmp(&s.sleeper_node_ratio[b])
+                    } else {
+                        s.frequency_hz[a].total_cmp(&s.frequency_hz[b])
+                    }
+                });
                 if let Some(k) = own {
                     score[tracks.track[p][k]] += 1;
                 }
@@ -381,7 +466,7 @@ pub fn families(sets: &[&ModeSet], tracks: &Tracks) -> Vec<Vec<Option<Member>>> 
                         frequency_hz: s.frequency_hz[k],
                         damping_ratio: s.damping_ratio[k],
                         mac: tracks.mac[p][k],
-                        criterion_holds: s.kind[k] == fam.kind,
+                        criterion_holds: fam.holds(s, k),
                     })
                 })
                 .collect()
@@ -451,6 +536,8 @@ mod tests {
             sleeper_node_ratio: vec![1.0; 3],
             shapes: modes.iter().flat_map(|m| m.1).collect(),
             pinned_pinned_formula_hz: 0.0,
+            vehicle_class: Vec::new(),
+            classes: Vec::new(),
         }
     }
 
@@ -465,7 +552,7 @@ mod tests {
         assert_eq!(order, vec![0, 1, 2, 3]);
         let t = track(&refs, &parent);
         assert_eq!(t.count, 3);
-        let fam = families(&refs, &t);
+        let fam = families(&family_list(&sets[0]), &refs, &t);
         let p2: Vec<f64> = fam[4]
             .iter()
             .map(|m| m.as_ref().unwrap().frequency_hz)
