@@ -685,3 +685,39 @@ fn a_train_s_modes_sweep_tracks_each_vehicle_s_modes() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A train's coupled receptance is at its leading wheel by name
+/// (`wheel_v1a4`, as the history's columns), not by its internal number.
+#[test]
+fn a_train_s_receptance_names_the_leading_wheel() {
+    let text = as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
+    );
+    let sim = trackdyn::scenario::Scenario::from_toml_str(&text, &[], "consist")
+        .unwrap()
+        .build()
+        .unwrap();
+    let r =
+        trackdyn::analysis::receptance::ReceptanceAnalysis::compute(&sim.system, (1.0, 100.0, 50))
+            .unwrap();
+    let names: Vec<&str> = r.series.iter().map(|s| s.0.as_str()).collect();
+    assert_eq!(
+        &names[3..],
+        ["wheel_v1a4", "rail_under_wheel_v1a4"],
+        "{names:?}"
+    );
+}
+
+/// Messages name a train's wheels as the outputs do ("wheel v1a4"), one
+/// vehicle's by number ("wheel 4").
+#[test]
+fn messages_name_a_train_s_wheels_as_the_outputs() {
+    let sim = long_example2(&[]);
+    assert_eq!(sim.system.vehicle.wheel_name(3), "4");
+    let t = with_train(&sim, &[0.0, 20.0]);
+    let v = &t.system.vehicle;
+    let lead = v.wheel_dofs.len() - 1;
+    assert_eq!(v.wheel_name(lead), v.wheel_label(lead));
+    assert_eq!(v.wheel_name(lead), "v1a4");
+}

@@ -436,6 +436,17 @@ impl Vehicle {
             .unwrap_or_else(|| plain_wheel_label(j))
     }
 
+    /// Wheel `j` (0-based) in messages: its number from 1 for one vehicle
+    /// ("wheel 4"), its name in a train ("wheel v1a4"), as the outputs
+    /// name it.
+    pub fn wheel_name(&self, j: usize) -> String {
+        if self.is_train() {
+            self.wheel_label(j).to_string()
+        } else {
+            (j + 1).to_string()
+        }
+    }
+
     /// Whether the wheels carry a train's names (`v2a4`).
     pub fn is_train(&self) -> bool {
         self.wheel_labels

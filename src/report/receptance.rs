@@ -42,11 +42,12 @@ pub struct ReceptanceSummary {
 }
 
 /// A column name as a legend entry: words apart, a trailing wheel number
-/// apart ("rail_under_wheel4" → "rail under wheel 4").
+/// apart ("rail_under_wheel4" → "rail under wheel 4"; a train's
+/// "wheel_v1a4" → "wheel v1a4").
 fn legend_name(name: &str) -> String {
     let words = name.replace('_', " ");
     let digits = words.len() - words.trim_end_matches(|c: char| c.is_ascii_digit()).len();
-    if digits > 0 && digits < words.len() {
+    if digits > 0 && words[..words.len() - digits].ends_with("wheel") {
         let (a, b) = words.split_at(words.len() - digits);
         format!("{a} {b}")
     } else {
@@ -165,9 +166,18 @@ pub fn write(
         .flat_map(|(_, ps)| ps)
         .take(8)
         .collect();
+    // The wheel as its series names it: 4 for one vehicle, v1a4 in a train.
+    let wheel = series
+        .get(3)
+        .map(|s| {
+            s.0.trim_start_matches("wheel")
+                .trim_start_matches('_')
+                .to_string()
+        })
+        .unwrap_or_else(|| (lead + 1).to_string());
     let (cm, cp) = magnitude_phase(
-        &format!("{title}: coupled receptance at wheel {}", lead + 1),
-        &format!("Coupled receptance at wheel {}: phase", lead + 1),
+        &format!("{title}: coupled receptance at wheel {wheel}"),
+        &format!("Coupled receptance at wheel {wheel}: phase"),
         &series[3..],
         freqs,
         &wheel_peaks,
@@ -250,5 +260,9 @@ mod tests {
         );
         assert_eq!(super::legend_name("wheel12"), "wheel 12");
         assert_eq!(super::legend_name("rail_midspan"), "rail midspan");
+        assert_eq!(
+            super::legend_name("rail_under_wheel_v1a4"),
+            "rail under wheel v1a4"
+        );
     }
 }

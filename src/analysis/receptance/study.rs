@@ -13,7 +13,7 @@ pub struct ReceptanceAnalysis {
     /// Frequencies (Hz).
     pub freqs: Vec<f64>,
     /// `(name, H(f))` per response: `rail_midspan`, `rail_above_sleeper`,
-    /// `sleeper_transfer`, `wheel<j>`, `rail_under_wheel<j>`.
+    /// `sleeper_transfer`, `wheel<j>`, `rail_under_wheel<j>` (a train: `wheel_v1a4`, `rail_under_wheel_v1a4`, the leading wheel by its name).
     pub series: Vec<(String, Vec<C64>)>,
     /// Labelled peaks per response (the sleeper transfer has none).
     pub peaks: Vec<(String, Vec<Peak>)>,
@@ -132,8 +132,14 @@ impl ReceptanceAnalysis {
         let fpp = pinned_pinned_frequency_hz(track.rail.section, d);
         let mut series: Vec<(String, Vec<C64>)> =
             points.iter().map(|p| p.name.clone()).zip(h).collect();
-        series.push((format!("wheel{}", lead + 1), hw));
-        series.push((format!("rail_under_wheel{}", lead + 1), hr));
+        // One vehicle: `wheel4`; a train: `wheel_v1a4`, as its history names.
+        let tag = if sys.vehicle.is_train() {
+            format!("_{}", sys.vehicle.wheel_label(lead))
+        } else {
+            (lead + 1).to_string()
+        };
+        series.push((format!("wheel{tag}"), hw));
+        series.push((format!("rail_under_wheel{tag}"), hr));
         let mut all_peaks = Vec::new();
         for (name, hs) in &series {
             if name == "sleeper_transfer" {

@@ -5,6 +5,7 @@
 use super::NewmarkParams;
 use crate::error::{Error, Result};
 use crate::model::contact::Hertz;
+use crate::model::wagon::Vehicle;
 
 /// Scratch of the contact solve for n_w wheels: the Jacobian (row-major),
 /// the residual, the Newton step, the compressions and their forces and
@@ -44,6 +45,7 @@ pub(super) fn solve(
     f: &[f64],
     t: f64,
     sc: &mut Scratch,
+    veh: &Vehicle,
 ) -> Result<Vec<f64>> {
     let nw = c.len();
     let tol = p.contact_tolerance * force_scale;
@@ -79,7 +81,7 @@ pub(super) fn solve(
             if !(e.is_finite() && d[j].is_finite()) {
                 return Err(Error::Unstable {
                     time: t,
-                    quantity: format!("contact compression of wheel {} (m)", j + 1),
+                    quantity: format!("contact compression of wheel {} (m)", veh.wheel_name(j)),
                     value: d[j],
                 });
             }

@@ -29,6 +29,7 @@ use super::NewmarkParams;
 use crate::error::{Error, Result};
 use crate::model::contact::Hertz;
 use crate::model::track::{Gap, Track};
+use crate::model::wagon::Vehicle;
 use crate::numeric::dot;
 use crate::solver::modal::{TrackBasis, TrackSolver};
 
@@ -130,6 +131,7 @@ impl GapWork {
         fmat: &[f64],
         shapes: &[Vec<f64>],
         t: f64,
+        veh: &Vehicle,
     ) -> Result<Vec<f64>> {
         let nw = cvec.len();
         let ng = self.gaps.len();
@@ -205,7 +207,7 @@ impl GapWork {
                 };
                 let e = step[r].abs() * scale;
                 if !e.is_finite() {
-                    return Err(unstable(t, r, nw, &self.gaps, step[r]));
+                    return Err(unstable(t, r, veh, &self.gaps, step[r]));
                 }
                 worst = worst.max(e);
             }
@@ -317,11 +319,12 @@ pub(crate) fn gap_responses(
         .unzip()
 }
 
-fn unstable(t: f64, r: usize, nw: usize, gaps: &[Gap], value: f64) -> Error {
+fn unstable(t: f64, r: usize, veh: &Vehicle, gaps: &[Gap], value: f64) -> Error {
+    let nw = veh.wheel_dofs.len();
     Error::Unstable {
         time: t,
         quantity: if r < nw {
-            format!("contact compression of wheel {} (m)", r + 1)
+            format!("contact compression of wheel {} (m)", veh.wheel_name(r))
         } else {
             format!(
                 "gap element compression under sleeper {} (m)",

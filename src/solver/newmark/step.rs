@@ -453,7 +453,10 @@ fn advance_any(
         if !cvec[j].is_finite() || !fmat[j * nw..(j + 1) * nw].iter().all(|v| v.is_finite()) {
             return Err(Error::Unstable {
                 time: t1,
-                quantity: format!("contact compression predictor of wheel {} (m)", j + 1),
+                quantity: format!(
+                    "contact compression predictor of wheel {} (m)",
+                    veh.wheel_name(j)
+                ),
                 value: cvec[j],
             });
         }
@@ -468,6 +471,7 @@ fn advance_any(
             fmat,
             t1,
             &mut w.contact,
+            veh,
         )?,
         Some(gw) => gw.solve(
             sys.hertz,
@@ -478,6 +482,7 @@ fn advance_any(
             fmat,
             &w.shapes,
             t1,
+            veh,
         )?,
     };
 
@@ -521,7 +526,7 @@ fn advance_any(
         if !wx.is_finite() || wx.abs() > 1.0 || !p[j].is_finite() {
             return Err(Error::Unstable {
                 time: t1,
-                quantity: format!("wheel {} displacement (m; bound ±1 m)", j + 1),
+                quantity: format!("wheel {} displacement (m; bound ±1 m)", veh.wheel_name(j)),
                 value: wx,
             });
         }
@@ -529,7 +534,7 @@ fn advance_any(
         if lift > MAX_WHEEL_LIFT_M {
             return Err(Error::Unphysical {
                 time: t1,
-                quantity: format!("lift of wheel {} above the rail (m)", j + 1),
+                quantity: format!("lift of wheel {} above the rail (m)", veh.wheel_name(j)),
                 value: lift,
                 rule: format!(
                     "more than {MAX_WHEEL_LIFT_M} m, beyond any flange height: a real wheel would derail, and the vertical model no longer applies"
