@@ -116,8 +116,9 @@ pub enum Error {
     LeftTrack {
         /// Simulated time (s).
         time: f64,
-        /// Wheel (0-based).
-        wheel: usize,
+        /// The wheel as messages name it: its number from 1 for one
+        /// vehicle, its name in a train (`v1a4`).
+        wheel: String,
         /// Its position (m).
         position: f64,
         /// Length of the modelled track (m).

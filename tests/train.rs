@@ -170,6 +170,14 @@ fn as_train(train: &str) -> String {
     format!("{src}\n{train}")
 }
 
+/// Example 2's wagon (82 kN wheel loads) leading the same wagon at 40 kN.
+fn loaded_and_lighter() -> String {
+    as_train(
+        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
+         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
+    )
+}
+
 #[test]
 fn a_one_vehicle_train_equals_the_wagon_scenario_bit_for_bit() {
     let set: Vec<String> = ["run.duration_s=0.1".to_string()].to_vec();
@@ -201,10 +209,7 @@ fn a_one_vehicle_train_equals_the_wagon_scenario_bit_for_bit() {
 
 #[test]
 fn a_consist_of_loaded_and_empty_wagons_has_each_vehicle_s_static_loads() {
-    let text = as_train(
-        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
-         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
-    );
+    let text = loaded_and_lighter();
     let set = vec![
         "track.sleepers=140".to_string(),
         "run.duration_s=0.02".to_string(),
@@ -256,10 +261,7 @@ fn a_consist_of_loaded_and_empty_wagons_has_each_vehicle_s_static_loads() {
 /// on the same suspension).
 #[test]
 fn a_loaded_and_an_empty_wagon_each_have_their_named_body_modes() {
-    let text = as_train(
-        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
-         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
-    );
+    let text = loaded_and_lighter();
     let set = vec!["track.sleepers=140".to_string()];
     let train = trackdyn::scenario::Scenario::from_toml_str(&text, &set, "consist")
         .unwrap()
@@ -588,11 +590,7 @@ fn a_train_s_spectral_report_writes_every_figure_it_shows() {
 /// lowest mode of each kind followed one vehicle and lost the other.
 #[test]
 fn a_train_s_modes_sweep_tracks_each_vehicle_s_modes() {
-    let text = as_train(
-        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
-         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
-    )
-    .replace("sleepers = 100 ", "sleepers = 140 #");
+    let text = loaded_and_lighter().replace("sleepers = 100 ", "sleepers = 140 #");
     let base = std::env::temp_dir().join(format!("trackdyn-train-sweep-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     std::fs::create_dir_all(&base).unwrap();
@@ -690,10 +688,7 @@ fn a_train_s_modes_sweep_tracks_each_vehicle_s_modes() {
 /// (`wheel_v1a4`, as the history's columns), not by its internal number.
 #[test]
 fn a_train_s_receptance_names_the_leading_wheel() {
-    let text = as_train(
-        "[[train]]\ntype = \"freight\"\nlength_m = 16.0\n\
-         [[train]]\ntype = \"freight\"\nlength_m = 14.0\nset = { static_wheel_load_n = 40000.0 }\n",
-    );
+    let text = loaded_and_lighter();
     let sim = trackdyn::scenario::Scenario::from_toml_str(&text, &[], "consist")
         .unwrap()
         .build()

@@ -16,8 +16,8 @@ pub mod tracking;
 pub use eigen::{damped_roots, undamped_modes, DampedRoot, UndampedModes};
 pub use energy::{dof_groups, sleeper_node_ratio, strain_energies, KINETIC_GROUPS, STRAIN_GROUPS};
 pub use label::{
-    classify, contact_band, describe, label, named_modes, ModeFamily, ModeInfo, ModeKind,
-    NamedMode, NAMED, PINNED_PINNED,
+    classify, contact_band, describe, label, named_modes, per_vehicle, train_classes, ModeFamily,
+    ModeInfo, ModeKind, NamedMode, NAMED, PINNED_PINNED,
 };
 
 use std::time::Instant;

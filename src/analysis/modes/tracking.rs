@@ -27,7 +27,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::label::{per_vehicle, train_classes, ModeInfo, ModeKind};
+use super::label::{ModeInfo, ModeKind};
+use super::{per_vehicle, train_classes};
 use crate::model::system::System;
 
 /// Smallest MAC that continues a track.

@@ -359,7 +359,7 @@ fn advance_any(
         if !(0.0..=track.rail.length).contains(&local) {
             return Err(Error::LeftTrack {
                 time: t1,
-                wheel: j + 1,
+                wheel: veh.wheel_name(j),
                 position: local,
                 length: track.rail.length,
             });
