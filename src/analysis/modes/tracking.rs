@@ -23,7 +23,10 @@
 //! criterion ([`classify`](super::classify) and the P2 rule of
 //! [`describe`](super::describe), with no fallback) holds, or for the
 //! pinned-pinned the one with the smallest sleeper/mid-span ratio. Each
-//! point says whether the criterion holds for the tracked mode there.
+//! point says whether the criterion holds for the tracked mode there. In a
+//! train of several classes of vehicles the vehicle families are followed
+//! once per class, each the lowest mode of its kind in that class
+//! ([`family_list`]: `car_body_bounce_v1`, `car_body_bounce_v2_v3`).
 
 use serde::{Deserialize, Serialize};
 
