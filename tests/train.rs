@@ -170,6 +170,17 @@ fn as_train(train: &str) -> String {
     format!("{src}\n{train}")
 }
 
+/// A fresh temporary folder holding `text` as `train.toml`: the folder and
+/// the file.
+fn scenario_file(tag: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let base = std::env::temp_dir().join(format!("trackdyn-train-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let scenario = base.join("train.toml");
+    std::fs::write(&scenario, text).unwrap();
+    (base, scenario)
+}
+
 /// Example 2's wagon (82 kN wheel loads) leading the same wagon at 40 kN.
 fn loaded_and_lighter() -> String {
     as_train(
@@ -549,11 +560,7 @@ fn a_train_s_spectral_report_writes_every_figure_it_shows() {
     )
     .replace("length_m = 0.150\n", "")
     .replace("depth_m = 2.15e-3\n", "");
-    let base = std::env::temp_dir().join(format!("trackdyn-train-spectrum-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
-    std::fs::create_dir_all(&base).unwrap();
-    let scenario = base.join("train.toml");
-    std::fs::write(&scenario, text).unwrap();
+    let (base, scenario) = scenario_file("spectrum", &text);
     let out = base.join("spectrum");
     common::trackdyn(&[
         "spectrum",
@@ -591,11 +598,7 @@ fn a_train_s_spectral_report_writes_every_figure_it_shows() {
 #[test]
 fn a_train_s_modes_sweep_tracks_each_vehicle_s_modes() {
     let text = loaded_and_lighter().replace("sleepers = 100 ", "sleepers = 140 #");
-    let base = std::env::temp_dir().join(format!("trackdyn-train-sweep-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
-    std::fs::create_dir_all(&base).unwrap();
-    let scenario = base.join("train.toml");
-    std::fs::write(&scenario, text).unwrap();
+    let (base, scenario) = scenario_file("sweep", &text);
     let out = base.join("sweep");
     let loads = [30000.0, 40000.0, 60000.0];
     common::trackdyn(&[
